@@ -1,0 +1,238 @@
+//! Polynomials on [0, 1] in the Bernstein basis of degree N.
+//!
+//! This is the numerically safe representation of the minimum-effort solutions (NOTES.md,
+//! "Numerics that stay accurate"): the rest-to-rest optimum of order n has the coefficients
+//! `n` zeros followed by `n` ones, and the map from boundary derivatives (Hermite data) to
+//! coefficients is triangular and exact. No monomial coefficients, no Hilbert inverse.
+//!
+//! Evaluation uses the scaled Horner scheme
+//! `p(s) = sum_j b_j C(N, j) s^j (1 - s)^(N - j)`, computed as
+//! `acc <- acc (1 - s) + b_j C(N, j) s^j`: O(N) per sample, with the same rounding bound as
+//! de Casteljau, `|error| <= ~2N eps * sum_j |b_j| B_j(s)`.
+
+/// Binomial coefficient C(n, k) as a float: exact integer arithmetic while it fits in u128
+/// (correctly rounded to f64), a floating-point product beyond.
+pub fn binomial(n: usize, k: usize) -> f64 {
+    if k > n {
+        return 0.0;
+    }
+    let k = k.min(n - k);
+    let mut exact: Option<u128> = Some(1);
+    for i in 0..k {
+        // C(n, i+1) = C(n, i) * (n - i) / (i + 1), exact at every step.
+        exact = exact.and_then(|v| v.checked_mul((n - i) as u128)).map(|v| v / (i as u128 + 1));
+    }
+    match exact {
+        Some(v) => v as f64,
+        None => (0..k).fold(1.0, |acc, i| acc * (n - i) as f64 / (i + 1) as f64),
+    }
+}
+
+/// Falling factorial n (n - 1) ... (n - k + 1) as a float.
+pub fn falling_factorial(n: f64, k: usize) -> f64 {
+    (0..k).fold(1.0, |acc, i| acc * (n - i as f64))
+}
+
+/// A polynomial of degree N on [0, 1] in the Bernstein basis, with all its derivatives
+/// precomputed in the scaled form used by the evaluation kernel.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bernstein {
+    coefficients: Vec<f64>,
+    /// `scaled[nu][j] = C(N - nu, j) * b^(nu)_j`, the coefficients of the nu-th derivative
+    /// (degree N - nu) multiplied by the binomials, for nu = 0..=N.
+    scaled: Vec<Vec<f64>>,
+}
+
+impl Bernstein {
+    /// A polynomial from its Bernstein coefficients b_0..b_N (at least one).
+    pub fn new(coefficients: Vec<f64>) -> Self {
+        assert!(!coefficients.is_empty(), "a Bernstein polynomial needs a coefficient");
+        let degree = coefficients.len() - 1;
+        let mut scaled = Vec::with_capacity(degree + 1);
+        let mut current = coefficients.clone();
+        for nu in 0..=degree {
+            let m = degree - nu;
+            scaled.push(current.iter().enumerate().map(|(j, b)| b * binomial(m, j)).collect());
+            if m > 0 {
+                current = (0..m).map(|j| m as f64 * (current[j + 1] - current[j])).collect();
+            }
+        }
+        Bernstein { coefficients, scaled }
+    }
+
+    /// The unique polynomial of degree `initial.len() + final_.len() - 1` whose derivatives
+    /// 0..initial.len()-1 at s = 0 are `initial` and 0..final_.len()-1 at s = 1 are `final_`
+    /// (derivatives with respect to s). Exact triangular map (NOTES.md):
+    /// `b_j = sum_{i<=j} C(j,i) (N-i)!/N! x^(i)(0)`,
+    /// `b_(N-j) = sum_{i<=j} C(j,i) (-1)^i (N-i)!/N! x^(i)(1)`.
+    pub fn from_endpoint_derivatives(initial: &[f64], final_: &[f64]) -> Self {
+        assert!(!initial.is_empty() && !final_.is_empty());
+        let degree = initial.len() + final_.len() - 1;
+        let mut coefficients = vec![0.0; degree + 1];
+        let inverse_falling: Vec<f64> =
+            (0..=degree).map(|i| 1.0 / falling_factorial(degree as f64, i)).collect();
+        for j in 0..initial.len() {
+            coefficients[j] = (0..=j)
+                .map(|i| binomial(j, i) * inverse_falling[i] * initial[i])
+                .sum();
+        }
+        for j in 0..final_.len() {
+            coefficients[degree - j] = (0..=j)
+                .map(|i| {
+                    let sign = if i % 2 == 0 { 1.0 } else { -1.0 };
+                    binomial(j, i) * sign * inverse_falling[i] * final_[i]
+                })
+                .sum();
+        }
+        Bernstein::new(coefficients)
+    }
+
+    /// Degree N.
+    pub fn degree(&self) -> usize {
+        self.coefficients.len() - 1
+    }
+
+    /// Bernstein coefficients b_0..b_N.
+    pub fn coefficients(&self) -> &[f64] {
+        &self.coefficients
+    }
+
+    /// Bernstein coefficients of the nu-th derivative (degree N - nu; `[0.0]` beyond N).
+    pub fn derivative_coefficients(&self, nu: usize) -> Vec<f64> {
+        match self.scaled.get(nu) {
+            Some(scaled) => {
+                let m = scaled.len() - 1;
+                scaled.iter().enumerate().map(|(j, c)| c / binomial(m, j)).collect()
+            }
+            None => vec![0.0],
+        }
+    }
+
+    /// The scaled coefficients of the nu-th derivative, or `None` when it is identically zero.
+    pub fn scaled_derivative(&self, nu: usize) -> Option<&[f64]> {
+        self.scaled.get(nu).map(|v| v.as_slice())
+    }
+
+    /// The nu-th derivative at s (any real s; the polynomial is extended outside [0, 1]).
+    pub fn evaluate(&self, s: f64, nu: usize) -> f64 {
+        match self.scaled.get(nu) {
+            Some(c) => scaled_horner(c, s),
+            None => 0.0 * s,
+        }
+    }
+
+    /// `int_0^1 p^(nu)(s)^2 ds`, exactly from the coefficients:
+    /// `int B_i^m B_j^m = C(m,i) C(m,j) / ((2m+1) C(2m, i+j))`.
+    pub fn integral_of_squared_derivative(&self, nu: usize) -> f64 {
+        let d = self.derivative_coefficients(nu);
+        let m = d.len() - 1;
+        if nu > self.degree() {
+            return 0.0;
+        }
+        let mut total = 0.0;
+        for i in 0..=m {
+            for j in 0..=m {
+                total += d[i] * d[j] * binomial(m, i) * binomial(m, j)
+                    / ((2 * m + 1) as f64 * binomial(2 * m, i + j));
+            }
+        }
+        total
+    }
+}
+
+/// `sum_j c_j s^j (1 - s)^(M - j)` for scaled coefficients c (M = c.len() - 1).
+#[inline(always)]
+pub fn scaled_horner(c: &[f64], s: f64) -> f64 {
+    let r = 1.0 - s;
+    let mut acc = c[0];
+    let mut power = 1.0;
+    for &cj in &c[1..] {
+        power *= s;
+        acc = acc * r + cj * power;
+    }
+    acc
+}
+
+const LANES: usize = 8;
+
+#[inline(always)]
+fn scaled_horner_slice_generic(c: &[f64], s: &[f64], out: &mut [f64]) {
+    let mut s_chunks = s.chunks_exact(LANES);
+    let mut out_chunks = out.chunks_exact_mut(LANES);
+    for (sc, oc) in (&mut s_chunks).zip(&mut out_chunks) {
+        let mut r = [0.0; LANES];
+        let mut acc = [c[0]; LANES];
+        let mut power = [1.0; LANES];
+        for l in 0..LANES {
+            r[l] = 1.0 - sc[l];
+        }
+        for &cj in &c[1..] {
+            for l in 0..LANES {
+                power[l] *= sc[l];
+                acc[l] = acc[l] * r[l] + cj * power[l];
+            }
+        }
+        oc.copy_from_slice(&acc);
+    }
+    for (x, o) in s_chunks.remainder().iter().zip(out_chunks.into_remainder()) {
+        *o = scaled_horner(c, *x);
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn scaled_horner_slice_avx2(c: &[f64], s: &[f64], out: &mut [f64]) {
+    scaled_horner_slice_generic(c, s, out)
+}
+
+/// Evaluate the scaled Horner sum at every s into out (same length), using AVX2/FMA when
+/// the processor has them.
+pub fn scaled_horner_slice(c: &[f64], s: &[f64], out: &mut [f64]) {
+    debug_assert_eq!(s.len(), out.len());
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+            // SAFETY: the features were detected at run time.
+            unsafe { scaled_horner_slice_avx2(c, s, out) };
+            return;
+        }
+    }
+    scaled_horner_slice_generic(c, s, out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn binomials_are_exact_integers() {
+        assert_eq!(binomial(5, 2), 10.0);
+        assert_eq!(binomial(59, 29), 59132290782430712.0_f64);
+        assert_eq!(binomial(3, 5), 0.0);
+    }
+
+    #[test]
+    fn hermite_data_round_trip() {
+        let initial = [0.3, -1.2, 4.0];
+        let final_ = [1.5, 0.7, -2.0, 9.0];
+        let p = Bernstein::from_endpoint_derivatives(&initial, &final_);
+        for (i, v) in initial.iter().enumerate() {
+            assert!((p.evaluate(0.0, i) - v).abs() < 1e-12);
+        }
+        for (i, v) in final_.iter().enumerate() {
+            assert!((p.evaluate(1.0, i) - v).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn slice_kernel_matches_scalar_kernel() {
+        let p = Bernstein::new(vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0]);
+        let s: Vec<f64> = (0..37).map(|i| i as f64 / 36.0).collect();
+        let mut out = vec![0.0; s.len()];
+        scaled_horner_slice(p.scaled_derivative(0).unwrap(), &s, &mut out);
+        for (x, o) in s.iter().zip(&out) {
+            let exact = x * x * x * (10.0 - 15.0 * x + 6.0 * x * x);
+            assert!((o - exact).abs() < 1e-15);
+        }
+    }
+}

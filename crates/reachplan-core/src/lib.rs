@@ -1,0 +1,19 @@
+//! reachplan-core: the model mathematics and evaluation kernels of reachplan.
+//!
+//! Implements the models of Svinin, Yamamoto and Goncharenko, "Simple Models in Trajectory
+//! Planning of Human-Like Reaching Movements", with the corrections of `NOTES.md`. Pure Rust;
+//! it knows nothing about Python. Every public function returns [`error::Result`] instead of
+//! panicking on bad input.
+//!
+//! Notation: s = (t - start_time) / duration is normalised time, n the order of the
+//! integrator x^(n) = u, N = 2n - 1 the degree of the minimum-effort polynomial.
+
+pub mod bernstein;
+pub mod beta_profile;
+pub mod error;
+pub mod minimum_effort;
+pub mod profile;
+pub mod trajectory;
+
+pub use error::{CoreError, ErrorKind, Result};
+pub use trajectory::Trajectory;

@@ -1,0 +1,250 @@
+//! The minimum-effort family of paper Section II.
+//!
+//! Minimise J = 1/2 int_0^T (x^(n))^2 dt for the n-th order integrator. The optimum is the
+//! polynomial of degree 2n - 1 fixed by the 2n boundary values (eqs. 2-5); rest to rest it is
+//! the regularized incomplete Beta function I_s(n, n) (eq. 16), whose Bernstein coefficients are
+//! n zeros followed by n ones. Real (fractional) orders and asymmetric shapes use the Beta
+//! profile of eq. 17 (see [`crate::beta_profile`]).
+
+use crate::beta_profile::{integer_beta_bernstein, BetaProfile};
+use crate::bernstein::Bernstein;
+use crate::error::{require_finite, require_positive, CoreError, Result};
+use crate::profile::NormalizedProfile;
+use crate::trajectory::{Axis, Trajectory};
+use std::sync::Arc;
+
+/// The largest supported integer order. The accuracy contract is tested up to order 40.
+pub const MAX_ORDER: usize = 100;
+
+/// Where and when a movement happens: start and end positions (one entry per axis), start
+/// time and duration (s).
+#[derive(Clone, Copy, Debug)]
+pub struct Movement<'a> {
+    pub start: &'a [f64],
+    pub end: &'a [f64],
+    pub start_time: f64,
+    pub duration: f64,
+}
+
+impl Movement<'_> {
+    /// Validate positions and times.
+    pub fn check(&self) -> Result<()> {
+        if self.start.is_empty() {
+            return Err(CoreError::invalid("start", "a position with at least one axis", "an empty vector"));
+        }
+        if self.start.len() != self.end.len() {
+            return Err(CoreError::invalid(
+                "end",
+                &format!("a position with as many axes as start ({})", self.start.len()),
+                format!("{} axes", self.end.len()),
+            ));
+        }
+        for (name, values) in [("start", self.start), ("end", self.end)] {
+            for v in values {
+                require_finite(name, *v)?;
+            }
+        }
+        require_finite("start_time", self.start_time)?;
+        require_positive("duration", self.duration)?;
+        Ok(())
+    }
+
+    /// Sum over axes of the squared displacement.
+    pub fn squared_distance(&self) -> f64 {
+        self.start.iter().zip(self.end).map(|(a, b)| (b - a) * (b - a)).sum()
+    }
+}
+
+/// Check an integer order.
+pub fn require_order(order: usize) -> Result<usize> {
+    if (1..=MAX_ORDER).contains(&order) {
+        Ok(order)
+    } else {
+        Err(CoreError::invalid("order", &format!("an integer from 1 to {MAX_ORDER}"), order))
+    }
+}
+
+/// The closed-form minimal cost of the normalised rest-to-rest problem:
+/// int_0^1 (xbar^(n))^2 ds = (2n-1)! (2n-2)! / ((n-1)!)^2 (NOTES.md).
+pub fn normalized_rest_to_rest_cost(order: usize) -> f64 {
+    // (2n-1)!/(n-1)! * (2n-2)!/(n-1)! as products, to avoid overflowing factorials.
+    let a: f64 = (order..2 * order).map(|k| k as f64).product();
+    let b: f64 = (order..2 * order - 1).map(|k| k as f64).product();
+    a * b
+}
+
+/// The effort criterion 1/2 int (x^(n))^2 dt of profile-based axes, exactly from the
+/// Bernstein coefficients.
+fn effort_cost(profiles: &[Bernstein], axes: &[Axis], order: usize, duration: f64) -> f64 {
+    let integrals: Vec<f64> =
+        profiles.iter().map(|p| p.integral_of_squared_derivative(order)).collect();
+    let total: f64 = axes.iter().map(|a| a.scale * a.scale * integrals[a.profile]).sum();
+    0.5 * total * duration.powf(1.0 - 2.0 * order as f64)
+}
+
+/// Rest-to-rest minimum effort of integer order n (eq. 16).
+pub fn rest_to_rest(movement: Movement, order: usize) -> Result<Trajectory> {
+    movement.check()?;
+    require_order(order)?;
+    let profile = integer_beta_bernstein(order, order);
+    let cost = 0.5 * movement.squared_distance() * normalized_rest_to_rest_cost(order)
+        * movement.duration.powf(1.0 - 2.0 * order as f64);
+    Trajectory::straight_line(
+        movement.start,
+        movement.end,
+        movement.start_time,
+        movement.duration,
+        Arc::new(profile),
+        cost,
+    )
+}
+
+/// Minimum effort of integer order n between arbitrary boundary states (eq. 5).
+///
+/// `initial[i][d]` and `final_[i][d]` are the (i+1)-th time derivatives at the start and the
+/// end on axis d, for i < n - 1; missing trailing derivatives are zero.
+pub fn with_boundary_states(
+    movement: Movement,
+    order: usize,
+    initial: &[Vec<f64>],
+    final_: &[Vec<f64>],
+) -> Result<Trajectory> {
+    movement.check()?;
+    require_order(order)?;
+    let dims = movement.start.len();
+    for (name, states) in [("initial", initial), ("final", final_)] {
+        if states.len() > order - 1 {
+            return Err(CoreError::invalid(
+                name,
+                &format!("at most order - 1 = {} derivatives (1..{})", order - 1, order - 1),
+                format!("{} values", states.len()),
+            ));
+        }
+        for (i, values) in states.iter().enumerate() {
+            if values.len() != dims {
+                return Err(CoreError::invalid(
+                    &format!("{name}[{i}]"),
+                    &format!("a value per axis ({dims})"),
+                    format!("{} values", values.len()),
+                ));
+            }
+            for v in values {
+                require_finite(&format!("{name}[{i}]"), *v)?;
+            }
+        }
+    }
+    let at_rest = initial.iter().chain(final_).all(|v| v.iter().all(|x| *x == 0.0));
+    if at_rest {
+        return rest_to_rest(movement, order);
+    }
+    let duration = movement.duration;
+    let mut profiles = Vec::with_capacity(dims);
+    let mut axes = Vec::with_capacity(dims);
+    for d in 0..dims {
+        // Derivatives with respect to s = t / T: x^(i)_s = T^i x^(i)_t.
+        let mut start_data = vec![0.0; order];
+        let mut end_data = vec![0.0; order];
+        start_data[0] = movement.start[d];
+        end_data[0] = movement.end[d];
+        for (i, values) in initial.iter().enumerate() {
+            start_data[i + 1] = values[d] * duration.powi(i as i32 + 1);
+        }
+        for (i, values) in final_.iter().enumerate() {
+            end_data[i + 1] = values[d] * duration.powi(i as i32 + 1);
+        }
+        profiles.push(Bernstein::from_endpoint_derivatives(&start_data, &end_data));
+        axes.push(Axis { profile: d, offset: 0.0, scale: 1.0 });
+    }
+    let cost = effort_cost(&profiles, &axes, order, duration);
+    let shared: Vec<Arc<dyn NormalizedProfile>> =
+        profiles.into_iter().map(|p| Arc::new(p) as Arc<dyn NormalizedProfile>).collect();
+    Trajectory::new(movement.start_time, duration, shared, axes, cost)
+}
+
+/// Whether a real order is an integer (then the exact integer model is used).
+pub fn integer_order(order: f64) -> Option<usize> {
+    if order.fract() == 0.0 && order >= 1.0 && order <= MAX_ORDER as f64 {
+        Some(order as usize)
+    } else {
+        None
+    }
+}
+
+/// Rest-to-rest profile I_s(order, order) for a real order >= 1 (Fig. 2). For an integer
+/// order this is exactly [`rest_to_rest`], with the effort cost; for a fractional order the
+/// cost is that of the criterion I_s(a, a) does minimise,
+/// 1/2 int xdot^2 / (s (1 - s))^(a-1) dt = 1/2 L^2 / (T B(a, a)) (NOTES.md).
+pub fn fractional(movement: Movement, order: f64) -> Result<Trajectory> {
+    if !(order.is_finite() && order >= 1.0 && order <= MAX_ORDER as f64) {
+        return Err(CoreError::invalid(
+            "order",
+            &format!("a real number from 1 to {MAX_ORDER}"),
+            order,
+        ));
+    }
+    match integer_order(order) {
+        Some(n) => rest_to_rest(movement, n),
+        None => beta(movement, order, order),
+    }
+}
+
+/// The asymmetric Beta profile I_s(a, b) of eq. 17, for real a, b >= 1. The cost is the
+/// weighted-velocity criterion it minimises, 1/2 int xdot^2 / (s^(a-1) (1-s)^(b-1)) dt =
+/// 1/2 L^2 / (T B(a, b)).
+pub fn beta(movement: Movement, a: f64, b: f64) -> Result<Trajectory> {
+    movement.check()?;
+    let shape = BetaProfile::new(a, b)?;
+    let cost = 0.5 * movement.squared_distance() / (movement.duration * shape.beta());
+    let profile: Arc<dyn NormalizedProfile> = match (integer_order(a), integer_order(b)) {
+        (Some(na), Some(nb)) => Arc::new(integer_beta_bernstein(na, nb)),
+        _ => Arc::new(shape),
+    };
+    Trajectory::straight_line(
+        movement.start,
+        movement.end,
+        movement.start_time,
+        movement.duration,
+        profile,
+        cost,
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn movement<'a>(start: &'a [f64], end: &'a [f64]) -> Movement<'a> {
+        Movement { start, end, start_time: 0.0, duration: 1.0 }
+    }
+
+    #[test]
+    fn closed_form_costs() {
+        let expected = [1.0, 12.0, 720.0, 100800.0];
+        for (n, e) in expected.iter().enumerate() {
+            assert_eq!(normalized_rest_to_rest_cost(n + 1), *e);
+        }
+    }
+
+    #[test]
+    fn bernstein_cost_equals_closed_form() {
+        // The Gram-matrix sum cancels for alternating coefficients: accurate to ~1e-11 up
+        // to order 12 (the documented cost contract for general boundary states: 1e-10).
+        for n in 1..=12 {
+            let p = integer_beta_bernstein(n, n);
+            let exact = normalized_rest_to_rest_cost(n);
+            let integral = p.integral_of_squared_derivative(n);
+            assert!((integral - exact).abs() <= 1e-10 * exact, "n={n}: {integral} vs {exact}");
+        }
+    }
+
+    #[test]
+    fn rejects_bad_input() {
+        assert!(rest_to_rest(movement(&[0.0], &[1.0]), 0).is_err());
+        assert!(rest_to_rest(movement(&[0.0], &[f64::NAN]), 3).is_err());
+        assert!(rest_to_rest(movement(&[0.0], &[1.0, 2.0]), 3).is_err());
+        let too_many = vec![vec![0.0]; 3];
+        assert!(with_boundary_states(movement(&[0.0], &[1.0]), 3, &too_many, &[]).is_err());
+        assert!(fractional(movement(&[0.0], &[1.0]), 0.5).is_err());
+        assert!(beta(movement(&[0.0], &[1.0]), 2.0, 0.99).is_err());
+    }
+}

@@ -1,0 +1,240 @@
+//! Straight-line or per-axis trajectories built from normalised profiles.
+//!
+//! A trajectory has `dims` axes. Axis d is `offset_d + scale_d * P_k(s)` with
+//! s = (t - start_time) / duration and P_k one of the trajectory's normalised profiles
+//! (a straight-line movement shares one profile between all axes). The nu-th time
+//! derivative is `scale_d * P_k^(nu)(s) / duration^nu`.
+//!
+//! Outside [start_time, end_time] the trajectory holds its boundary state: the position stays
+//! at its value at the nearest end and every derivative (nu >= 1) is zero. A NaN time gives
+//! NaN in every output.
+
+use crate::error::{require_finite, require_positive, CoreError, Result};
+use crate::profile::NormalizedProfile;
+use rayon::prelude::*;
+use std::sync::Arc;
+
+/// One axis: which profile, and the affine map to physical units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Axis {
+    pub profile: usize,
+    pub offset: f64,
+    pub scale: f64,
+}
+
+/// An immutable trajectory. Cloning is cheap (profiles are shared).
+#[derive(Clone, Debug)]
+pub struct Trajectory {
+    start_time: f64,
+    duration: f64,
+    profiles: Vec<Arc<dyn NormalizedProfile>>,
+    axes: Vec<Axis>,
+    cost: f64,
+}
+
+/// Samples per block in the evaluation kernel (the block lives in L1 cache).
+const BLOCK: usize = 512;
+/// Arrays at least this long are split over the rayon thread pool.
+const PARALLEL_THRESHOLD: usize = 1 << 16;
+
+impl Trajectory {
+    /// A trajectory from profiles and axes. `cost` is the value of the criterion the model
+    /// minimised (in physical units), or NaN where the model minimises nothing.
+    pub fn new(
+        start_time: f64,
+        duration: f64,
+        profiles: Vec<Arc<dyn NormalizedProfile>>,
+        axes: Vec<Axis>,
+        cost: f64,
+    ) -> Result<Self> {
+        require_finite("start_time", start_time)?;
+        require_positive("duration", duration)?;
+        if axes.is_empty() {
+            return Err(CoreError::invalid("start", "a position with at least one axis", "none"));
+        }
+        for axis in &axes {
+            if axis.profile >= profiles.len() {
+                return Err(CoreError::invalid("axes", "indices of existing profiles", axis.profile));
+            }
+        }
+        Ok(Trajectory { start_time, duration, profiles, axes, cost })
+    }
+
+    /// A straight-line movement from `start` to `end` with one shared profile (P(0) = 0,
+    /// P(1) = 1 is the caller's responsibility).
+    pub fn straight_line(
+        start: &[f64],
+        end: &[f64],
+        start_time: f64,
+        duration: f64,
+        profile: Arc<dyn NormalizedProfile>,
+        cost: f64,
+    ) -> Result<Self> {
+        let axes = start
+            .iter()
+            .zip(end)
+            .map(|(a, b)| Axis { profile: 0, offset: *a, scale: b - a })
+            .collect();
+        Trajectory::new(start_time, duration, vec![profile], axes, cost)
+    }
+
+    pub fn start_time(&self) -> f64 {
+        self.start_time
+    }
+
+    pub fn duration(&self) -> f64 {
+        self.duration
+    }
+
+    pub fn end_time(&self) -> f64 {
+        self.start_time + self.duration
+    }
+
+    pub fn dims(&self) -> usize {
+        self.axes.len()
+    }
+
+    pub fn axes(&self) -> &[Axis] {
+        &self.axes
+    }
+
+    pub fn profiles(&self) -> &[Arc<dyn NormalizedProfile>] {
+        &self.profiles
+    }
+
+    /// The criterion's value (physical units); NaN where the model minimises nothing.
+    pub fn cost(&self) -> f64 {
+        self.cost
+    }
+
+    /// The nu-th derivative of every axis at one time, into `out` (length dims).
+    pub fn evaluate_at(&self, t: f64, nu: usize, out: &mut [f64]) {
+        let mut s = [0.0];
+        let mut values = [0.0];
+        self.normalize(&[t], &mut s);
+        for (d, axis) in self.axes.iter().enumerate() {
+            self.profiles[axis.profile].evaluate_slice(&s, nu, &mut values);
+            out[d] = self.finish(t, nu, values[0], axis);
+        }
+    }
+
+    /// The nu-th derivative at every time of `t` into `out`, laid out row-major as
+    /// `(t.len(), dims)`. Large arrays are evaluated in parallel.
+    pub fn evaluate(&self, t: &[f64], nu: usize, out: &mut [f64]) {
+        let dims = self.dims();
+        assert_eq!(out.len(), t.len() * dims, "output length must be t.len() * dims");
+        if t.len() >= PARALLEL_THRESHOLD {
+            let chunk = BLOCK * 16;
+            t.par_chunks(chunk)
+                .zip(out.par_chunks_mut(chunk * dims))
+                .for_each(|(tc, oc)| self.evaluate_serial(tc, nu, oc));
+        } else {
+            self.evaluate_serial(t, nu, out);
+        }
+    }
+
+    fn normalize(&self, t: &[f64], s: &mut [f64]) {
+        let inverse = 1.0 / self.duration;
+        for (x, o) in t.iter().zip(s.iter_mut()) {
+            // f64::clamp keeps NaN as NaN.
+            *o = ((x - self.start_time) * inverse).clamp(0.0, 1.0);
+        }
+    }
+
+    #[inline(always)]
+    fn finish(&self, t: f64, nu: usize, value: f64, axis: &Axis) -> f64 {
+        if nu == 0 {
+            axis.offset + axis.scale * value
+        } else if t < self.start_time || t > self.end_time() {
+            0.0
+        } else {
+            axis.scale * scale_derivative(value, self.duration.powf(-(nu as f64)))
+        }
+    }
+
+    fn evaluate_serial(&self, t: &[f64], nu: usize, out: &mut [f64]) {
+        let dims = self.dims();
+        let mut s = [0.0; BLOCK];
+        let mut values = [0.0; BLOCK];
+        let time_scale = self.duration.powf(-(nu as f64));
+        let (t0, t1) = (self.start_time, self.end_time());
+        for (block_index, tb) in t.chunks(BLOCK).enumerate() {
+            let n = tb.len();
+            self.normalize(tb, &mut s[..n]);
+            let ob = &mut out[block_index * BLOCK * dims..(block_index * BLOCK + n) * dims];
+            for (k, profile) in self.profiles.iter().enumerate() {
+                profile.evaluate_slice(&s[..n], nu, &mut values[..n]);
+                if nu > 0 {
+                    for (v, x) in values[..n].iter_mut().zip(tb) {
+                        // Outside the movement the derivatives are zero (NaN stays NaN).
+                        *v = if *x < t0 || *x > t1 { 0.0 } else { scale_derivative(*v, time_scale) };
+                    }
+                }
+                for (d, axis) in self.axes.iter().enumerate() {
+                    if axis.profile != k {
+                        continue;
+                    }
+                    let offset = if nu == 0 { axis.offset } else { 0.0 };
+                    if dims == 1 {
+                        for (o, v) in ob.iter_mut().zip(&values[..n]) {
+                            *o = offset + axis.scale * v;
+                        }
+                    } else {
+                        for (i, v) in values[..n].iter().enumerate() {
+                            ob[i * dims + d] = offset + axis.scale * v;
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// value / duration^nu, where an identically zero derivative stays zero even when
+/// duration^-nu overflows.
+#[inline(always)]
+fn scale_derivative(value: f64, time_scale: f64) -> f64 {
+    if value == 0.0 {
+        0.0
+    } else {
+        value * time_scale
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::beta_profile::integer_beta_bernstein;
+
+    fn minimum_jerk() -> Trajectory {
+        let profile = Arc::new(integer_beta_bernstein(3, 3));
+        Trajectory::straight_line(&[1.0, 2.0], &[3.0, -2.0], 0.5, 2.0, profile, f64::NAN).unwrap()
+    }
+
+    #[test]
+    fn holds_the_boundary_state_outside() {
+        let traj = minimum_jerk();
+        let mut out = vec![0.0; 8];
+        traj.evaluate(&[0.0, 10.0, f64::NAN, 1.5], 0, &mut out);
+        assert_eq!(&out[..4], &[1.0, 2.0, 3.0, -2.0]);
+        assert!(out[4].is_nan() && out[5].is_nan());
+        traj.evaluate(&[0.0, 10.0, f64::NAN, 1.5], 1, &mut out);
+        assert_eq!(&out[..4], &[0.0; 4]);
+        assert!(out[4].is_nan());
+        // Peak velocity of minimum jerk: 15/8 L / T at the midpoint.
+        assert!((out[6] - 15.0 / 8.0 * 2.0 / 2.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn parallel_and_serial_paths_agree() {
+        let traj = minimum_jerk();
+        let t: Vec<f64> = (0..(PARALLEL_THRESHOLD + 1001)).map(|i| 0.3 + i as f64 * 3e-5).collect();
+        let mut parallel = vec![0.0; t.len() * 2];
+        traj.evaluate(&t, 2, &mut parallel);
+        let mut one = [0.0; 2];
+        for (i, x) in t.iter().enumerate().step_by(997) {
+            traj.evaluate_at(*x, 2, &mut one);
+            assert_eq!(&parallel[2 * i..2 * i + 2], &one);
+        }
+    }
+}

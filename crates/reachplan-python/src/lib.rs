@@ -1,0 +1,18 @@
+//! PyO3 bindings of reachplan-core, importable as `reachplan._core`.
+//!
+//! This layer only converts types and maps errors: core errors become the exceptions of
+//! `reachplan.exceptions`, and a panic (a bug) becomes `InternalError`, never a crash.
+
+mod errors;
+mod minimum_effort;
+mod trajectory;
+
+use pyo3::prelude::*;
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<trajectory::PyTrajectory>()?;
+    minimum_effort::register(m)?;
+    m.add("MAX_ORDER", reachplan_core::minimum_effort::MAX_ORDER)?;
+    Ok(())
+}

@@ -1,0 +1,43 @@
+"""reachplan: human-like reaching movements.
+
+Plans and fits the models of Svinin, Yamamoto and Goncharenko, "Simple Models in Trajectory
+Planning of Human-Like Reaching Movements", with the corrections listed in docs/notation.md.
+
+>>> import reachplan as rp
+>>> reach = rp.minimum_jerk(start=0.0, end=0.3, duration=0.5)
+>>> round(reach(0.25, nu=1), 6)   # peak velocity 15/8 L/T
+1.125
+"""
+
+from . import exceptions
+from .exceptions import (
+    ArgumentTypeError,
+    DataError,
+    IllConditionedError,
+    IllPosedProblemError,
+    InfeasibleError,
+    InternalError,
+    InvalidArgumentError,
+    ReachplanError,
+)
+from .minimum_effort import MAX_ORDER, beta_profile, minimum_effort, minimum_jerk
+from .trajectory import Trajectory
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Trajectory",
+    "minimum_effort",
+    "minimum_jerk",
+    "beta_profile",
+    "MAX_ORDER",
+    "exceptions",
+    "ReachplanError",
+    "InvalidArgumentError",
+    "IllPosedProblemError",
+    "IllConditionedError",
+    "InfeasibleError",
+    "DataError",
+    "ArgumentTypeError",
+    "InternalError",
+]

@@ -1,0 +1,150 @@
+"""Argument checks shared by the public functions.
+
+Each check returns the canonical form of its argument or raises an exception of
+:mod:`reachplan.exceptions` naming the argument, the requirement and the value. Scalars take a
+fast path without NumPy, so that planning one movement stays cheap.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+
+import numpy as np
+
+from .exceptions import ArgumentTypeError, InvalidArgumentError
+
+_REAL_TYPES = (int, float)
+
+
+def _short(value) -> str:
+    text = repr(value)
+    return text if len(text) <= 80 else text[:77] + "..."
+
+
+def real(name: str, value) -> float:
+    """A real number (not bool, not complex) as a float; NaN and inf pass through."""
+    kind = type(value)
+    if kind is float or kind is int:
+        return float(value)
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
+        if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf":
+            return float(value)
+        raise ArgumentTypeError(
+            f"{name} must be a real number, got {_short(value)} of type {kind.__name__}", name
+        )
+    return float(value)
+
+
+def finite(name: str, value) -> float:
+    """A finite real number."""
+    number = real(name, value)
+    if not math.isfinite(number):
+        raise InvalidArgumentError(f"{name} must be finite, got {number!r}", name)
+    return number
+
+
+def positive(name: str, value) -> float:
+    """A finite real number > 0."""
+    number = real(name, value)
+    if not (math.isfinite(number) and number > 0.0):
+        raise InvalidArgumentError(f"{name} must be positive and finite, got {number!r}", name)
+    return number
+
+
+def integer(name: str, value, *, minimum: int | None = None) -> int:
+    """An integer (Python or NumPy; not bool, not a float)."""
+    if type(value) is int:
+        number = value
+    elif isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral):
+        raise ArgumentTypeError(
+            f"{name} must be an integer, got {_short(value)} of type {type(value).__name__}", name
+        )
+    else:
+        number = int(value)
+    if minimum is not None and number < minimum:
+        raise InvalidArgumentError(f"{name} must be an integer >= {minimum}, got {number}", name)
+    return number
+
+
+def position(name: str, value) -> tuple[list[float], bool]:
+    """A position: a real scalar (1-D movement) or a 1-D sequence with one entry per axis.
+
+    Returns ``(values, is_scalar)``; every value is finite.
+    """
+    kind = type(value)
+    if kind is float or kind is int:
+        number = float(value)
+        if not math.isfinite(number):
+            raise InvalidArgumentError(f"{name} must be finite, got {number!r}", name)
+        return [number], True
+    if isinstance(value, str) or value is None:
+        raise ArgumentTypeError(
+            f"{name} must be a real number or a sequence of real numbers, got {_short(value)}",
+            name,
+        )
+    if isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_)):
+        return [finite(name, value)], True
+    try:
+        array = np.asarray(value)
+    except Exception as error:  # ragged nested sequences and the like
+        raise ArgumentTypeError(
+            f"{name} must be a real number or a 1-D sequence of real numbers, got {_short(value)}",
+            name,
+        ) from error
+    if array.dtype.kind not in "iuf" or array.dtype == np.bool_:
+        raise ArgumentTypeError(
+            f"{name} must hold real numbers, got {_short(value)} (dtype {array.dtype})", name
+        )
+    if array.ndim == 0:
+        return [finite(name, array)], True
+    if array.ndim != 1 or array.size == 0:
+        raise InvalidArgumentError(
+            f"{name} must be a scalar or a non-empty 1-D vector, got shape {array.shape}", name
+        )
+    values = array.astype(float)
+    if not np.all(np.isfinite(values)):
+        raise InvalidArgumentError(f"{name} must be finite, got {_short(values.tolist())}", name)
+    return values.tolist(), False
+
+
+def start_and_end(start, end) -> tuple[list[float], list[float], bool]:
+    """Start and end positions with matching axes; scalar means a 1-D movement."""
+    start_values, start_scalar = position("start", start)
+    end_values, end_scalar = position("end", end)
+    if len(start_values) == 1 and start_scalar and not end_scalar:
+        start_values = start_values * len(end_values)
+    elif len(end_values) == 1 and end_scalar and not start_scalar:
+        end_values = end_values * len(start_values)
+    if len(start_values) != len(end_values):
+        raise InvalidArgumentError(
+            f"end must have as many axes as start ({len(start_values)}), got {len(end_values)}",
+            "end",
+        )
+    return start_values, end_values, start_scalar and end_scalar
+
+
+def boundary_vector(name: str, value, dims: int) -> list[float]:
+    """A boundary-state entry: a scalar (broadcast to every axis) or one value per axis."""
+    values, is_scalar = position(name, value)
+    if is_scalar:
+        return values * dims
+    if len(values) != dims:
+        raise InvalidArgumentError(
+            f"{name} must be a scalar or have one value per axis ({dims}), got {len(values)} values",
+            name,
+        )
+    return values
+
+
+def times(name: str, value) -> np.ndarray:
+    """Times as a C-contiguous float64 array (any shape). NaN is allowed."""
+    try:
+        array = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError) as error:
+        raise ArgumentTypeError(
+            f"{name} must be a real number or an array of real numbers, got {_short(value)}", name
+        ) from error
+    if not array.flags.c_contiguous:
+        array = np.ascontiguousarray(array)
+    return array
