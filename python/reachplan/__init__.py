@@ -21,6 +21,9 @@ from .exceptions import (
     ReachplanError,
 )
 from .minimum_effort import MAX_ORDER, beta_profile, minimum_effort, minimum_jerk
+from .preprocessing import Kinematics, preprocess
+from .recordings import Recording, read_recordings, recording_from_arrays, recordings_from_dataframe
+from .segmentation import Segment, find_movements, segment_movements
 from .trajectory import Trajectory
 
 __version__ = "0.1.0"
@@ -31,6 +34,15 @@ __all__ = [
     "minimum_jerk",
     "beta_profile",
     "MAX_ORDER",
+    "Recording",
+    "read_recordings",
+    "recordings_from_dataframe",
+    "recording_from_arrays",
+    "Kinematics",
+    "preprocess",
+    "Segment",
+    "segment_movements",
+    "find_movements",
     "exceptions",
     "ReachplanError",
     "InvalidArgumentError",

@@ -1,0 +1,486 @@
+"""Preprocessing of recorded positions: outliers, resampling, gaps, filtering, speed.
+
+:func:`preprocess` turns raw samples (irregular time stamps, NaN where missing) into
+:class:`Kinematics` on a uniform time grid, in this order:
+
+1. **Jumps** (``max_speed``, ``jump_ratio``): samples joined to a neighbour by a step faster
+   than ``max_speed`` (default 10 m/s, far beyond any reaching movement, whose peak speeds are
+   below 3 m/s) are masked, repeatedly, until no such step is left. A *stale first (or last)
+   frame* -- the first sample far from the rest, followed by samples at rest -- is masked when
+   the first step is more than ``jump_ratio`` (default 10) times faster than the median of the
+   next five steps and faster than ``min_jump_speed`` (default 0.1 m/s). Both are counted in
+   ``Kinematics.jumps``.
+2. **Resampling** to ``rate`` (default: one over the median time step) on the grid
+   ``t0 + k / rate``, by shape-preserving piecewise-cubic (PCHIP) interpolation through the
+   valid samples (``interpolation="linear"`` or ``"cubic"`` as alternatives). Samples already
+   on the grid are returned exactly; linear signals are reproduced exactly by all three.
+3. **Gaps**: a grid point is interpolated only if the valid samples around it are at most
+   ``max_gap`` (default 0.05 s) apart. Longer gaps stay NaN and are listed in
+   ``Kinematics.gaps`` (refused); segmentation rejects movements that contain them.
+4. **Filtering**: zero-phase low-pass Butterworth (``scipy.signal.butter`` as second-order
+   sections + ``scipy.signal.sosfiltfilt``), ``filter_order`` 2, ``cutoff`` 10 Hz by default,
+   applied to each run of valid samples separately. Forward-backward filtering squares the
+   magnitude response: the effective order doubles (4 for the default) and the gain at
+   ``cutoff`` is 1/2 (-6 dB), not 1/sqrt(2). ``cutoff=None`` skips filtering.
+5. **Differentiation**: ``"central"`` (default): second-order central differences
+   (``numpy.gradient``) of the filtered positions -- after a 10 Hz low-pass the signal is
+   smooth, the central difference is exact for quadratics and its gain error
+   ``sin(w dt) / (w dt)`` is below 0.4 % at 2 Hz even at 85 Hz sampling, and it adds no
+   parameter. ``"savgol"``: the derivative of local cubic least-squares fits
+   (``scipy.signal.savgol_filter``, window ``savgol_window`` s, default 0.05 s) -- a further
+   smoothing, useful with ``cutoff=None``.
+
+Units: positions in metres give speeds in m/s, and ``max_speed``/``min_jump_speed`` are in
+m/s; with other units scale them accordingly.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .exceptions import ArgumentTypeError, DataError, InvalidArgumentError
+
+__all__ = ["Kinematics", "Gap", "preprocess", "DEFAULTS"]
+
+DEFAULTS = {
+    "cutoff": 10.0,
+    "filter_order": 2,
+    "max_gap": 0.05,
+    "differentiation": "central",
+    "interpolation": "pchip",
+    "max_speed": 10.0,
+    "jump_ratio": 10.0,
+    "min_jump_speed": 0.1,
+    "savgol_window": 0.05,
+}
+"""Documented defaults of :func:`preprocess`."""
+
+MIN_SAMPLES = 4
+"""Fewest valid samples :func:`preprocess` accepts."""
+
+
+@dataclass(frozen=True)
+class Gap:
+    """A stretch of missing samples.
+
+    Attributes
+    ----------
+    start, end : float
+        Times of the last valid sample before and the first valid sample after the gap, s
+        (the recording's first/last time stamp for a gap at an edge).
+    duration : float
+        ``end - start``, s.
+    filled : bool
+        True if interpolated (``duration <= max_gap``), False if refused (left NaN).
+    edge : bool
+        True if the gap touches the start or end of the recording (never interpolated).
+    """
+
+    start: float
+    end: float
+    duration: float
+    filled: bool
+    edge: bool = False
+
+
+@dataclass(frozen=True)
+class Kinematics:
+    """Preprocessed kinematics on a uniform time grid.
+
+    Attributes
+    ----------
+    time : ndarray, shape (M,)
+        Uniform time grid, s, spacing ``1 / rate``.
+    positions : ndarray, shape (M, dims)
+        Filtered positions (gaps interpolated; NaN where refused).
+    velocity : ndarray, shape (M, dims)
+        Time derivative of ``positions`` (units per s).
+    speed : ndarray, shape (M,)
+        Euclidean norm of ``velocity``; NaN where unknown.
+    rate : float
+        Sampling rate of the grid, Hz.
+    cutoff : float or None
+        Low-pass cutoff, Hz (None: unfiltered).
+    unfiltered : ndarray, shape (M, dims)
+        Resampled positions before filtering (same NaN pattern).
+    filter_order : int
+        Butterworth order per pass (effective order ``2 * filter_order``).
+    differentiation : str
+        ``"central"`` or ``"savgol"``.
+    max_gap : float
+        Longest interpolated gap, s.
+    gaps : tuple of Gap
+        Every stretch of missing raw samples, filled or refused.
+    jumps : tuple of int
+        Indices of raw samples masked as implausible jumps.
+    raw_samples : int
+        Number of input samples.
+    missing_samples : int
+        Input samples that were missing (NaN) before jump masking.
+    """
+
+    time: np.ndarray
+    positions: np.ndarray
+    velocity: np.ndarray
+    speed: np.ndarray
+    rate: float
+    cutoff: float | None
+    unfiltered: np.ndarray = field(repr=False, default=None)
+    filter_order: int = 2
+    differentiation: str = "central"
+    max_gap: float = 0.05
+    gaps: tuple = ()
+    jumps: tuple = ()
+    raw_samples: int = 0
+    missing_samples: int = 0
+
+    def __post_init__(self):
+        for name in ("time", "positions", "velocity", "speed", "unfiltered"):
+            value = getattr(self, name)
+            if isinstance(value, np.ndarray):
+                value.flags.writeable = False
+
+    @property
+    def dims(self) -> int:
+        return int(self.positions.shape[1])
+
+    @property
+    def valid(self) -> np.ndarray:
+        """Boolean mask (M,) of grid points with a known speed."""
+        return np.isfinite(self.speed)
+
+    @property
+    def refused_gaps(self) -> tuple:
+        """Interior gaps longer than ``max_gap`` (left NaN)."""
+        return tuple(g for g in self.gaps if not g.filled and not g.edge)
+
+    def __repr__(self) -> str:
+        peak = float(np.nanmax(self.speed)) if np.isfinite(self.speed).any() else math.nan
+        return (
+            f"Kinematics(samples={self.time.size}, dims={self.dims}, rate={self.rate:.4g} Hz, "
+            f"cutoff={self.cutoff}, peak_speed={peak:.4g}, gaps={len(self.gaps)} "
+            f"({len(self.refused_gaps)} refused), jumps={len(self.jumps)})"
+        )
+
+
+# --------------------------------------------------------------------------------------------
+# argument checks
+
+
+def _number(name: str, value, *, allow_none: bool = False, positive: bool = True):
+    if value is None and allow_none:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise ArgumentTypeError(f"{name} must be a real number, got {value!r}", name)
+    number = float(value)
+    if not math.isfinite(number) or (positive and number <= 0):
+        raise InvalidArgumentError(f"{name} must be positive and finite, got {value!r}", name)
+    return number
+
+
+def _inputs(time, positions) -> tuple[np.ndarray, np.ndarray, bool]:
+    if positions is None and hasattr(time, "time") and hasattr(time, "positions"):
+        time, positions = time.time, time.positions  # a Recording
+    try:
+        t = np.asarray(time, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise DataError(f"time must be an array of numbers, got {str(time)[:60]!r}", "time") from None
+    try:
+        x = np.asarray(positions, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise DataError(
+            f"positions must be an array of numbers, got {str(positions)[:60]!r}", "positions"
+        ) from None
+    if t.ndim != 1:
+        raise DataError(f"time must be 1-D (N,), got shape {t.shape}", "time")
+    if t.size == 0:
+        raise DataError("time must hold samples, got an empty array (empty recording)", "time")
+    scalar = x.ndim == 1
+    if scalar:
+        x = x[:, None]
+    if x.ndim != 2 or x.shape[0] != t.size:
+        raise DataError(
+            f"positions must have shape (N,) or (N, dims) with N = len(time) = {t.size}, got "
+            f"{x.shape}",
+            "positions",
+        )
+    if x.shape[1] == 0:
+        raise DataError("positions must have at least one coordinate, got shape " f"{x.shape}", "positions")
+    if not np.isfinite(t).all():
+        index = int(np.flatnonzero(~np.isfinite(t))[0])
+        raise DataError(f"time must be finite, got {t[index]!r} at sample {index}", "time")
+    steps = np.diff(t)
+    if (steps <= 0).any():
+        index = int(np.flatnonzero(steps <= 0)[0])
+        raise DataError(
+            f"time stamps must be strictly increasing, got {t[index]!r} then {t[index + 1]!r} "
+            f"at samples {index} and {index + 1}",
+            "time",
+        )
+    if np.isinf(x).any():
+        index = int(np.flatnonzero(np.isinf(x).any(axis=1))[0])
+        raise DataError(f"positions must be finite or NaN, got inf at sample {index}", "positions")
+    x = x.copy()
+    x[np.isnan(x).any(axis=1)] = np.nan
+    return t, x, scalar
+
+
+# --------------------------------------------------------------------------------------------
+# steps
+
+
+def _mask_jumps(t, x, valid, max_speed, jump_ratio, min_jump_speed) -> list[int]:
+    """Mask implausible jumps in place (``valid`` updated); returns masked indices."""
+    masked: list[int] = []
+    if max_speed is not None:
+        for _ in range(50):  # each pass masks both ends of every too-fast step
+            index = np.flatnonzero(valid)
+            if index.size < 2:
+                break
+            step = np.linalg.norm(np.diff(x[index], axis=0), axis=1) / np.diff(t[index])
+            fast = np.flatnonzero(step > max_speed)
+            if fast.size == 0:
+                break
+            bad = np.unique(np.concatenate([index[fast], index[fast + 1]]))
+            valid[bad] = False
+            masked.extend(bad.tolist())
+    if jump_ratio is not None:
+        for reverse in (False, True):
+            for _ in range(3):  # at most three stale frames at each edge
+                index = np.flatnonzero(valid)
+                if index.size < 8:
+                    break
+                ends = index[::-1][:7] if reverse else index[:7]
+                step = np.linalg.norm(np.diff(x[ends], axis=0), axis=1) / np.abs(np.diff(t[ends]))
+                following = float(np.median(step[1:6]))
+                if step[0] > min_jump_speed and step[0] > jump_ratio * following:
+                    valid[ends[0]] = False
+                    masked.append(int(ends[0]))
+                else:
+                    break
+    return sorted(set(masked))
+
+
+def _gaps(t, valid, max_gap) -> list[Gap]:
+    """Stretches of invalid raw samples and intervals between valid samples > max_gap."""
+    gaps: list[Gap] = []
+    index = np.flatnonzero(valid)
+    if index[0] > 0:
+        gaps.append(Gap(float(t[0]), float(t[index[0]]), float(t[index[0]] - t[0]), False, True))
+    intervals = np.diff(t[index])
+    missing_between = np.diff(index) > 1
+    long = intervals > max_gap
+    for k in np.flatnonzero(missing_between | long):
+        start, end = float(t[index[k]]), float(t[index[k + 1]])
+        gaps.append(Gap(start, end, end - start, bool(end - start <= max_gap), False))
+    if index[-1] < t.size - 1:
+        gaps.append(
+            Gap(float(t[index[-1]]), float(t[-1]), float(t[-1] - t[index[-1]]), False, True)
+        )
+    return gaps
+
+
+def _resample(t, x, valid, grid, max_gap, interpolation) -> np.ndarray:
+    from scipy.interpolate import CubicSpline, PchipInterpolator
+
+    tv, xv = t[valid], x[valid]
+    if interpolation == "linear":
+        out = np.column_stack([np.interp(grid, tv, xv[:, k]) for k in range(xv.shape[1])])
+    elif interpolation == "pchip":
+        out = PchipInterpolator(tv, xv, axis=0, extrapolate=False)(grid)
+    else:
+        out = CubicSpline(tv, xv, axis=0, extrapolate=False)(grid)
+    # keep only grid points whose bracketing valid samples are at most max_gap apart
+    right = np.searchsorted(tv, grid, side="left")
+    exact = (right < tv.size) & (tv[np.minimum(right, tv.size - 1)] == grid)
+    left = np.clip(right - 1, 0, tv.size - 1)
+    inside = (right > 0) & (right < tv.size)
+    span = np.where(inside, tv[np.minimum(right, tv.size - 1)] - tv[left], np.inf)
+    keep = exact | (inside & (span <= max_gap * (1 + 1e-9)))
+    out[~keep] = np.nan
+    # exact samples are taken as they are (interpolants may round)
+    on_grid = np.flatnonzero(exact)
+    out[on_grid] = xv[right[on_grid]]
+    return out
+
+
+def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
+    """Half-open index ranges [i, j) of consecutive True values."""
+    padded = np.concatenate([[False], mask, [False]])
+    edges = np.flatnonzero(np.diff(padded.astype(np.int8)))
+    return list(zip(edges[::2].tolist(), edges[1::2].tolist()))
+
+
+def _filter(x, rate, cutoff, order) -> np.ndarray:
+    from scipy.signal import butter, sosfiltfilt
+
+    if cutoff is None:
+        return x.copy()
+    sos = butter(order, cutoff, btype="low", fs=rate, output="sos")
+    out = np.full_like(x, np.nan)
+    valid = ~np.isnan(x).any(axis=1)
+    default_pad = 3 * (2 * len(sos) + 1)
+    for i, j in _runs(valid):
+        n = j - i
+        if n < 2:
+            out[i:j] = x[i:j]
+            continue
+        out[i:j] = sosfiltfilt(sos, x[i:j], axis=0, padlen=min(default_pad, n - 1))
+    return out
+
+
+def _differentiate(x, rate, method, window) -> np.ndarray:
+    from scipy.signal import savgol_filter
+
+    out = np.full_like(x, np.nan)
+    valid = ~np.isnan(x).any(axis=1)
+    dt = 1.0 / rate
+    length = max(5, int(round(window * rate)) | 1) if method == "savgol" else 0
+    for i, j in _runs(valid):
+        n = j - i
+        if n < 2:
+            continue
+        if method == "savgol" and n >= 5:
+            w = min(length, n if n % 2 else n - 1)
+            out[i:j] = savgol_filter(x[i:j], w, min(3, w - 2), deriv=1, delta=dt, axis=0)
+        else:
+            out[i:j] = np.gradient(x[i:j], dt, axis=0, edge_order=2 if n >= 3 else 1)
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+
+
+def preprocess(
+    time,
+    positions=None,
+    *,
+    rate=None,
+    cutoff=10.0,
+    filter_order=2,
+    max_gap=0.05,
+    differentiation="central",
+    interpolation="pchip",
+    max_speed=10.0,
+    jump_ratio=10.0,
+    min_jump_speed=0.1,
+    savgol_window=0.05,
+) -> Kinematics:
+    """Resample, fill short gaps, low-pass filter and differentiate a recording.
+
+    Parameters
+    ----------
+    time : array_like, shape (N,), or Recording
+        Time stamps, s, strictly increasing (irregular spacing allowed). A
+        :class:`~reachplan.recordings.Recording` may be passed instead of ``time`` and
+        ``positions``.
+    positions : array_like, shape (N,) or (N, dims)
+        Positions (m for the default speed limits), NaN where a sample is missing.
+    rate : float, optional
+        Rate of the uniform output grid, Hz. Default: one over the median time step.
+    cutoff : float or None
+        Low-pass cutoff, Hz (default 10); must be below ``rate / 2``. None: no filter.
+    filter_order : int
+        Butterworth order of each pass (default 2; zero-phase filtering doubles it to 4).
+    max_gap : float
+        Longest gap between valid samples that is interpolated, s (default 0.05). Longer gaps
+        stay NaN.
+    differentiation : {"central", "savgol"}
+        Velocity by central differences (default) or a Savitzky-Golay derivative.
+    interpolation : {"pchip", "linear", "cubic"}
+        Interpolant used for resampling and short gaps (default PCHIP).
+    max_speed : float or None
+        Steps between samples faster than this (m/s) are implausible: both samples are
+        masked, repeatedly. Default 10 m/s; None disables.
+    jump_ratio, min_jump_speed : float or None
+        Stale-edge-frame test (see module docstring); ``jump_ratio=None`` disables.
+    savgol_window : float
+        Window of the Savitzky-Golay derivative, s (default 0.05).
+
+    Returns
+    -------
+    Kinematics
+
+    Raises
+    ------
+    DataError
+        Empty input, shapes that do not match, time not increasing, all samples missing, fewer
+        than 4 valid samples, a cutoff at or above the Nyquist frequency.
+    """
+    t, x, _ = _inputs(time, positions)
+    max_gap = _number("max_gap", max_gap)
+    cutoff = _number("cutoff", cutoff, allow_none=True)
+    if isinstance(filter_order, bool) or not isinstance(filter_order, (int, np.integer)) or not 1 <= filter_order <= 8:
+        raise InvalidArgumentError(
+            f"filter_order must be an integer from 1 to 8, got {filter_order!r}", "filter_order"
+        )
+    if differentiation not in ("central", "savgol"):
+        raise InvalidArgumentError(
+            f"differentiation must be 'central' or 'savgol', got {differentiation!r}",
+            "differentiation",
+        )
+    if interpolation not in ("pchip", "linear", "cubic"):
+        raise InvalidArgumentError(
+            f"interpolation must be 'pchip', 'linear' or 'cubic', got {interpolation!r}",
+            "interpolation",
+        )
+    max_speed = _number("max_speed", max_speed, allow_none=True)
+    jump_ratio = _number("jump_ratio", jump_ratio, allow_none=True)
+    min_jump_speed = _number("min_jump_speed", min_jump_speed, positive=False)
+    savgol_window = _number("savgol_window", savgol_window)
+
+    valid = ~np.isnan(x).any(axis=1)
+    missing = int((~valid).sum())
+    if not valid.any():
+        raise DataError(f"positions: all {t.size} samples are missing (NaN)", "positions")
+    if valid.sum() < MIN_SAMPLES:
+        raise DataError(
+            f"positions: too few valid samples: {int(valid.sum())} < {MIN_SAMPLES}", "positions"
+        )
+    jumps = _mask_jumps(t, x, valid, max_speed, jump_ratio, min_jump_speed)
+    if valid.sum() < MIN_SAMPLES:
+        raise DataError(
+            f"positions: too few valid samples after masking {len(jumps)} implausible jumps: "
+            f"{int(valid.sum())} < {MIN_SAMPLES}",
+            "positions",
+        )
+    if rate is None:
+        tv = t[valid]
+        rate = float(1.0 / np.median(np.diff(t)))
+        del tv
+    rate = _number("rate", rate)
+    if cutoff is not None and cutoff >= rate / 2:
+        raise DataError(
+            f"cutoff must be below the Nyquist frequency rate / 2 = {rate / 2:.4g} Hz, got "
+            f"{cutoff!r} Hz",
+            "cutoff",
+        )
+    count = int(math.floor((t[-1] - t[0]) * rate * (1 + 1e-12))) + 1
+    grid = t[0] + np.arange(count) / rate
+    gaps = _gaps(t, valid, max_gap)
+    resampled = _resample(t, x, valid, grid, max_gap, interpolation)
+    if np.isnan(resampled).all():
+        raise DataError("positions: no valid samples on the resampled grid", "positions")
+    filtered = _filter(resampled, rate, cutoff, int(filter_order))
+    velocity = _differentiate(filtered, rate, differentiation, savgol_window)
+    speed = np.linalg.norm(velocity, axis=1)
+    return Kinematics(
+        time=grid,
+        positions=filtered,
+        velocity=velocity,
+        speed=speed,
+        rate=rate,
+        cutoff=cutoff,
+        unfiltered=resampled,
+        filter_order=int(filter_order),
+        differentiation=differentiation,
+        max_gap=max_gap,
+        gaps=tuple(gaps),
+        jumps=tuple(jumps),
+        raw_samples=int(t.size),
+        missing_samples=missing,
+    )
