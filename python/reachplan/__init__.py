@@ -23,7 +23,7 @@ from .exceptions import (
 from .minimum_effort import MAX_ORDER, beta_profile, minimum_effort, minimum_jerk
 from .preprocessing import Kinematics, preprocess
 from .recordings import Recording, read_recordings, recording_from_arrays, recordings_from_dataframe
-from .segmentation import Segment, find_movements, segment_movements
+from .segmentation import Segment, find_movements, primary_movement, segment_movements
 from .trajectory import Trajectory
 
 __version__ = "0.1.0"
@@ -43,6 +43,7 @@ __all__ = [
     "Segment",
     "segment_movements",
     "find_movements",
+    "primary_movement",
     "exceptions",
     "ReachplanError",
     "InvalidArgumentError",

@@ -307,11 +307,21 @@ def _build(
     check_units: bool,
     metadata: dict,
 ) -> Recording:
-    where = source if trial is None else f"{source} (trial {trial!r})"
+    same = trial is None or str(trial) == Path(source).stem
+    where = source if same else f"{source} (trial {trial!r})"
     time = np.asarray(time, dtype=np.float64)
     if time.size == 0:
         raise DataError(f"{where}: no samples (empty recording)", "time")
+    _scale("time_unit", time_unit, TIME_UNITS)
+    _scale("length_unit", length_unit, LENGTH_UNITS)
     if missing_sentinel is not None:
+        if isinstance(missing_sentinel, bool) or not isinstance(
+            missing_sentinel, (int, float, np.integer, np.floating)
+        ):
+            raise ArgumentTypeError(
+                f"missing_sentinel must be a number or None, got {_short(missing_sentinel)}",
+                "missing_sentinel",
+            )
         missing_sentinel = float(missing_sentinel)
     missing = _missing_mask(coordinates, missing_sentinel, occluded)
     stacked = np.stack(coordinates, axis=0)  # (markers, N, k)
@@ -1000,8 +1010,14 @@ def read_recordings(
             if not skip_bad_trials:
                 raise
             if errors is not None:
-                errors.append((str(path), path.stem, str(error)))
+                stem = _trial_from_stem(path.stem) if preset == "tathum" else path.stem
+                errors.append((str(path), stem, str(error)))
     return recordings
+
+
+def _natural(path: Path):
+    """Sort key putting trial_2 before trial_10."""
+    return [int(part) if part.isdigit() else part for part in re.split(r"(\d+)", path.name)]
 
 
 def _expand(paths) -> list[Path]:
@@ -1018,8 +1034,9 @@ def _expand(paths) -> list[Path]:
         path = Path(entry)
         if path.is_dir():
             found = sorted(
-                p for p in path.iterdir()
-                if p.is_file() and p.suffix.lower() in (".csv", ".tsv", ".txt", ".c3d")
+                (p for p in path.iterdir()
+                if p.is_file() and p.suffix.lower() in (".csv", ".tsv", ".txt", ".c3d")),
+                key=_natural,
             )
             if not found:
                 raise DataError(f"{path}: the folder holds no .csv/.tsv/.txt/.c3d files", "paths")

@@ -25,9 +25,11 @@ Every candidate comes back as a :class:`Segment` with ``accepted`` and a human-r
 - ``"less than dwell 0.1 s below threshold before onset (0.06 s)"`` (or after offset).
 
 The shortening effect of the threshold: for a minimum-jerk movement of duration T and
-amplitude L, the speed ``30 L/T s^2 (1 - s)^2`` crosses 5 % of its peak ``15/8 L/T`` at
-``s = 0.0603`` and ``0.9397``, so the segmented duration is ``0.8794 T`` and Vmax * T / L reads
-``1.875 * 0.8794 = 1.649`` (see ``docs/data.md``).
+amplitude L, the speed ``30 L/T s^2 (1 - s)^2`` is ``16 s^2 (1 - s)^2`` times its peak
+``15/8 L/T``, so it crosses 5 % of the peak at ``s = (1 - sqrt(1 - sqrt(0.05))) / 2 = 0.05943``
+and ``1 - 0.05943``. The segmented duration is ``0.88113 T``, the distance covered between onset
+and offset ``0.99617 L``, and Vmax * T / L reads ``1.875 * 0.88113 / 0.99617 = 1.6585``, not
+1.875 (see ``docs/data.md``).
 """
 
 from __future__ import annotations
@@ -39,7 +41,7 @@ import numpy as np
 
 from .exceptions import ArgumentTypeError, DataError, InvalidArgumentError
 
-__all__ = ["Segment", "segment_movements", "find_movements"]
+__all__ = ["Segment", "segment_movements", "find_movements", "primary_movement"]
 
 
 @dataclass(frozen=True)
@@ -353,3 +355,26 @@ def find_movements(
         amplitude = float(np.linalg.norm(b - a)) if np.isfinite(a).all() and np.isfinite(b).all() else math.nan
         out.append(replace(segment, amplitude=amplitude))
     return kinematics, out
+
+
+def primary_movement(segments, *, by="peak_speed"):
+    """The main accepted movement of a recording, or None if none was accepted.
+
+    Parameters
+    ----------
+    segments : sequence of Segment
+    by : {"peak_speed", "amplitude", "duration", "first"}
+        Criterion: the largest peak speed (default), amplitude or duration, or the first
+        accepted movement in time.
+    """
+    if by not in ("peak_speed", "amplitude", "duration", "first"):
+        raise InvalidArgumentError(
+            f"by must be 'peak_speed', 'amplitude', 'duration' or 'first', got {by!r}", "by"
+        )
+    accepted = [s for s in segments if s.accepted]
+    if not accepted:
+        return None
+    if by == "first":
+        return accepted[0]
+    key = (lambda s: s.duration) if by == "duration" else (lambda s: getattr(s, by))
+    return max(accepted, key=lambda s: (np.nan_to_num(key(s), nan=-np.inf)))

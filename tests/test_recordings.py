@@ -1,0 +1,386 @@
+"""Reading recordings: files, arrays, DataFrames, C3D; units, missing samples, bad input.
+
+Reference values are written into the synthetic files by the tests themselves (known
+positions, known units), or counted independently from the raw fixture text.
+"""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import reachplan as rp
+from reachplan.exceptions import DataError
+
+DATA = Path(__file__).parent / "data"
+TATHUM = DATA / "tathum_aiming"
+KINESIS = DATA / "kinesis_rtg" / "rtgData_trials_1_17_22.txt"
+
+
+def write_table(path: Path, rows, header=None, sep=","):
+    with open(path, "w", newline="") as handle:
+        writer = csv.writer(handle, delimiter=sep)
+        if header is not None:
+            writer.writerow(header)
+        writer.writerows(rows)
+    return path
+
+
+def sample_rows(n=50, rate=100.0):
+    t = np.arange(n) / rate
+    x = 0.1 * t
+    y = 0.2 + 0.0 * t
+    z = -0.05 * t
+    return t, np.column_stack([x, y, z])
+
+
+# --------------------------------------------------------------------------------------------
+# delimited files
+
+
+def test_named_columns_with_header_ms_and_mm(tmp_path):
+    t, p = sample_rows()
+    rows = np.column_stack([t * 1000.0, p * 1000.0])
+    path = write_table(tmp_path / "a.csv", rows.tolist(), header=["time", "x", "y", "z"])
+    (rec,) = rp.read_recordings(path, time_unit="ms", length_unit="mm")
+    np.testing.assert_allclose(rec.time, t, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(rec.positions, p, rtol=0, atol=1e-12)
+    assert rec.dims == 3 and rec.length_unit == "m" and rec.trial == "a"
+    assert rec.metadata["position_columns"] == [["x", "y", "z"]]
+
+
+@pytest.mark.parametrize("sep", [",", "\t", ";", " "])
+def test_separator_is_detected(tmp_path, sep):
+    t, p = sample_rows()
+    path = write_table(tmp_path / "a.txt", np.column_stack([t, p[:, :2]]).tolist(),
+                       header=["t", "px", "py"], sep=sep)
+    (rec,) = rp.read_recordings(path, position_columns=["px", "py"])
+    np.testing.assert_allclose(rec.positions, p[:, :2], atol=1e-12)
+
+
+def test_numbered_columns_without_header_and_float_units(tmp_path):
+    t, p = sample_rows()
+    frames = np.arange(t.size) + 1000
+    rows = np.column_stack([frames, p * 100.0])  # frame counter at 100 Hz, cm
+    path = write_table(tmp_path / "b.csv", rows.tolist())
+    (rec,) = rp.read_recordings(path, time_column=0, position_columns=[1, 2, 3],
+                                time_unit=0.01, length_unit="cm")
+    np.testing.assert_allclose(rec.time - rec.time[0], t, atol=1e-12)
+    np.testing.assert_allclose(rec.positions, p, atol=1e-12)
+    (rec2,) = rp.read_recordings(path, time_column=0, position_columns=[2], time_unit=0.01,
+                                 length_unit=0.01)
+    assert rec2.dims == 1
+    np.testing.assert_allclose(rec2.positions[:, 0], p[:, 1], atol=1e-12)
+
+
+def test_markers_are_averaged_and_any_missing_marker_masks_the_sample(tmp_path):
+    t, p = sample_rows()
+    index = p + np.array([0.01, 0.0, 0.0])
+    thumb = p - np.array([0.01, 0.0, 0.0])
+    thumb[7] = np.nan
+    rows = np.column_stack([t, index, thumb])
+    header = ["time", "ix", "iy", "iz", "tx", "ty", "tz"]
+    path = write_table(tmp_path / "grip.csv", rows.tolist(), header=header)
+    (rec,) = rp.read_recordings(path, markers=[["ix", "iy", "iz"], ["tx", "ty", "tz"]])
+    expected = p.copy()
+    expected[7] = np.nan
+    np.testing.assert_allclose(rec.positions, expected, atol=1e-12)
+    assert rec.missing.sum() == 1 and rec.metadata["markers"] == 2
+
+
+def test_zero_sentinel_masks_3d_samples_but_never_a_1d_coordinate(tmp_path):
+    t, p = sample_rows()
+    p[5:8] = 0.0  # the Optotrak occlusion code 0,0,0
+    p[9, 0] = 0.0  # one coordinate at zero: a position
+    path = write_table(tmp_path / "z.csv", np.column_stack([t, p]).tolist(),
+                       header=["time", "x", "y", "z"])
+    (rec,) = rp.read_recordings(path)
+    assert np.flatnonzero(rec.missing).tolist() == [5, 6, 7]
+    (one,) = rp.read_recordings(path, position_columns=["x"])  # 1-D: zero is a value
+    assert not one.missing.any()
+    (kept,) = rp.read_recordings(path, missing_sentinel=None)
+    assert not kept.missing.any()
+
+
+def test_occlusion_column_masks_flagged_rows(tmp_path):
+    t, p = sample_rows()
+    flag = np.zeros(t.size)
+    flag[[3, 4, 20]] = 1
+    path = write_table(tmp_path / "o.csv", np.column_stack([t, p, flag]).tolist(),
+                       header=["time", "x", "y", "z", "occluded"])
+    (rec,) = rp.read_recordings(path, position_columns=["x", "y", "z"], occlusion_columns="occluded")
+    assert np.flatnonzero(rec.missing).tolist() == [3, 4, 20]
+
+
+def test_long_format_file_splits_trials_in_order_of_appearance(tmp_path):
+    t, p = sample_rows(20)
+    rows = []
+    for trial in (7, 2):
+        for k in range(t.size):
+            rows.append([trial, t[k] + trial, *(p[k] * trial)])
+    path = write_table(tmp_path / "long.csv", rows, header=["trial", "time", "x", "y", "z"])
+    recs = rp.read_recordings(path, trial_column="trial")
+    assert [r.trial for r in recs] == [7, 2]
+    np.testing.assert_allclose(recs[1].positions, p * 2, atol=1e-12)
+    np.testing.assert_allclose(recs[0].time, t + 7, atol=1e-12)
+
+
+def test_a_folder_reads_every_table_in_natural_order(tmp_path):
+    t, p = sample_rows()
+    for k in (10, 2, 1):
+        write_table(tmp_path / f"trial_{k}.csv", np.column_stack([t, p]).tolist(),
+                    header=["time", "x", "y", "z"])
+    (tmp_path / "notes.md").write_text("not data")
+    recs = rp.read_recordings(tmp_path)
+    assert [r.trial for r in recs] == ["trial_1", "trial_2", "trial_10"]
+
+
+# --------------------------------------------------------------------------------------------
+# arrays and DataFrames
+
+
+def test_recording_from_arrays_1d_to_3d_and_markers():
+    t = np.linspace(0.0, 1.0, 11)
+    one = rp.recording_from_arrays(t, 2.0 * t)
+    assert one.positions.shape == (11, 1) and one.source == "array"
+    two = rp.recording_from_arrays(t * 1000, np.column_stack([t, -t]) * 1000, time_unit="ms",
+                                   length_unit="mm", trial="x")
+    np.testing.assert_allclose(two.positions, np.column_stack([t, -t]), atol=1e-15)
+    markers = np.stack([np.column_stack([t, t, t]), np.column_stack([t + 2, t, t])])
+    grip = rp.recording_from_arrays(t, markers)
+    np.testing.assert_allclose(grip.positions[:, 0], t + 1, atol=1e-15)
+    with pytest.raises(ValueError):
+        grip.positions[0, 0] = 3.0  # immutable
+
+
+def test_dataframe_long_format():
+    t, p = sample_rows(15)
+    frame = pd.concat(
+        [pd.DataFrame({"trial": k, "time": t, "x": p[:, 0] + shift, "y": p[:, 1]})
+         for k, shift in (("a", 1.0), ("b", 0.0))]
+    )
+    recs = rp.recordings_from_dataframe(frame)
+    assert [r.trial for r in recs] == ["a", "b"] and recs[0].dims == 2
+    np.testing.assert_allclose(recs[1].positions[:, 0], p[:, 0], atol=1e-12)
+    single = rp.recordings_from_dataframe(frame[frame.trial == "a"].drop(columns="trial"))
+    assert len(single) == 1 and single[0].trial is None
+
+
+def test_dataframe_errors_name_the_column():
+    frame = pd.DataFrame({"trial": [1, 1, 1], "time": [0.0, 0.1, 0.2], "x": [0.0, 1.0, 2.0]})
+    with pytest.raises(DataError, match=r"time column 'seconds' not found; columns are: 'trial'"):
+        rp.recordings_from_dataframe(frame, time_column="seconds")
+    with pytest.raises(DataError, match="position column 'y' not found"):
+        rp.recordings_from_dataframe(frame, position_columns=["x", "y"])
+    bad = frame.assign(x=["0.0", "oops", "2"])
+    with pytest.raises(DataError, match=r"position column 'x' must hold numbers, got 'oops'"):
+        rp.recordings_from_dataframe(bad, position_columns=["x"])
+    with pytest.raises(rp.ArgumentTypeError, match="pandas DataFrame"):
+        rp.recordings_from_dataframe({"time": [0, 1]})
+
+
+# --------------------------------------------------------------------------------------------
+# bad input
+
+
+def test_empty_and_header_only_files(tmp_path):
+    empty = tmp_path / "empty.csv"
+    empty.write_text("")
+    with pytest.raises(DataError, match="empty.csv: the file is empty"):
+        rp.read_recordings(empty)
+    header = tmp_path / "header.csv"
+    header.write_text("time,x,y\n")
+    with pytest.raises(DataError, match="header but no samples"):
+        rp.read_recordings(header)
+    with pytest.raises(DataError, match="no such file"):
+        rp.read_recordings(tmp_path / "missing.csv")
+
+
+def test_all_missing_trial(tmp_path):
+    t, p = sample_rows()
+    path = write_table(tmp_path / "m.csv", np.column_stack([t, p * 0.0]).tolist(),
+                       header=["time", "x", "y", "z"])
+    with pytest.raises(DataError, match="all 50 samples are missing"):
+        rp.read_recordings(path)
+
+
+def test_time_not_increasing(tmp_path):
+    t, p = sample_rows()
+    t[10] = t[9]
+    path = write_table(tmp_path / "t.csv", np.column_stack([t, p]).tolist(), header=["time", "x", "y", "z"])
+    with pytest.raises(DataError, match="strictly increasing.*samples 9 and 10"):
+        rp.read_recordings(path)
+
+
+def test_implausible_units_are_refused_with_a_hint(tmp_path):
+    t, p = sample_rows()
+    path = write_table(tmp_path / "u.csv", np.column_stack([t * 1000, p * 1000]).tolist(),
+                       header=["time", "x", "y", "z"])
+    with pytest.raises(DataError, match="median time step is 10 s.*time_unit='ms'"):
+        rp.read_recordings(path, length_unit="mm")
+    with pytest.raises(DataError, match="u.csv: with length_unit='m' the positions span 49 m.*length_unit='mm'") as info:
+        rp.read_recordings(path, time_unit="ms")
+    assert info.value.argument == "length_unit"
+    (rec,) = rp.read_recordings(path, check_units=False)  # explicit opt-out
+    assert rec.positions[-1, 0] == pytest.approx(49.0)
+    with pytest.raises(DataError, match="time_unit must be one of"):
+        rp.read_recordings(path, time_unit="minutes")
+    with pytest.raises(DataError, match="length_unit must be a positive"):
+        rp.read_recordings(path, length_unit=-1.0)
+
+
+def test_mixed_time_units_warn(tmp_path):
+    t = np.arange(100) / 100.0
+    t[60:] = t[60:] * 1000.0  # the second part written in ms
+    p = np.column_stack([t * 0, t * 0 + 0.1])
+    path = write_table(tmp_path / "mix.csv", np.column_stack([t, p]).tolist(), header=["time", "x", "y"])
+    with pytest.warns(UserWarning, match="mixed time units"):
+        rp.read_recordings(path)
+
+
+def test_wrong_column_names_in_a_file(tmp_path):
+    t, p = sample_rows()
+    path = write_table(tmp_path / "c.csv", np.column_stack([t, p]).tolist(), header=["time", "x", "y", "z"])
+    with pytest.raises(DataError, match=r"c\.csv: position column 'X' not found; columns are: 'time', 'x'"):
+        rp.read_recordings(path, position_columns=["X", "Y"])
+    with pytest.raises(DataError, match="column number 9 is out of range"):
+        rp.read_recordings(path, position_columns=[9])
+    with pytest.raises(DataError, match="either position_columns or markers"):
+        rp.read_recordings(path, position_columns=["x"], markers=[["x"], ["y"]])
+    wide = write_table(tmp_path / "w.csv", np.column_stack([t, p, p]).tolist(),
+                       header=["time", "a", "b", "c", "d", "e", "f"])
+    with pytest.raises(DataError, match="cannot tell the position columns"):
+        rp.read_recordings(wide)
+    with pytest.raises(DataError, match="preset must be one of"):
+        rp.read_recordings(path, preset="vicon")
+
+
+def test_unparsable_cells(tmp_path):
+    path = tmp_path / "bad.csv"
+    path.write_text("time,x,y\n0.0,1.0,2.0\n0.01,abc,2.0\n0.02,1.0,2.0\n0.03,1.0,2.0\n")
+    with pytest.raises(DataError, match="position column 'x' must hold numbers, got 'abc'"):
+        rp.read_recordings(path)
+
+
+def test_skip_bad_trials_collects_reasons(tmp_path):
+    t, p = sample_rows()
+    write_table(tmp_path / "good.csv", np.column_stack([t, p]).tolist(), header=["time", "x", "y", "z"])
+    (tmp_path / "empty.csv").write_text("")
+    errors = []
+    recs = rp.read_recordings(tmp_path, skip_bad_trials=True, errors=errors)
+    assert [r.trial for r in recs] == ["good"]
+    assert errors[0][1] == "empty" and "empty" in errors[0][2]
+
+
+# --------------------------------------------------------------------------------------------
+# vendored real-data fixtures
+
+
+def test_tathum_fixtures_read_with_the_preset():
+    errors = []
+    recs = rp.read_recordings(TATHUM, preset="tathum", skip_bad_trials=True, errors=errors)
+    assert sorted(r.trial for r in recs) == [0, 80]
+    assert [e[1] for e in errors] == [4]
+    raw = np.loadtxt(TATHUM / "par1_trial_80.csv", delimiter=",")
+    rec = next(r for r in recs if r.trial == 80)
+    np.testing.assert_allclose(rec.positions, raw[:, 2:] / 1000.0, rtol=1e-15)
+    # time from the Optotrak frame counter: exactly 4 ms steps
+    np.testing.assert_allclose(np.diff(rec.time), 0.004, rtol=1e-9)
+    assert rec.rate == pytest.approx(250.0)
+    with pytest.raises(DataError, match="par1_trial_4.csv: the file is empty"):
+        rp.read_recordings(TATHUM / "par1_trial_4.csv", preset="tathum")
+
+
+def test_tathum_zero_coded_occlusions_are_masked(tmp_path):
+    lines = (TATHUM / "par1_trial_0.csv").read_text().splitlines()
+    for k in (100, 101, 102):
+        fields = lines[k].split(",")
+        lines[k] = ",".join(fields[:2] + ["0.000000000000000000e+00"] * 3)
+    path = tmp_path / "par1_trial_0.csv"
+    path.write_text("\n".join(lines) + "\n")
+    (rec,) = rp.read_recordings(path, preset="tathum")
+    assert np.flatnonzero(rec.missing).tolist() == [100, 101, 102]
+    assert rec.metadata["missing_samples"] == 3
+
+
+def test_kinesis_fixture_grip_point_and_occlusions():
+    recs = rp.read_recordings(KINESIS, preset="kinesis")
+    assert [r.trial for r in recs] == [1, 17, 22]
+    raw = pd.read_csv(KINESIS, sep="\t")
+    for rec in recs:
+        rows = raw[raw.trialN == rec.trial]
+        occluded = rows.fingersOccluded.to_numpy() != 0
+        assert np.array_equal(rec.missing, occluded)
+        index = rows[["indexXraw", "indexYraw", "indexZraw"]].to_numpy()
+        thumb = rows[["thumbXraw", "thumbYraw", "thumbZraw"]].to_numpy()
+        grip = (index + thumb) / 2000.0
+        np.testing.assert_allclose(rec.positions[~occluded], grip[~occluded], rtol=1e-14)
+        np.testing.assert_allclose(rec.time, rows.globalTime.to_numpy() / 1000.0, rtol=1e-15)
+    assert recs[1].missing.sum() == 32 and recs[2].missing.sum() == 62
+
+
+def test_preset_options_can_be_overridden():
+    (rec,) = rp.read_recordings(TATHUM / "par1_trial_0.csv", preset="tathum", time_column=0,
+                                time_unit="s", position_columns=[2, 4])
+    raw = np.loadtxt(TATHUM / "par1_trial_0.csv", delimiter=",")
+    np.testing.assert_allclose(rec.time, raw[:, 0])
+    assert rec.dims == 2
+    recs = rp.read_recordings(KINESIS, preset="kinesis", markers=[["indexXraw", "indexYraw", "indexZraw"]],
+                              occlusion_columns=None)
+    assert not recs[1].missing.any()
+
+
+# --------------------------------------------------------------------------------------------
+# C3D
+
+
+def write_c3d(path, labels, points, rate):
+    ezc3d = pytest.importorskip("ezc3d")
+    c3d = ezc3d.c3d()
+    c3d["parameters"]["POINT"]["RATE"]["value"] = [rate]
+    c3d["parameters"]["POINT"]["LABELS"]["value"] = tuple(labels)
+    data = np.ones((4, len(labels), points.shape[-1]))
+    data[:3] = points
+    c3d["data"]["points"] = data
+    c3d.write(str(path))
+    return path
+
+
+def test_c3d_markers(tmp_path):
+    n, rate = 60, 100.0
+    t = np.arange(n) / rate
+    index = np.stack([np.linspace(0, 200, n), np.full(n, 5.0), np.full(n, 7.0)])
+    thumb = index + np.array([[10.0], [0.0], [0.0]])
+    index[:, 10] = np.nan  # an invalid sample
+    points = np.stack([index, thumb], axis=1)  # (3, markers, frames), mm
+    path = write_c3d(tmp_path / "reach.c3d", ["index", "thumb"], points, rate)
+    (rec,) = rp.read_recordings(path, markers=["index", "thumb"])
+    np.testing.assert_allclose(rec.time, t, atol=1e-12)
+    expected = (np.stack([np.linspace(0, 200, n) + 5.0, np.full(n, 5.0), np.full(n, 7.0)]).T) / 1000
+    assert np.flatnonzero(rec.missing).tolist() == [10]
+    np.testing.assert_allclose(rec.positions[~rec.missing], expected[~rec.missing], rtol=1e-6)
+    with pytest.raises(DataError, match="marker 'wrist' not found"):
+        rp.read_recordings(path, markers=["wrist"])
+    with pytest.raises(DataError, match="pass markers"):
+        rp.read_recordings(path)
+
+
+def test_c3d_without_ezc3d_says_how_to_install(tmp_path, monkeypatch):
+    import builtins
+
+    real_import = builtins.__import__
+
+    def no_ezc3d(name, *args, **kwargs):
+        if name == "ezc3d":
+            raise ImportError("no ezc3d")
+        return real_import(name, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "__import__", no_ezc3d)
+    path = tmp_path / "x.c3d"
+    path.write_bytes(b"\x00" * 512)
+    with pytest.raises(DataError, match=r"pip install reachplan\[c3d\]"):
+        rp.read_recordings(path)
