@@ -237,15 +237,22 @@ def _mask_jumps(t, x, valid, max_speed, jump_ratio, min_jump_speed) -> list[int]
     """Mask implausible jumps in place (``valid`` updated); returns masked indices."""
     masked: list[int] = []
     if max_speed is not None:
-        for _ in range(50):  # each pass masks both ends of every too-fast step
+        for _ in range(50):
             index = np.flatnonzero(valid)
             if index.size < 2:
                 break
             step = np.linalg.norm(np.diff(x[index], axis=0), axis=1) / np.diff(t[index])
-            fast = np.flatnonzero(step > max_speed)
-            if fast.size == 0:
+            fast = step > max_speed
+            if not fast.any():
                 break
-            bad = np.unique(np.concatenate([index[fast], index[fast + 1]]))
+            # a spike: both steps around a sample are too fast -> mask that sample only
+            spike = np.zeros(index.size, dtype=bool)
+            spike[1:-1] = fast[:-1] & fast[1:]
+            if spike.any():
+                bad = index[spike]
+            else:  # an isolated too-fast step (e.g. a held value jumping): mask both ends
+                k = np.flatnonzero(fast)
+                bad = np.unique(np.concatenate([index[k], index[k + 1]]))
             valid[bad] = False
             masked.extend(bad.tolist())
     if jump_ratio is not None:
@@ -294,17 +301,20 @@ def _resample(t, x, valid, grid, max_gap, interpolation) -> np.ndarray:
         out = PchipInterpolator(tv, xv, axis=0, extrapolate=False)(grid)
     else:
         out = CubicSpline(tv, xv, axis=0, extrapolate=False)(grid)
-    # keep only grid points whose bracketing valid samples are at most max_gap apart
+    # keep only grid points whose bracketing valid samples are at most max_gap apart;
+    # grid points within a rounding error of a valid sample take that sample exactly
     right = np.searchsorted(tv, grid, side="left")
-    exact = (right < tv.size) & (tv[np.minimum(right, tv.size - 1)] == grid)
-    left = np.clip(right - 1, 0, tv.size - 1)
-    inside = (right > 0) & (right < tv.size)
-    span = np.where(inside, tv[np.minimum(right, tv.size - 1)] - tv[left], np.inf)
+    last = tv.size - 1
+    tolerance = 1e-9 * float(np.median(np.diff(grid))) if grid.size > 1 else 0.0
+    near_right = (right <= last) & (np.abs(tv[np.minimum(right, last)] - grid) <= tolerance)
+    near_left = (right >= 1) & (np.abs(tv[np.maximum(right - 1, 0)] - grid) <= tolerance)
+    nearest = np.where(near_right, np.minimum(right, last), np.maximum(right - 1, 0))
+    exact = near_right | near_left
+    inside = (right > 0) & (right <= last)
+    span = np.where(inside, tv[np.minimum(right, last)] - tv[np.maximum(right - 1, 0)], np.inf)
     keep = exact | (inside & (span <= max_gap * (1 + 1e-9)))
     out[~keep] = np.nan
-    # exact samples are taken as they are (interpolants may round)
-    on_grid = np.flatnonzero(exact)
-    out[on_grid] = xv[right[on_grid]]
+    out[exact] = xv[nearest[exact]]
     return out
 
 
@@ -323,7 +333,9 @@ def _filter(x, rate, cutoff, order) -> np.ndarray:
     sos = butter(order, cutoff, btype="low", fs=rate, output="sos")
     out = np.full_like(x, np.nan)
     valid = ~np.isnan(x).any(axis=1)
-    default_pad = 3 * (2 * len(sos) + 1)
+    # scipy's default padding (3 * (2 * sections + 1) samples) is shorter than the filter's
+    # transient at high rates; pad by three cutoff periods so the edges stay undistorted
+    default_pad = max(3 * (2 * len(sos) + 1), int(math.ceil(3.0 * rate / cutoff)))
     for i, j in _runs(valid):
         n = j - i
         if n < 2:
@@ -459,7 +471,7 @@ def preprocess(
             f"{cutoff!r} Hz",
             "cutoff",
         )
-    count = int(math.floor((t[-1] - t[0]) * rate * (1 + 1e-12))) + 1
+    count = int(math.floor((t[-1] - t[0]) * rate + 1e-6)) + 1
     grid = t[0] + np.arange(count) / rate
     gaps = _gaps(t, valid, max_gap)
     resampled = _resample(t, x, valid, grid, max_gap, interpolation)
