@@ -20,8 +20,8 @@ Every candidate comes back as a :class:`Segment` with ``accepted`` and a human-r
 - ``"too short: 0.04 s < min_duration 0.1 s"``;
 - ``"peak speed 0.002 m/s below min_peak_speed 0.05 m/s"``;
 - ``"peak speed 0.011 m/s is within the noise: < 20 x the rest speed 0.0009 m/s"`` (only when
-  ``min_peak_speed`` is None: the rest speed is the smallest median speed over any window of
-  ``max(dwell, 0.1)`` s -- the noise level of the quietest stretch);
+  ``min_peak_speed`` is None: the rest speed is the smallest root-mean-square speed over any
+  window of ``max(dwell, 0.1)`` s -- the noise level of the quietest stretch);
 - ``"less than dwell 0.1 s below threshold before onset (0.06 s)"`` (or after offset).
 
 The shortening effect of the threshold: for a minimum-jerk movement of duration T and
@@ -65,8 +65,8 @@ class Segment:
     threshold_speed : float
         Speed threshold used (``threshold * recording peak``).
     amplitude : float
-        Distance between the positions at onset and offset (NaN unless positions were given,
-        as in :func:`find_movements`).
+        Distance between the positions at the onset and offset times (linearly interpolated
+        between samples; NaN unless positions were given, as in :func:`find_movements`).
     """
 
     onset: float
@@ -89,6 +89,10 @@ class Segment:
     def slice(self) -> slice:
         """Index slice ``onset_index : offset_index + 1``."""
         return slice(self.onset_index, self.offset_index + 1)
+
+
+NO_MOVEMENT_SPEED = 1e-10
+"""Peak speeds at or below this (units/s) mean constant positions: rounding, not movement."""
 
 
 def _real(name, value, *, allow_none=False, minimum=0.0, inclusive=True):
@@ -124,16 +128,17 @@ def _longest_gap(finite: np.ndarray) -> int:
 
 
 def _rest_speed(t, v, window: float) -> float:
-    """Speed at rest: the smallest median speed over any ``window`` seconds of valid samples."""
+    """Speed at rest: the smallest root-mean-square speed over any ``window`` seconds of valid
+    samples (the RMS, unlike the median, is not fooled by the zero crossings of 1-D speed)."""
     step = float(np.median(np.diff(t)))
     width = max(3, int(round(window / step)))
     if v.size < width:
-        return float(np.nanmedian(v))
+        return float(np.sqrt(np.nanmean(v**2)))
     windows = np.lib.stride_tricks.sliding_window_view(v, width)
     complete = np.isfinite(windows).all(axis=1)
     if not complete.any():
-        return float(np.nanmedian(v))
-    return float(np.min(np.median(windows[complete], axis=1)))
+        return float(np.sqrt(np.nanmean(v**2)))
+    return float(np.sqrt(np.min(np.mean(windows[complete] ** 2, axis=1))))
 
 
 def _fmt(value: float) -> str:
@@ -168,7 +173,7 @@ def segment_movements(
         dips merge neighbouring movements (default 0: no requirement, no merging).
     min_peak_speed : float, optional
         Smallest accepted peak speed (m/s for metres). Default None: a peak must exceed
-        ``noise_ratio`` times the rest speed (the smallest median speed over any window of
+        ``noise_ratio`` times the rest speed (the smallest RMS speed over any window of
         ``max(dwell, 0.1)`` s) instead.
     noise_ratio : float
         See ``min_peak_speed`` (default 20).
@@ -209,11 +214,13 @@ def segment_movements(
         raise DataError("speed: every sample is NaN (nothing to segment)", "speed")
     peak = float(np.max(v[finite]))
     level = threshold * peak
-    if peak <= 0.0:
+    if peak <= NO_MOVEMENT_SPEED:
         return [
             Segment(
                 float(t[0]), float(t[-1]), 0, t.size - 1, 0.0, float(t[0]), False,
-                "no movement: the speed is zero throughout (constant positions)", 0.0,
+                f"no movement: the speed is zero throughout (constant positions; peak "
+                f"{peak:.3g} <= {NO_MOVEMENT_SPEED:g})",
+                0.0,
             )
         ]
     above = finite & (v >= level)
@@ -326,8 +333,8 @@ def find_movements(
     Returns
     -------
     (Kinematics, list of Segment)
-        Segments carry ``amplitude``: the distance between the filtered positions at onset and
-        offset index.
+        Segments carry ``amplitude``: the distance between the filtered positions at the onset
+        and offset times.
     """
     from .preprocessing import preprocess
 
@@ -351,7 +358,10 @@ def find_movements(
     p = kinematics.positions
     out = []
     for segment in segments:
-        a, b = p[segment.onset_index], p[segment.offset_index]
+        ends = []
+        for when in (segment.onset, segment.offset):
+            ends.append([np.interp(when, kinematics.time, p[:, k]) for k in range(p.shape[1])])
+        a, b = np.asarray(ends[0]), np.asarray(ends[1])
         amplitude = float(np.linalg.norm(b - a)) if np.isfinite(a).all() and np.isfinite(b).all() else math.nan
         out.append(replace(segment, amplitude=amplitude))
     return kinematics, out
