@@ -7,6 +7,7 @@ sympy (exact), independently of the code under test.
 
 from __future__ import annotations
 
+import functools
 import math
 from pathlib import Path
 
@@ -22,6 +23,7 @@ from reachplan.exceptions import ArgumentTypeError, DataError, InvalidArgumentEr
 DATA = Path(__file__).parent / "data"
 
 
+@functools.lru_cache(maxsize=None)
 def crossing_fraction(threshold) -> float:
     """Normalised time where 16 s^2 (1-s)^2 = threshold on the rising side (sympy, exact)."""
     s = sp.symbols("s", positive=True)
@@ -124,6 +126,8 @@ def test_rejection_reasons():
     assert segments[0].accepted
     # the threshold is 5 % of the main peak, 37 % of the blip's: it is cut to ~0.03 s
     assert segments[1].reason.startswith("too short: 0.03") and "< min_duration 0.1 s" in segments[1].reason
+    _, small = rp.find_movements(t, x, cutoff=None, min_amplitude=0.35)
+    assert small[0].reason == "amplitude 0.299 m below min_amplitude 0.35 m"
     _, strict = rp.find_movements(t, x, cutoff=None, min_peak_speed=2.0)
     assert strict[0].reason == "peak speed 1.12 m/s below min_peak_speed 2 m/s"
 

@@ -314,6 +314,7 @@ def find_movements(
     dwell=0.0,
     min_peak_speed=None,
     noise_ratio=20.0,
+    min_amplitude=None,
     **preprocessing,
 ):
     """Preprocess a recording and segment it into movements.
@@ -324,6 +325,10 @@ def find_movements(
         As in :func:`reachplan.preprocess` (a Recording may be passed as ``time``).
     threshold, min_duration, dwell, min_peak_speed, noise_ratio
         As in :func:`segment_movements`.
+    min_amplitude : float, optional
+        Smallest accepted distance between the positions at onset and offset (m for metres);
+        smaller movements are rejected with ``"amplitude 0.018 m below min_amplitude 0.05 m"``.
+        Default None: no requirement.
     **preprocessing
         Options of :func:`reachplan.preprocess`: ``rate``, ``cutoff`` (10 Hz),
         ``filter_order`` (2), ``max_gap`` (0.05 s), ``differentiation`` ("central"),
@@ -345,6 +350,7 @@ def find_movements(
             f"{list(_PREPROCESS)}",
             unknown[0],
         )
+    min_amplitude = _real("min_amplitude", min_amplitude, allow_none=True)
     kinematics = preprocess(time, positions, **preprocessing)
     segments = segment_movements(
         kinematics.time,
@@ -363,7 +369,14 @@ def find_movements(
             ends.append([np.interp(when, kinematics.time, p[:, k]) for k in range(p.shape[1])])
         a, b = np.asarray(ends[0]), np.asarray(ends[1])
         amplitude = float(np.linalg.norm(b - a)) if np.isfinite(a).all() and np.isfinite(b).all() else math.nan
-        out.append(replace(segment, amplitude=amplitude))
+        segment = replace(segment, amplitude=amplitude)
+        if segment.accepted and min_amplitude is not None and not amplitude >= min_amplitude:
+            segment = replace(
+                segment,
+                accepted=False,
+                reason=f"amplitude {_fmt(amplitude)} m below min_amplitude {_fmt(min_amplitude)} m",
+            )
+        out.append(segment)
     return kinematics, out
 
 

@@ -1,0 +1,110 @@
+"""Run reading, preprocessing and segmentation over every trial of the shared datasets.
+
+Usage::
+
+    python examples/survey_shared_data.py [SHARED_DATA_FOLDER] [--cutoff 10] [--threshold 0.05]
+
+The folder defaults to $REACHPLAN_SHARED_DATA, else ../shared/data next to the repository. For
+each dataset it prints how many trials were read, how many have an accepted movement, the
+reasons of the others, and the median amplitude, duration, peak speed and Vmax*T/L of the main
+(largest peak speed) accepted movement of each trial.
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+import os
+import re
+import sys
+from pathlib import Path
+
+import numpy as np
+
+import reachplan as rp
+
+
+def shared_data_folder(argument: str | None = None) -> Path:
+    if argument:
+        return Path(argument)
+    if os.environ.get("REACHPLAN_SHARED_DATA"):
+        return Path(os.environ["REACHPLAN_SHARED_DATA"])
+    return Path(__file__).resolve().parents[2] / "shared" / "data"
+
+
+def datasets(folder: Path):
+    """(name, recordings, read errors) for the two shared datasets."""
+    errors: list = []
+    tathum = sorted(
+        (folder / "tathum_aiming" / "data_3d" / "trajectory_data" / "par1").glob("par1_trial_*.csv"),
+        key=lambda p: int(re.search(r"(\d+)$", p.stem).group(1)),
+    )
+    recordings = rp.read_recordings(tathum, preset="tathum", skip_bad_trials=True, errors=errors)
+    yield "tathum_aiming", len(tathum), recordings, errors
+    errors = []
+    recordings = rp.read_recordings(folder / "kinesis_rtg" / "rtgData.txt", preset="kinesis",
+                                    skip_bad_trials=True, errors=errors)
+    yield "kinesis_rtg", 45, recordings, errors
+
+
+def survey(folder: Path, **options):
+    """Per dataset: counts, rejection reasons and medians of the main movements."""
+    results = {}
+    for name, files, recordings, errors in datasets(folder):
+        main, reasons = [], collections.Counter()
+        for error in errors:
+            reasons["unreadable: " + error[2].split(": ", 1)[-1]] += 1
+        for recording in recordings:
+            try:
+                _, segments = rp.find_movements(recording, **options)
+            except rp.DataError as error:
+                reasons[f"unusable: {error}"] += 1
+                continue
+            chosen = rp.primary_movement(segments)
+            if chosen is None:
+                first = max(segments, key=lambda s: s.peak_speed)
+                reasons[re.sub(r"[0-9.]+ s", "X s", first.reason)] += 1
+            else:
+                main.append(chosen)
+        amplitude = np.array([s.amplitude for s in main])
+        duration = np.array([s.duration for s in main])
+        peak = np.array([s.peak_speed for s in main])
+        results[name] = {
+            "trials": files,
+            "read": len(recordings),
+            "accepted": len(main),
+            "reasons": dict(reasons),
+            "amplitude": float(np.median(amplitude)) if main else np.nan,
+            "duration": float(np.median(duration)) if main else np.nan,
+            "peak_speed": float(np.median(peak)) if main else np.nan,
+            "vmax_t_over_l": float(np.median(peak * duration / amplitude)) if main else np.nan,
+            "peak_time_fraction": float(np.median([(s.peak_time - s.onset) / s.duration for s in main]))
+            if main else np.nan,
+        }
+    return results
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("folder", nargs="?")
+    parser.add_argument("--cutoff", type=float, default=10.0)
+    parser.add_argument("--threshold", type=float, default=0.05)
+    parser.add_argument("--max-gap", type=float, default=0.05)
+    args = parser.parse_args(argv)
+    folder = shared_data_folder(args.folder)
+    if not folder.is_dir():
+        print(f"no shared data at {folder}", file=sys.stderr)
+        return 1
+    results = survey(folder, cutoff=args.cutoff, threshold=args.threshold, max_gap=args.max_gap)
+    for name, r in results.items():
+        print(f"{name}: {r['trials']} trials, {r['read']} read, {r['accepted']} with an accepted "
+              f"movement; median amplitude {r['amplitude'] * 1000:.1f} mm, duration "
+              f"{r['duration']:.3f} s, peak speed {r['peak_speed']:.3f} m/s, Vmax*T/L "
+              f"{r['vmax_t_over_l']:.3f}, peak at {r['peak_time_fraction']:.2f} of the duration")
+        for reason, count in sorted(r["reasons"].items(), key=lambda item: -item[1]):
+            print(f"    {count:3d} x {reason}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
