@@ -6,8 +6,10 @@ Usage::
 
 The folder defaults to $REACHPLAN_SHARED_DATA, else ../shared/data next to the repository. For
 each dataset it prints how many trials were read, how many have an accepted movement, the
-reasons of the others, and the median amplitude, duration, peak speed and Vmax*T/L of the main
-(largest peak speed) accepted movement of each trial.
+reasons of the others, and the median amplitude, duration, peak speed and Vmax*T/L of the first
+accepted movement of each trial (movements under ``--min-amplitude``, default 50 mm, are
+rejected: in kinesis_rtg they are adjustments of the grasp). For kinesis_rtg it also counts how
+many of these are the reach itself (onset in the first second) rather than the return movement.
 """
 
 from __future__ import annotations
@@ -51,7 +53,7 @@ def survey(folder: Path, **options):
     """Per dataset: counts, rejection reasons and medians of the main movements."""
     results = {}
     for name, files, recordings, errors in datasets(folder):
-        main, reasons = [], collections.Counter()
+        main, reasons, late = [], collections.Counter(), 0
         for error in errors:
             reasons["unreadable: " + error[2].split(": ", 1)[-1]] += 1
         for recording in recordings:
@@ -60,12 +62,13 @@ def survey(folder: Path, **options):
             except rp.DataError as error:
                 reasons[f"unusable: {error}"] += 1
                 continue
-            chosen = rp.primary_movement(segments)
+            chosen = rp.primary_movement(segments, by="first")
             if chosen is None:
                 first = max(segments, key=lambda s: s.peak_speed)
                 reasons[re.sub(r"[0-9.]+ s", "X s", first.reason)] += 1
             else:
                 main.append(chosen)
+                late += chosen.onset - recording.time[0] > 1.0
         amplitude = np.array([s.amplitude for s in main])
         duration = np.array([s.duration for s in main])
         peak = np.array([s.peak_speed for s in main])
@@ -73,6 +76,7 @@ def survey(folder: Path, **options):
             "trials": files,
             "read": len(recordings),
             "accepted": len(main),
+            "late": int(late),
             "reasons": dict(reasons),
             "amplitude": float(np.median(amplitude)) if main else np.nan,
             "duration": float(np.median(duration)) if main else np.nan,
@@ -90,15 +94,17 @@ def main(argv=None) -> int:
     parser.add_argument("--cutoff", type=float, default=10.0)
     parser.add_argument("--threshold", type=float, default=0.05)
     parser.add_argument("--max-gap", type=float, default=0.05)
+    parser.add_argument("--min-amplitude", type=float, default=0.05)
     args = parser.parse_args(argv)
     folder = shared_data_folder(args.folder)
     if not folder.is_dir():
         print(f"no shared data at {folder}", file=sys.stderr)
         return 1
-    results = survey(folder, cutoff=args.cutoff, threshold=args.threshold, max_gap=args.max_gap)
+    results = survey(folder, cutoff=args.cutoff, threshold=args.threshold, max_gap=args.max_gap,
+                     min_amplitude=args.min_amplitude)
     for name, r in results.items():
         print(f"{name}: {r['trials']} trials, {r['read']} read, {r['accepted']} with an accepted "
-              f"movement; median amplitude {r['amplitude'] * 1000:.1f} mm, duration "
+              f"movement ({r['late']} starting after the first second); median amplitude {r['amplitude'] * 1000:.1f} mm, duration "
               f"{r['duration']:.3f} s, peak speed {r['peak_speed']:.3f} m/s, Vmax*T/L "
               f"{r['vmax_t_over_l']:.3f}, peak at {r['peak_time_fraction']:.2f} of the duration")
         for reason, count in sorted(r["reasons"].items(), key=lambda item: -item[1]):

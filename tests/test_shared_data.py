@@ -37,7 +37,8 @@ def tathum_files():
 
 
 def run(recordings, **options):
-    """Main movement per trial, or the reason why there is none."""
+    """First accepted movement (>= 50 mm) per trial, or the reasons why there is none."""
+    options.setdefault("min_amplitude", 0.05)
     main, unusable = {}, {}
     for recording in recordings:
         try:
@@ -45,7 +46,7 @@ def run(recordings, **options):
         except rp.DataError as error:  # a clear reason, not a crash
             unusable[recording.trial] = str(error)
             continue
-        chosen = rp.primary_movement(segments)
+        chosen = rp.primary_movement(segments, by="first")
         if chosen is None:
             reasons = [s.reason for s in segments]
             assert all(reasons), recording.trial
@@ -87,13 +88,15 @@ def test_kinesis_every_trial():
     recordings = rp.read_recordings(SHARED / "kinesis_rtg" / "rtgData.txt", preset="kinesis")
     assert [r.trial for r in recordings] == list(range(45))
     main, unusable = run(recordings)
-    assert len(main) + len(unusable) == 45 and len(main) >= 35, unusable
-    reaches = [s for trial, s in main.items() if s.amplitude > 0.3]
+    assert len(main) + len(unusable) == 45 and len(main) >= 36, unusable  # 38 found
+    starts = {r.trial: r.time[0] for r in recordings}
+    reaches = [s for trial, s in main.items() if s.onset - starts[trial] < 1.0]  # not the return
+    assert len(reaches) >= 35
     amplitude, duration, peak = medians(reaches)
     # README: the grip point travels ~440 mm in ~1.6 s, strongly right-skewed
     assert 0.40 < amplitude < 0.48 and 1.3 < duration < 1.9 and 0.6 < peak < 1.1
     for cutoff in (8.0, 12.0):
         other, _ = run(recordings, cutoff=cutoff)
-        a2, d2, p2 = medians([s for s in other.values() if s.amplitude > 0.3])
+        a2, d2, p2 = medians([s for t, s in other.items() if s.onset - starts[t] < 1.0])
         assert abs(a2 / amplitude - 1) < 0.02 and abs(d2 / duration - 1) < 0.05
         assert abs(p2 / peak - 1) < 0.03

@@ -489,7 +489,8 @@ def _guess_positions(frame, used, where: str):
         return rest
     raise DataError(
         f"{where}: cannot tell the position columns among {[str(c) for c in rest]}; pass "
-        f"position_columns=[...] or markers=[[...], [...]]",
+        f"position_columns=[...] or markers=[[...], [...]] (or preset='tathum' / 'kinesis' "
+        f"for the shared datasets)",
         "position_columns",
     )
 
