@@ -225,3 +225,12 @@ def test_kinematics_is_immutable():
         kin.speed[0] = 1.0
     with pytest.raises(Exception):
         kin.rate = 3.0
+
+
+def test_errors_on_a_recording_name_it():
+    rec = rp.recording_from_arrays([0.0, 0.01, 0.02], np.zeros((3, 2)), trial=17,
+                                   source="rtgData.txt")
+    with pytest.raises(DataError, match=r"^rtgData.txt \(trial 17\): positions: too few valid samples: 3 < 4"):
+        rp.preprocess(rec)
+    with pytest.raises(DataError, match=r"^rtgData.txt \(trial 17\): positions: too few"):
+        rp.find_movements(rec)

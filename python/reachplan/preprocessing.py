@@ -37,7 +37,9 @@ m/s; with other units scale them accordingly.
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -212,12 +214,12 @@ def _inputs(time, positions) -> tuple[np.ndarray, np.ndarray, bool]:
         raise DataError("positions must have at least one coordinate, got shape " f"{x.shape}", "positions")
     if not np.isfinite(t).all():
         index = int(np.flatnonzero(~np.isfinite(t))[0])
-        raise DataError(f"time must be finite, got {t[index]!r} at sample {index}", "time")
+        raise DataError(f"time must be finite, got {float(t[index])!r} at sample {index}", "time")
     steps = np.diff(t)
     if (steps <= 0).any():
         index = int(np.flatnonzero(steps <= 0)[0])
         raise DataError(
-            f"time stamps must be strictly increasing, got {t[index]!r} then {t[index + 1]!r} "
+            f"time stamps must be strictly increasing, got {float(t[index])!r} then {float(t[index + 1])!r} "
             f"at samples {index} and {index + 1}",
             "time",
         )
@@ -423,6 +425,20 @@ def preprocess(
         Empty input, shapes that do not match, time not increasing, all samples missing, fewer
         than 4 valid samples, a cutoff at or above the Nyquist frequency.
     """
+    if positions is None and hasattr(time, "time") and hasattr(time, "positions"):
+        where = time.source or "recording"
+        stem = Path(where).stem
+        if time.trial is not None and not re.search(rf"(^|\D){re.escape(str(time.trial))}$", stem):
+            where = f"{where} (trial {time.trial!r})"
+        try:
+            return preprocess(
+                time.time, time.positions, rate=rate, cutoff=cutoff, filter_order=filter_order,
+                max_gap=max_gap, differentiation=differentiation, interpolation=interpolation,
+                max_speed=max_speed, jump_ratio=jump_ratio, min_jump_speed=min_jump_speed,
+                savgol_window=savgol_window,
+            )
+        except DataError as error:  # name the recording in the message
+            raise DataError(f"{where}: {error}", error.argument) from None
     t, x, _ = _inputs(time, positions)
     max_gap = _number("max_gap", max_gap)
     cutoff = _number("cutoff", cutoff, allow_none=True)

@@ -219,7 +219,7 @@ def _checked_time(time: np.ndarray, time_unit, where: str, check_units: bool) ->
     if bad.any():
         index = int(np.flatnonzero(bad)[0])
         raise DataError(
-            f"{where}: time must be finite, got {time[index]!r} at sample {index} "
+            f"{where}: time must be finite, got {float(time[index])!r} at sample {index} "
             f"({int(bad.sum())} non-finite time stamps)",
             "time",
         )
@@ -227,8 +227,8 @@ def _checked_time(time: np.ndarray, time_unit, where: str, check_units: bool) ->
     if (steps <= 0).any():
         index = int(np.flatnonzero(steps <= 0)[0])
         raise DataError(
-            f"{where}: time stamps must be strictly increasing, got {time[index]!r} then "
-            f"{time[index + 1]!r} at samples {index} and {index + 1}",
+            f"{where}: time stamps must be strictly increasing, got {float(time[index])!r} then "
+            f"{float(time[index + 1])!r} at samples {index} and {index + 1}",
             "time",
         )
     seconds = time * scale
