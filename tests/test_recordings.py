@@ -384,3 +384,52 @@ def test_c3d_without_ezc3d_says_how_to_install(tmp_path, monkeypatch):
     path.write_bytes(b"\x00" * 512)
     with pytest.raises(DataError, match=r"pip install reachplan\[c3d\]"):
         rp.read_recordings(path)
+
+
+def test_the_kinesis_time_column_resets_and_is_refused_by_trial():
+    with pytest.raises(DataError, match=r"\(trial 1\): time stamps must be strictly increasing, "
+                                        r"got 117.07508 then 10.9615 at samples 8 and 9"):
+        rp.read_recordings(KINESIS, preset="kinesis", time_column="time")
+
+
+def test_named_column_in_a_file_without_header(tmp_path):
+    t, p = sample_rows()
+    path = write_table(tmp_path / "n.csv", np.column_stack([t, p]).tolist())
+    with pytest.raises(DataError, match=r"position column 'x' not found; columns are: 0, 1, 2, 3"):
+        rp.read_recordings(path, position_columns=["x"])
+
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+
+@settings(derandomize=True, deadline=None, max_examples=40)
+@given(
+    seed=st.integers(0, 2**31),
+    dims=st.integers(1, 3),
+    time_unit=st.sampled_from(["s", "ms", "us"]),
+    length_unit=st.sampled_from(["m", "cm", "mm", 0.0254]),
+    sep=st.sampled_from([",", "\t", ";", " "]),
+    header=st.booleans(),
+    rate=st.floats(50.0, 1000.0),
+)
+def test_round_trip_through_a_file(tmp_path_factory, seed, dims, time_unit, length_unit, sep,
+                                   header, rate):
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(5, 80))
+    t = 3.0 + np.cumsum(rng.uniform(0.5, 1.5, n)) / rate
+    p = rng.uniform(-0.5, 0.5, (n, dims))
+    per_second = {"s": 1.0, "ms": 1e-3, "us": 1e-6}[time_unit]
+    per_metre = {"m": 1.0, "cm": 1e-2, "mm": 1e-3}.get(length_unit, length_unit)
+    rows = np.column_stack([t / per_second, p / per_metre])
+    names = ["time"] + ["x", "y", "z"][:dims]
+    path = tmp_path_factory.mktemp("rt") / "trial.txt"
+    with open(path, "w") as handle:
+        if header:
+            handle.write(sep.join(names) + "\n")
+        for row in rows:
+            handle.write(sep.join(repr(float(v)) for v in row) + "\n")
+    (rec,) = rp.read_recordings(path, time_unit=time_unit, length_unit=length_unit,
+                                position_columns=None if header else list(range(1, dims + 1)))
+    np.testing.assert_allclose(rec.time, t, rtol=1e-14)
+    np.testing.assert_allclose(rec.positions, p, rtol=1e-13, atol=1e-15)

@@ -477,9 +477,7 @@ def preprocess(
             "positions",
         )
     if rate is None:
-        tv = t[valid]
         rate = float(1.0 / np.median(np.diff(t)))
-        del tv
     rate = _number("rate", rate)
     if cutoff is not None and cutoff >= rate / 2:
         raise DataError(
