@@ -433,3 +433,22 @@ def test_round_trip_through_a_file(tmp_path_factory, seed, dims, time_unit, leng
                                 position_columns=None if header else list(range(1, dims + 1)))
     np.testing.assert_allclose(rec.time, t, rtol=1e-14)
     np.testing.assert_allclose(rec.positions, p, rtol=1e-13, atol=1e-15)
+
+
+def test_recordings_pickle_for_process_pools_and_dask():
+    import pickle
+
+    (rec,) = rp.read_recordings(TATHUM / "par1_trial_0.csv", preset="tathum")
+    back = pickle.loads(pickle.dumps(rec))
+    assert np.array_equal(back.positions, rec.positions) and back.trial == 0
+    assert dict(back.metadata) == dict(rec.metadata) and not back.positions.flags.writeable
+    kin = pickle.loads(pickle.dumps(rp.preprocess(rec)))
+    assert not kin.speed.flags.writeable and kin.rate == pytest.approx(250.0)
+    frame = rec.to_dataframe()
+    assert list(frame.columns) == ["time", "x", "y", "z"] and len(frame) == len(rec)
+
+
+def test_preset_markers_and_columns_override_each_other():
+    (rec,) = rp.read_recordings(TATHUM / "par1_trial_0.csv", preset="tathum", markers=[[2, 3], [3, 4]])
+    raw = np.loadtxt(TATHUM / "par1_trial_0.csv", delimiter=",")
+    np.testing.assert_allclose(rec.positions, (raw[:, 2:4] + raw[:, 3:5]) / 2000, rtol=1e-14)

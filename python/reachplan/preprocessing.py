@@ -146,6 +146,10 @@ class Kinematics:
             if isinstance(value, np.ndarray):
                 value.flags.writeable = False
 
+    def __setstate__(self, state):  # unpickled arrays stay read-only
+        self.__dict__.update(state)
+        self.__post_init__()
+
     @property
     def dims(self) -> int:
         return int(self.positions.shape[1])

@@ -151,8 +151,25 @@ class Recording:
         if not isinstance(self.metadata, MappingProxyType):
             object.__setattr__(self, "metadata", MappingProxyType(dict(self.metadata)))
 
+    def __reduce__(self):
+        # picklable for process pools and Dask workers (a mappingproxy is not)
+        return (
+            _restore_recording,
+            (self.time, self.positions, self.trial, self.source, self.length_unit, dict(self.metadata)),
+        )
+
     def __len__(self) -> int:
         return int(self.time.shape[0])
+
+    def to_dataframe(self):
+        """The samples as a pandas DataFrame: ``time`` (s) and ``x``, ``y``, ``z`` (m; as many
+        as ``dims``), NaN where missing."""
+        import pandas as pd
+
+        names = ["x", "y", "z"] if self.dims <= 3 else [f"x{k}" for k in range(self.dims)]
+        frame = pd.DataFrame(np.array(self.positions), columns=names[: self.dims])
+        frame.insert(0, "time", np.array(self.time))
+        return frame
 
     @property
     def dims(self) -> int:
@@ -182,6 +199,10 @@ class Recording:
             f"duration={self.duration:.3f} s, rate={self.rate:.1f} Hz, "
             f"missing={int(self.missing.sum())}, source={self.source!r})"
         )
+
+
+def _restore_recording(time, positions, trial, source, length_unit, metadata):
+    return Recording(time, positions, trial, source, length_unit, metadata)
 
 
 # --------------------------------------------------------------------------------------------
@@ -965,8 +986,10 @@ def read_recordings(
     for key, value in given.items():
         if value is not _UNSET:
             options[key] = value
-    if options["markers"] is not None and given["position_columns"] is not _UNSET and given["markers"] is _UNSET:
+    if given["position_columns"] not in (_UNSET, None) and given["markers"] is _UNSET:
         options["markers"] = None  # explicit position_columns override a preset's markers
+    if given["markers"] not in (_UNSET, None) and given["position_columns"] is _UNSET:
+        options["position_columns"] = None  # and explicit markers a preset's position_columns
 
     files = _expand(paths)
     recordings: list[Recording] = []
