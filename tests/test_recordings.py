@@ -452,3 +452,13 @@ def test_preset_markers_and_columns_override_each_other():
     (rec,) = rp.read_recordings(TATHUM / "par1_trial_0.csv", preset="tathum", markers=[[2, 3], [3, 4]])
     raw = np.loadtxt(TATHUM / "par1_trial_0.csv", delimiter=",")
     np.testing.assert_allclose(rec.positions, (raw[:, 2:4] + raw[:, 3:5]) / 2000, rtol=1e-14)
+
+
+def test_trial_column_with_mixed_and_missing_values():
+    frame = pd.DataFrame({"trial": ["a", 2, "a", 2, "a", 2], "time": [0, 0, 1, 1, 2, 2.0],
+                          "x": [0, 5, 1, 6, 2, 7.0]})
+    recs = rp.recordings_from_dataframe(frame)
+    assert [r.trial for r in recs] == ["a", 2]
+    np.testing.assert_array_equal(recs[1].positions[:, 0], [5, 6, 7])
+    with pytest.raises(DataError, match="trial column 'trial' is empty in 1 rows"):
+        rp.recordings_from_dataframe(frame.assign(trial=["a", None, "a", 2, "a", 2]))

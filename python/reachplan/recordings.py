@@ -625,10 +625,20 @@ def _frame_recordings(
     if trial_name is None:
         groups = [(trial, np.arange(frame.shape[0]))]
     else:
-        keys = frame[trial_name].to_numpy()
-        uniques, first = np.unique(keys, return_index=True)
-        order = uniques[np.argsort(first)]  # trials in order of appearance
-        groups = [(_plain(k), np.flatnonzero(keys == k)) for k in order]
+        import pandas as pd
+
+        codes, uniques = pd.factorize(frame[trial_name])  # in order of appearance
+        if (codes < 0).any():
+            raise DataError(
+                f"{where}: trial column {trial_name!r} is empty in {int((codes < 0).sum())} rows "
+                f"(first at row {int(np.flatnonzero(codes < 0)[0])})",
+                "trial",
+            )
+        order = np.argsort(codes, kind="stable")
+        bounds = np.searchsorted(codes[order], np.arange(len(uniques) + 1))
+        groups = [
+            (_plain(key), order[bounds[k] : bounds[k + 1]]) for k, key in enumerate(uniques)
+        ]
 
     recordings = []
     for key, rows in groups:
