@@ -978,8 +978,9 @@ def read_recordings(
         if preset not in PRESETS:
             raise DataError(f"preset must be one of {sorted(PRESETS)}, got {preset!r}", "preset")
         chosen = dict(PRESETS[preset])
-        format = chosen.pop("format") if format is None else format
-        sep = chosen.pop("sep") if sep is None else sep
+        chosen_format, chosen_sep = chosen.pop("format"), chosen.pop("sep")
+        format = chosen_format if format is None else format
+        sep = chosen_sep if sep is None else sep
         chosen_header = chosen.pop("header")
         header = chosen_header if header == "auto" else header
         options.update(chosen)
@@ -996,9 +997,11 @@ def read_recordings(
     for key, value in given.items():
         if value is not _UNSET:
             options[key] = value
-    if given["position_columns"] not in (_UNSET, None) and given["markers"] is _UNSET:
+    explicit_columns = given["position_columns"] is not _UNSET and given["position_columns"] is not None
+    explicit_markers = given["markers"] is not _UNSET and given["markers"] is not None
+    if explicit_columns and given["markers"] is _UNSET:
         options["markers"] = None  # explicit position_columns override a preset's markers
-    if given["markers"] not in (_UNSET, None) and given["position_columns"] is _UNSET:
+    if explicit_markers and given["position_columns"] is _UNSET:
         options["position_columns"] = None  # and explicit markers a preset's position_columns
 
     files = _expand(paths)
