@@ -338,7 +338,7 @@ def test_preset_options_can_be_overridden():
 # C3D
 
 
-def write_c3d(path, labels, points, rate):
+def write_c3d(path, labels, points, rate, invalid=()):
     ezc3d = pytest.importorskip("ezc3d")
     c3d = ezc3d.c3d()
     c3d["parameters"]["POINT"]["RATE"]["value"] = [rate]
@@ -346,6 +346,13 @@ def write_c3d(path, labels, points, rate):
     data = np.ones((4, len(labels), points.shape[-1]))
     data[:3] = points
     c3d["data"]["points"] = data
+    residuals = np.zeros((1, len(labels), points.shape[-1]))
+    for marker, frame in invalid:
+        residuals[0, marker, frame] = -1.0  # the C3D code of an invalid sample
+    c3d["data"]["meta_points"] = {
+        "residuals": residuals,
+        "camera_masks": np.zeros((7, len(labels), points.shape[-1]), dtype=bool),
+    }
     c3d.write(str(path))
     return path
 
@@ -357,11 +364,13 @@ def test_c3d_markers(tmp_path):
     thumb = index + np.array([[10.0], [0.0], [0.0]])
     index[:, 10] = np.nan  # an invalid sample
     points = np.stack([index, thumb], axis=1)  # (3, markers, frames), mm
-    path = write_c3d(tmp_path / "reach.c3d", ["index", "thumb"], points, rate)
+    path = write_c3d(tmp_path / "reach.c3d", ["index", "thumb"], points, rate, invalid=[(1, 30)])
     (rec,) = rp.read_recordings(path, markers=["index", "thumb"])
     np.testing.assert_allclose(rec.time, t, atol=1e-12)
     expected = (np.stack([np.linspace(0, 200, n) + 5.0, np.full(n, 5.0), np.full(n, 7.0)]).T) / 1000
-    assert np.flatnonzero(rec.missing).tolist() == [10]
+    assert np.flatnonzero(rec.missing).tolist() == [10, 30]
+    (one,) = rp.read_recordings(path, markers=["thumb"], length_unit="mm")
+    assert np.flatnonzero(one.missing).tolist() == [30]
     np.testing.assert_allclose(rec.positions[~rec.missing], expected[~rec.missing], rtol=1e-6)
     with pytest.raises(DataError, match="marker 'wrist' not found"):
         rp.read_recordings(path, markers=["wrist"])
