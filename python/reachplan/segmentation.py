@@ -134,11 +134,14 @@ def _rest_speed(t, v, window: float) -> float:
     width = max(3, int(round(window / step)))
     if v.size < width:
         return float(np.sqrt(np.nanmean(v**2)))
-    windows = np.lib.stride_tricks.sliding_window_view(v, width)
-    complete = np.isfinite(windows).all(axis=1)
+    finite = np.isfinite(v)
+    squares = np.concatenate([[0.0], np.cumsum(np.where(finite, v, 0.0) ** 2)])
+    holes = np.concatenate([[0], np.cumsum(~finite)])
+    sums = squares[width:] - squares[:-width]  # moving sums over `width` samples, O(N)
+    complete = (holes[width:] - holes[:-width]) == 0
     if not complete.any():
         return float(np.sqrt(np.nanmean(v**2)))
-    return float(np.sqrt(np.min(np.mean(windows[complete] ** 2, axis=1))))
+    return float(np.sqrt(max(np.min(sums[complete]), 0.0) / width))
 
 
 def _fmt(value: float) -> str:
