@@ -330,8 +330,13 @@ def test_preset_options_can_be_overridden():
     np.testing.assert_allclose(rec.time, raw[:, 0])
     assert rec.dims == 2
     recs = rp.read_recordings(KINESIS, preset="kinesis", markers=[["indexXraw", "indexYraw", "indexZraw"]],
-                              occlusion_columns=None)
+                              occlusion_columns=[])
     assert not recs[1].missing.any()
+    # None means "not given": a CLI may pass None for every option it did not set
+    same = rp.read_recordings(KINESIS, preset="kinesis", time_column=None, position_columns=None,
+                              markers=None, trial_column=None, occlusion_columns=None,
+                              time_unit=None, length_unit=None)
+    assert [r.missing.sum() for r in same] == [0, 32, 62]
 
 
 # --------------------------------------------------------------------------------------------

@@ -931,7 +931,8 @@ def read_recordings(
     trial_column : str or int, optional
         Column of trial identifiers for long-format files holding several trials.
     occlusion_columns : str or list, optional
-        Columns flagging occluded samples (nonzero means occluded, masked to NaN).
+        Columns flagging occluded samples (nonzero means occluded, masked to NaN); ``[]``
+        turns a preset's flags off.
     time_unit : {"s", "ms", "us"} or float
         Unit of the time column (default "s"); a number is seconds per unit (``1/250`` turns
         frame numbers at 250 Hz into seconds).
@@ -942,6 +943,9 @@ def read_recordings(
         Coordinate value coding a missing sample when all coordinates of a marker (with at
         least two coordinates) equal it; default 0.0 (``0, 0, 0`` is the Optotrak and Vicon
         occlusion code). A single coordinate equal to it is a legitimate value. None disables.
+
+    Column and unit options left at None take the preset's value (or the default), so callers
+    may pass None for everything they do not set.
     check_units : bool
         Raise on implausible time or length units (median time step > 1 s or < 10 us,
         coordinates spanning > 10 m); default True.
@@ -994,15 +998,21 @@ def read_recordings(
         "length_unit": length_unit,
         "missing_sentinel": missing_sentinel,
     }
+    # None means "not given" (the preset's or the default value), so that callers such as a
+    # CLI can pass None for every option they did not set; missing_sentinel=None, however,
+    # turns the sentinel off, and occlusion_columns=[] turns a preset's flags off.
     for key, value in given.items():
-        if value is not _UNSET:
-            options[key] = value
+        if value is _UNSET or (value is None and key != "missing_sentinel"):
+            continue
+        options[key] = value
     explicit_columns = given["position_columns"] is not _UNSET and given["position_columns"] is not None
     explicit_markers = given["markers"] is not _UNSET and given["markers"] is not None
-    if explicit_columns and given["markers"] is _UNSET:
+    if explicit_columns and not explicit_markers:
         options["markers"] = None  # explicit position_columns override a preset's markers
-    if explicit_markers and given["position_columns"] is _UNSET:
+    if explicit_markers and not explicit_columns:
         options["position_columns"] = None  # and explicit markers a preset's position_columns
+    if options["occlusion_columns"] is not None and len(options["occlusion_columns"]) == 0:
+        options["occlusion_columns"] = None
 
     files = _expand(paths)
     recordings: list[Recording] = []
@@ -1015,7 +1025,10 @@ def read_recordings(
                         path,
                         markers=options["markers"],
                         position_columns=options["position_columns"],
-                        length_unit=None if length_unit is _UNSET else options["length_unit"],
+                        length_unit=(
+                            None if length_unit is _UNSET or length_unit is None
+                            else options["length_unit"]
+                        ),
                         check_units=check_units,
                         trial=path.stem,
                     )
