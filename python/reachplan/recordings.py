@@ -880,9 +880,6 @@ def _trial_from_stem(stem: str):
     return int(match.group(1)) if match else stem
 
 
-_UNSET = object()
-
-
 def read_recordings(
     paths,
     *,
@@ -890,14 +887,14 @@ def read_recordings(
     preset=None,
     sep=None,
     header="auto",
-    time_column=_UNSET,
-    position_columns=_UNSET,
-    markers=_UNSET,
-    trial_column=_UNSET,
-    occlusion_columns=_UNSET,
-    time_unit=_UNSET,
-    length_unit=_UNSET,
-    missing_sentinel=_UNSET,
+    time_column=None,
+    position_columns=None,
+    markers=None,
+    trial_column=None,
+    occlusion_columns=None,
+    time_unit=None,
+    length_unit=None,
+    missing_sentinel=0.0,
     check_units: bool = True,
     skip_bad_trials: bool = False,
     errors: list | None = None,
@@ -934,10 +931,10 @@ def read_recordings(
         Columns flagging occluded samples (nonzero means occluded, masked to NaN); ``[]``
         turns a preset's flags off.
     time_unit : {"s", "ms", "us"} or float
-        Unit of the time column (default "s"); a number is seconds per unit (``1/250`` turns
-        frame numbers at 250 Hz into seconds).
+        Unit of the time column (None: the preset's, else "s"); a number is seconds per unit
+        (``1/250`` turns frame numbers at 250 Hz into seconds).
     length_unit : {"m", "cm", "mm"} or float
-        Unit of the coordinates (default "m"; for C3D default from POINT:UNITS); the
+        Unit of the coordinates (None: the preset's, else "m"; for C3D from POINT:UNITS); the
         recordings are in metres.
     missing_sentinel : float or None
         Coordinate value coding a missing sample when all coordinates of a marker (with at
@@ -1002,11 +999,11 @@ def read_recordings(
     # CLI can pass None for every option they did not set; missing_sentinel=None, however,
     # turns the sentinel off, and occlusion_columns=[] turns a preset's flags off.
     for key, value in given.items():
-        if value is _UNSET or (value is None and key != "missing_sentinel"):
+        if value is None and key != "missing_sentinel":
             continue
         options[key] = value
-    explicit_columns = given["position_columns"] is not _UNSET and given["position_columns"] is not None
-    explicit_markers = given["markers"] is not _UNSET and given["markers"] is not None
+    explicit_columns = given["position_columns"] is not None
+    explicit_markers = given["markers"] is not None
     if explicit_columns and not explicit_markers:
         options["markers"] = None  # explicit position_columns override a preset's markers
     if explicit_markers and not explicit_columns:
@@ -1026,8 +1023,7 @@ def read_recordings(
                         markers=options["markers"],
                         position_columns=options["position_columns"],
                         length_unit=(
-                            None if length_unit is _UNSET or length_unit is None
-                            else options["length_unit"]
+                            None if length_unit is None else options["length_unit"]
                         ),
                         check_units=check_units,
                         trial=path.stem,
