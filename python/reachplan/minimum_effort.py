@@ -20,10 +20,16 @@ from . import _core, _validation
 from .exceptions import InvalidArgumentError
 from .trajectory import Trajectory
 
-__all__ = ["minimum_effort", "minimum_jerk", "beta_profile", "MAX_ORDER"]
+__all__ = ["minimum_effort", "minimum_jerk", "beta_profile", "MAX_ORDER",
+           "MAX_BOUNDARY_STATE_ORDER"]
 
 MAX_ORDER: int = _core.MAX_ORDER
 """Largest supported order (integer or real)."""
+
+MAX_BOUNDARY_STATE_ORDER: int = _core.MAX_BOUNDARY_STATE_ORDER
+"""Largest order that takes non-rest boundary states (``initial``/``final``); beyond it
+:func:`minimum_effort` raises :class:`~reachplan.exceptions.IllConditionedError` (see
+docs/accuracy.md)."""
 
 
 def _order(order) -> tuple[int | None, float]:
@@ -78,7 +84,10 @@ def minimum_effort(start, end, duration, *, order=3, initial=None, final=None, s
     initial, final : sequence, optional
         Time derivatives 1..order-1 at the start and at the end: ``[velocity, acceleration,
         ...]`` in m/s, m/s**2, ...; each entry a scalar (every axis) or one value per axis.
-        Omitted trailing entries are zero; ``None`` means at rest.
+        Omitted trailing entries are zero; ``None`` means at rest. Non-rest boundary states
+        need an integer order up to :data:`MAX_BOUNDARY_STATE_ORDER` (20); above it float64
+        cannot meet the accuracy contract and :class:`~reachplan.IllConditionedError` is
+        raised.
     start_time : float, optional
         Time of the start, s.
 

@@ -10,6 +10,8 @@
 //! `acc <- acc (1 - s) + b_j C(N, j) s^j`: O(N) per sample, with the same rounding bound as
 //! de Casteljau, `|error| <= ~2N eps * sum_j |b_j| B_j(s)`.
 
+use twofloat::TwoFloat;
+
 /// Binomial coefficient C(n, k) as a float: exact integer arithmetic while it fits in u128
 /// (correctly rounded to f64), a floating-point product beyond.
 pub fn binomial(n: usize, k: usize) -> f64 {
@@ -38,6 +40,8 @@ pub fn falling_factorial(n: f64, k: usize) -> f64 {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Bernstein {
     coefficients: Vec<f64>,
+    /// The coefficients in double-double (exact for data given in float64 up to ~1e-32).
+    exact: Vec<TwoFloat>,
     /// `scaled[nu][j] = C(N - nu, j) * b^(nu)_j`, the coefficients of the nu-th derivative
     /// (degree N - nu) multiplied by the binomials, for nu = 0..=N.
     scaled: Vec<Vec<f64>>,
@@ -46,45 +50,62 @@ pub struct Bernstein {
 impl Bernstein {
     /// A polynomial from its Bernstein coefficients b_0..b_N (at least one).
     pub fn new(coefficients: Vec<f64>) -> Self {
-        assert!(!coefficients.is_empty(), "a Bernstein polynomial needs a coefficient");
-        let degree = coefficients.len() - 1;
+        Bernstein::from_exact(coefficients.into_iter().map(TwoFloat::from).collect())
+    }
+
+    /// A polynomial from double-double coefficients. The derivative table is differenced in
+    /// double-double and rounded once per entry, so the nu-th derivative's coefficients are
+    /// correctly rounded up to an error of ~1e-32 times the cancellation of the differences
+    /// (instead of 1e-16 times it in float64; see docs/accuracy.md).
+    fn from_exact(exact: Vec<TwoFloat>) -> Self {
+        assert!(!exact.is_empty(), "a Bernstein polynomial needs a coefficient");
+        let degree = exact.len() - 1;
         let mut scaled = Vec::with_capacity(degree + 1);
-        let mut current = coefficients.clone();
+        let mut current = exact.clone();
         for nu in 0..=degree {
             let m = degree - nu;
-            scaled.push(current.iter().enumerate().map(|(j, b)| b * binomial(m, j)).collect());
+            scaled.push(
+                current.iter().enumerate().map(|(j, b)| f64::from(*b * binomial_dd(m, j))).collect(),
+            );
             if m > 0 {
-                current = (0..m).map(|j| m as f64 * (current[j + 1] - current[j])).collect();
+                current = difference(&current);
             }
         }
-        Bernstein { coefficients, scaled }
+        let coefficients = exact.iter().map(|b| f64::from(*b)).collect();
+        Bernstein { coefficients, exact, scaled }
     }
 
     /// The unique polynomial of degree `initial.len() + final_.len() - 1` whose derivatives
     /// 0..initial.len()-1 at s = 0 are `initial` and 0..final_.len()-1 at s = 1 are `final_`
-    /// (derivatives with respect to s). Exact triangular map (NOTES.md):
-    /// `b_j = sum_{i<=j} C(j,i) (N-i)!/N! x^(i)(0)`,
+    /// (derivatives with respect to s). Exact triangular map (NOTES.md), evaluated in
+    /// double-double: `b_j = sum_{i<=j} C(j,i) (N-i)!/N! x^(i)(0)`,
     /// `b_(N-j) = sum_{i<=j} C(j,i) (-1)^i (N-i)!/N! x^(i)(1)`.
     pub fn from_endpoint_derivatives(initial: &[f64], final_: &[f64]) -> Self {
         assert!(!initial.is_empty() && !final_.is_empty());
         let degree = initial.len() + final_.len() - 1;
-        let mut coefficients = vec![0.0; degree + 1];
-        let inverse_falling: Vec<f64> =
-            (0..=degree).map(|i| 1.0 / falling_factorial(degree as f64, i)).collect();
+        let zero = TwoFloat::from(0.0);
+        let mut coefficients = vec![zero; degree + 1];
+        // (N-i)!/N! by successive divisions by float64 integers (exact to ~1e-32).
+        let mut inverse_falling = Vec::with_capacity(degree + 1);
+        let mut current = TwoFloat::from(1.0);
+        for i in 0..=degree {
+            inverse_falling.push(current);
+            if i < degree {
+                current = current / (degree - i) as f64;
+            }
+        }
         for j in 0..initial.len() {
-            coefficients[j] = (0..=j)
-                .map(|i| binomial(j, i) * inverse_falling[i] * initial[i])
-                .sum();
+            coefficients[j] = (0..=j).fold(zero, |acc, i| {
+                acc + binomial_dd(j, i) * inverse_falling[i] * initial[i]
+            });
         }
         for j in 0..final_.len() {
-            coefficients[degree - j] = (0..=j)
-                .map(|i| {
-                    let sign = if i % 2 == 0 { 1.0 } else { -1.0 };
-                    binomial(j, i) * sign * inverse_falling[i] * final_[i]
-                })
-                .sum();
+            coefficients[degree - j] = (0..=j).fold(zero, |acc, i| {
+                let term = binomial_dd(j, i) * inverse_falling[i] * final_[i];
+                if i % 2 == 0 { acc + term } else { acc - term }
+            });
         }
-        Bernstein::new(coefficients)
+        Bernstein::from_exact(coefficients)
     }
 
     /// Degree N.
@@ -121,22 +142,65 @@ impl Bernstein {
         }
     }
 
-    /// `int_0^1 p^(nu)(s)^2 ds`, exactly from the coefficients:
-    /// `int B_i^m B_j^m = C(m,i) C(m,j) / ((2m+1) C(2m, i+j))`.
+    /// `int_0^1 p^(nu)(s)^2 ds` from the coefficients (no quadrature), in double-double:
+    /// `int B_i^m B_j^m = C(m,i) C(m,j) / ((2m+1) C(2m, i+j))`. The Gram sum cancels
+    /// (alternating derivative coefficients), which double-double absorbs for the documented
+    /// orders (docs/accuracy.md).
     pub fn integral_of_squared_derivative(&self, nu: usize) -> f64 {
-        let d = self.derivative_coefficients(nu);
-        let m = d.len() - 1;
         if nu > self.degree() {
             return 0.0;
         }
-        let mut total = 0.0;
-        for i in 0..=m {
-            for j in 0..=m {
-                total += d[i] * d[j] * binomial(m, i) * binomial(m, j)
-                    / ((2 * m + 1) as f64 * binomial(2 * m, i + j));
-            }
+        let mut d = self.exact.clone();
+        for _ in 0..nu {
+            d = difference(&d);
         }
-        total
+        let m = d.len() - 1;
+        // sum_k (sum_{i+j=k} C(m,i) d_i C(m,j) d_j) / C(2m, k), then / (2m + 1).
+        let weighted: Vec<TwoFloat> =
+            d.iter().enumerate().map(|(i, v)| *v * binomial_dd(m, i)).collect();
+        let mut total = TwoFloat::from(0.0);
+        for k in 0..=2 * m {
+            let lo = k.saturating_sub(m);
+            let hi = k.min(m);
+            let mut inner = TwoFloat::from(0.0);
+            for i in lo..=hi {
+                inner += weighted[i] * weighted[k - i];
+            }
+            total += divide(inner, binomial_dd(2 * m, k));
+        }
+        f64::from(total / (2 * m + 1) as f64)
+    }
+}
+
+/// a / b in double-double. (twofloat's own TwoFloat / TwoFloat, Joldes et al. Algorithm 18,
+/// computes 1 - b.hi * th without a fused multiply-add and is only float64-accurate, so it
+/// is not used: one quotient by b.hi, then one correction step.)
+fn divide(a: TwoFloat, b: TwoFloat) -> TwoFloat {
+    let first = a / b.hi();
+    let remainder = a - first * b;
+    first + remainder / b.hi()
+}
+
+/// The Bernstein coefficients of the derivative: `m (b_(j+1) - b_j)`, degree m - 1.
+fn difference(b: &[TwoFloat]) -> Vec<TwoFloat> {
+    let m = (b.len() - 1) as f64;
+    b.windows(2).map(|w| (w[1] - w[0]) * m).collect()
+}
+
+/// C(n, k) in double-double: exact while it fits in i128 (C(n, k) < 2^106 is then exactly
+/// representable), a double-double product beyond.
+fn binomial_dd(n: usize, k: usize) -> TwoFloat {
+    if k > n {
+        return TwoFloat::from(0.0);
+    }
+    let k = k.min(n - k);
+    let mut exact: Option<i128> = Some(1);
+    for i in 0..k {
+        exact = exact.and_then(|v| v.checked_mul((n - i) as i128)).map(|v| v / (i as i128 + 1));
+    }
+    match exact {
+        Some(v) => TwoFloat::from(v),
+        None => (0..k).fold(TwoFloat::from(1.0), |acc, i| acc * (n - i) as f64 / (i + 1) as f64),
     }
 }
 

@@ -74,6 +74,16 @@ impl NormalizedProfile for BetaProfile {
         // d^m/ds^m [s^p (1-s)^q] with m = nu - 1, p = a - 1, q = b - 1 (Leibniz rule).
         let m = nu - 1;
         let (p, q) = (self.a - 1.0, self.b - 1.0);
+        // At an end where the derivative is singular (nu > a at s = 0, nu > b at s = 1, for a
+        // non-integer shape) return the one-sided limit: the sign of the most singular term
+        // times infinity (the Leibniz sum would give inf - inf = NaN for some shapes).
+        if s == 0.0 && p.fract() != 0.0 && (m as f64) > p {
+            return falling_factorial(p, m).signum() * f64::INFINITY;
+        }
+        if s == 1.0 && q.fract() != 0.0 && (m as f64) > q {
+            let sign = if m % 2 == 0 { 1.0 } else { -1.0 };
+            return sign * falling_factorial(q, m).signum() * f64::INFINITY;
+        }
         let r = 1.0 - s;
         let mut total = 0.0;
         for j in 0..=m {

@@ -8,13 +8,19 @@
 
 use crate::beta_profile::{integer_beta_bernstein, BetaProfile};
 use crate::bernstein::Bernstein;
-use crate::error::{require_finite, require_positive, CoreError, Result};
+use crate::error::{require_finite, require_positive, CoreError, ErrorKind, Result};
 use crate::profile::NormalizedProfile;
 use crate::trajectory::{Axis, Trajectory};
 use std::sync::Arc;
 
 /// The largest supported integer order. The accuracy contract is tested up to order 40.
 pub const MAX_ORDER: usize = 100;
+
+/// The largest order that takes non-rest boundary states. Beyond it the evaluation of the
+/// Bernstein form in float64 loses more than the documented accuracy inside the interval
+/// (measured 1e-9 of the derivative's scale at order 25; docs/accuracy.md), so such requests
+/// fail with an IllConditioned error instead of returning inaccurate values.
+pub const MAX_BOUNDARY_STATE_ORDER: usize = 20;
 
 /// Where and when a movement happens: start and end positions (one entry per axis), start
 /// time and duration (s).
@@ -137,6 +143,17 @@ pub fn with_boundary_states(
     if at_rest {
         return rest_to_rest(movement, order);
     }
+    if order > MAX_BOUNDARY_STATE_ORDER {
+        return Err(CoreError::new(
+            ErrorKind::IllConditioned,
+            "order",
+            format!(
+                "order must be at most {MAX_BOUNDARY_STATE_ORDER} for movements that do not \
+                 start and end at rest (float64 cannot meet the accuracy contract beyond, see \
+                 docs/accuracy.md), got {order}"
+            ),
+        ));
+    }
     let duration = movement.duration;
     let mut profiles = Vec::with_capacity(dims);
     let mut axes = Vec::with_capacity(dims);
@@ -227,13 +244,13 @@ mod tests {
 
     #[test]
     fn bernstein_cost_equals_closed_form() {
-        // The Gram-matrix sum cancels for alternating coefficients: accurate to ~1e-11 up
-        // to order 12 (the documented cost contract for general boundary states: 1e-10).
-        for n in 1..=12 {
+        // The Gram-matrix sum cancels for alternating coefficients; in double-double it
+        // stays at rounding level up to order 30 (float64 alone: 1e-11 at order 12).
+        for n in 1..=30 {
             let p = integer_beta_bernstein(n, n);
             let exact = normalized_rest_to_rest_cost(n);
             let integral = p.integral_of_squared_derivative(n);
-            assert!((integral - exact).abs() <= 1e-10 * exact, "n={n}: {integral} vs {exact}");
+            assert!((integral - exact).abs() <= 1e-14 * exact, "n={n}: {integral} vs {exact}");
         }
     }
 

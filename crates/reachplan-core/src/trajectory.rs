@@ -143,7 +143,10 @@ impl Trajectory {
 
     #[inline(always)]
     fn finish(&self, t: f64, nu: usize, value: f64, axis: &Axis) -> f64 {
-        if nu == 0 {
+        if axis.scale == 0.0 && !value.is_nan() {
+            // An axis that does not move (see evaluate_serial).
+            if nu == 0 { axis.offset } else { 0.0 }
+        } else if nu == 0 {
             axis.offset + axis.scale * value
         } else if t < self.start_time || t > self.end_time() {
             0.0
@@ -175,7 +178,13 @@ impl Trajectory {
                         continue;
                     }
                     let offset = if nu == 0 { axis.offset } else { 0.0 };
-                    if dims == 1 {
+                    if axis.scale == 0.0 {
+                        // An axis that does not move: constant, even where the profile's
+                        // derivative is infinite (fractional Beta profiles at the ends).
+                        for (i, v) in values[..n].iter().enumerate() {
+                            ob[i * dims + d] = if v.is_nan() { f64::NAN } else { offset };
+                        }
+                    } else if dims == 1 {
                         for (o, v) in ob.iter_mut().zip(&values[..n]) {
                             *o = offset + axis.scale * v;
                         }

@@ -14,5 +14,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<trajectory::PyTrajectory>()?;
     minimum_effort::register(m)?;
     m.add("MAX_ORDER", reachplan_core::minimum_effort::MAX_ORDER)?;
+    m.add("MAX_BOUNDARY_STATE_ORDER", reachplan_core::minimum_effort::MAX_BOUNDARY_STATE_ORDER)?;
     Ok(())
 }
