@@ -135,9 +135,12 @@ impl Trajectory {
 
     fn normalize(&self, t: &[f64], s: &mut [f64]) {
         let inverse = 1.0 / self.duration;
+        let end_time = self.end_time();
         for (x, o) in t.iter().zip(s.iter_mut()) {
-            // f64::clamp keeps NaN as NaN.
-            *o = ((x - self.start_time) * inverse).clamp(0.0, 1.0);
+            // (t - t0) / T with a multiplication can round end_time to s = 1 - eps, which
+            // would miss the final boundary state; t >= end_time maps to s = 1 exactly.
+            // f64::clamp keeps NaN as NaN (NaN >= end_time is false).
+            *o = if *x >= end_time { 1.0 } else { ((x - self.start_time) * inverse).clamp(0.0, 1.0) };
         }
     }
 
