@@ -185,12 +185,33 @@ class Trajectory:
 
             def slope(time: float) -> float:
                 point = np.array([time])
-                return float(np.sum(np.atleast_1d(self(point, 1)[0] * self(point, 2)[0])))
+                value = float(np.sum(np.atleast_1d(self(point, 1)[0] * self(point, 2)[0])))
+                # The acceleration is infinite next to a singular end (Beta shapes just above
+                # 1): keep the sign, which is all the bracketing needs.
+                return value if math.isfinite(value) or math.isnan(value) \
+                    else math.copysign(np.finfo(float).max, value)
+
+            def inward(i: int) -> float:
+                # The ends themselves can be singular (a Beta shape just above 1 has speed 0
+                # exactly at the end but its supremum right next to it): use points just
+                # inside (s = 2^-64 at the start, one ulp before end_time at the end).
+                time = float(grid[i])
+                if i == 0:
+                    return time + max(float(np.spacing(time)), self.duration * 2.0**-64)
+                if i == grid.size - 1:
+                    return float(np.nextafter(time, -np.inf))
+                return time
+
+            for i in (0, grid.size - 1):
+                inside = inward(i)
+                inside_speed = float(self.speed(np.array([inside]))[0])
+                if inside_speed > best_speed:
+                    best_time, best_speed = inside, inside_speed
 
             for lo, hi in ((k - 1, k), (k, k + 1)):
                 if lo < 0 or hi >= grid.size:
                     continue
-                a, b = float(grid[lo]), float(grid[hi])
+                a, b = inward(lo), inward(hi)
                 if slope(a) > 0.0 > slope(b):
                     root = brentq(slope, a, b, xtol=1e-15, rtol=4 * np.finfo(float).eps)
                     root_speed = float(self.speed(np.array([root]))[0])
