@@ -162,6 +162,11 @@ def test_nan_time_gives_nan(name):
         values = reach(t, nu)
         assert np.isnan(values[0]) and np.isnan(values[2]) and np.isfinite(values[1])
         assert math.isnan(reach(float("nan"), nu))
+    # The top derivative is a constant polynomial: still NaN at a NaN time.
+    for order in (1, 3):
+        constant = rp.minimum_effort(0.0, 1.0, 1.0, order=order)
+        assert math.isnan(constant(float("nan"), 2 * order - 1))
+        assert np.isnan(constant(np.array([np.nan, 0.5]), 2 * order - 1)[0])
     planar = rp.minimum_effort([0.0, 1.0, 2.0], [1.0, 1.0, 0.0], 1.0)
     for nu in (0, 1, 3):
         assert np.all(np.isnan(planar(np.nan, nu))) and np.all(np.isnan(planar([np.nan], nu)))

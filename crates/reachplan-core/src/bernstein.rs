@@ -207,6 +207,10 @@ fn binomial_dd(n: usize, k: usize) -> TwoFloat {
 /// `sum_j c_j s^j (1 - s)^(M - j)` for scaled coefficients c (M = c.len() - 1).
 #[inline(always)]
 pub fn scaled_horner(c: &[f64], s: f64) -> f64 {
+    if c.len() == 1 {
+        // A constant: still NaN for a NaN s.
+        return c[0] + 0.0 * s;
+    }
     let r = 1.0 - s;
     let mut acc = c[0];
     let mut power = 1.0;
@@ -253,6 +257,13 @@ unsafe fn scaled_horner_slice_avx2(c: &[f64], s: &[f64], out: &mut [f64]) {
 /// the processor has them.
 pub fn scaled_horner_slice(c: &[f64], s: &[f64], out: &mut [f64]) {
     debug_assert_eq!(s.len(), out.len());
+    if c.len() == 1 {
+        // A constant (the top derivative): still NaN for a NaN s.
+        for (x, o) in s.iter().zip(out.iter_mut()) {
+            *o = c[0] + 0.0 * x;
+        }
+        return;
+    }
     #[cfg(target_arch = "x86_64")]
     {
         if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
