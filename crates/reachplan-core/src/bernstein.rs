@@ -50,7 +50,51 @@ pub struct Bernstein {
 impl Bernstein {
     /// A polynomial from its Bernstein coefficients b_0..b_N (at least one).
     pub fn new(coefficients: Vec<f64>) -> Self {
-        Bernstein::from_exact(coefficients.into_iter().map(TwoFloat::from).collect())
+        assert!(!coefficients.is_empty(), "a Bernstein polynomial needs a coefficient");
+        match Bernstein::integer_table(&coefficients) {
+            Some(scaled) => {
+                let exact = coefficients.iter().map(|b| TwoFloat::from(*b)).collect();
+                Bernstein { coefficients, exact, scaled }
+            }
+            None => Bernstein::from_exact(coefficients.into_iter().map(TwoFloat::from).collect()),
+        }
+    }
+
+    /// The derivative table in plain float64 when that is exact: integer coefficients whose
+    /// differences, factors and binomial products all stay integers below 2^53 (e.g. the
+    /// rest-to-rest profiles of moderate order). `None` otherwise.
+    fn integer_table(coefficients: &[f64]) -> Option<Vec<Vec<f64>>> {
+        const LIMIT: f64 = 9007199254740992.0; // 2^53
+        let exact = |v: f64| v.fract() == 0.0 && v.abs() < LIMIT;
+        if !coefficients.iter().all(|v| exact(*v)) {
+            return None;
+        }
+        let degree = coefficients.len() - 1;
+        let mut scaled = Vec::with_capacity(degree + 1);
+        let mut current = coefficients.to_vec();
+        for nu in 0..=degree {
+            let m = degree - nu;
+            let mut row = Vec::with_capacity(m + 1);
+            let mut binomial = 1.0f64;
+            for (j, b) in current.iter().enumerate() {
+                if j > 0 {
+                    binomial = binomial * (m - j + 1) as f64 / j as f64;
+                }
+                let value = b * binomial;
+                if !(exact(binomial * (m - j) as f64) && exact(value)) {
+                    return None;
+                }
+                row.push(value);
+            }
+            scaled.push(row);
+            if m > 0 {
+                current = current.windows(2).map(|w| m as f64 * (w[1] - w[0])).collect();
+                if !current.iter().all(|v| exact(*v)) {
+                    return None;
+                }
+            }
+        }
+        Some(scaled)
     }
 
     /// A polynomial from double-double coefficients. The derivative table is differenced in
@@ -64,9 +108,8 @@ impl Bernstein {
         let mut current = exact.clone();
         for nu in 0..=degree {
             let m = degree - nu;
-            scaled.push(
-                current.iter().enumerate().map(|(j, b)| f64::from(*b * binomial_dd(m, j))).collect(),
-            );
+            let binomials = binomial_row_dd(m);
+            scaled.push(current.iter().zip(&binomials).map(|(b, c)| f64::from(*b * *c)).collect());
             if m > 0 {
                 current = difference(&current);
             }
@@ -157,7 +200,8 @@ impl Bernstein {
         let m = d.len() - 1;
         // sum_k (sum_{i+j=k} C(m,i) d_i C(m,j) d_j) / C(2m, k), then / (2m + 1).
         let weighted: Vec<TwoFloat> =
-            d.iter().enumerate().map(|(i, v)| *v * binomial_dd(m, i)).collect();
+            d.iter().zip(binomial_row_dd(m)).map(|(v, c)| *v * c).collect();
+        let wide = binomial_row_dd(2 * m);
         let mut total = TwoFloat::from(0.0);
         for k in 0..=2 * m {
             let lo = k.saturating_sub(m);
@@ -166,7 +210,7 @@ impl Bernstein {
             for i in lo..=hi {
                 inner += weighted[i] * weighted[k - i];
             }
-            total += divide(inner, binomial_dd(2 * m, k));
+            total += divide(inner, wide[k]);
         }
         f64::from(total / (2 * m + 1) as f64)
     }
@@ -185,6 +229,24 @@ fn divide(a: TwoFloat, b: TwoFloat) -> TwoFloat {
 fn difference(b: &[TwoFloat]) -> Vec<TwoFloat> {
     let m = (b.len() - 1) as f64;
     b.windows(2).map(|w| (w[1] - w[0]) * m).collect()
+}
+
+/// The row C(m, 0..=m) in double-double: exact integer recurrence while it fits in i128,
+/// a double-double recurrence beyond (relative error ~1e-32 per step).
+fn binomial_row_dd(m: usize) -> Vec<TwoFloat> {
+    let mut row = Vec::with_capacity(m + 1);
+    let mut exact: Option<i128> = Some(1);
+    let mut value = TwoFloat::from(1.0);
+    row.push(value);
+    for j in 0..m {
+        exact = exact.and_then(|v| v.checked_mul((m - j) as i128)).map(|v| v / (j as i128 + 1));
+        value = match exact {
+            Some(v) => TwoFloat::from(v),
+            None => value * (m - j) as f64 / (j + 1) as f64,
+        };
+        row.push(value);
+    }
+    row
 }
 
 /// C(n, k) in double-double: exact while it fits in i128 (C(n, k) < 2^106 is then exactly
