@@ -122,6 +122,17 @@ def test_fractional_order_is_the_beta_profile(order):
         assert np.max(np.abs(reach(inside, nu) - expected)) <= BETA_DERIVATIVE * scale
 
 
+@pytest.mark.parametrize("a, b", [(3.5, 3.5), (7.15, 8.38), (8.84, 3.48), (2.2, 5.1)])
+def test_beta_higher_derivatives_inside(a, b):
+    """Derivatives 3..5 of Beta profiles on s in [0.01, 0.99] (measured <= 1e-13 of M_nu)."""
+    s = np.linspace(0.01, 0.99, 15)
+    reach = rp.beta_profile(0.0, 1.0, 1.0, a=a, b=b)
+    for nu in (3, 4, 5):
+        expected = _reference_array(lambda x: beta_derivative(a, b, x, nu), s)
+        assert np.max(np.abs(reach(s, nu) - expected)) <= BETA_DERIVATIVE * np.max(
+            np.abs(expected)), nu
+
+
 shape = st.floats(1.0, 10.0, allow_nan=False)
 
 
