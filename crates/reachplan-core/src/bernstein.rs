@@ -134,7 +134,7 @@ impl Bernstein {
         for i in 0..=degree {
             inverse_falling.push(current);
             if i < degree {
-                current = current / (degree - i) as f64;
+                current /= (degree - i) as f64;
             }
         }
         for j in 0..initial.len() {
