@@ -135,15 +135,21 @@ impl Trajectory {
 
     fn normalize(&self, t: &[f64], s: &mut [f64]) {
         let inverse = 1.0 / self.duration;
+        let end_time = self.end_time();
         for (x, o) in t.iter().zip(s.iter_mut()) {
-            // f64::clamp keeps NaN as NaN.
-            *o = ((x - self.start_time) * inverse).clamp(0.0, 1.0);
+            // (t - t0) / T with a multiplication can round end_time to s = 1 - eps, which
+            // would miss the final boundary state; t >= end_time maps to s = 1 exactly.
+            // f64::clamp keeps NaN as NaN (NaN >= end_time is false).
+            *o = if *x >= end_time { 1.0 } else { ((x - self.start_time) * inverse).clamp(0.0, 1.0) };
         }
     }
 
     #[inline(always)]
     fn finish(&self, t: f64, nu: usize, value: f64, axis: &Axis) -> f64 {
-        if nu == 0 {
+        if axis.scale == 0.0 && !value.is_nan() {
+            // An axis that does not move (see evaluate_serial).
+            if nu == 0 { axis.offset } else { 0.0 }
+        } else if nu == 0 {
             axis.offset + axis.scale * value
         } else if t < self.start_time || t > self.end_time() {
             0.0
@@ -175,7 +181,13 @@ impl Trajectory {
                         continue;
                     }
                     let offset = if nu == 0 { axis.offset } else { 0.0 };
-                    if dims == 1 {
+                    if axis.scale == 0.0 {
+                        // An axis that does not move: constant, even where the profile's
+                        // derivative is infinite (fractional Beta profiles at the ends).
+                        for (i, v) in values[..n].iter().enumerate() {
+                            ob[i * dims + d] = if v.is_nan() { f64::NAN } else { offset };
+                        }
+                    } else if dims == 1 {
                         for (o, v) in ob.iter_mut().zip(&values[..n]) {
                             *o = offset + axis.scale * v;
                         }
