@@ -12,6 +12,7 @@ pub mod bernstein;
 pub mod beta_profile;
 pub mod error;
 pub mod minimum_effort;
+pub mod minimum_time;
 pub mod profile;
 pub mod trajectory;
 

@@ -5,6 +5,7 @@
 
 mod errors;
 mod minimum_effort;
+mod minimum_time;
 mod trajectory;
 
 use pyo3::prelude::*;
@@ -13,6 +14,7 @@ use pyo3::prelude::*;
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<trajectory::PyTrajectory>()?;
     minimum_effort::register(m)?;
+    minimum_time::register(m)?;
     m.add("MAX_ORDER", reachplan_core::minimum_effort::MAX_ORDER)?;
     Ok(())
 }
