@@ -594,7 +594,16 @@ pub fn plan(start: &[f64], end: &[f64], start_time: f64, order: usize, limit: Li
     }
     let control_magnitude: Vec<f64> = match limit {
         Limit::Duration(_) => max_control.clone(),
-        Limit::MaxControl(_) => distances.iter().map(|l| smallest_bound(n, *l, duration)).collect(),
+        // The limiting axis meets its bound exactly; the others stay below theirs.
+        Limit::MaxControl(_) => (0..dims)
+            .map(|d| {
+                if minimum_duration(n, distances[d], max_control[d]) == duration {
+                    max_control[d]
+                } else {
+                    smallest_bound(n, distances[d], duration).min(max_control[d])
+                }
+            })
+            .collect(),
     };
     let profile = PiecewiseControl::minimum_time(n)?;
     let axes = start.iter().zip(end).map(|(a, b)| Axis { profile: 0, offset: *a, scale: b - a }).collect();
@@ -602,17 +611,25 @@ pub fn plan(start: &[f64], end: &[f64], start_time: f64, order: usize, limit: Li
     Ok(MinimumTime { trajectory, switch_fractions: switch_fractions(n)?, max_control, control_magnitude })
 }
 
-/// A trajectory whose axis d follows the piecewise-constant normalised control `controls[d]`
-/// on `breakpoints` (normalised, 0..1) from `start[d]` to `end[d]`; axes with start == end
-/// stay at rest. `cost` is 1/2 sum_d int (x_d^(m))^2 dt, computed exactly, with m = cost_order.
+/// The control of one axis of [`piecewise_control_trajectory`].
+#[derive(Clone, Debug)]
+pub enum AxisControl {
+    /// Normalised piecewise-constant control `controls` on normalised `breakpoints` (0..1).
+    Piecewise { breakpoints: Vec<f64>, controls: Vec<f64> },
+    /// The normalised minimum-time profile of the trajectory's order (the bang-bang control
+    /// with the exact switchings; used when the duration equals the minimum time).
+    MinimumTime,
+}
+
+/// A trajectory whose axis d follows `controls[d]` from `start[d]` to `end[d]`. `cost` is
+/// 1/2 sum_d int (x_d^(m))^2 dt, computed exactly, with m = cost_order.
 pub fn piecewise_control_trajectory(
     start: &[f64],
     end: &[f64],
     start_time: f64,
     duration: f64,
     order: usize,
-    breakpoints: &[f64],
-    controls: &[Vec<f64>],
+    controls: &[AxisControl],
     cost_order: usize,
 ) -> Result<Trajectory> {
     require_finite("start_time", start_time)?;
@@ -630,8 +647,13 @@ pub fn piecewise_control_trajectory(
     let mut profiles: Vec<Arc<dyn NormalizedProfile>> = Vec::with_capacity(start.len());
     let mut axes = Vec::with_capacity(start.len());
     let mut cost = 0.0;
-    for (d, u) in controls.iter().enumerate() {
-        let profile = PiecewiseControl::from_controls(order, breakpoints, u)?;
+    for (d, control) in controls.iter().enumerate() {
+        let profile = match control {
+            AxisControl::Piecewise { breakpoints, controls } => {
+                PiecewiseControl::from_controls(order, breakpoints, controls)?
+            }
+            AxisControl::MinimumTime => PiecewiseControl::minimum_time(order)?,
+        };
         let length = end[d] - start[d];
         cost += 0.5 * length * length * profile.integral_of_squared_derivative(cost_order);
         profiles.push(Arc::new(profile));

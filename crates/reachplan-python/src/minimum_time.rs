@@ -3,7 +3,7 @@
 use crate::errors::guarded;
 use crate::trajectory::PyTrajectory;
 use pyo3::prelude::*;
-use reachplan_core::minimum_time::{self, Limit};
+use reachplan_core::minimum_time::{self, AxisControl, Limit};
 
 /// Plan a minimum-time movement: (trajectory, switch fractions tau_0..tau_n, bound per axis,
 /// |x^(n)| per axis). Exactly one of `max_control` and `duration` is given.
@@ -59,8 +59,9 @@ fn minimum_time_normalized_control(order: usize) -> f64 {
     minimum_time::normalized_control(order)
 }
 
-/// A trajectory of piecewise-constant normalised controls (one sequence per axis) on
-/// normalised breakpoints; cost 1/2 sum_d int (x_d^(cost_order))^2 dt.
+/// A trajectory of piecewise-constant normalised controls: per axis, normalised breakpoints
+/// and one control per interval; an empty control list means the exact normalised
+/// minimum-time profile. Cost 1/2 sum_d int (x_d^(cost_order))^2 dt.
 #[pyfunction]
 #[allow(clippy::too_many_arguments)]
 fn piecewise_control_trajectory(
@@ -70,14 +71,23 @@ fn piecewise_control_trajectory(
     start_time: f64,
     duration: f64,
     order: usize,
-    breakpoints: Vec<f64>,
+    breakpoints: Vec<Vec<f64>>,
     controls: Vec<Vec<f64>>,
     cost_order: usize,
 ) -> PyResult<PyTrajectory> {
+    let axes: Vec<AxisControl> = breakpoints
+        .into_iter()
+        .zip(controls)
+        .map(|(breakpoints, controls)| {
+            if controls.is_empty() {
+                AxisControl::MinimumTime
+            } else {
+                AxisControl::Piecewise { breakpoints, controls }
+            }
+        })
+        .collect();
     guarded(py, || {
-        minimum_time::piecewise_control_trajectory(
-            &start, &end, start_time, duration, order, &breakpoints, &controls, cost_order,
-        )
+        minimum_time::piecewise_control_trajectory(&start, &end, start_time, duration, order, &axes, cost_order)
     })
     .map(PyTrajectory::wrap)
 }
