@@ -21,6 +21,8 @@ from .exceptions import (
     ReachplanError,
 )
 from .minimum_effort import MAX_ORDER, beta_profile, minimum_effort, minimum_jerk
+from .minimum_time import MinimumTimeTrajectory, minimum_time
+from .bounded_effort import bounded_effort
 from .trajectory import Trajectory
 
 __version__ = "0.1.0"
@@ -31,6 +33,9 @@ __all__ = [
     "minimum_jerk",
     "beta_profile",
     "MAX_ORDER",
+    "minimum_time",
+    "MinimumTimeTrajectory",
+    "bounded_effort",
     "exceptions",
     "ReachplanError",
     "InvalidArgumentError",

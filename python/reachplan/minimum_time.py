@@ -22,6 +22,7 @@ the movement for n = 1..30 (:data:`MAX_ORDER`); larger orders raise
 from __future__ import annotations
 
 import math
+from types import MappingProxyType
 
 import numpy as np
 
@@ -74,87 +75,127 @@ def switch_fractions(order: int) -> np.ndarray:
     """The normalised switching times ``tau_i = sin^2(pi i / (2 order))``, i = 0..order
     (eq. 38), each correctly rounded (computed in double-double); read-only, shape (order+1,).
     """
-    values = np.array(_core.minimum_time_switch_fractions(_order(order)))
+    values = np.array(_fractions(_order(order)))
     values.setflags(write=False)
     return values
+
+
+_FRACTIONS: dict = {}
+
+
+def _fractions(order: int) -> tuple:
+    """Cached switching fractions of an order."""
+    values = _FRACTIONS.get(order)
+    if values is None:
+        values = _FRACTIONS[order] = tuple(_core.minimum_time_switch_fractions(order))
+    return values
+
+
+_PARAMETER_NAMES = ("start", "end", "order", "max_control", "duration", "start_time")
 
 
 class MinimumTimeTrajectory(Trajectory):
     """A :class:`~reachplan.Trajectory` of the minimum-time model, with its bang-bang data.
 
     Extra read-only attributes: :attr:`order`, :attr:`switch_times` (absolute, s, all n+1
-    instants t_0..t_n), :attr:`control_signs` (sign of ``x^(n)`` on each interval),
-    :attr:`max_control` (the bound per axis: given, or the smallest achieving the given
-    duration) and :attr:`control_magnitude` (``|x^(n)|`` on every interval; equals
+    instants t_0..t_n), :attr:`switch_fractions`, :attr:`control_signs` (sign of ``x^(n)`` on
+    each interval), :attr:`max_control` (the bound per axis: given, or the smallest achieving
+    the given duration) and :attr:`control_magnitude` (``|x^(n)|`` on every interval; equals
     :attr:`max_control` on the limiting axis, is smaller on the others).
+
+    Build it with :func:`minimum_time`.
     """
 
-    __slots__ = ("_order", "_fractions", "_bounds", "_magnitudes", "_signs")
+    __slots__ = ("_info",)
 
-    def __init__(self, core, *, scalar, model, parameters, criterion, order, fractions,
-                 bounds, magnitudes, signs):
-        super().__init__(core, scalar=scalar, model=model, parameters=parameters,
-                         criterion=criterion)
-        set_ = object.__setattr__
-        set_(self, "_order", order)
-        set_(self, "_fractions", fractions)
-        set_(self, "_bounds", bounds)
-        set_(self, "_magnitudes", magnitudes)
-        set_(self, "_signs", signs)
+    def __init__(self, *args, **kwargs):
+        raise TypeError("MinimumTimeTrajectory objects are made by reachplan.minimum_time")
+
+    @property
+    def parameters(self):
+        """The model's parameters (the keyword arguments of :func:`minimum_time`), read-only."""
+        return MappingProxyType(dict(zip(_PARAMETER_NAMES, self._parameters)))
 
     def _per_axis(self, values):
         if self._scalar:
             return float(values[0])
-        array = np.array(values if len(values) == self.dims else values * self.dims)
+        array = np.array(values if len(values) == self.dims else list(values) * self.dims,
+                         dtype=float)
         array.setflags(write=False)
         return array
 
     @property
     def order(self) -> int:
         """Order n of the integrator (number of bang-bang intervals)."""
-        return self._order
+        return self._info[0]
+
+    @property
+    def switch_fractions(self) -> np.ndarray:
+        """Normalised switching times ``tau_i = sin^2(pi i / 2n)``, read-only, shape (n+1,)."""
+        values = np.array(_fractions(self._info[0]))
+        values.setflags(write=False)
+        return values
 
     @property
     def switch_times(self) -> np.ndarray:
         """The n+1 switching instants ``t_0 = start_time, ..., t_n = end_time`` (eq. 43), s;
         read-only array of shape (n+1,)."""
-        times = self.start_time + self.duration * np.array(self._fractions)
+        times = self.start_time + self.duration * np.array(_fractions(self._info[0]))
         times[0], times[-1] = self.start_time, self.end_time
         times.setflags(write=False)
         return times
 
     @property
-    def switch_fractions(self) -> np.ndarray:
-        """Normalised switching times ``tau_i = sin^2(pi i / 2n)``, shape (n+1,)."""
-        values = np.array(self._fractions)
-        values.setflags(write=False)
-        return values
-
-    @property
     def control_signs(self) -> np.ndarray:
         """Sign of ``x^(n)`` on each of the n intervals, read-only: shape (n,) for a 1-D
         movement, (n, dims) otherwise (0 on an axis that does not move)."""
-        pattern = np.where(np.arange(self._order) % 2 == 0, 1.0, -1.0)
-        if self._scalar:
-            signs = pattern * self._signs[0]
-        else:
-            signs = np.outer(pattern, self._signs)
-        signs.setflags(write=False)
-        return signs
+        order, _, _, signs = self._info
+        pattern = np.where(np.arange(order) % 2 == 0, 1.0, -1.0)
+        result = pattern * signs[0] if self._scalar else np.outer(pattern, signs)
+        result.setflags(write=False)
+        return result
 
     @property
     def max_control(self):
         """The bound on ``|x^(n)|`` per axis, m/s**n (float for a 1-D movement)."""
-        return self._per_axis(self._bounds)
+        return self._per_axis(self._info[1])
 
     @property
     def control_magnitude(self):
         """``|x^(n)|`` on every interval per axis, m/s**n (float for a 1-D movement)."""
-        return self._per_axis(self._magnitudes)
+        return self._per_axis(self._info[2])
 
     def __repr__(self) -> str:
-        return (f"<MinimumTimeTrajectory order={self._order} duration={self.duration:.6g} s "
-                f"{self._model}({', '.join(f'{k}={v!r}' for k, v in self._parameters.items())})>")
+        return (f"<MinimumTimeTrajectory order={self._info[0]} duration={self.duration:.6g} s "
+                f"{self._model}({', '.join(f'{k}={v!r}' for k, v in self.parameters.items())})>")
+
+
+# Planning one movement is a hot path: the object is assembled through the slot descriptors
+# (Trajectory forbids attribute assignment), with the parameters kept as a tuple.
+_new = object.__new__
+_set_core = Trajectory._core.__set__
+_set_scalar = Trajectory._scalar.__set__
+_set_model = Trajectory._model.__set__
+_set_parameters = Trajectory._parameters.__set__
+_set_criterion = Trajectory._criterion.__set__
+_set_cache = Trajectory._cache.__set__
+_set_info = MinimumTimeTrajectory._info.__set__
+
+
+def _trajectory(core, scalar, parameters, info) -> MinimumTimeTrajectory:
+    trajectory = _new(MinimumTimeTrajectory)
+    _set_core(trajectory, core)
+    _set_scalar(trajectory, scalar)
+    _set_model(trajectory, "minimum_time")
+    _set_parameters(trajectory, parameters)
+    _set_criterion(trajectory, _CRITERION)
+    _set_cache(trajectory, {})
+    _set_info(trajectory, info)
+    return trajectory
+
+
+_NUMBER = (float, int)
+_scalar_plan = _core.minimum_time_scalar
 
 
 def minimum_time(start, end, *, order=3, max_control=None, duration=None, start_time=0.0):
@@ -187,14 +228,22 @@ def minimum_time(start, end, *, order=3, max_control=None, duration=None, start_
     Raises
     ------
     InvalidArgumentError
-        Bad bound or duration, both or neither given, order < 1, start == end (a zero-length
-        movement takes no time: there is no trajectory to return).
+        Bad bound or duration, both or neither given, order < 1 or not an integer,
+        start == end (a zero-length movement takes no time: there is no trajectory).
     IllConditionedError
         ``order`` above :data:`MAX_ORDER`.
     """
+    if (type(start) in _NUMBER and type(end) in _NUMBER and type(max_control) in _NUMBER
+            and duration is None and type(order) is int and order >= 1
+            and type(start_time) in _NUMBER):
+        # Fast path: a 1-D movement with a bound (the core checks every value).
+        bound = (float(max_control),)
+        return _trajectory(_scalar_plan(start, end, start_time, order, max_control), True,
+                           (start, end, order, max_control, duration, start_time),
+                           (order, bound, bound, (1.0 if end > start else -1.0,)))
+    parameters = (start, end, order, max_control, duration, start_time)
     start_values, end_values, scalar = _validation.start_and_end(start, end)
-    if type(start_time) is not float:
-        start_time = _validation.finite("start_time", start_time)
+    start_time = _validation.finite("start_time", start_time)
     n = _order(order)
     if (max_control is None) == (duration is None):
         given = "both" if max_control is not None else "neither"
@@ -203,20 +252,15 @@ def minimum_time(start, end, *, order=3, max_control=None, duration=None, start_
             f"max_control={max_control!r}, duration={duration!r}", "max_control")
     if max_control is not None:
         bounds = _bounds(max_control, len(start_values))
-        core, fractions, used, magnitudes = _core.minimum_time_plan(
+        core, _, used, magnitudes = _core.minimum_time_plan(
             start_values, end_values, start_time, n, bounds, None)
     else:
-        if type(duration) is not float:
-            duration = _validation.real("duration", duration)
+        duration = _validation.real("duration", duration)
         if not (math.isfinite(duration) and duration > 0.0):
             raise InvalidArgumentError(f"duration must be positive and finite, got {duration!r}",
                                        "duration")
-        core, fractions, used, magnitudes = _core.minimum_time_plan(
+        core, _, used, magnitudes = _core.minimum_time_plan(
             start_values, end_values, start_time, n, None, duration)
-    signs = [float(np.sign(b - a)) for a, b in zip(start_values, end_values)]
-    parameters = {"start": start, "end": end, "order": order, "max_control": max_control,
-                  "duration": duration, "start_time": start_time}
-    return MinimumTimeTrajectory(core, scalar=scalar, model="minimum_time",
-                                 parameters=parameters, criterion=_CRITERION, order=n,
-                                 fractions=fractions, bounds=used, magnitudes=magnitudes,
-                                 signs=signs)
+    signs = tuple(1.0 if b > a else (-1.0 if b < a else 0.0)
+                  for a, b in zip(start_values, end_values))
+    return _trajectory(core, scalar, parameters, (n, tuple(used), tuple(magnitudes), signs))

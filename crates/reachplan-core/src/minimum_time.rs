@@ -34,7 +34,7 @@
 use crate::error::{require_finite, require_positive, CoreError, ErrorKind, Result};
 use crate::profile::NormalizedProfile;
 use crate::trajectory::{Axis, Trajectory};
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 /// The largest order of the minimum-time model within the accuracy contract (every
 /// derivative to 1e-13 of its largest magnitude; measured ~1e-15 up to this order).
@@ -494,6 +494,48 @@ impl NormalizedProfile for PiecewiseControl {
     }
 }
 
+/// The normalised minimum-time profile of each order, computed once.
+static PROFILES: [OnceLock<Arc<PiecewiseControl>>; MAX_ORDER + 1] = [const { OnceLock::new() }; MAX_ORDER + 1];
+
+/// The shared normalised minimum-time profile of order n (computed on first use).
+pub fn minimum_time_profile(order: usize) -> Result<Arc<PiecewiseControl>> {
+    let n = require_minimum_time_order(order)?;
+    if let Some(p) = PROFILES[n].get() {
+        return Ok(p.clone());
+    }
+    let profile = Arc::new(PiecewiseControl::minimum_time(n)?);
+    Ok(PROFILES[n].get_or_init(|| profile).clone())
+}
+
+/// The 1-D rest-to-rest minimum-time movement with the bound `max_control` (the fast path
+/// of [`plan`], same checks).
+pub fn plan_scalar(start: f64, end: f64, start_time: f64, order: usize, max_control: f64) -> Result<Trajectory> {
+    require_finite("start", start)?;
+    require_finite("end", end)?;
+    require_finite("start_time", start_time)?;
+    require_positive("max_control", max_control)?;
+    let n = require_minimum_time_order(order)?;
+    let distance = (end - start).abs();
+    if distance == 0.0 {
+        return Err(CoreError::invalid(
+            "end",
+            "different from start (a zero-length movement has no minimum-time trajectory: it takes no time)",
+            format!("{end} == start"),
+        ));
+    }
+    let duration = minimum_duration(n, distance, max_control);
+    if !(duration.is_finite() && duration > 0.0) {
+        return Err(CoreError::invalid(
+            "max_control",
+            "such that the minimal duration is a positive finite float",
+            format!("{max_control} (duration {duration})"),
+        ));
+    }
+    let profile: Arc<dyn NormalizedProfile> = minimum_time_profile(n)?;
+    let axes = vec![Axis { profile: 0, offset: start, scale: end - start }];
+    Trajectory::new(start_time, duration, vec![profile], axes, duration)
+}
+
 // ------------------------------------------------------------------------------ planning
 /// What limits the movement: a bound on |x^(n)| per axis (one value for every axis, or one
 /// per axis), or the duration (then the smallest bound achieving it is computed).
@@ -605,9 +647,9 @@ pub fn plan(start: &[f64], end: &[f64], start_time: f64, order: usize, limit: Li
             })
             .collect(),
     };
-    let profile = PiecewiseControl::minimum_time(n)?;
+    let profile: Arc<dyn NormalizedProfile> = minimum_time_profile(n)?;
     let axes = start.iter().zip(end).map(|(a, b)| Axis { profile: 0, offset: *a, scale: b - a }).collect();
-    let trajectory = Trajectory::new(start_time, duration, vec![Arc::new(profile)], axes, duration)?;
+    let trajectory = Trajectory::new(start_time, duration, vec![profile], axes, duration)?;
     Ok(MinimumTime { trajectory, switch_fractions: switch_fractions(n)?, max_control, control_magnitude })
 }
 
@@ -652,7 +694,7 @@ pub fn piecewise_control_trajectory(
             AxisControl::Piecewise { breakpoints, controls } => {
                 PiecewiseControl::from_controls(order, breakpoints, controls)?
             }
-            AxisControl::MinimumTime => PiecewiseControl::minimum_time(order)?,
+            AxisControl::MinimumTime => PiecewiseControl::clone(minimum_time_profile(order)?.as_ref()),
         };
         let length = end[d] - start[d];
         cost += 0.5 * length * length * profile.integral_of_squared_derivative(cost_order);

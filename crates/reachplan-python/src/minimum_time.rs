@@ -41,6 +41,19 @@ fn minimum_time_plan(
     ))
 }
 
+/// The 1-D minimum-time movement with a bound (the fast path): only the trajectory.
+#[pyfunction]
+fn minimum_time_scalar(
+    py: Python<'_>,
+    start: f64,
+    end: f64,
+    start_time: f64,
+    order: usize,
+    max_control: f64,
+) -> PyResult<PyTrajectory> {
+    guarded(py, || minimum_time::plan_scalar(start, end, start_time, order, max_control)).map(PyTrajectory::wrap)
+}
+
 /// The normalised switching fractions tau_0..tau_n (eq. 38).
 #[pyfunction]
 fn minimum_time_switch_fractions(py: Python<'_>, order: usize) -> PyResult<Vec<f64>> {
@@ -94,6 +107,7 @@ fn piecewise_control_trajectory(
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(minimum_time_plan, m)?)?;
+    m.add_function(wrap_pyfunction!(minimum_time_scalar, m)?)?;
     m.add_function(wrap_pyfunction!(minimum_time_switch_fractions, m)?)?;
     m.add_function(wrap_pyfunction!(minimum_time_duration, m)?)?;
     m.add_function(wrap_pyfunction!(minimum_time_normalized_control, m)?)?;
