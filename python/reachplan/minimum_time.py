@@ -66,8 +66,9 @@ def _bounds(value, dims: int) -> list[float]:
             f"{len(values)} values", "max_control")
     for v in values:
         if not v > 0.0:
+            shown = v if scalar else values
             raise InvalidArgumentError(
-                f"max_control must be positive and finite, got {value!r}", "max_control")
+                f"max_control must be positive and finite, got {shown!r}", "max_control")
     return values
 
 
