@@ -136,6 +136,7 @@ def _solve_axis(order: int, cost_order: int, bound: float, breakpoints: np.ndarr
     b = np.concatenate([b_eq, bound * h, bound * h])
     settings = clarabel.DefaultSettings()
     settings.verbose = False
+    settings.tol_gap_abs = settings.tol_gap_rel = settings.tol_feas = 1e-10
     solver = clarabel.DefaultSolver(P, np.zeros(nv), A, b,
                                     [clarabel.ZeroConeT(n_eq), clarabel.NonnegativeConeT(2 * K)],
                                     settings)
@@ -153,7 +154,7 @@ def _solve_axis(order: int, cost_order: int, bound: float, breakpoints: np.ndarr
     active = np.abs(u) >= bound * (1.0 - 1e-6)
     sign = np.where(u >= 0.0, 1.0, -1.0)
     full_P = (P + P.T - sparse.diags(P.diagonal())).tocsc()
-    for _ in range(20):
+    for _ in range(8):
         idx = np.flatnonzero(active)
         constraints = sparse.vstack([A_eq, sparse.diags(sign[idx]) @ D[idx]]).tocsc()
         kkt = sparse.bmat([[full_P, constraints.T], [constraints, None]], format="csc")
@@ -169,14 +170,21 @@ def _solve_axis(order: int, cost_order: int, bound: float, breakpoints: np.ndarr
         scale = 1.0 + np.max(np.abs(multipliers), initial=0.0)
         wrong = multipliers < -1e-9 * scale
         if not over.any() and not wrong.any():
+            u_new[active] = sign[active] * bound  # exactly at the bound
             return _meet_end_state(n, u_new, ~active, breakpoints)
         sign = np.where(over, np.where(u_new >= 0.0, 1.0, -1.0), sign)
         active = active | over
         active[idx[wrong]] = False
-    raise IllConditionedError(
-        f"duration is too close to the minimum time for a grid of {K} intervals (no "
-        f"consistent active set; Clarabel: {status}); use more intervals or duration = T_min",
-        "duration")
+    # No consistent active set (e.g. chattering near the junctions of higher-order singular
+    # arcs, Fuller's phenomenon): keep the interior-point solution, accurate to its
+    # tolerance, with the end state made exact.
+    if "Solved" not in status:
+        raise IllConditionedError(
+            f"duration is too close to the minimum time for a grid of {K} intervals (Clarabel: "
+            f"{status}); use more intervals or duration = T_min", "duration")
+    active = np.abs(u) >= bound * (1.0 - 1e-6)
+    u = np.where(active, np.where(u >= 0.0, bound, -bound), u)
+    return _meet_end_state(n, u, ~active, breakpoints)
 
 
 def _meet_end_state(n: int, u: np.ndarray, free: np.ndarray, breakpoints: np.ndarray):
@@ -184,11 +192,14 @@ def _meet_end_state(n: int, u: np.ndarray, free: np.ndarray, breakpoints: np.nda
     exact to rounding (the KKT solve leaves ~1e-14)."""
     if free.sum() < n:
         return u
-    remaining = 1.0 - breakpoints
-    powers = np.arange(n, 0, -1)[:, None]
-    fact = np.array([float(math.factorial(int(k))) for k in range(n + 1)])
-    # x^(j)(1) = sum_k u_k [(1 - s_k)^(n-j) - (1 - s_(k+1))^(n-j)] / (n-j)!, j = 0..n-1.
-    moments = (remaining[None, :-1] ** powers - remaining[None, 1:] ** powers) / fact[powers]
+    a, b = 1.0 - breakpoints[:-1], 1.0 - breakpoints[1:]
+    h = np.diff(breakpoints)
+    # x^(j)(1) = sum_k u_k (a_k^p - b_k^p) / p!, p = n - j, with a_k^p - b_k^p written as
+    # h_k sum_i a_k^i b_k^(p-1-i) (no cancellation).
+    moments = np.empty((n, h.size))
+    for j in range(n):
+        p = n - j
+        moments[j] = h * sum(a ** i * b ** (p - 1 - i) for i in range(p)) / math.factorial(p)
     target = np.zeros(n)
     target[0] = 1.0
     u = u.copy()

@@ -1,0 +1,167 @@
+"""Bounded-control minimum effort (Sec. IV, comment 3) against independent references.
+
+- At T = T_min: the bang-bang movement, and its effort against a 50-digit mpmath quadrature
+  of the independent simulation in _minimum_time_reference.
+- n = 3, m = 2 (minimum acceleration, bounded jerk), T = 1.2 T_min: the semi-analytic
+  solution. With the symmetric structure jerk +U on [0, t1], -c on [t1, T - t1], +U on
+  [T - t1, T], the acceleration is a(t) = U t, U t1 - c (t - t1), -U (T - t); antisymmetry
+  about T/2 gives U t1 = c (T/2 - t1) and the end position gives int_0^T (T - t) a dt = L.
+  These two equations are solved with mpmath.findroot, and the cost 1/2 int a^2 dt by
+  quadrature. Discretisation tolerance (measured): cost to 6e-9 relative at 1000 intervals.
+"""
+
+from __future__ import annotations
+
+import math
+
+import mpmath as mp
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+import reachplan
+from reachplan import InfeasibleError, InvalidArgumentError, bounded_effort, minimum_time
+from reachplan.exceptions import ArgumentTypeError, IllConditionedError
+
+from _minimum_time_reference import DPS, bang_bang_effort
+
+
+def _minimum_duration(n, length, bound):
+    with mp.workdps(DPS):
+        return float((mp.mpf(4) ** (n - 1) * mp.factorial(n - 1) * abs(mp.mpf(length))
+                      / mp.mpf(bound)) ** (mp.mpf(1) / n))
+
+
+@pytest.mark.parametrize("n, m", [(2, 1), (3, 2), (3, 1), (4, 3), (6, 5)])
+def test_at_the_minimum_time_it_is_the_bang_bang_movement(n, m):
+    length, bound = 0.4, 3.0
+    t_min = _minimum_duration(n, length, bound)
+    plan = bounded_effort(0.1, 0.1 + length, t_min, order=n, cost_order=m, max_control=bound)
+    reference = minimum_time(0.1, 0.1 + length, order=n, max_control=bound)
+    assert abs(reference.duration - t_min) <= 1e-14 * t_min
+    t = np.linspace(0.0, t_min, 301)
+    for k in range(n + 1):
+        expected = reference(t * reference.duration / t_min, k)
+        scale = np.max(np.abs(expected))
+        assert np.max(np.abs(plan(t, k) - expected)) <= 1e-13 * scale
+    expected = 0.5 * length ** 2 * t_min ** (1 - 2 * m) * float(bang_bang_effort(n, m))
+    assert abs(plan.cost() - expected) <= 1e-12 * expected
+    # One ulp below T_min is still T_min (to rounding), not infeasible.
+    slightly_below = bounded_effort(0.1, 0.1 + length, t_min * (1 - 1e-13), order=n,
+                                    cost_order=m, max_control=bound)
+    assert np.allclose(slightly_below(t, 1), plan(t, 1), rtol=1e-11, atol=1e-12)
+
+
+def test_below_the_minimum_time_is_infeasible_and_says_so():
+    t_min = _minimum_duration(3, 1.0, 2.0)
+    with pytest.raises(InfeasibleError) as caught:
+        bounded_effort(0.0, 1.0, 0.99 * t_min, order=3, max_control=2.0)
+    assert caught.value.argument == "duration"
+    assert f"{t_min:.12g}"[:10] in str(caught.value) and "T_min" in str(caught.value)
+
+
+def _semi_analytic(length, bound, duration):
+    U, L, T = mp.mpf(bound), mp.mpf(length), mp.mpf(duration)
+    with mp.workdps(DPS):
+        def acceleration(t, t1, c):
+            if t < t1:
+                return U * t
+            if t > T - t1:
+                return -U * (T - t)
+            return U * t1 - c * (t - t1)
+
+        def equations(t1, c):
+            end = mp.quad(lambda t: (T - t) * acceleration(t, t1, c), [0, t1, T - t1, T])
+            return [U * t1 - c * (T / 2 - t1), end - L]
+
+        t1, c = mp.findroot(equations, (T / 5, U / 3))
+        cost = mp.quad(lambda t: acceleration(t, t1, c) ** 2, [0, t1, T - t1, T]) / 2
+        return float(t1), float(c), float(cost)
+
+
+@pytest.mark.parametrize("length, bound", [(1.0, 1.0), (0.3, 12.0)])
+def test_minimum_acceleration_with_bounded_jerk_matches_the_semi_analytic_solution(length, bound):
+    t_min = _minimum_duration(3, length, bound)
+    duration = 1.2 * t_min
+    plan = bounded_effort(0.0, length, duration, order=3, cost_order=2, max_control=bound)
+    t1, c, cost = _semi_analytic(length, bound, duration)
+    assert abs(plan.cost() - cost) <= 1e-7 * cost
+    h = duration / 1000
+    t = np.linspace(0.0, duration, 4001)
+    jerk = plan(t, 3)
+    assert np.all(np.abs(jerk) <= bound * (1 + 1e-12))
+    assert np.allclose(jerk[t < t1 - 3 * h], bound, rtol=1e-14, atol=0)
+    assert np.allclose(jerk[t > duration - t1 + 3 * h], bound, rtol=1e-14, atol=0)
+    singular = (t > t1 + 12 * h) & (t < duration - t1 - 12 * h)
+    assert np.allclose(jerk[singular], -c, rtol=1e-2)
+    middle = np.abs(t - duration / 2) < duration / 10
+    assert np.allclose(jerk[middle], -c, rtol=1e-5)
+    # The end state, to rounding.
+    assert abs(plan(duration) - length) <= 1e-12 * length
+    for k in (1, 2):
+        assert abs(plan(duration, k)) <= 1e-12 * np.max(np.abs(plan(t, k)))
+    # Not bang-bang: the conjecture of comment 3 fails above T_min.
+    assert np.mean(np.abs(jerk) < 0.5 * bound) > 0.5
+
+
+@settings(derandomize=True, deadline=None, max_examples=12)
+@given(order=st.integers(2, 5), ratio=st.floats(1.05, 3.0), length=st.floats(-2.0, 2.0),
+       bound=st.floats(0.5, 50.0), data=st.data())
+def test_random_problems_meet_the_bound_and_the_end_state(order, ratio, length, bound, data):
+    if abs(length) < 1e-3:
+        length = 1e-3
+    cost_order = data.draw(st.integers(1, order - 1))
+    t_min = _minimum_duration(order, length, bound)
+    plan = bounded_effort(1.0, 1.0 + length, ratio * t_min, order=order, cost_order=cost_order,
+                          max_control=bound, intervals=300)
+    T = plan.duration
+    t = np.linspace(0.0, T, 1201)
+    assert np.all(np.abs(plan(t, order)) <= bound * (1 + 1e-12))
+    assert abs(plan(T) - (1.0 + length)) <= 1e-12 * abs(length) + 1e-15
+    for k in range(1, order):
+        assert abs(plan(T, k)) <= 1e-11 * np.max(np.abs(plan(t, k)))
+    # The optimum beats the bang-bang movement scaled to T (feasible: the bound is U).
+    bang = minimum_time(1.0, 1.0 + length, order=order, duration=T)
+    samples = np.linspace(0.0, T, 20001)
+    bang_cost = 0.5 * np.trapezoid(bang(samples, cost_order) ** 2, samples)
+    assert plan.cost() <= bang_cost * (1 + 1e-6)
+
+
+def test_multi_axis_plans_each_axis():
+    plan = bounded_effort([0.0, 1.0, 2.0], [0.5, 1.0, 1.0], 3.0, order=3, max_control=[1.0, 1.0, 2.0])
+    assert plan.dims == 3
+    assert np.allclose(plan(3.0), [0.5, 1.0, 1.0], rtol=0, atol=1e-14)
+    assert np.all(plan(np.linspace(0, 3, 50))[:, 1] == 1.0)
+    single = bounded_effort(0.0, 0.5, 3.0, order=3, max_control=1.0)
+    assert abs(plan.cost() - single.cost() - bounded_effort(2.0, 1.0, 3.0, order=3,
+                                                            max_control=2.0).cost()) < 1e-12
+
+
+def test_parameters_rebuild_the_trajectory():
+    plan = bounded_effort(0.0, 1.0, 5.0, order=3, cost_order=2, max_control=1.0, intervals=200)
+    again = getattr(reachplan, plan.model)(**plan.parameters)
+    assert again.cost() == plan.cost()
+
+
+@pytest.mark.parametrize("kwargs, error, argument", [
+    ({"duration": 0.0}, InvalidArgumentError, "duration"),
+    ({"duration": math.nan}, InvalidArgumentError, "duration"),
+    ({"max_control": 0.0}, InvalidArgumentError, "max_control"),
+    ({"max_control": math.inf}, InvalidArgumentError, "max_control"),
+    ({"max_control": None}, InvalidArgumentError, "max_control"),
+    ({"order": 1}, InvalidArgumentError, "order"),
+    ({"order": 2.5}, InvalidArgumentError, "order"),
+    ({"order": 3, "cost_order": 3}, InvalidArgumentError, "cost_order"),
+    ({"order": 3, "cost_order": 0}, InvalidArgumentError, "cost_order"),
+    ({"intervals": 5}, InvalidArgumentError, "intervals"),
+    ({"intervals": 100.5}, ArgumentTypeError, "intervals"),
+    ({"order": 40}, IllConditionedError, "order"),
+])
+def test_bad_input_is_a_clear_error(kwargs, error, argument):
+    arguments = {"duration": 10.0, "order": 3, "max_control": 1.0}
+    arguments.update(kwargs)
+    duration = arguments.pop("duration")
+    with pytest.raises(error) as caught:
+        bounded_effort(0.0, 1.0, duration, **arguments)
+    assert caught.value.argument == argument
+    assert str(caught.value).startswith(argument)
