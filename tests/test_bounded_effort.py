@@ -40,6 +40,8 @@ def test_at_the_minimum_time_it_is_the_bang_bang_movement(n, m):
     reference = minimum_time(0.1, 0.1 + length, order=n, max_control=bound)
     assert abs(reference.duration - t_min) <= 1e-14 * t_min
     t = np.linspace(0.0, t_min, 301)
+    # Away from the switchings (where x^(n) takes one-sided values).
+    t = t[np.min(np.abs(t[:, None] - reference.switch_times[None, 1:-1]), axis=1) > 1e-9]
     for k in range(n + 1):
         expected = reference(t * reference.duration / t_min, k)
         scale = np.max(np.abs(expected))

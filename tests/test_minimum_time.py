@@ -70,6 +70,10 @@ def test_every_derivative_matches_the_high_precision_simulation(n):
         if k > n:
             assert np.all(values == 0.0)
             continue
+        if k == n:  # the control: one-sided values at the switchings (documented convention)
+            away = np.min(np.abs(s[:, None] - np.array(tau)[None, 1:-1]), axis=1) > 1e-12 \
+                if n > 1 else np.ones(s.size, bool)
+            values, reference = values[away], reference[away]
         error = np.max(np.abs(values - reference)) / scale
         assert error <= 1e-13, f"n={n} k={k}: {error:.2e}"
 

@@ -254,6 +254,72 @@ pub struct PiecewiseControl {
     states: Vec<f64>,
     mirrored: bool,
     inverse_factorials: Vec<f64>,
+    table: SegmentTable,
+}
+
+/// The evaluation table over the whole of [0, 1]: every piece split at its midpoint into two
+/// segments, each with the Taylor coefficients x^(nu+p)(centre) / p! of every derivative nu
+/// about the segment's own end node (the mirrored half gets exactly sign-flipped
+/// coefficients). Evaluating is then a binary search and one Horner sum.
+#[derive(Clone, Debug, PartialEq)]
+struct SegmentTable {
+    /// Interior segment boundaries (sorted); segment k is [boundaries[k-1], boundaries[k]].
+    boundaries: Vec<f64>,
+    /// -inf, boundaries..., +inf (segment k is padded[k] <= s < padded[k+1]).
+    padded: Vec<f64>,
+    centres: Vec<f64>,
+    /// coefficients[nu][k * (n - nu + 1) + p], p = 0..=n-nu.
+    coefficients: Vec<Vec<f64>>,
+}
+
+impl SegmentTable {
+    /// Segments from (start, end, centre, state at centre with the control appended,
+    /// mirrored) descriptions, in increasing order.
+    fn new(order: usize, segments: &[(f64, f64, f64, Vec<f64>, bool)], inverse_factorials: &[f64]) -> Self {
+        let n = order;
+        let boundaries: Vec<f64> = segments.iter().skip(1).map(|seg| seg.0).collect();
+        let mut padded = Vec::with_capacity(boundaries.len() + 2);
+        padded.push(f64::NEG_INFINITY);
+        padded.extend(&boundaries);
+        padded.push(f64::INFINITY);
+        let centres = segments.iter().map(|seg| seg.2).collect();
+        let mut coefficients = Vec::with_capacity(n + 1);
+        for nu in 0..=n {
+            let mut table = Vec::with_capacity(segments.len() * (n - nu + 1));
+            for (_, _, _, x, mirrored) in segments {
+                for p in 0..=(n - nu) {
+                    let c = x[nu + p] * inverse_factorials[p];
+                    // Mirror: x~(s) = 1 - x(1 - s), x~^(nu)(s) = (-1)^(nu+1) x^(nu)(1 - s); in
+                    // y = s - (1 - centre): x^(nu)(centre - y) = sum_p x^(nu+p) (-y)^p / p!.
+                    let value = if !*mirrored {
+                        c
+                    } else {
+                        let sign = if (nu + 1 + p) % 2 == 0 { 1.0 } else { -1.0 };
+                        if nu == 0 && p == 0 {
+                            1.0 - c
+                        } else {
+                            sign * c
+                        }
+                    };
+                    table.push(value);
+                }
+            }
+            coefficients.push(table);
+        }
+        SegmentTable { boundaries, padded, centres, coefficients }
+    }
+
+    #[inline(always)]
+    fn evaluate(&self, coefficients: &[f64], degree: usize, s: f64) -> f64 {
+        let k = self.boundaries.partition_point(|b| *b <= s);
+        let y = s - self.centres[k];
+        let c = &coefficients[k * (degree + 1)..(k + 1) * (degree + 1)];
+        let mut acc = c[degree];
+        for p in (0..degree).rev() {
+            acc = acc * y + c[p];
+        }
+        acc
+    }
 }
 
 fn inverse_factorials(order: usize) -> Vec<f64> {
@@ -269,6 +335,34 @@ fn inverse_factorials(order: usize) -> Vec<f64> {
 }
 
 impl PiecewiseControl {
+    /// The segment table of the stored data (and of its mirror image).
+    fn build_table(order: usize, nodes: &[f64], controls: &[f64], states: &[f64], mirrored: bool, f: &[f64]) -> SegmentTable {
+        let n = order;
+        let state = |k: usize, u: f64| {
+            let mut x = states[k * n..(k + 1) * n].to_vec();
+            x.push(u);
+            x
+        };
+        let mut segments = Vec::with_capacity(4 * controls.len());
+        for (k, u) in controls.iter().enumerate() {
+            let (a, b) = (nodes[k], nodes[k + 1]);
+            let mid = 0.5 * (a + b);
+            segments.push((a, mid, a, state(k, *u), false));
+            segments.push((mid, b, b, state(k + 1, *u), false));
+        }
+        if mirrored {
+            for (k, u) in controls.iter().enumerate().rev() {
+                let (a, b) = (nodes[k], nodes[k + 1]);
+                let mid = 0.5 * (a + b);
+                // Mirror of [mid, b] (about b) then of [a, mid] (about a); the control of the
+                // mirrored piece is (-1)^(n+1) u, which the sign rule applies to x[n].
+                segments.push((1.0 - b, 1.0 - mid, 1.0 - b, state(k + 1, *u), true));
+                segments.push((1.0 - mid, 1.0 - a, 1.0 - a, state(k, *u), true));
+            }
+        }
+        SegmentTable::new(n, &segments, f)
+    }
+
     /// The normalised minimum-time profile of order n (L = 1, T = 1).
     pub fn minimum_time(order: usize) -> Result<Self> {
         let n = require_minimum_time_order(order)?;
@@ -304,15 +398,11 @@ impl PiecewiseControl {
             *value = 0.0;
         }
         let ubar = ubar.to_f64();
-        let controls = (0..nodes.len() - 1).map(|j| if j % 2 == 0 { ubar } else { -ubar }).collect();
-        Ok(PiecewiseControl {
-            order: n,
-            nodes: nodes.into_iter().map(Dd::to_f64).collect(),
-            controls,
-            states,
-            mirrored: true,
-            inverse_factorials: inverse_factorials(n),
-        })
+        let controls: Vec<f64> = (0..nodes.len() - 1).map(|j| if j % 2 == 0 { ubar } else { -ubar }).collect();
+        let nodes: Vec<f64> = nodes.into_iter().map(Dd::to_f64).collect();
+        let f = inverse_factorials(n);
+        let table = Self::build_table(n, &nodes, &controls, &states, true, &f);
+        Ok(PiecewiseControl { order: n, nodes, controls, states, mirrored: true, inverse_factorials: f, table })
     }
 
     /// The profile of the piecewise-constant control `controls[k]` on
@@ -368,13 +458,16 @@ impl PiecewiseControl {
             state = next;
             states.extend(state.iter().map(|d| d.to_f64()));
         }
+        let f = inverse_factorials(n);
+        let table = Self::build_table(n, breakpoints, controls, &states, false, &f);
         Ok(PiecewiseControl {
             order: n,
             nodes: breakpoints.to_vec(),
             controls: controls.to_vec(),
             states,
             mirrored: false,
-            inverse_factorials: inverse_factorials(n),
+            inverse_factorials: f,
+            table,
         })
     }
 
@@ -479,19 +572,103 @@ impl PiecewiseControl {
 impl NormalizedProfile for PiecewiseControl {
     #[inline]
     fn evaluate(&self, s: f64, nu: usize) -> f64 {
-        if self.mirrored && s > 0.5 {
-            let value = self.evaluate_stored(1.0 - s, nu, true);
-            if nu == 0 {
-                1.0 - value
-            } else if nu % 2 == 1 {
-                value
-            } else {
-                -value
+        if nu > self.order {
+            return 0.0 * s;
+        }
+        let degree = self.order - nu;
+        self.table.evaluate(&self.table.coefficients[nu], degree, s)
+    }
+
+    fn evaluate_slice(&self, s: &[f64], nu: usize, out: &mut [f64]) {
+        if nu > self.order {
+            for (x, o) in s.iter().zip(out.iter_mut()) {
+                *o = 0.0 * x;
             }
+            return;
+        }
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+                // SAFETY: the features were detected at run time.
+                unsafe { evaluate_slice_avx2(&self.table, self.order - nu, nu, s, out) };
+                return;
+            }
+        }
+        evaluate_slice_generic(&self.table, self.order - nu, nu, s, out)
+    }
+}
+
+const LANES: usize = 8;
+
+/// The segment kernel: chunks of LANES samples that lie in one segment (the common case for
+/// sorted times) are evaluated lane-parallel with one coefficient vector; other samples one
+/// by one, remembering the last segment.
+#[inline(always)]
+fn evaluate_slice_generic(table: &SegmentTable, degree: usize, nu: usize, s: &[f64], out: &mut [f64]) {
+    let coefficients = &table.coefficients[nu];
+    let width = degree + 1;
+    let padded = &table.padded;
+    let segments = table.centres.len();
+    let mut k = 0usize;
+    let locate = |v: f64, k: usize| -> usize {
+        if padded[k] <= v && v < padded[k + 1] {
+            k
+        } else if k + 2 < padded.len() && padded[k + 1] <= v && v < padded[k + 2] {
+            k + 1
         } else {
-            self.evaluate_stored(s, nu, false)
+            table.boundaries.partition_point(|b| *b <= v).min(segments - 1)
+        }
+    };
+    let mut s_chunks = s.chunks_exact(LANES);
+    let mut out_chunks = out.chunks_exact_mut(LANES);
+    for (sc, oc) in (&mut s_chunks).zip(&mut out_chunks) {
+        k = locate(sc[0], k);
+        let (lo, hi) = (padded[k], padded[k + 1]);
+        let mut inside = true;
+        for &v in sc {
+            inside &= lo <= v && v < hi;
+        }
+        if inside {
+            let centre = table.centres[k];
+            let c = &coefficients[k * width..(k + 1) * width];
+            let mut y = [0.0; LANES];
+            let mut acc = [c[degree]; LANES];
+            for l in 0..LANES {
+                y[l] = sc[l] - centre;
+            }
+            for p in (0..degree).rev() {
+                let cp = c[p];
+                for l in 0..LANES {
+                    acc[l] = acc[l] * y[l] + cp;
+                }
+            }
+            oc.copy_from_slice(&acc);
+        } else {
+            for (x, o) in sc.iter().zip(oc.iter_mut()) {
+                k = locate(*x, k);
+                *o = horner(&coefficients[k * width..(k + 1) * width], degree, *x - table.centres[k]);
+            }
         }
     }
+    for (x, o) in s_chunks.remainder().iter().zip(out_chunks.into_remainder()) {
+        k = locate(*x, k);
+        *o = horner(&coefficients[k * width..(k + 1) * width], degree, *x - table.centres[k]);
+    }
+}
+
+#[inline(always)]
+fn horner(c: &[f64], degree: usize, y: f64) -> f64 {
+    let mut acc = c[degree];
+    for p in (0..degree).rev() {
+        acc = acc * y + c[p];
+    }
+    acc
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn evaluate_slice_avx2(table: &SegmentTable, degree: usize, nu: usize, s: &[f64], out: &mut [f64]) {
+    evaluate_slice_generic(table, degree, nu, s, out)
 }
 
 /// The normalised minimum-time profile of each order, computed once.

@@ -1,0 +1,193 @@
+"""Benchmark of the minimum-time model and bounded-control planning against their peers.
+
+Run: python benchmarks/bench_minimum_time.py [--quick]
+
+1. Planning one 1-DoF rest-to-rest minimum-time movement (order 3, jerk bound) from Python:
+   reachplan.minimum_time vs ruckig.Ruckig.calculate for the same problem (velocity and
+   acceleration limits infinite), checking that the durations are identical (1e-12).
+   Ruckig is timed two ways: calculate alone on reused input/output objects, and with the
+   new problem written into the input first (what planning a new movement needs).
+2. Sampling it at 10^6 times from one array (position, velocity, acceleration) vs ruckig's
+   Trajectory.at_time in a Python loop (per sample).
+3. Bounded-effort planning (n = 3, m = 2, T = 1.2 T_min) at 1000 intervals vs the same QP
+   written in cvxpy and solved by the same solver (Clarabel).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+
+import numpy as np
+
+import reachplan
+from reachplan import bounded_effort, minimum_time
+
+
+def best(function, repeat: int, number: int) -> float:
+    """Best-of-repeat time per call, s."""
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        for _ in range(number):
+            function()
+        times.append((time.perf_counter() - start) / number)
+    return min(times)
+
+
+def planning(quick: bool):
+    import ruckig
+
+    length, bound = 0.3, 40.0
+    inp = ruckig.InputParameter(1)
+    inp.current_position, inp.target_position = [0.0], [length]
+    inp.max_velocity, inp.max_acceleration, inp.max_jerk = [math.inf], [math.inf], [bound]
+    otg, out = ruckig.Ruckig(1), ruckig.Trajectory(1)
+    otg.calculate(inp, out)
+    ours = minimum_time(0.0, length, order=3, max_control=bound)
+    assert abs(ours.duration - out.duration) <= 1e-12 * out.duration, (ours.duration, out.duration)
+
+    def ruckig_calculate():
+        otg.calculate(inp, out)
+
+    def ruckig_new_problem():
+        inp.target_position = [length]
+        inp.max_jerk = [bound]
+        otg.calculate(inp, out)
+
+    def reachplan_plan():
+        minimum_time(0.0, length, order=3, max_control=bound)
+
+    number = 2000 if quick else 20000
+    t_ours = best(reachplan_plan, 5, number)
+    t_calc = best(ruckig_calculate, 5, number)
+    t_new = best(ruckig_new_problem, 5, number)
+    print(f"planning (order 3, duration {ours.duration:.12g} s = ruckig's)")
+    print(f"  reachplan.minimum_time            {t_ours * 1e6:8.3f} us")
+    print(f"  ruckig calculate (reused objects) {t_calc * 1e6:8.3f} us   ratio ruckig/reachplan = {t_calc / t_ours:.2f}")
+    print(f"  ruckig set input + calculate      {t_new * 1e6:8.3f} us   ratio ruckig/reachplan = {t_new / t_ours:.2f}")
+    return ours, out
+
+
+def sampling(ours, peer, quick: bool):
+    count = 10 ** 6
+    t = np.linspace(0.0, ours.duration, count)
+    position, velocity, acceleration = (np.empty(count) for _ in range(3))
+
+    def ours_all():
+        ours(t, 0, out=position)
+        ours(t, 1, out=velocity)
+        ours(t, 2, out=acceleration)
+
+    t_ours = best(ours_all, 5, 1) / count
+    loop = 20000 if quick else 100000
+    sample_times = t[:: count // loop][:loop].tolist()
+    at_time = peer.at_time
+
+    def peer_loop():
+        for x in sample_times:
+            at_time(x)
+
+    t_peer = best(peer_loop, 3, 1) / len(sample_times)
+    # The same numbers (position, velocity, acceleration) from both.
+    check = np.array(sample_times[:1000])
+    theirs = np.array([[v[0] for v in at_time(x)] for x in check])
+    for k in range(3):
+        assert np.max(np.abs(ours(check, k) - theirs[:, k])) <= 1e-9 * np.max(np.abs(theirs[:, k]))
+    print(f"sampling position+velocity+acceleration at {count} times")
+    print(f"  reachplan (3 array calls)         {t_ours * 1e9:8.2f} ns/sample")
+    print(f"  ruckig at_time loop               {t_peer * 1e9:8.2f} ns/sample   ratio = {t_peer / t_ours:.0f}")
+
+
+def cvxpy_problem(order, cost_order, bound, breakpoints):
+    """The QP of reachplan.bounded_effort (same variables, constraints and cost) in cvxpy."""
+    import cvxpy as cp
+    from scipy import sparse
+
+    n, m = order, cost_order
+    h = np.diff(breakpoints)
+    K = h.size
+    fact = [math.factorial(k) for k in range(2 * n + 2)]
+    Z = cp.Variable((K + 1, n))
+    constraints = [Z[0, :] == 0, Z[K, 0] == 1, Z[K, 1:] == 0]
+    jump = Z[1:, n - 1] - Z[:-1, n - 1]
+    for i in range(n - 1):
+        rhs = 0
+        for j in range(i, n):
+            rhs = rhs + cp.multiply(h ** (j - i) / fact[j - i], Z[:-1, j])
+        rhs = rhs + cp.multiply(h ** (n - i - 1) / fact[n - i], jump)
+        constraints.append(Z[1:, i] == rhs)
+    constraints += [jump <= bound * h, -jump <= bound * h]
+    # Cost 1/2 sum_k w_k' Q_k w_k, w_k = (z_k[m..n-1], u_k): as one sparse quadratic form.
+    size = n - m + 1
+    exponent = np.add.outer(np.arange(size), np.arange(size)) + 1
+    factorials = np.array(fact[:size], dtype=float)
+    Q = h[:, None, None] ** exponent[None] / (exponent * np.outer(factorials, factorials))[None]
+    G = np.zeros((K, size, size))
+    for p in range(n - m):
+        G[:, p, p] = 1.0
+    G[:, n - m, n - m - 1] = -1.0 / h
+    G[:, n - m, n - m] = 1.0 / h
+    H = np.einsum("kpa,kpq,kqb->kab", G, Q, G)
+    ks = np.arange(K)
+    local = np.concatenate([np.stack([n * ks + m + p for p in range(n - m)], 1),
+                            (n * (ks + 1) + n - 1)[:, None]], 1)
+    rows = np.repeat(local[:, :, None], size, 2).ravel()
+    cols = np.repeat(local[:, None, :], size, 1).ravel()
+    P = sparse.csc_matrix((H.ravel(), (rows, cols)), shape=(n * (K + 1),) * 2)
+    y = cp.vec(Z, order="C")
+    objective = cp.Minimize(0.5 * cp.quad_form(y, P, assume_PSD=True))
+    return cp.Problem(objective, constraints), Z
+
+
+def bounded(quick: bool):
+    import cvxpy as cp
+    from reachplan import _core
+    from reachplan.bounded_effort import _grid
+
+    length, bound, intervals = 1.0, 1.0, 1000
+    t_min = minimum_time(0.0, length, order=3, max_control=bound).duration
+    duration = 1.2 * t_min
+    plan = bounded_effort(0.0, length, duration, order=3, cost_order=2, max_control=bound,
+                          intervals=intervals)
+    theta = t_min / duration
+    normalized_bound = _core.minimum_time_normalized_control(3) / theta ** 3
+    grid = _grid(intervals, (1 - theta) / 2 + theta * np.array(_core.minimum_time_switch_fractions(3)))
+
+    def ours():
+        bounded_effort(0.0, length, duration, order=3, cost_order=2, max_control=bound,
+                       intervals=intervals)
+
+    def peer():
+        problem, Z = cvxpy_problem(3, 2, normalized_bound, grid)
+        problem.solve(solver=cp.CLARABEL)
+        return problem, Z
+
+    repeat = 2 if quick else 5
+    t_ours = best(ours, repeat, 1)
+    t_peer = best(peer, repeat, 1)
+    problem, Z = peer()
+    # Same optimum: cvxpy's objective is 1/2 int xddot^2 ds (normalised); ours in physical units.
+    theirs = problem.value * length ** 2 * duration ** (1 - 2 * 2)
+    assert abs(theirs - plan.cost()) <= 1e-6 * plan.cost(), (theirs, plan.cost())
+    print(f"bounded-effort planning, n = 3, m = 2, T = 1.2 T_min, {intervals} intervals")
+    print(f"  reachplan.bounded_effort          {t_ours * 1e3:8.2f} ms")
+    print(f"  cvxpy (Clarabel), same QP         {t_peer * 1e3:8.2f} ms   ratio = {t_peer / t_ours:.2f}")
+    print(f"  costs: reachplan {plan.cost():.12g}, cvxpy {theirs:.12g}")
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="fewer repetitions")
+    args = parser.parse_args(argv)
+    print(f"reachplan {reachplan.__version__}, numpy {np.__version__}, python {sys.version.split()[0]}")
+    ours, peer = planning(args.quick)
+    sampling(ours, peer, args.quick)
+    bounded(args.quick)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
