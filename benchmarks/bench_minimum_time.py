@@ -57,6 +57,14 @@ def planning(quick: bool):
         inp.max_jerk = [bound]
         otg.calculate(inp, out)
 
+    def ruckig_new_objects():
+        # A new problem and a new trajectory object (reachplan returns a new immutable one).
+        new_input = ruckig.InputParameter(1)
+        new_input.current_position, new_input.target_position = [0.0], [length]
+        new_input.max_velocity, new_input.max_acceleration = [math.inf], [math.inf]
+        new_input.max_jerk = [bound]
+        otg.calculate(new_input, ruckig.Trajectory(1))
+
     def reachplan_plan():
         minimum_time(0.0, length, order=3, max_control=bound)
 
@@ -64,10 +72,12 @@ def planning(quick: bool):
     t_ours = best(reachplan_plan, 5, number)
     t_calc = best(ruckig_calculate, 5, number)
     t_new = best(ruckig_new_problem, 5, number)
+    t_objects = best(ruckig_new_objects, 5, number)
     print(f"planning (order 3, duration {ours.duration:.12g} s = ruckig's)")
     print(f"  reachplan.minimum_time            {t_ours * 1e6:8.3f} us")
     print(f"  ruckig calculate (reused objects) {t_calc * 1e6:8.3f} us   ratio ruckig/reachplan = {t_calc / t_ours:.2f}")
     print(f"  ruckig set input + calculate      {t_new * 1e6:8.3f} us   ratio ruckig/reachplan = {t_new / t_ours:.2f}")
+    print(f"  ruckig new objects + calculate    {t_objects * 1e6:8.3f} us   ratio ruckig/reachplan = {t_objects / t_ours:.2f}")
     return ours, out
 
 
@@ -82,6 +92,7 @@ def sampling(ours, peer, quick: bool):
         ours(t, 2, out=acceleration)
 
     t_ours = best(ours_all, 5, 1) / count
+    t_position = best(lambda: ours(t, 0, out=position), 5, 1) / count
     loop = 20000 if quick else 100000
     sample_times = t[:: count // loop][:loop].tolist()
     at_time = peer.at_time
@@ -99,6 +110,7 @@ def sampling(ours, peer, quick: bool):
     print(f"sampling position+velocity+acceleration at {count} times")
     print(f"  reachplan (3 array calls)         {t_ours * 1e9:8.2f} ns/sample")
     print(f"  ruckig at_time loop               {t_peer * 1e9:8.2f} ns/sample   ratio = {t_peer / t_ours:.0f}")
+    print(f"  reachplan position only           {t_position * 1e9:8.2f} ns/sample   ratio = {t_peer / t_position:.0f}")
 
 
 def cvxpy_problem(order, cost_order, bound, breakpoints):

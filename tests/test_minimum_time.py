@@ -296,3 +296,16 @@ def test_more_bad_input():
     with pytest.raises(InvalidArgumentError, match="start_time"):
         minimum_time(0.0, 1.0, max_control=1.0, start_time=math.inf)
     assert minimum_time(0.0, 1.0, order=3.0, max_control=2.0).order == 3
+
+
+@pytest.mark.parametrize("n", [1, 3, 8, 20])
+def test_array_kernel_agrees_with_point_evaluation(n):
+    # Sorted arrays take the lane-parallel path, single floats the scalar path.
+    reach = minimum_time(0.0, 1.0, order=n, duration=2.0, start_time=1.0)
+    t = np.linspace(0.5, 3.5, 2003)
+    for k in range(n + 2):
+        values = reach(t, k)
+        points = np.array([reach(float(x), k) for x in t])
+        assert np.array_equal(values, points), (n, k)
+        shuffled = np.random.default_rng(k).permutation(t.size)
+        assert np.array_equal(reach(t[shuffled], k), values[shuffled])
