@@ -37,10 +37,30 @@ def _plan_beta(args):
                         start_time=args.start_time)
 
 
+def _plan_minimum_time(args):
+    from . import minimum_time
+
+    if args.max_control is not None:  # the bound; else the smallest bound for --duration
+        return minimum_time(args.start, args.end, order=args.order, max_control=args.max_control,
+                            start_time=args.start_time)
+    return minimum_time(args.start, args.end, order=args.order, duration=args.duration,
+                        start_time=args.start_time)
+
+
+def _plan_bounded_effort(args):
+    from . import bounded_effort
+
+    return bounded_effort(args.start, args.end, args.duration, order=args.order,
+                          cost_order=args.cost_order, max_control=args.max_control,
+                          start_time=args.start_time, intervals=args.intervals)
+
+
 MODELS: Dict[str, Callable] = {
     "minimum_effort": _plan_minimum_effort,
     "minimum_jerk": _plan_minimum_jerk,
     "beta": _plan_beta,
+    "minimum_time": _plan_minimum_time,
+    "bounded_effort": _plan_bounded_effort,
 }
 """Model name of ``reachplan plan --model`` -> function(parsed arguments) -> Trajectory."""
 
@@ -101,6 +121,13 @@ def build_parser() -> argparse.ArgumentParser:
                       help="final derivatives 1..n-1, comma-separated (axes split by ':')")
     plan.add_argument("--a", type=float, default=3.0, help="Beta shape a (default 3)")
     plan.add_argument("--b", type=float, default=3.0, help="Beta shape b (default 3)")
+    plan.add_argument("--max-control", type=_position, default=None,
+                      help="minimum_time / bounded_effort: bound on |x^(n)|, m/s^n (a number or "
+                           "one per axis); minimum_time without it uses --duration")
+    plan.add_argument("--cost-order", type=int, default=None,
+                      help="bounded_effort: order m < n of the minimised derivative (default n-1)")
+    plan.add_argument("--intervals", type=int, default=1000,
+                      help="bounded_effort: zero-order-hold control intervals (default 1000)")
     plan.add_argument("--rate", type=float, default=100.0, help="sampling rate, Hz (default 100)")
     plan.add_argument("--max-derivative", type=int, default=3,
                       help="highest derivative written (default 3, jerk)")

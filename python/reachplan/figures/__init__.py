@@ -30,6 +30,7 @@ def register(name: str):
 def generate(output: Path, *, names=None, image_format: str = "png", progress=None) -> List[Path]:
     """Write the named figures (default all) into ``output``; returns the paths written."""
     from . import minimum_effort  # noqa: F401  (registers its figures)
+    from . import minimum_time  # noqa: F401  (registers its figures)
 
     output = Path(output)
     output.mkdir(parents=True, exist_ok=True)
