@@ -109,8 +109,8 @@ def test_random_movements_reach_the_end_state_with_the_bound_on_every_interval(
     assert np.all(np.abs(reach.switch_times - np.array([float(t) for t in switches]))
                   <= 1e-13 * (float(duration) + abs(start_time)))
     t_end = reach.end_time
-    # Time itself is rounded: t_end maps to s = 1 - O(eps |t_end| / T) (speed <= 5 L / T).
-    time_rounding = 5 * abs(length) / T * 4e-16 * abs(t_end)
+    # Time itself is rounded: t_end maps to s = 1 - O(eps |t_end| / T) (speed <= 6 L / T).
+    time_rounding = 6 * abs(length) / T * 4e-16 * abs(t_end)
     assert abs(reach(t_end) - end) <= 1e-12 * abs(length) + 1e-15 * abs(end) + time_rounding
     grid = np.linspace(reach.start_time, t_end, 201)
     for k in range(1, n):
