@@ -109,8 +109,21 @@ class MinimumTimeTrajectory(Trajectory):
 
     __slots__ = ("_info",)
 
+    # Shared by every instance (class attributes take the place of the base class's slots,
+    # so that planning stores only four values per object).
+    _model = "minimum_time"
+    _criterion = _CRITERION
+    _cache = MappingProxyType({})  # read-only: the peak below needs no cache
+
     def __init__(self, *args, **kwargs):
         raise TypeError("MinimumTimeTrajectory objects are made by reachplan.minimum_time")
+
+    def _peak(self) -> tuple[float, float]:
+        """(time, speed) of the largest speed: at T/2 exactly (the velocity of the symmetric
+        bang-bang movement rises on [0, T/2]; verified for every order up to MAX_ORDER)."""
+        middle = self.start_time + 0.5 * self.duration
+        velocity = self._core.evaluate_point(middle, 1)
+        return middle, float(np.linalg.norm(velocity))
 
     @property
     def parameters(self):
@@ -176,10 +189,7 @@ class MinimumTimeTrajectory(Trajectory):
 _new = object.__new__
 _set_core = Trajectory._core.__set__
 _set_scalar = Trajectory._scalar.__set__
-_set_model = Trajectory._model.__set__
 _set_parameters = Trajectory._parameters.__set__
-_set_criterion = Trajectory._criterion.__set__
-_set_cache = Trajectory._cache.__set__
 _set_info = MinimumTimeTrajectory._info.__set__
 
 
@@ -187,10 +197,7 @@ def _trajectory(core, scalar, parameters, info) -> MinimumTimeTrajectory:
     trajectory = _new(MinimumTimeTrajectory)
     _set_core(trajectory, core)
     _set_scalar(trajectory, scalar)
-    _set_model(trajectory, "minimum_time")
     _set_parameters(trajectory, parameters)
-    _set_criterion(trajectory, _CRITERION)
-    _set_cache(trajectory, {})
     _set_info(trajectory, info)
     return trajectory
 

@@ -933,6 +933,47 @@ mod tests {
     }
 
     #[test]
+    fn slice_kernel_agrees_with_point_evaluation() {
+        for n in [1, 2, 3, 6, 13, MAX_ORDER] {
+            let p = PiecewiseControl::minimum_time(n).unwrap();
+            let sorted: Vec<f64> = (0..=1003).map(|i| i as f64 / 1003.0).collect();
+            let shuffled: Vec<f64> = (0..=1003).map(|i| ((i * 617) % 1004) as f64 / 1003.0).collect();
+            for s in [&sorted, &shuffled] {
+                for nu in 0..=n + 1 {
+                    let mut out = vec![0.0; s.len()];
+                    p.evaluate_slice(s, nu, &mut out);
+                    for (x, o) in s.iter().zip(&out) {
+                        assert_eq!(*o, p.evaluate(*x, nu), "n={n} nu={nu} s={x}");
+                    }
+                }
+            }
+            let mut out = [0.0];
+            p.evaluate_slice(&[f64::NAN], 0, &mut out);
+            assert!(out[0].is_nan());
+        }
+    }
+
+    #[test]
+    fn mirror_symmetry_holds() {
+        for n in [2, 5, 12, 21] {
+            let p = PiecewiseControl::minimum_time(n).unwrap();
+            // Relative to each derivative's largest magnitude over the movement.
+            let scale: Vec<f64> = (0..n)
+                .map(|k| (0..=400).map(|i| p.evaluate(i as f64 / 400.0, k).abs()).fold(0.0, f64::max))
+                .collect();
+            for i in 1..50 {
+                let s = i as f64 / 100.0 + 0.003;
+                assert!((p.evaluate(s, 0) + p.evaluate(1.0 - s, 0) - 1.0).abs() < 1e-15);
+                for k in 1..n {
+                    let sign = if k % 2 == 1 { 1.0 } else { -1.0 };
+                    let (a, b) = (p.evaluate(s, k), p.evaluate(1.0 - s, k));
+                    assert!((a - sign * b).abs() <= 1e-14 * scale[k], "n={n} k={k} s={s} {a} {b}");
+                }
+            }
+        }
+    }
+
+    #[test]
     fn zoh_profile_integrates_exactly() {
         // Minimum time of order 2 as a zero-order hold: +4 on [0, 1/2], -4 on [1/2, 1].
         let p = PiecewiseControl::from_controls(2, &[0.0, 0.5, 1.0], &[4.0, -4.0]).unwrap();
