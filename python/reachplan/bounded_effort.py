@@ -23,9 +23,10 @@ minimum-time control centred in [0, T] (so the discrete problem is feasible for 
 ``T >= T_min``). The interior-point solution fixes the active set (pieces at +-U); the exact
 optimum of the discrete problem for that set is then one sparse KKT solve, checked (free
 pieces inside the bounds, bound multipliers of the right sign) and corrected by primal-dual
-active-set steps if needed. The trajectory is rebuilt from the control by exact
-(double-double) integration in the core. The remaining
-error is that of the discretisation: O(1/intervals) in the control near the arc junctions,
+active-set steps if needed (if no consistent set is found, Clarabel's solution is kept). A
+minimum-norm change of the free pieces makes the end state exact, and the trajectory is rebuilt
+from the control by exact (double-double) integration in the core. The remaining error is that
+of the discretisation: O(1/intervals) in the control near the arc junctions,
 O(1/intervals**2) in the cost.
 """
 
@@ -42,9 +43,10 @@ from .trajectory import Trajectory
 
 __all__ = ["bounded_effort", "MAX_ORDER"]
 
-MAX_ORDER: int = 8
-"""Largest order of :func:`bounded_effort` (the per-piece cost Gram matrices are Hilbert-like
-and lose accuracy beyond)."""
+MAX_ORDER: int = 5
+"""Largest order of :func:`bounded_effort`: every (order, cost_order) pair up to it is tested
+(at 1.05, 1.5 and 3 T_min); from order 6 the QP (Hilbert-like per-piece Gram matrices,
+chains of n integrators) defeats the interior-point method for some cost orders."""
 
 _RELATIVE_GAP = 1e-12
 """|T / T_min - 1| below which T counts as the minimum time (the bang-bang answer)."""
@@ -190,8 +192,6 @@ def _solve_axis(order: int, cost_order: int, bound: float, breakpoints: np.ndarr
 def _meet_end_state(n: int, u: np.ndarray, free: np.ndarray, breakpoints: np.ndarray):
     """The minimum-norm change of the free pieces that makes the end state (1, 0, ..., 0)
     exact to rounding (the KKT solve leaves ~1e-14)."""
-    if free.sum() < n:
-        return u
     a, b = 1.0 - breakpoints[:-1], 1.0 - breakpoints[1:]
     h = np.diff(breakpoints)
     # x^(j)(1) = sum_k u_k (a_k^p - b_k^p) / p!, p = n - j, with a_k^p - b_k^p written as
@@ -203,9 +203,22 @@ def _meet_end_state(n: int, u: np.ndarray, free: np.ndarray, breakpoints: np.nda
     target = np.zeros(n)
     target[0] = 1.0
     u = u.copy()
-    correction, *_ = np.linalg.lstsq(moments[:, free], target - moments @ u, rcond=None)
-    u[free] += correction
+    if free.sum() >= n:
+        correction, *_ = np.linalg.lstsq(moments[:, free], target - moments @ u, rcond=None)
+        u[free] += correction
+    _check_end_state(moments, u, target)
     return u
+
+
+def _check_end_state(moments: np.ndarray, u: np.ndarray, target: np.ndarray) -> None:
+    """Fail loudly rather than return a trajectory that misses its end state."""
+    residual = np.abs(moments @ u - target)
+    scale = np.maximum(1.0, np.abs(moments) @ np.abs(u))
+    if np.any(residual > 1e-10 * scale):
+        raise IllConditionedError(
+            f"duration could not be met to the accuracy contract (end-state residual "
+            f"{float(np.max(residual / scale)):.1e} of its scale); this order/cost_order/"
+            f"duration is beyond what the QP resolves", "duration")
 
 
 def bounded_effort(start, end, duration, *, order=3, cost_order=None, max_control,
@@ -244,7 +257,8 @@ def bounded_effort(start, end, duration, *, order=3, cost_order=None, max_contro
     InfeasibleError
         ``duration < T_min`` (the message gives T_min).
     IllConditionedError
-        ``duration`` so close above T_min that the grid cannot resolve it.
+        ``order`` above :data:`MAX_ORDER`, or a solve that cannot meet the end state to
+        1e-10 of its scale (e.g. ``duration`` so close above T_min that Clarabel stalls).
     """
     start_values, end_values, scalar = _validation.start_and_end(start, end)
     duration = _validation.positive("duration", duration)

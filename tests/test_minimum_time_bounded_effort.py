@@ -32,7 +32,7 @@ def _minimum_duration(n, length, bound):
                       / mp.mpf(bound)) ** (mp.mpf(1) / n))
 
 
-@pytest.mark.parametrize("n, m", [(2, 1), (3, 2), (3, 1), (4, 3), (6, 5)])
+@pytest.mark.parametrize("n, m", [(2, 1), (3, 2), (3, 1), (4, 3), (5, 4), (5, 1)])
 def test_at_the_minimum_time_it_is_the_bang_bang_movement(n, m):
     length, bound = 0.4, 3.0
     t_min = _minimum_duration(n, length, bound)
@@ -157,7 +157,7 @@ def test_parameters_rebuild_the_trajectory():
     ({"order": 3, "cost_order": 0}, InvalidArgumentError, "cost_order"),
     ({"intervals": 5}, InvalidArgumentError, "intervals"),
     ({"intervals": 100.5}, ArgumentTypeError, "intervals"),
-    ({"order": 40}, IllConditionedError, "order"),
+    ({"order": 6}, IllConditionedError, "order"),
 ])
 def test_bad_input_is_a_clear_error(kwargs, error, argument):
     arguments = {"duration": 10.0, "order": 3, "max_control": 1.0}
