@@ -23,9 +23,10 @@
 //! - the second half is the exact mirror image x(s) = 1 - x(1 - s),
 //!   x^(k)(s) = (-1)^(k+1) x^(k)(1 - s), so the end state is exactly the rest state at 1;
 //! - each piece is evaluated as the exact Taylor polynomial (degree n) around the nearer of
-//!   its two end nodes.
+//!   its two end nodes (a segment table over [0, 1]).
+//!
 //! Measured against mpmath at 50 digits (tests/test_minimum_time.py): every derivative to
-//! ~1e-15 of its largest magnitude over the movement, for n = 1..MAX_ORDER.
+//! ~6e-15 of its largest magnitude over the movement, for n = 1..MAX_ORDER.
 //!
 //! [`PiecewiseControl::from_controls`] builds the same kind of profile for an arbitrary
 //! piecewise-constant control on given breakpoints (the zero-order-hold solutions of the
@@ -431,6 +432,7 @@ impl PiecewiseControl {
             ));
         }
         for w in breakpoints.windows(2) {
+            #[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN must fail too
             if !(w[1] > w[0]) {
                 return Err(CoreError::invalid("breakpoints", "strictly increasing", format!("{} then {}", w[0], w[1])));
             }
