@@ -167,3 +167,27 @@ def test_bad_input_is_a_clear_error(kwargs, error, argument):
         bounded_effort(0.0, 1.0, duration, **arguments)
     assert caught.value.argument == argument
     assert str(caught.value).startswith(argument)
+
+
+def test_order_four_just_above_the_minimum_time_has_five_arcs():
+    # NOTES.md: n = 4 (m = 3) just above T_min: + - singular + -, the singular control a
+    # polynomial of degree n - 3 = 1 strictly inside the bounds.
+    bound = 1.0
+    duration = 1.05 * _minimum_duration(4, 1.0, bound)
+    plan = bounded_effort(0.0, 1.0, duration, order=4, cost_order=3, max_control=bound)
+    t = np.linspace(0.0, duration, 20001)[:-1]
+    u = plan(t, 4)
+    kind = np.where(u >= bound * (1 - 1e-12), "+", np.where(u <= -bound * (1 - 1e-12), "-", "s"))
+    change = np.flatnonzero(kind[1:] != kind[:-1]) + 1
+    starts = np.concatenate([[0], change])
+    lengths = np.diff(np.concatenate([starts, [kind.size]]))
+    long_arcs = [(kind[s], n) for s, n in zip(starts, lengths) if n > 0.01 * kind.size]
+    assert [k for k, _ in long_arcs] == ["+", "-", "s", "+", "-"]
+    s_index = [i for i, (k, n) in enumerate(zip(kind[starts], lengths)) if k == "s" and n > 0.01 * kind.size][0]
+    begin, size = starts[s_index], lengths[s_index]
+    middle = slice(begin + size // 5, begin + 4 * size // 5)
+    slope, intercept = np.polyfit(t[middle], u[middle], 1)
+    # A zero-order hold of a line: within one step of it (h = T / 1000).
+    step = abs(slope) * duration / 1000
+    assert np.max(np.abs(u[middle] - (slope * t[middle] + intercept))) <= step + 1e-4 * bound
+    assert np.max(np.abs(u[middle])) < bound
