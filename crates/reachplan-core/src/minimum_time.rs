@@ -231,6 +231,11 @@ pub fn minimum_duration(order: usize, distance: f64, max_control: f64) -> f64 {
 
 /// The smallest bound U that moves a distance L in the duration T: Ubar L / T^n.
 pub fn smallest_bound(order: usize, distance: f64, duration: f64) -> f64 {
+    let direct = normalized_control(order) * distance / duration.powi(order as i32);
+    if direct.is_finite() && (direct.is_normal() || distance == 0.0) {
+        return direct;
+    }
+    // Overflow or underflow of the intermediate powers: scale first.
     let scaled = normalized_control(order).powf(1.0 / order as f64) / duration;
     distance * scaled.powi(order as i32)
 }
