@@ -287,6 +287,11 @@ def test_more_bad_input():
     with pytest.raises(IllConditionedError) as caught:
         minimum_time(0.0, 1.0, order=MAX_ORDER + 1, max_control=1.0)
     assert caught.value.argument == "order" and str(MAX_ORDER) in str(caught.value)
+    for huge in (10 ** 30, np.int64(2 ** 62)):
+        with pytest.raises(IllConditionedError):
+            minimum_time(0.0, 1.0, order=huge, max_control=1.0)
+    with pytest.raises(IllConditionedError):
+        switch_fractions(10 ** 30)
     with pytest.raises(ArgumentTypeError):
         minimum_time(0.0, 1.0, order="3", max_control=1.0)
     with pytest.raises(ArgumentTypeError):

@@ -156,6 +156,7 @@ def test_parameters_rebuild_the_trajectory():
     ({"order": 3, "cost_order": 3}, InvalidArgumentError, "cost_order"),
     ({"order": 3, "cost_order": 0}, InvalidArgumentError, "cost_order"),
     ({"intervals": 5}, InvalidArgumentError, "intervals"),
+    ({"intervals": 10 ** 12}, InvalidArgumentError, "intervals"),
     ({"intervals": 100.5}, ArgumentTypeError, "intervals"),
     ({"order": 6}, IllConditionedError, "order"),
 ])

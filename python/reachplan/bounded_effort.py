@@ -48,6 +48,9 @@ MAX_ORDER: int = 5
 (at 1.05, 1.5 and 3 T_min); from order 6 the QP (Hilbert-like per-piece Gram matrices,
 chains of n integrators) defeats the interior-point method for some cost orders."""
 
+_MAX_INTERVALS = 100_000
+"""Largest number of control intervals (the QP has (order + 1) variables per interval)."""
+
 _RELATIVE_GAP = 1e-12
 """|T / T_min - 1| below which T counts as the minimum time (the bang-bang answer)."""
 
@@ -243,7 +246,7 @@ def bounded_effort(start, end, duration, *, order=3, cost_order=None, max_contro
     start_time : float, optional
         Time of the start, s.
     intervals : int, optional
-        Number of zero-order-hold control pieces (>= 4 n; default 1000).
+        Number of zero-order-hold control pieces, 4 n to 100000 (default 1000).
 
     Returns
     -------
@@ -279,6 +282,10 @@ def bounded_effort(start, end, duration, *, order=3, cost_order=None, max_contro
     if max_control is None:
         raise InvalidArgumentError("max_control must be a positive bound, got None", "max_control")
     intervals = _validation.integer("intervals", intervals, minimum=4 * n)
+    if intervals > _MAX_INTERVALS:
+        raise InvalidArgumentError(
+            f"intervals must be an integer from {4 * n} to {_MAX_INTERVALS}, got {intervals}",
+            "intervals")
     dims = len(start_values)
     bounds = _bounds(max_control, dims)
     bounds = bounds * dims if len(bounds) == 1 else bounds

@@ -27,7 +27,7 @@ from types import MappingProxyType
 import numpy as np
 
 from . import _core, _validation
-from .exceptions import InvalidArgumentError
+from .exceptions import IllConditionedError, InvalidArgumentError
 from .trajectory import Trajectory
 
 __all__ = ["minimum_time", "MinimumTimeTrajectory", "switch_fractions", "MAX_ORDER"]
@@ -72,11 +72,20 @@ def _bounds(value, dims: int) -> list[float]:
     return values
 
 
+def _checked_order(order) -> int:
+    n = _order(order)
+    if n > MAX_ORDER:
+        raise IllConditionedError(
+            f"order must be at most {MAX_ORDER} for the minimum-time model (the accuracy "
+            f"contract is verified up to {MAX_ORDER}), got {n}", "order")
+    return n
+
+
 def switch_fractions(order: int) -> np.ndarray:
     """The normalised switching times ``tau_i = sin^2(pi i / (2 order))``, i = 0..order
     (eq. 38), each correctly rounded (computed in double-double); read-only, shape (order+1,).
     """
-    values = np.array(_fractions(_order(order)))
+    values = np.array(_fractions(_checked_order(order)))
     values.setflags(write=False)
     return values
 
@@ -242,7 +251,7 @@ def minimum_time(start, end, *, order=3, max_control=None, duration=None, start_
         ``order`` above :data:`MAX_ORDER`.
     """
     if (type(start) in _NUMBER and type(end) in _NUMBER and type(max_control) in _NUMBER
-            and duration is None and type(order) is int and order >= 1
+            and duration is None and type(order) is int and 1 <= order <= MAX_ORDER
             and type(start_time) in _NUMBER):
         # Fast path: a 1-D movement with a bound (the core checks every value).
         bound = (float(max_control),)
@@ -252,7 +261,7 @@ def minimum_time(start, end, *, order=3, max_control=None, duration=None, start_
     parameters = (start, end, order, max_control, duration, start_time)
     start_values, end_values, scalar = _validation.start_and_end(start, end)
     start_time = _validation.finite("start_time", start_time)
-    n = _order(order)
+    n = _checked_order(order)
     if (max_control is None) == (duration is None):
         given = "both" if max_control is not None else "neither"
         raise InvalidArgumentError(
