@@ -24,6 +24,8 @@ from .minimum_effort import MAX_ORDER, beta_profile, minimum_effort, minimum_jer
 from .preprocessing import Kinematics, preprocess
 from .recordings import Recording, read_recordings, recording_from_arrays, recordings_from_dataframe
 from .segmentation import Segment, find_movements, primary_movement, segment_movements
+from .minimum_time import MinimumTimeTrajectory, minimum_time
+from .bounded_effort import bounded_effort
 from .trajectory import Trajectory
 
 __version__ = "0.1.0"
@@ -44,6 +46,9 @@ __all__ = [
     "segment_movements",
     "find_movements",
     "primary_movement",
+    "minimum_time",
+    "MinimumTimeTrajectory",
+    "bounded_effort",
     "exceptions",
     "ReachplanError",
     "InvalidArgumentError",
