@@ -1,176 +1,431 @@
-"""The ``reachplan`` command line: ``plan`` and ``figures`` (later: ``fit``).
+"""The ``reachplan`` command line: ``plan`` and ``figures`` (later issues add ``fit``).
 
-The CLI only calls the public API. Errors of reachplan become a one-line message on stderr and
-exit status 2; no traceback.
+The CLI only calls the public API. Every subcommand is one ``_add_<name>_parser`` function
+(in :data:`SUBCOMMANDS`) that builds its parser and sets the function that runs it.
+``reachplan plan`` takes its model from :data:`MODELS`: adding a model means adding one
+:class:`PlanModel` entry (and its options to :data:`PLAN_OPTIONS` if it needs new ones).
+
+Errors (reachplan exceptions, bad option values, unwritable files) become a one-line message
+``reachplan <command>: error: ...`` on stderr and exit status 2, never a traceback.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
+import math
 import sys
+import time
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, Dict, List, Optional
+from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
 from .exceptions import ReachplanError
 
-__all__ = ["main", "build_parser", "MODELS"]
+__all__ = ["main", "build_parser", "MODELS", "PLAN_OPTIONS", "SUBCOMMANDS", "PlanModel",
+           "EXIT_USAGE"]
+
+EXIT_USAGE = 2
+"""Exit status of a bad invocation or a reachplan error (argparse's convention)."""
 
 
-def _plan_minimum_effort(args):
-    from . import minimum_effort
-
-    return minimum_effort(args.start, args.end, args.duration, order=args.order,
-                          initial=args.initial, final=args.final, start_time=args.start_time)
+class CommandError(Exception):
+    """A user error detected by the CLI itself (the message is shown as is)."""
 
 
-def _plan_minimum_jerk(args):
-    from . import minimum_jerk
-
-    return minimum_jerk(args.start, args.end, args.duration, initial=args.initial,
-                        final=args.final, start_time=args.start_time)
-
-
-def _plan_beta(args):
-    from . import beta_profile
-
-    return beta_profile(args.start, args.end, args.duration, a=args.a, b=args.b,
-                        start_time=args.start_time)
-
-
-MODELS: Dict[str, Callable] = {
-    "minimum_effort": _plan_minimum_effort,
-    "minimum_jerk": _plan_minimum_jerk,
-    "beta": _plan_beta,
-}
-"""Model name of ``reachplan plan --model`` -> function(parsed arguments) -> Trajectory."""
-
-
-def _position(text: str):
-    """A position option: ``0.3`` or ``0,0.1,0.3``."""
-    parts = [p for p in text.split(",") if p.strip()]
+# ------------------------------------------------------------------------------ option types
+def _number(text: str) -> float:
     try:
-        values = [float(p) for p in parts]
+        return float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number or comma-separated numbers, got {text!r}")
-    if not values:
-        raise argparse.ArgumentTypeError(f"expected a number or comma-separated numbers, got {text!r}")
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+
+
+def _vector(text: str):
+    """A position-like option: ``0.3`` (1-D) or comma-separated axes ``0,0.1,0.3``."""
+    parts = [part.strip() for part in text.split(",")]
+    try:
+        values = [float(part) for part in parts]
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected a number or comma-separated numbers (one per axis), got {text!r}"
+        ) from None
     return values[0] if len(values) == 1 else values
 
 
-def _states(text: str):
-    """Boundary derivatives: ``v,a,...`` (1-D) or ``v1;v2`` per axis with ``:`` ... kept simple:
-    comma-separated entries, one per derivative order; axes separated by ``:``."""
-    entries = []
-    for part in text.split(","):
-        part = part.strip()
-        if not part:
-            continue
-        axes = part.split(":")
-        try:
-            values = [float(a) for a in axes]
-        except ValueError:
-            raise argparse.ArgumentTypeError(
-                f"expected comma-separated derivatives (axes separated by ':'), got {text!r}")
-        entries.append(values[0] if len(values) == 1 else values)
-    return entries
+def _order(text: str):
+    """An order: an integer (``3``) or a real number (``3.5``)."""
+    value = _number(text)
+    return int(value) if value.is_integer() else value
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
-        prog="reachplan",
-        description="Plan and fit human-like reaching movements (Svinin, Yamamoto, Goncharenko).",
-    )
-    commands = parser.add_subparsers(dest="command", metavar="COMMAND")
-    commands.required = True
+# ------------------------------------------------------------------------------ plan models
+@dataclass(frozen=True)
+class PlanModel:
+    """A model of ``reachplan plan --model``.
 
-    plan = commands.add_parser("plan", help="plan one movement and write its samples",
-                               description="Plan one movement; write samples to CSV or JSON.")
-    plan.add_argument("--model", choices=sorted(MODELS), default="minimum_jerk",
-                      help="model (default: minimum_jerk)")
-    plan.add_argument("--start", type=_position, default=0.0,
-                      help="start position: a number or comma-separated axes (default 0)")
-    plan.add_argument("--end", type=_position, default=0.3,
-                      help="end position: a number or comma-separated axes (default 0.3)")
-    plan.add_argument("--duration", type=float, default=0.5, help="movement time, s (default 0.5)")
-    plan.add_argument("--start-time", type=float, default=0.0, help="start time, s (default 0)")
-    plan.add_argument("--order", type=float, default=3,
-                      help="order n of minimum_effort (integer or real, default 3)")
-    plan.add_argument("--initial", type=_states, default=None,
-                      help="initial derivatives 1..n-1, comma-separated (axes split by ':')")
-    plan.add_argument("--final", type=_states, default=None,
-                      help="final derivatives 1..n-1, comma-separated (axes split by ':')")
-    plan.add_argument("--a", type=float, default=3.0, help="Beta shape a (default 3)")
-    plan.add_argument("--b", type=float, default=3.0, help="Beta shape b (default 3)")
-    plan.add_argument("--rate", type=float, default=100.0, help="sampling rate, Hz (default 100)")
-    plan.add_argument("--max-derivative", type=int, default=3,
-                      help="highest derivative written (default 3, jerk)")
-    plan.add_argument("--output", "-o", type=Path, default=None,
+    Attributes
+    ----------
+    build : callable
+        ``build(options) -> Trajectory``; ``options`` maps option names (the argparse
+        ``dest``, e.g. ``"start_time"``) to values, with the model's defaults filled in.
+    options : tuple of str
+        Names of the :data:`PLAN_OPTIONS` this model reads (others are rejected).
+    defaults : dict
+        Values of those options when they are not given.
+    help : str
+        One line for ``--help``.
+    """
+
+    build: Callable[[dict], object]
+    options: Tuple[str, ...]
+    defaults: Dict[str, object]
+    help: str
+
+
+_MOVEMENT = ("start", "end", "duration", "start_time")
+_MOVEMENT_DEFAULTS = {"start": 0.0, "end": 0.3, "duration": 0.5, "start_time": 0.0}
+
+
+def _build_minimum_effort(o: dict):
+    from . import minimum_effort
+
+    return minimum_effort(o["start"], o["end"], o["duration"], order=o["order"],
+                          initial=o["initial"], final=o["final"], start_time=o["start_time"])
+
+
+def _build_minimum_jerk(o: dict):
+    from . import minimum_jerk
+
+    return minimum_jerk(o["start"], o["end"], o["duration"], initial=o["initial"],
+                        final=o["final"], start_time=o["start_time"])
+
+
+def _build_beta_profile(o: dict):
+    from . import beta_profile
+
+    return beta_profile(o["start"], o["end"], o["duration"], a=o["a"], b=o["b"],
+                        start_time=o["start_time"])
+
+
+MODELS: Dict[str, PlanModel] = {
+    "minimum_jerk": PlanModel(
+        _build_minimum_jerk, _MOVEMENT + ("initial", "final"),
+        dict(_MOVEMENT_DEFAULTS, initial=None, final=None),
+        "minimum jerk (Flash and Hogan; minimum effort of order 3)"),
+    "minimum_effort": PlanModel(
+        _build_minimum_effort, _MOVEMENT + ("order", "initial", "final"),
+        dict(_MOVEMENT_DEFAULTS, order=3, initial=None, final=None),
+        "minimum effort of order n (--order; eq. 16, or eq. 5 with --initial/--final)"),
+    "beta_profile": PlanModel(
+        _build_beta_profile, _MOVEMENT + ("a", "b"),
+        dict(_MOVEMENT_DEFAULTS, a=2.0, b=4.0),
+        "asymmetric Beta profile I(a, b) (eq. 17; --a, --b)"),
+}
+"""``reachplan plan --model NAME`` -> :class:`PlanModel`."""
+
+PLAN_OPTIONS: List[Tuple[Tuple[str, ...], dict]] = [
+    (("--start",), dict(type=_vector, metavar="X",
+                        help="start position, a number or comma-separated axes, e.g. 0,0 "
+                             "(write --start=-0.1,0 for a leading minus) (default 0)")),
+    (("--end",), dict(type=_vector, metavar="X",
+                      help="end position, like --start (default 0.3)")),
+    (("--duration",), dict(type=_number, metavar="T", help="movement time in s (default 0.5)")),
+    (("--start-time",), dict(type=_number, metavar="T0", help="start time in s (default 0)")),
+    (("--order",), dict(type=_order, metavar="N",
+                        help="minimum_effort: order n, an integer >= 1 (3 minimum jerk, "
+                             "4 minimum snap) or a real number >= 1 (default 3)")),
+    (("--initial",), dict(type=_vector, action="append", metavar="V",
+                          help="minimum_effort/minimum_jerk: a time derivative at the start; "
+                               "repeat for velocity, acceleration, ... (m/s, m/s^2, ...), "
+                               "comma-separated axes; omitted ones are 0")),
+    (("--final",), dict(type=_vector, action="append", metavar="V",
+                        help="like --initial, at the end")),
+    (("--a",), dict(type=_number, metavar="A",
+                    help="beta_profile: shape a >= 1 (boundary conditions at the start) "
+                         "(default 2)")),
+    (("--b",), dict(type=_number, metavar="B",
+                    help="beta_profile: shape b >= 1 (boundary conditions at the end) "
+                         "(default 4)")),
+]
+"""Options of ``reachplan plan`` that models read: (flags, argparse keyword arguments). Every
+one defaults to ``None`` ("not given"); the model's :attr:`PlanModel.defaults` apply then."""
+
+_OUTPUT_FORMATS = ("csv", "json")
+
+
+def _add_plan_parser(commands) -> None:
+    models = "\n".join(f"  {name:<16}{model.help}" for name, model in MODELS.items())
+    plan = commands.add_parser(
+        "plan", help="plan one movement and write its samples (CSV or JSON)",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Plan one movement with a model of the paper and write its samples "
+                    "(time, position, velocity, ...) at a rate, as CSV (default, to stdout) "
+                    "or JSON; optionally save a plot.\n\nModels:\n" + models,
+        epilog="examples:\n"
+               "  reachplan plan                                  # minimum jerk, 0 -> 0.3 m "
+               "in 0.5 s, CSV on stdout\n"
+               "  reachplan plan --model minimum_effort --order 4 --end 0.25 --duration 0.6 "
+               "-o snap.csv\n"
+               "  reachplan plan --start 0,0 --end 0.3,0.1 --rate 200 -o reach.json "
+               "--plot reach.png\n"
+               "  reachplan plan --initial 0.2 --initial 1.5    # start at 0.2 m/s, 1.5 m/s^2\n"
+               "  reachplan plan --model beta_profile --a 2 --b 4")
+    plan.add_argument("--model", choices=list(MODELS), default="minimum_jerk",
+                      help="the model (default: minimum_jerk)")
+    for flags, keywords in PLAN_OPTIONS:
+        plan.add_argument(*flags, default=None, **keywords)
+    plan.add_argument("--rate", type=_number, default=100.0, metavar="HZ",
+                      help="sampling rate in Hz; samples run from the start time to the end "
+                           "time, which is always the last sample (default 100)")
+    plan.add_argument("--max-derivative", type=int, default=3, metavar="K",
+                      help="write derivatives 0..K: position, velocity, acceleration, jerk, "
+                           "... (default 3)")
+    plan.add_argument("-o", "--output", type=Path, default=None, metavar="FILE",
                       help="output file, .csv or .json (default: CSV on stdout)")
-    plan.add_argument("--plot", type=Path, default=None, help="also save a plot (e.g. plan.png)")
+    plan.add_argument("--format", choices=_OUTPUT_FORMATS, default=None,
+                      help="output format (default: from the --output suffix, else csv)")
+    plan.add_argument("--plot", type=Path, default=None, metavar="IMAGE",
+                      help="also save position/velocity/acceleration/jerk panels to this "
+                           "image (.png, .pdf, .svg)")
     plan.set_defaults(run=_run_plan)
 
-    figures = commands.add_parser("figures", help="regenerate the paper's figures and tables",
-                                  description="Regenerate the paper's figures and Table I.")
-    figures.add_argument("--output", "-o", type=Path, default=Path("figures"),
-                         help="output folder (default: figures/)")
-    figures.add_argument("--format", dest="image_format", default="png",
-                         choices=["png", "pdf", "svg"], help="image format (default png)")
-    figures.add_argument("--only", nargs="+", default=None, metavar="NAME",
-                         help="generate only these (default: all)")
-    figures.set_defaults(run=_run_figures)
-    return parser
+
+def _model_options(args) -> dict:
+    model = MODELS[args.model]
+    given = {flags[0]: getattr(args, _dest(flags)) for flags, _ in PLAN_OPTIONS}
+    unused = [flag for flag, value in given.items()
+              if value is not None and _dest((flag,)) not in model.options]
+    if unused:
+        raise CommandError(f"{', '.join(unused)} not used by --model {args.model} (it reads "
+                           f"{', '.join('--' + o.replace('_', '-') for o in model.options)})")
+    options = dict(model.defaults)
+    for name in model.options:
+        value = getattr(args, name)
+        if value is not None:
+            options[name] = value
+    return options
 
 
-def _order_argument(value: float):
-    return int(value) if float(value).is_integer() else value
+def _dest(flags: Sequence[str]) -> str:
+    return flags[0].lstrip("-").replace("-", "_")
+
+
+def _finite_or_none(value: float):
+    return value if math.isfinite(value) else None
+
+
+def _json_document(trajectory, table, rate: float) -> dict:
+    def plain(value):
+        if isinstance(value, (list, tuple)):
+            return [plain(v) for v in value]
+        if hasattr(value, "tolist"):
+            return value.tolist()
+        return value
+
+    return {
+        "model": trajectory.model,
+        "parameters": {k: plain(v) for k, v in trajectory.parameters.items()},
+        "criterion": trajectory.criterion,
+        "cost": _finite_or_none(trajectory.cost()),
+        "rate": rate,
+        "samples": {name: table[name].tolist() for name in table.columns},
+    }
 
 
 def _run_plan(args) -> int:
-    args.order = _order_argument(args.order)
-    trajectory = MODELS[args.model](args)
-    table = trajectory.to_dataframe(args.rate, max_derivative=args.max_derivative)
-    if args.output is None:
-        table.to_csv(sys.stdout, index=False)
-    elif args.output.suffix.lower() == ".json":
-        table.to_json(args.output, orient="records", indent=1)
-    else:
-        table.to_csv(args.output, index=False)
+    options = _model_options(args)
+    output_format = args.format
+    if output_format is None:
+        suffix = args.output.suffix.lower().lstrip(".") if args.output is not None else "csv"
+        if suffix not in _OUTPUT_FORMATS:
+            raise CommandError(f"--output must end in .csv or .json (or give --format), got "
+                               f"{str(args.output)!r}")
+        output_format = suffix
+    for option, path in (("--output", args.output), ("--plot", args.plot)):
+        if path is not None and not path.parent.is_dir():
+            raise CommandError(f"cannot write {option} {str(path)!r}: the folder "
+                               f"{str(path.parent)!r} does not exist")
     if args.plot is not None:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        figure = trajectory.plot()
-        figure.savefig(args.plot, dpi=120)
+        _check_image_format(args.plot)
+    trajectory = MODELS[args.model].build(options)
+    table = trajectory.to_dataframe(args.rate, max_derivative=args.max_derivative)
+    if output_format == "json":
+        text = json.dumps(_json_document(trajectory, table, args.rate), indent=1,
+                          allow_nan=False)
+    else:
+        text = table.to_csv(index=False, lineterminator="\n")
+    if args.output is None:
+        sys.stdout.write(text if text.endswith("\n") else text + "\n")
+    else:
+        _write_text(args.output, text, "--output")
+    if args.plot is not None:
+        _save_plot(trajectory, args.plot)
     if args.output is not None:
-        print(f"wrote {len(table)} samples of {trajectory!r} to {args.output}", file=sys.stderr)
+        print(f"reachplan plan: wrote {len(table)} samples of {trajectory!r} to {args.output}",
+              file=sys.stderr)
     return 0
+
+
+def _write_text(path: Path, text: str, option: str) -> None:
+    try:
+        path.write_text(text, encoding="utf-8")
+    except OSError as error:
+        raise CommandError(f"cannot write {option} {str(path)!r}: {error.strerror or error}") \
+            from None
+
+
+def _check_image_format(path: Path) -> None:
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    supported = FigureCanvasBase.get_supported_filetypes()
+    suffix = path.suffix.lower().lstrip(".")
+    if suffix not in supported:
+        raise CommandError(f"--plot must end in an image suffix ({', '.join(sorted(supported))})"
+                           f", got {str(path)!r}")
+
+
+def _save_plot(trajectory, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    figure = trajectory.plot(title=repr(trajectory).strip("<>"))
+    try:
+        figure.savefig(path, dpi=120)
+    except (OSError, ValueError) as error:
+        message = getattr(error, "strerror", None) or str(error)
+        raise CommandError(f"cannot write --plot {str(path)!r}: {message}") from None
+    finally:
+        plt.close(figure)
+
+
+# ------------------------------------------------------------------------------ figures
+def _add_figures_parser(commands) -> None:
+    from .figures import IMAGE_FORMATS
+
+    figures = commands.add_parser(
+        "figures", help="regenerate the paper's figures and Table I",
+        description="Regenerate the paper's figures (image files) and Table I (CSV and "
+                    "Markdown) into a folder. One progress line per item goes to stderr.",
+        epilog="examples:\n  reachplan figures --output figures/\n"
+               "  reachplan figures --only figure1 table1 --format svg\n"
+               "  reachplan figures --list",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    figures.add_argument("-o", "--output", type=Path, default=Path("figures"), metavar="DIR",
+                         help="output folder, created if missing (default: figures)")
+    figures.add_argument("--format", dest="image_format", default="png",
+                         choices=IMAGE_FORMATS, help="image format (default: png)")
+    figures.add_argument("--only", nargs="+", default=None, metavar="NAME",
+                         help="write only these items (see --list)")
+    figures.add_argument("--list", action="store_true", help="list the items and exit")
+    figures.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
+    figures.set_defaults(run=_run_figures)
 
 
 def _run_figures(args) -> int:
     import matplotlib
 
     matplotlib.use("Agg")
-    from .figures import FIGURES, generate
+    from .figures import FIGURES, generate, item_names
 
-    from . import figures as _figures  # noqa: F401
+    available = item_names()
+    if args.list:
+        for name in available:
+            doc = (FIGURES[name].__doc__ or "").strip().splitlines()
+            print(f"{name:<24}{doc[0] if doc else ''}")
+        return 0
+    if args.only is not None:
+        unknown = [name for name in args.only if name not in FIGURES]
+        if unknown:
+            raise CommandError(f"--only: unknown item(s) {', '.join(unknown)} (choose from "
+                               f"{', '.join(available)})")
+    if args.output.exists() and not args.output.is_dir():
+        raise CommandError(f"--output must be a folder, got the file {str(args.output)!r}")
+    selected = args.only if args.only is not None else available
 
-    written = generate(args.output, names=args.only, image_format=args.image_format)
-    for path in written:
-        print(path)
+    def progress(name, paths, seconds):
+        if not args.quiet:
+            shown = ", ".join(str(p) for p in paths)
+            print(f"reachplan figures: [{done.index(name) + 1}/{len(done)}] {name} -> {shown} "
+                  f"({seconds:.1f} s)", file=sys.stderr)
+
+    done = list(selected)
+    begin = time.perf_counter()
+    try:
+        written = generate(args.output, names=selected, image_format=args.image_format,
+                           progress=progress)
+    except OSError as error:
+        raise CommandError(f"cannot write into --output {str(args.output)!r}: "
+                           f"{error.strerror or error}") from None
+    if not args.quiet:
+        print(f"reachplan figures: wrote {len(written)} files to {args.output} "
+              f"({time.perf_counter() - begin:.1f} s)", file=sys.stderr)
     return 0
 
 
+# ------------------------------------------------------------------------------ main
+SUBCOMMANDS: Dict[str, Callable] = {
+    "plan": _add_plan_parser,
+    "figures": _add_figures_parser,
+}
+"""Subcommand name -> function(subparsers) adding its parser (with ``run`` set)."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose usage errors are one line (no usage dump)."""
+
+    def error(self, message):  # noqa: D401 - argparse API
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The ``reachplan`` argument parser with every subcommand of :data:`SUBCOMMANDS`."""
+    from . import __version__
+
+    parser = _Parser(
+        prog="reachplan",
+        description="Plan human-like reaching movements with the models of Svinin, Yamamoto "
+                    "and Goncharenko, 'Simple Models in Trajectory Planning of Human-Like "
+                    "Reaching Movements', and regenerate the paper's figures.",
+        epilog="Run 'reachplan COMMAND --help' for the options of a command.")
+    parser.add_argument("--version", action="version", version=f"reachplan {__version__}")
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    commands.required = True
+    for add in SUBCOMMANDS.values():
+        add(commands)
+    return parser
+
+
 def main(argv: Optional[List[str]] = None) -> int:
+    """Run the command line with ``argv`` (default ``sys.argv[1:]``); returns the exit
+    status (0 success, 2 usage or input error, 1 internal error). Never raises SystemExit."""
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as stop:  # --help, --version, usage errors (already printed)
+        return stop.code if isinstance(stop.code, int) else EXIT_USAGE
+    prog = f"reachplan {args.command}"
     try:
         return args.run(args)
-    except ReachplanError as error:
-        print(f"reachplan {args.command}: error: {error}", file=sys.stderr)
-        return 2
-    except (OSError, ValueError, TypeError) as error:
-        print(f"reachplan {args.command}: error: {error}", file=sys.stderr)
-        return 2
+    except (ReachplanError, CommandError) as error:
+        print(f"{prog}: error: {_one_line(error)}", file=sys.stderr)
+        return EXIT_USAGE
+    except OSError as error:
+        print(f"{prog}: error: {_one_line(error)}", file=sys.stderr)
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        print(f"{prog}: interrupted", file=sys.stderr)
+        return 130
+    except Exception as error:  # a bug: still no traceback, but say so
+        print(f"{prog}: internal error: {type(error).__name__}: {_one_line(error)} "
+              f"(please report this)", file=sys.stderr)
+        return 1
+
+
+def _one_line(error: BaseException) -> str:
+    return " ".join(str(error).split()) or type(error).__name__
 
 
 if __name__ == "__main__":  # pragma: no cover
