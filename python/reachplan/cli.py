@@ -189,6 +189,7 @@ def _add_plan_parser(commands) -> None:
                       help="also save position/velocity/acceleration/jerk panels to this "
                            "image (.png, .pdf, .svg)")
     plan.set_defaults(run=_run_plan)
+    return plan
 
 
 def _model_options(args) -> dict:
@@ -291,7 +292,11 @@ def _save_plot(trajectory, path: Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    figure = trajectory.plot(title=repr(trajectory).strip("<>"))
+    from .plotting import _default_label
+
+    p = trajectory.parameters
+    title = f"{_default_label(trajectory)}: {p['start']} → {p['end']} in {p['duration']:g} s"
+    figure = trajectory.plot(title=title)
     try:
         figure.savefig(path, dpi=120)
     except (OSError, ValueError) as error:
@@ -322,6 +327,7 @@ def _add_figures_parser(commands) -> None:
     figures.add_argument("--list", action="store_true", help="list the items and exit")
     figures.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
     figures.set_defaults(run=_run_figures)
+    return figures
 
 
 def _run_figures(args) -> int:
@@ -370,7 +376,8 @@ SUBCOMMANDS: Dict[str, Callable] = {
     "plan": _add_plan_parser,
     "figures": _add_figures_parser,
 }
-"""Subcommand name -> function(subparsers) adding its parser (with ``run`` set)."""
+"""Subcommand name -> function(subparsers) adding its parser (with ``run`` set to the
+function running it, ``run(args) -> exit status``) and returning it."""
 
 
 class _Parser(argparse.ArgumentParser):
@@ -393,8 +400,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"reachplan {__version__}")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     commands.required = True
-    for add in SUBCOMMANDS.values():
-        add(commands)
+    parser.subcommand_parsers = {name: add(commands) for name, add in SUBCOMMANDS.items()}
     return parser
 
 
@@ -403,7 +409,10 @@ def main(argv: Optional[List[str]] = None) -> int:
     status (0 success, 2 usage or input error, 1 internal error). Never raises SystemExit."""
     parser = build_parser()
     try:
-        args = parser.parse_args(argv)
+        args, extra = parser.parse_known_args(argv)
+        if extra:   # reported by the subcommand, so the message names it
+            parser.subcommand_parsers[args.command].error(
+                f"unrecognized arguments: {' '.join(extra)}")
     except SystemExit as stop:  # --help, --version, usage errors (already printed)
         return stop.code if isinstance(stop.code, int) else EXIT_USAGE
     prog = f"reachplan {args.command}"

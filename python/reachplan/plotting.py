@@ -163,8 +163,11 @@ def plot_trajectories(trajectories, *, derivatives: Sequence[int] = (0, 1, 2, 3)
         style = dict(styles[index]) if styles is not None else {}
         for panel, y in zip(panels, values):
             panel.plot(x, y, label=label, **style)
+    projected = all(trajectory.dims > 1 for trajectory in items) and axis is None
     for panel, nu in zip(panels, orders):
         name = derivative_name(nu)
+        if nu == 0 and projected:
+            name = "distance from start"
         if normalized:
             panel.set_ylabel(f"normalised\n{name}")
         else:

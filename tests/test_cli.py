@@ -1,0 +1,204 @@
+"""The ``reachplan`` command line, in-process through ``main([...])`` and once as the
+installed console script."""
+
+import io
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import reachplan as rp
+from reachplan.cli import MODELS, main
+
+
+def run(capsys, *argv):
+    """(exit status, stdout, stderr) of ``reachplan argv...`` in-process."""
+    status = main(list(argv))
+    captured = capsys.readouterr()
+    return status, captured.out, captured.err
+
+
+def assert_one_line_error(status, out, err, command="plan", contains=""):
+    assert status == 2
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert lines[0].startswith(f"reachplan {command}: error: "), err
+    assert "Traceback" not in err
+    assert contains in lines[0]
+
+
+def test_plan_defaults_are_minimum_jerk_csv_on_stdout(capsys):
+    status, out, err = run(capsys, "plan")
+    assert status == 0 and err == ""
+    table = pd.read_csv(io.StringIO(out))
+    assert list(table.columns) == ["time", "position", "velocity", "acceleration", "jerk"]
+    reach = rp.minimum_jerk(0.0, 0.3, 0.5)
+    expected = reach.to_dataframe(100.0)
+    assert len(table) == 51
+    # CSV floats are shortest round-trip reprs: exact.
+    pd.testing.assert_frame_equal(table, expected, check_exact=True)
+    # Independent check: the mid-point velocity of minimum jerk is 15/8 L/T.
+    assert table["velocity"][25] == pytest.approx(15 / 8 * 0.3 / 0.5, rel=1e-14)
+
+
+def test_plan_minimum_effort_multi_axis_csv_file(capsys, tmp_path):
+    path = tmp_path / "snap.csv"
+    status, out, err = run(capsys, "plan", "--model", "minimum_effort", "--order", "4",
+                           "--start", "0,0.1", "--end", "0.3,-0.1", "--duration", "0.6",
+                           "--start-time", "1", "--rate", "50", "--max-derivative", "4",
+                           "-o", str(path))
+    assert status == 0 and out == ""
+    assert "wrote 31 samples" in err and str(path) in err
+    table = pd.read_csv(path)
+    reach = rp.minimum_effort([0, 0.1], [0.3, -0.1], 0.6, order=4, start_time=1.0)
+    pd.testing.assert_frame_equal(table, reach.to_dataframe(50.0, max_derivative=4),
+                                  check_exact=True)
+    assert "snap_y" in table.columns and table["time"].iloc[-1] == 1.6
+
+
+def test_plan_json_matches_the_api(capsys, tmp_path):
+    path = tmp_path / "beta.json"
+    status, _, _ = run(capsys, "plan", "--model", "beta_profile", "--a", "2", "--b", "5",
+                       "--end", "0.25", "--rate", "20", "-o", str(path))
+    assert status == 0
+    document = json.loads(path.read_text())
+    reach = rp.beta_profile(0.0, 0.25, 0.5, a=2.0, b=5.0)
+    assert document["model"] == "beta_profile"
+    assert document["parameters"] == {"start": 0.0, "end": 0.25, "duration": 0.5, "a": 2.0,
+                                      "b": 5.0, "start_time": 0.0}
+    assert document["cost"] == reach.cost()
+    assert document["criterion"] == reach.criterion
+    samples = reach.sample(20.0)
+    assert list(document["samples"]) == list(samples)
+    for name, values in samples.items():
+        np.testing.assert_array_equal(document["samples"][name], values)
+
+
+def test_plan_boundary_states_and_format_option(capsys):
+    status, out, _ = run(capsys, "plan", "--initial", "0.2", "--initial", "1.5",
+                         "--final", "-0.1", "--format", "json", "--rate", "10")
+    assert status == 0
+    samples = json.loads(out)["samples"]
+    assert samples["velocity"][0] == pytest.approx(0.2, abs=1e-15)
+    assert samples["acceleration"][0] == pytest.approx(1.5, abs=1e-14)
+    assert samples["velocity"][-1] == pytest.approx(-0.1, abs=1e-15)
+    assert samples["acceleration"][-1] == pytest.approx(0.0, abs=1e-14)
+
+
+def test_plan_fractional_order(capsys):
+    status, out, _ = run(capsys, "plan", "--model", "minimum_effort", "--order", "3.5",
+                         "--start", "0", "--end", "1", "--duration", "1", "--rate", "2")
+    assert status == 0
+    table = pd.read_csv(io.StringIO(out))
+    # (1/2)^(2a-2) / B(a, a) for a = 3.5: 2.0390625 * ... computed with mpmath (50 digits):
+    # mpmath.mpf(0.5)**5 / mpmath.beta(3.5, 3.5) = 2.0371832715762602...
+    assert table["velocity"][1] == pytest.approx(2.0371832715762602, rel=1e-13)
+
+
+def test_plan_plot(capsys, tmp_path):
+    path = tmp_path / "reach.png"
+    status, _, _ = run(capsys, "plan", "--rate", "10", "--plot", str(path))
+    assert status == 0
+    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.parametrize(
+    "argv, contains",
+    [
+        (["--duration", "-1"], "duration must be positive"),
+        (["--duration", "nan"], "duration"),
+        (["--duration", "abc"], "--duration"),
+        (["--rate", "0"], "rate"),
+        (["--model", "minimum_effort", "--order", "0"], "order"),
+        (["--model", "minimum_effort", "--order", "2.5", "--initial", "1"], "initial"),
+        (["--initial", "1", "--initial", "2", "--initial", "3"], "initial"),
+        (["--start", "0,0", "--end", "1,2,3"], "end"),
+        (["--start", "0,x"], "--start"),
+        (["--model", "beta_profile", "--a", "0.5"], "a must be"),
+        (["--a", "2"], "--a not used by --model minimum_jerk"),
+        (["--model", "nope"], "--model"),
+        (["--max-derivative", "-1"], "max_derivative"),
+        (["-o", "samples.txt"], "--output must end in .csv or .json"),
+        (["-o", "/nonexistent-folder/x.csv"], "does not exist"),
+        (["--plot", "plot.unknown"], "--plot"),
+        (["--no-such-option"], "unrecognized"),
+    ],
+)
+def test_plan_errors_are_one_line_with_status_2(capsys, tmp_path, monkeypatch, argv, contains):
+    monkeypatch.chdir(tmp_path)
+    status, out, err = run(capsys, "plan", *argv)
+    assert_one_line_error(status, out, err, "plan", contains)
+    assert list(tmp_path.iterdir()) == []   # nothing half-written
+
+
+def test_unwritable_output_is_one_line(capsys, tmp_path):
+    folder = tmp_path / "folder"
+    folder.mkdir()
+    status, out, err = run(capsys, "plan", "-o", str(folder) + "/")   # a folder, not a file
+    assert status == 2 and len(err.strip().splitlines()) == 1 and "error" in err
+
+
+def test_help_everywhere(capsys):
+    for argv in ([], ["plan"], ["figures"]):
+        status, out, _ = run(capsys, *argv, "--help")
+        assert status == 0 and "usage: reachplan" in out
+    _, out, _ = run(capsys, "plan", "--help")
+    for name in MODELS:
+        assert name in out
+    for option in ("--order", "--initial", "--rate", "--plot", "--output", "--a"):
+        assert option in out
+    _, out, _ = run(capsys, "figures", "--help")
+    assert "--output" in out and "--only" in out
+
+
+def test_no_command_is_a_one_line_error(capsys):
+    status, out, err = run(capsys)
+    assert status == 2 and len(err.strip().splitlines()) == 1 and "COMMAND" in err
+
+
+def test_figures_with_progress(capsys, tmp_path):
+    status, out, err = run(capsys, "figures", "--output", str(tmp_path), "--only", "figure1",
+                           "table1")
+    assert status == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["figure1.png", "table1.csv",
+                                                          "table1.md"]
+    lines = err.strip().splitlines()
+    assert lines[0].startswith("reachplan figures: [1/2] figure1 -> ")
+    assert lines[1].startswith("reachplan figures: [2/2] table1 -> ")
+    assert "wrote 3 files" in lines[2]
+
+
+def test_figures_list_and_errors(capsys, tmp_path):
+    status, out, _ = run(capsys, "figures", "--list")
+    assert status == 0 and "figure1" in out and "table1_minimum_effort" in out
+    status, out, err = run(capsys, "figures", "--only", "figure99", "-o", str(tmp_path))
+    assert_one_line_error(status, out, err, "figures", "figure99")
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    status, out, err = run(capsys, "figures", "-o", str(blocker))
+    assert_one_line_error(status, out, err, "figures", "must be a folder")
+
+
+def test_console_script_and_python_m(tmp_path):
+    script = Path(sys.executable).with_name("reachplan")
+    command = [str(script)] if script.exists() else [shutil.which("reachplan") or "reachplan"]
+    environment = dict(os.environ, MPLBACKEND="Agg")
+    done = subprocess.run(command + ["plan", "--rate", "4"], capture_output=True, text=True,
+                          cwd=tmp_path, env=environment, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.splitlines()[0] == "time,position,velocity,acceleration,jerk"
+    assert len(done.stdout.splitlines()) == 1 + 3
+    failed = subprocess.run(command + ["plan", "--duration", "0"], capture_output=True,
+                            text=True, cwd=tmp_path, env=environment, timeout=120)
+    assert failed.returncode == 2
+    assert failed.stderr.strip().splitlines() == [
+        "reachplan plan: error: duration must be positive and finite, got 0.0"]
+    module = subprocess.run([sys.executable, "-m", "reachplan", "--version"],
+                            capture_output=True, text=True, cwd=tmp_path, timeout=120)
+    assert module.returncode == 0 and module.stdout.startswith("reachplan ")
