@@ -25,8 +25,13 @@ def _short(value) -> str:
 def real(name: str, value) -> float:
     """A real number (not bool, not complex) as a float; NaN and inf pass through."""
     kind = type(value)
-    if kind is float or kind is int:
-        return float(value)
+    if kind is float:
+        return value
+    if kind is int:
+        try:
+            return float(value)
+        except OverflowError:   # beyond the float range: infinite, for the finiteness checks
+            return math.inf if value > 0 else -math.inf
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
         if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf":
             return float(value)
@@ -74,7 +79,7 @@ def position(name: str, value) -> tuple[list[float], bool]:
     """
     kind = type(value)
     if kind is float or kind is int:
-        number = float(value)
+        number = real(name, value)
         if not math.isfinite(number):
             raise InvalidArgumentError(f"{name} must be finite, got {number!r}", name)
         return [number], True

@@ -60,8 +60,9 @@ def _states(name: str, value, order: int, dims: int) -> list[list[float]]:
     return [_validation.boundary_vector(f"{name}[{i}]", entry, dims) for i, entry in enumerate(entries)]
 
 
-def minimum_effort(start, end, duration, *, order=3, initial=None, final=None, start_time=0.0):
-    """Plan the movement minimising the integral of the squared ``order``-th derivative.
+def _minimum_effort(start, end, duration, *, order=3, initial=None, final=None, start_time=0.0):
+    """Plan the movement minimising the integral of the squared ``order``-th derivative
+    (the validating implementation behind :func:`minimum_effort`).
 
     Parameters
     ----------
@@ -126,13 +127,23 @@ def minimum_effort(start, end, duration, *, order=3, initial=None, final=None, s
                       criterion=criterion)
 
 
-def minimum_jerk(start, end, duration, *, initial=None, final=None, start_time=0.0):
-    """The minimum-jerk movement (Flash and Hogan): :func:`minimum_effort` with order 3.
+def _minimum_jerk(start, end, duration, *, initial=None, final=None, start_time=0.0):
+    """The minimum-jerk movement (Flash and Hogan): :func:`minimum_effort` with order 3
+    (the validating implementation behind :func:`minimum_jerk`).
 
     ``initial`` and ``final`` are ``[velocity, acceleration]`` at the two ends (default: at rest).
     """
-    return minimum_effort(start, end, duration, order=3, initial=initial, final=final,
-                          start_time=start_time)
+    return _minimum_effort(start, end, duration, order=3, initial=initial, final=final,
+                           start_time=start_time)
+
+
+# The public planners are compiled entry points (reachplan._core): a 1-D rest-to-rest
+# movement of integer order given by plain numbers is planned there without running Python
+# code (the per-call target of issue 2: no slower than Ruckig's calculate); every other call
+# goes to _minimum_effort / _minimum_jerk above. Their docstrings live in
+# crates/reachplan-python/src/minimum_effort.rs.
+minimum_effort = _core.minimum_effort
+minimum_jerk = _core.minimum_jerk
 
 
 def beta_profile(start, end, duration, *, a, b, start_time=0.0):

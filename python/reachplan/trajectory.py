@@ -14,12 +14,9 @@ does not end at rest this makes the derivatives jump at the ends. A NaN time giv
 from __future__ import annotations
 
 import math
-from types import MappingProxyType
-from typing import Any, Mapping
-
 import numpy as np
 
-from . import _validation
+from . import _core, _validation
 from .exceptions import InvalidArgumentError
 
 __all__ = ["Trajectory"]
@@ -33,27 +30,55 @@ def derivative_name(nu: int) -> str:
     return _DERIVATIVE_NAMES[nu] if nu < len(_DERIVATIVE_NAMES) else f"derivative_{nu}"
 
 
-class Trajectory:
+def _evaluate(trajectory: "Trajectory", t, nu, out):
+    """The general (validating) path of ``Trajectory.__call__``; the compiled base class
+    handles a float ``t`` with an int ``nu`` itself and hands everything else to this."""
+    if type(nu) is not int or nu < 0:
+        nu = _validation.integer("nu", nu, minimum=0)
+    scalar = trajectory._scalar
+    if out is None and type(t) is float:
+        if scalar:
+            return trajectory.evaluate_scalar(t, nu)
+        return trajectory.evaluate_point(t, nu)
+    array = _validation.times("t", t)
+    if out is None:
+        result = trajectory.evaluate(array, nu, not scalar)
+        if array.ndim == 0 and scalar:
+            return float(result)
+        return result
+    expected = array.shape if scalar else array.shape + (trajectory.dims,)
+    if not isinstance(out, np.ndarray) or out.dtype != np.float64 or out.shape != expected \
+            or not out.flags.c_contiguous or not out.flags.writeable:
+        raise InvalidArgumentError(
+            f"out must be a writeable C-contiguous float64 array of shape {expected}, got "
+            f"{type(out).__name__} {getattr(out, 'shape', '')} {getattr(out, 'dtype', '')}",
+            "out",
+        )
+    trajectory.evaluate_into(array, nu, out)
+    return out
+
+
+class Trajectory(_core.CoreTrajectory):
     """An immutable, callable trajectory (build it with a model function, not directly).
+
+    ``Trajectory(core, *, scalar, model, parameters, criterion)`` wraps a compiled trajectory
+    ``core`` (from ``reachplan._core``) with its description; model functions do this.
 
     Parameters are read-only attributes: :attr:`start_time`, :attr:`duration`,
     :attr:`end_time` (s), :attr:`start`, :attr:`end` (positions at the two ends, float for 1-D
     movements, else arrays of shape ``(dims,)``), :attr:`dims`, :attr:`model` (the function that
     made it), :attr:`parameters` (its arguments) and :attr:`criterion` (what :meth:`cost`
     evaluates).
+
+    Calling it, ``traj(t, nu=0, *, out=None)``, evaluates the ``nu``-th time derivative at
+    ``t`` (s), any shape; NaN gives NaN. ``nu`` is any integer >= 0 (0 position, 1 velocity,
+    ...). The result is a float for a scalar ``t`` of a 1-D movement, otherwise an array of
+    shape ``t.shape`` (1-D movement) or ``t.shape + (dims,)``; ``out``, a writeable
+    C-contiguous float64 array of that shape, receives it instead of a new array. The data
+    and the evaluation kernels live in the compiled base class (``reachplan._core``).
     """
 
-    __slots__ = ("_core", "_scalar", "_model", "_parameters", "_criterion", "_cache")
-
-    def __init__(self, core, *, scalar: bool, model: str, parameters: Mapping[str, Any],
-                 criterion: str):
-        set_ = object.__setattr__
-        set_(self, "_core", core)
-        set_(self, "_scalar", bool(scalar))
-        set_(self, "_model", model)
-        set_(self, "_parameters", MappingProxyType(dict(parameters)))
-        set_(self, "_criterion", criterion)
-        set_(self, "_cache", {})
+    __slots__ = ()
 
     def __setattr__(self, name, value):
         raise AttributeError(f"Trajectory objects are immutable; cannot set {name!r}")
@@ -61,91 +86,16 @@ class Trajectory:
     def __delattr__(self, name):
         raise AttributeError(f"Trajectory objects are immutable; cannot delete {name!r}")
 
-    # ----------------------------------------------------------------------------- evaluation
-    def __call__(self, t, nu=0, *, out=None):
-        """Evaluate the ``nu``-th time derivative at ``t``.
-
-        Parameters
-        ----------
-        t : float or array_like
-            Times in s, any shape. NaN gives NaN.
-        nu : int, optional
-            Order of the derivative (0 = position, 1 = velocity, ...), any integer >= 0.
-        out : numpy.ndarray, optional
-            A C-contiguous float64 array to write into, of the output's shape.
-
-        Returns
-        -------
-        float or numpy.ndarray
-            A float for a scalar ``t`` of a 1-D movement; otherwise an array of shape
-            ``t.shape`` (1-D movement) or ``t.shape + (dims,)``.
-        """
-        if type(nu) is not int or nu < 0:
-            nu = _validation.integer("nu", nu, minimum=0)
-        if out is None and type(t) is float:
-            if self._scalar:
-                return self._core.evaluate_scalar(t, nu)
-            return self._core.evaluate_point(t, nu)
-        array = _validation.times("t", t)
-        if out is None:
-            result = self._core.evaluate(array, nu, not self._scalar)
-            if array.ndim == 0 and self._scalar:
-                return float(result)
-            return result
-        expected = array.shape if self._scalar else array.shape + (self.dims,)
-        if not isinstance(out, np.ndarray) or out.dtype != np.float64 or out.shape != expected \
-                or not out.flags.c_contiguous or not out.flags.writeable:
-            raise InvalidArgumentError(
-                f"out must be a writeable C-contiguous float64 array of shape {expected}, got "
-                f"{type(out).__name__} {getattr(out, 'shape', '')} {getattr(out, 'dtype', '')}",
-                "out",
-            )
-        self._core.evaluate_into(array, nu, out)
-        return out
-
-    # ----------------------------------------------------------------------------- attributes
-    @property
-    def start_time(self) -> float:
-        """Start of the movement, s."""
-        return self._core.start_time
-
-    @property
-    def duration(self) -> float:
-        """Movement time T, s."""
-        return self._core.duration
-
-    @property
-    def end_time(self) -> float:
-        """End of the movement, s."""
-        return self._core.end_time
-
-    @property
-    def dims(self) -> int:
-        """Number of axes (1 for a scalar movement)."""
-        return self._core.dims
+    # start_time, duration, end_time, dims, model, parameters and criterion are read-only
+    # properties of the compiled base class (documented in the class docstring).
 
     @property
     def is_scalar(self) -> bool:
         """Whether this is a 1-D movement given by scalar positions (scalar outputs)."""
         return self._scalar
 
-    @property
-    def model(self) -> str:
-        """Name of the model function that built this trajectory."""
-        return self._model
-
-    @property
-    def parameters(self) -> Mapping[str, Any]:
-        """The model's parameters, read-only."""
-        return self._parameters
-
-    @property
-    def criterion(self) -> str:
-        """What :meth:`cost` evaluates, as a formula in words."""
-        return self._criterion
-
     def _position_at(self, time: float):
-        value = self._core.evaluate_point(float(time), 0)
+        value = self.evaluate_point(float(time), 0)
         value.setflags(write=False)
         return float(value[0]) if self._scalar else value
 
@@ -168,7 +118,7 @@ class Trajectory:
         """The value of the criterion the model minimises (see :attr:`criterion`), exactly
         from the closed form or the polynomial coefficients (no quadrature), physical units.
         """
-        return self._core.cost
+        return self._cost
 
     # ----------------------------------------------------------------------------- peak speed
     def _peak(self) -> tuple[float, float]:
@@ -267,5 +217,8 @@ class Trajectory:
         return plot_trajectories([self], **kwargs)
 
     def __repr__(self) -> str:
-        shown = ", ".join(f"{k}={v!r}" for k, v in self._parameters.items())
-        return f"<Trajectory {self._model}({shown})>"
+        shown = ", ".join(f"{k}={v!r}" for k, v in self.parameters.items())
+        return f"<Trajectory {self.model}({shown})>"
+
+
+_core._set_trajectory_class(Trajectory)

@@ -11,7 +11,7 @@ use crate::bernstein::Bernstein;
 use crate::error::{require_finite, require_positive, CoreError, Result};
 use crate::profile::NormalizedProfile;
 use crate::trajectory::{Axis, Trajectory};
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 /// The largest supported integer order. The accuracy contract is tested up to order 40.
 pub const MAX_ORDER: usize = 100;
@@ -82,19 +82,36 @@ fn effort_cost(profiles: &[Bernstein], axes: &[Axis], order: usize, duration: f6
     0.5 * total * duration.powf(1.0 - 2.0 * order as f64)
 }
 
+/// The normalised rest-to-rest profile I_s(n, n) of integer order n. It is built once per
+/// order and shared by every rest-to-rest movement of that order (profiles are immutable), so
+/// planning does not rebuild the Bernstein tables.
+pub fn rest_to_rest_profile(order: usize) -> Result<Arc<Bernstein>> {
+    Ok(cached_rest_to_rest(order)?.0.clone())
+}
+
+/// (profile, normalised cost) of order n, built once.
+fn cached_rest_to_rest(order: usize) -> Result<&'static (Arc<Bernstein>, f64)> {
+    static PROFILES: [OnceLock<(Arc<Bernstein>, f64)>; MAX_ORDER + 1] =
+        [const { OnceLock::new() }; MAX_ORDER + 1];
+    require_order(order)?;
+    Ok(PROFILES[order].get_or_init(|| {
+        (Arc::new(integer_beta_bernstein(order, order)), normalized_rest_to_rest_cost(order))
+    }))
+}
+
 /// Rest-to-rest minimum effort of integer order n (eq. 16).
 pub fn rest_to_rest(movement: Movement, order: usize) -> Result<Trajectory> {
     movement.check()?;
-    require_order(order)?;
-    let profile = integer_beta_bernstein(order, order);
-    let cost = 0.5 * movement.squared_distance() * normalized_rest_to_rest_cost(order)
-        * movement.duration.powf(1.0 - 2.0 * order as f64);
+    let (shared, normalized_cost) = cached_rest_to_rest(order)?;
+    let profile = shared.clone();
+    let cost = 0.5 * movement.squared_distance() * normalized_cost
+        * movement.duration.powi(1 - 2 * order as i32);
     Trajectory::straight_line(
         movement.start,
         movement.end,
         movement.start_time,
         movement.duration,
-        Arc::new(profile),
+        profile,
         cost,
     )
 }

@@ -12,7 +12,13 @@
 use crate::error::{require_finite, require_positive, CoreError, Result};
 use crate::profile::NormalizedProfile;
 use rayon::prelude::*;
+use smallvec::{smallvec, SmallVec};
 use std::sync::Arc;
+
+/// Profiles of a trajectory: inline for the common case of one shared profile.
+type Profiles = SmallVec<[Arc<dyn NormalizedProfile>; 1]>;
+/// Axes of a trajectory: inline for a 1-D movement.
+type Axes = SmallVec<[Axis; 1]>;
 
 /// One axis: which profile, and the affine map to physical units.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -27,8 +33,8 @@ pub struct Axis {
 pub struct Trajectory {
     start_time: f64,
     duration: f64,
-    profiles: Vec<Arc<dyn NormalizedProfile>>,
-    axes: Vec<Axis>,
+    profiles: Profiles,
+    axes: Axes,
     cost: f64,
 }
 
@@ -45,6 +51,17 @@ impl Trajectory {
         duration: f64,
         profiles: Vec<Arc<dyn NormalizedProfile>>,
         axes: Vec<Axis>,
+        cost: f64,
+    ) -> Result<Self> {
+        Trajectory::from_parts(start_time, duration, Profiles::from_vec(profiles),
+                               Axes::from_vec(axes), cost)
+    }
+
+    fn from_parts(
+        start_time: f64,
+        duration: f64,
+        profiles: Profiles,
+        axes: Axes,
         cost: f64,
     ) -> Result<Self> {
         require_finite("start_time", start_time)?;
@@ -75,7 +92,7 @@ impl Trajectory {
             .zip(end)
             .map(|(a, b)| Axis { profile: 0, offset: *a, scale: b - a })
             .collect();
-        Trajectory::new(start_time, duration, vec![profile], axes, cost)
+        Trajectory::from_parts(start_time, duration, smallvec![profile], axes, cost)
     }
 
     pub fn start_time(&self) -> f64 {

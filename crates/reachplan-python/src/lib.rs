@@ -11,7 +11,7 @@ use pyo3::prelude::*;
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<trajectory::PyTrajectory>()?;
+    trajectory::register(m)?;
     minimum_effort::register(m)?;
     m.add("MAX_ORDER", reachplan_core::minimum_effort::MAX_ORDER)?;
     Ok(())

@@ -3,7 +3,9 @@
 use crate::errors::guarded;
 use crate::trajectory::PyTrajectory;
 use pyo3::prelude::*;
-use reachplan_core::minimum_effort::{self, Movement};
+use pyo3::sync::GILOnceCell;
+use pyo3::types::{PyDict, PyFloat, PyInt, PyString};
+use reachplan_core::minimum_effort::{self as core_effort, Movement};
 
 fn movement<'a>(start: &'a [f64], end: &'a [f64], start_time: f64, duration: f64) -> Movement<'a> {
     Movement { start, end, start_time, duration }
@@ -18,7 +20,7 @@ fn minimum_effort_rest_to_rest(
     duration: f64,
     order: usize,
 ) -> PyResult<PyTrajectory> {
-    guarded(py, || minimum_effort::rest_to_rest(movement(&start, &end, start_time, duration), order))
+    guarded(py, || core_effort::rest_to_rest(movement(&start, &end, start_time, duration), order))
         .map(PyTrajectory::wrap)
 }
 
@@ -35,7 +37,7 @@ fn minimum_effort_boundary_states(
     final_: Vec<Vec<f64>>,
 ) -> PyResult<PyTrajectory> {
     guarded(py, || {
-        minimum_effort::with_boundary_states(
+        core_effort::with_boundary_states(
             movement(&start, &end, start_time, duration),
             order,
             &initial,
@@ -54,7 +56,7 @@ fn minimum_effort_fractional(
     duration: f64,
     order: f64,
 ) -> PyResult<PyTrajectory> {
-    guarded(py, || minimum_effort::fractional(movement(&start, &end, start_time, duration), order))
+    guarded(py, || core_effort::fractional(movement(&start, &end, start_time, duration), order))
         .map(PyTrajectory::wrap)
 }
 
@@ -69,8 +71,193 @@ fn beta_profile(
     a: f64,
     b: f64,
 ) -> PyResult<PyTrajectory> {
-    guarded(py, || minimum_effort::beta(movement(&start, &end, start_time, duration), a, b))
+    guarded(py, || core_effort::beta(movement(&start, &end, start_time, duration), a, b))
         .map(PyTrajectory::wrap)
+}
+
+/// A plain finite real number given as an exact Python float or int, else None.
+fn plain_number(value: &Bound<'_, PyAny>) -> Option<f64> {
+    let number = if value.is_exact_instance_of::<PyFloat>() {
+        value.downcast::<PyFloat>().ok()?.value()
+    } else if value.is_exact_instance_of::<PyInt>() {
+        match value.extract::<i64>() {
+            Ok(integer) => integer as f64,
+            Err(_) => value.extract::<f64>().ok()?,
+        }
+    } else {
+        return None;
+    };
+    number.is_finite().then_some(number)
+}
+
+/// A 1-D rest-to-rest movement of integer order given by plain Python numbers, planned and
+/// returned as a `reachplan.Trajectory` without running Python code; None whenever an
+/// argument is anything else (or invalid), for the validating Python path.
+fn fast_rest_to_rest(
+    py: Python<'_>,
+    start: &Bound<'_, PyAny>,
+    end: &Bound<'_, PyAny>,
+    duration: &Bound<'_, PyAny>,
+    start_time: Option<&Bound<'_, PyAny>>,
+    order: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Option<Py<PyAny>>> {
+    let t0 = match start_time {
+        None => Some(0.0),
+        Some(value) => plain_number(value),
+    };
+    let (Some(a), Some(b), Some(t), Some(t0)) =
+        (plain_number(start), plain_number(end), plain_number(duration), t0)
+    else {
+        return Ok(None);
+    };
+    if !(t > 0.0) {
+        return Ok(None);
+    }
+    let n = match order {
+        None => 3,
+        Some(value) if value.is_exact_instance_of::<PyInt>() => match value.extract::<usize>() {
+            Ok(n) if (1..=core_effort::MAX_ORDER).contains(&n) => n,
+            _ => return Ok(None),
+        },
+        Some(_) => return Ok(None),
+    };
+    let inner = guarded(py, || core_effort::rest_to_rest(movement(&[a], &[b], t0, t), n))?;
+    PyTrajectory::rest_to_rest(py, inner, start.clone().unbind(), end.clone().unbind(), n)
+        .into_instance(py)
+        .map(Some)
+}
+
+/// The fast path with keyword options: only `order` (if `allow_order`) and `start_time`
+/// may be given; any other keyword (initial, final, or a misspelt one) means the general path.
+fn fast_with_options(
+    py: Python<'_>,
+    start: &Bound<'_, PyAny>,
+    end: &Bound<'_, PyAny>,
+    duration: &Bound<'_, PyAny>,
+    options: Option<&Bound<'_, PyDict>>,
+    allow_order: bool,
+) -> PyResult<Option<Py<PyAny>>> {
+    let (mut order, mut start_time) = (None, None);
+    if let Some(options) = options {
+        for (key, value) in options.iter() {
+            let Ok(key) = key.downcast::<PyString>() else {
+                return Ok(None);
+            };
+            match key.to_str()? {
+                "order" if allow_order => order = Some(value),
+                "start_time" => start_time = Some(value),
+                _ => return Ok(None),
+            }
+        }
+    }
+    fast_rest_to_rest(py, start, end, duration, start_time.as_ref(), order.as_ref())
+}
+
+/// Call the validating Python implementation `reachplan.minimum_effort.<name>`.
+fn general_path(
+    py: Python<'_>,
+    cell: &'static GILOnceCell<Py<PyAny>>,
+    name: &str,
+    start: &Bound<'_, PyAny>,
+    end: &Bound<'_, PyAny>,
+    duration: &Bound<'_, PyAny>,
+    options: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Py<PyAny>> {
+    let function = cell.get_or_try_init(py, || -> PyResult<Py<PyAny>> {
+        Ok(py.import("reachplan.minimum_effort")?.getattr(name)?.unbind())
+    })?;
+    function.call(py, (start, end, duration), options)
+}
+
+static GENERAL_MINIMUM_EFFORT: GILOnceCell<Py<PyAny>> = GILOnceCell::new();
+static GENERAL_MINIMUM_JERK: GILOnceCell<Py<PyAny>> = GILOnceCell::new();
+
+/// Plan the movement minimising the integral of the squared ``order``-th derivative.
+///
+/// Parameters
+/// ----------
+/// start, end : float or array_like of shape (dims,)
+///     Positions at ``start_time`` and ``start_time + duration`` (any length unit, m below).
+///     Scalars give a 1-D movement; vectors a straight line with the same normalised profile
+///     on every axis (unless boundary states say otherwise).
+/// duration : float
+///     Movement time T > 0, s.
+/// order : int or float, optional
+///     Order n of the criterion: 1 constant velocity, 2 minimum acceleration, 3 minimum jerk
+///     (default), 4 minimum snap, ... up to ``MAX_ORDER``. A non-integer order >= 1 gives
+///     the fractional profile ``I_s(n, n)`` (rest to rest only).
+/// initial, final : sequence, optional
+///     Time derivatives 1..order-1 at the start and at the end: ``[velocity, acceleration,
+///     ...]`` in m/s, m/s**2, ...; each entry a scalar (every axis) or one value per axis.
+///     Omitted trailing entries are zero; ``None`` means at rest.
+/// start_time : float, optional
+///     Time of the start, s (default 0).
+///
+/// Returns
+/// -------
+/// Trajectory
+///     ``cost()`` is ``1/2 int (x^(n))^2 dt`` summed over axes (integer order), or the
+///     weighted-velocity criterion ``1/2 int xdot^2 / (s (1-s))^(n-1) dt`` that a fractional
+///     profile minimises.
+///
+/// Raises
+/// ------
+/// InvalidArgumentError, IllPosedProblemError, ArgumentTypeError
+///     For bad input, naming the argument, the requirement and the value.
+///
+/// Notes
+/// -----
+/// A 1-D rest-to-rest movement of integer order given by plain numbers is planned in compiled
+/// code (reachplan._core); every other call runs the validating Python implementation
+/// ``reachplan.minimum_effort._minimum_effort``. Both give the same Trajectory.
+#[pyfunction(name = "minimum_effort")]
+#[pyo3(signature = (start, end, duration, **options),
+       text_signature = "(start, end, duration, *, order=3, initial=None, final=None, start_time=0.0)")]
+fn minimum_effort_entry(
+    py: Python<'_>,
+    start: &Bound<'_, PyAny>,
+    end: &Bound<'_, PyAny>,
+    duration: &Bound<'_, PyAny>,
+    options: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Py<PyAny>> {
+    if let Some(planned) = fast_with_options(py, start, end, duration, options, true)? {
+        return Ok(planned);
+    }
+    general_path(py, &GENERAL_MINIMUM_EFFORT, "_minimum_effort", start, end, duration, options)
+}
+
+/// The minimum-jerk movement (Flash and Hogan): ``minimum_effort`` with order 3.
+///
+/// Parameters
+/// ----------
+/// start, end : float or array_like of shape (dims,)
+///     Positions at ``start_time`` and ``start_time + duration``.
+/// duration : float
+///     Movement time T > 0, s.
+/// initial, final : sequence, optional
+///     ``[velocity, acceleration]`` at the two ends (m/s, m/s**2; default: at rest); each
+///     entry a scalar or one value per axis.
+/// start_time : float, optional
+///     Time of the start, s (default 0).
+///
+/// Returns
+/// -------
+/// Trajectory
+///     ``cost()`` is ``1/2 int (d^3 x / dt^3)^2 dt``.
+#[pyfunction]
+#[pyo3(signature = (start, end, duration, **options),
+       text_signature = "(start, end, duration, *, initial=None, final=None, start_time=0.0)")]
+fn minimum_jerk(
+    py: Python<'_>,
+    start: &Bound<'_, PyAny>,
+    end: &Bound<'_, PyAny>,
+    duration: &Bound<'_, PyAny>,
+    options: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Py<PyAny>> {
+    if let Some(planned) = fast_with_options(py, start, end, duration, options, false)? {
+        return Ok(planned);
+    }
+    general_path(py, &GENERAL_MINIMUM_JERK, "_minimum_jerk", start, end, duration, options)
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -78,5 +265,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(minimum_effort_boundary_states, m)?)?;
     m.add_function(wrap_pyfunction!(minimum_effort_fractional, m)?)?;
     m.add_function(wrap_pyfunction!(beta_profile, m)?)?;
+    m.add_function(wrap_pyfunction!(minimum_effort_entry, m)?)?;
+    m.add_function(wrap_pyfunction!(minimum_jerk, m)?)?;
     Ok(())
 }

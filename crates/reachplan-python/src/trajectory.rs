@@ -1,25 +1,203 @@
-//! The compiled trajectory object wrapped by `reachplan.Trajectory`.
+//! The compiled trajectory object: the base class of `reachplan.Trajectory`.
+//!
+//! `CoreTrajectory` holds the core trajectory and the metadata the Python class shows
+//! (scalar or vector output, model name, parameters, criterion). `reachplan.Trajectory` is a
+//! Python subclass (registered with `_set_trajectory_class`) that adds the ergonomic methods;
+//! the hot paths (`__call__` at one float time, planning a rest-to-rest movement) construct and
+//! evaluate it here without running Python code, so that per-call overhead stays small.
+//! Anything that is not a fast path (arrays, `out=`, unusual argument types) is handed to the
+//! Python implementation, which validates it.
 
 use crate::errors::guarded;
 use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyReadwriteArrayDyn, PyUntypedArrayMethods};
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::impl_::pyclass_init::PyObjectInit;
 use pyo3::prelude::*;
+use pyo3::pyclass_init::PyClassInitializer;
+use pyo3::sync::GILOnceCell;
+use pyo3::types::{PyDict, PyFloat, PyInt, PyString, PyType};
 use reachplan_core::Trajectory;
+use std::sync::OnceLock;
 
-/// An immutable compiled trajectory (internal; use `reachplan.Trajectory`).
-#[pyclass(frozen, name = "CoreTrajectory", module = "reachplan._core")]
-pub struct PyTrajectory {
-    pub inner: Trajectory,
+/// The model parameters, as given (a dict) or, for the fast planning path, as numbers from
+/// which the dict is built on access.
+enum Parameters {
+    Given(Py<PyDict>),
+    RestToRest { start: Py<PyAny>, end: Py<PyAny>, duration: f64, order: usize, start_time: f64 },
 }
 
+/// What `cost()` evaluates: a given text, or the effort criterion of an integer order.
+enum Criterion {
+    Given(Py<PyAny>),
+    Effort(usize),
+}
+
+/// An immutable compiled trajectory (internal; use `reachplan.Trajectory`).
+#[pyclass(frozen, subclass, name = "CoreTrajectory", module = "reachplan._core")]
+pub struct PyTrajectory {
+    pub inner: Trajectory,
+    scalar: bool,
+    model: Option<Py<PyAny>>,
+    parameters: Option<Parameters>,
+    criterion: Option<Criterion>,
+    cache: OnceLock<Py<PyDict>>,
+}
+
+/// The Python subclass `reachplan.Trajectory`, once registered.
+static TRAJECTORY_CLASS: GILOnceCell<Py<PyType>> = GILOnceCell::new();
+/// `reachplan.trajectory._evaluate`, the general (validating) evaluation path.
+static EVALUATE: GILOnceCell<Py<PyAny>> = GILOnceCell::new();
+
 impl PyTrajectory {
+    /// A bare compiled trajectory (no metadata); the Python layer wraps it with
+    /// `reachplan.Trajectory(core, scalar=..., model=..., parameters=..., criterion=...)`.
     pub fn wrap(inner: Trajectory) -> Self {
-        PyTrajectory { inner }
+        PyTrajectory {
+            inner,
+            scalar: false,
+            model: None,
+            parameters: None,
+            criterion: None,
+            cache: OnceLock::new(),
+        }
     }
+
+    /// A 1-D rest-to-rest minimum-effort trajectory with its metadata, as
+    /// `reachplan.minimum_effort` would describe it.
+    pub fn rest_to_rest(
+        py: Python<'_>,
+        inner: Trajectory,
+        start: Py<PyAny>,
+        end: Py<PyAny>,
+        order: usize,
+    ) -> Self {
+        let (duration, start_time) = (inner.duration(), inner.start_time());
+        PyTrajectory {
+            inner,
+            scalar: true,
+            model: Some(minimum_effort_name(py)),
+            parameters: Some(Parameters::RestToRest { start, end, duration, order, start_time }),
+            criterion: Some(Criterion::Effort(order)),
+            cache: OnceLock::new(),
+        }
+    }
+
+    /// A new instance of the registered `reachplan.Trajectory` (or of this class before
+    /// registration).
+    pub fn into_instance(self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        match TRAJECTORY_CLASS.get(py) {
+            Some(class) => {
+                // SAFETY: `_set_trajectory_class` checked that the class is a subclass of
+                // CoreTrajectory, which is what `into_new_object` requires.
+                unsafe {
+                    let object = PyClassInitializer::from(self)
+                        .into_new_object(py, class.as_ptr().cast::<pyo3::ffi::PyTypeObject>())?;
+                    Ok(Py::from_owned_ptr(py, object))
+                }
+            }
+            None => Ok(Py::new(py, self)?.into_any()),
+        }
+    }
+}
+
+/// The interned model name "minimum_effort" (created once).
+fn minimum_effort_name(py: Python<'_>) -> Py<PyAny> {
+    static NAME: GILOnceCell<Py<PyAny>> = GILOnceCell::new();
+    NAME.get_or_init(py, || PyString::intern(py, "minimum_effort").into_any().unbind()).clone_ref(py)
+}
+
+/// The effort criterion's text (as `reachplan.minimum_effort` writes it).
+pub fn effort_criterion(order: usize) -> String {
+    format!("1/2 int_0^T (d^{order} x / dt^{order})^2 dt")
+}
+
+fn mapping_proxy<'py>(py: Python<'py>, dict: Bound<'py, PyDict>) -> PyResult<Bound<'py, PyAny>> {
+    static PROXY: GILOnceCell<Py<PyAny>> = GILOnceCell::new();
+    let proxy = PROXY.get_or_try_init(py, || -> PyResult<Py<PyAny>> {
+        Ok(py.import("types")?.getattr("MappingProxyType")?.unbind())
+    })?;
+    proxy.bind(py).call1((dict,))
 }
 
 #[pymethods]
 impl PyTrajectory {
+    /// `CoreTrajectory(core, *, scalar, model, parameters, criterion)`: the same compiled
+    /// trajectory as `core` with the given metadata (what `reachplan.Trajectory(...)` calls).
+    #[new]
+    #[pyo3(signature = (core, *, scalar, model, parameters, criterion))]
+    fn py_new(
+        core: PyRef<'_, PyTrajectory>,
+        scalar: bool,
+        model: Py<PyAny>,
+        parameters: &Bound<'_, PyAny>,
+        criterion: Py<PyAny>,
+    ) -> PyResult<Self> {
+        let py = parameters.py();
+        let dict = PyDict::new(py);
+        dict.call_method1("update", (parameters,))?;
+        if scalar && core.inner.dims() != 1 {
+            return Err(PyValueError::new_err("scalar=True needs a trajectory with one axis"));
+        }
+        Ok(PyTrajectory {
+            inner: core.inner.clone(),
+            scalar,
+            model: Some(model),
+            parameters: Some(Parameters::Given(dict.unbind())),
+            criterion: Some(Criterion::Given(criterion)),
+            cache: OnceLock::new(),
+        })
+    }
+
+    /// Evaluate the `nu`-th time derivative at `t` (see `reachplan.Trajectory.__call__`).
+    /// A float `t` with an int `nu` is evaluated here; everything else goes through the
+    /// validating Python implementation `reachplan.trajectory._evaluate`.
+    #[pyo3(signature = (t, nu = None, *, out = None))]
+    fn __call__(
+        slf: &Bound<'_, Self>,
+        t: &Bound<'_, PyAny>,
+        nu: Option<&Bound<'_, PyAny>>,
+        out: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Py<PyAny>> {
+        let py = slf.py();
+        if out.is_none() && t.is_exact_instance_of::<PyFloat>() {
+            let order = match nu {
+                None => Some(0usize),
+                Some(value) if value.is_exact_instance_of::<PyInt>() => value.extract::<usize>().ok(),
+                Some(_) => None,
+            };
+            if let Some(order) = order {
+                let time = t.downcast::<PyFloat>()?.value();
+                let this = slf.get();
+                if this.scalar {
+                    let value = guarded(py, || {
+                        let mut value = [0.0];
+                        this.inner.evaluate_at(time, order, &mut value);
+                        Ok(value[0])
+                    })?;
+                    return Ok(PyFloat::new(py, value).into_any().unbind());
+                }
+                let values = guarded(py, || {
+                    let mut values = vec![0.0; this.inner.dims()];
+                    this.inner.evaluate_at(time, order, &mut values);
+                    Ok(values)
+                })?;
+                return Ok(PyArray1::from_vec(py, values).into_any().unbind());
+            }
+        }
+        let evaluate = EVALUATE.get_or_try_init(py, || -> PyResult<Py<PyAny>> {
+            Ok(py.import("reachplan.trajectory")?.getattr("_evaluate")?.unbind())
+        })?;
+        let nu: Py<PyAny> = match nu {
+            Some(value) => value.clone().unbind(),
+            None => 0i64.into_pyobject(py)?.into_any().unbind(),
+        };
+        let out: Py<PyAny> = match out {
+            Some(value) => value.clone().unbind(),
+            None => py.None(),
+        };
+        evaluate.call1(py, (slf, t, nu, out))
+    }
+
     #[getter]
     fn start_time(&self) -> f64 {
         self.inner.start_time()
@@ -40,9 +218,71 @@ impl PyTrajectory {
         self.inner.dims()
     }
 
+    /// The criterion's value (physical units).
     #[getter]
     fn cost(&self) -> f64 {
         self.inner.cost()
+    }
+
+    /// Same as `cost` (the Python class turns it into the method `cost()`).
+    #[getter]
+    fn _cost(&self) -> f64 {
+        self.inner.cost()
+    }
+
+    /// Whether outputs are scalars (a 1-D movement given by scalar positions).
+    #[getter]
+    fn _scalar(&self) -> bool {
+        self.scalar
+    }
+
+    /// This object (older code reached the compiled trajectory through `._core`).
+    #[getter]
+    fn _core(slf: PyRef<'_, Self>) -> PyRef<'_, Self> {
+        slf
+    }
+
+    /// A per-object dict for cached derived values (peak speed, ...).
+    #[getter]
+    fn _cache<'py>(&self, py: Python<'py>) -> Bound<'py, PyDict> {
+        self.cache.get_or_init(|| PyDict::new(py).unbind()).bind(py).clone()
+    }
+
+    #[getter]
+    fn model(&self, py: Python<'_>) -> Py<PyAny> {
+        match &self.model {
+            Some(model) => model.clone_ref(py),
+            None => PyString::intern(py, "").into_any().unbind(),
+        }
+    }
+
+    #[getter]
+    fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let dict = match &self.parameters {
+            Some(Parameters::Given(dict)) => dict.bind(py).copy()?,
+            Some(Parameters::RestToRest { start, end, duration, order, start_time }) => {
+                let dict = PyDict::new(py);
+                dict.set_item("start", start)?;
+                dict.set_item("end", end)?;
+                dict.set_item("duration", *duration)?;
+                dict.set_item("order", *order)?;
+                dict.set_item("start_time", *start_time)?;
+                dict
+            }
+            None => PyDict::new(py),
+        };
+        mapping_proxy(py, dict)
+    }
+
+    #[getter]
+    fn criterion(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        Ok(match &self.criterion {
+            Some(Criterion::Given(text)) => text.clone_ref(py),
+            Some(Criterion::Effort(order)) => {
+                PyString::new(py, &effort_criterion(*order)).into_any().unbind()
+            }
+            None => PyString::new(py, "").into_any().unbind(),
+        })
     }
 
     /// The nu-th derivative of the first axis at one time (for 1-D movements).
@@ -86,7 +326,7 @@ impl PyTrajectory {
             let slice = unsafe { out.as_slice_mut()? };
             let inner = &self.inner;
             py.allow_threads(|| guarded_quiet(|| inner.evaluate(times, nu, slice)))
-                .map_err(|m| PyValueError::new_err(m))?;
+                .map_err(PyValueError::new_err)?;
         }
         Ok(out)
     }
@@ -111,12 +351,28 @@ impl PyTrajectory {
         }
         let inner = &self.inner;
         py.allow_threads(|| guarded_quiet(|| inner.evaluate(times, nu, slice)))
-            .map_err(|m| PyValueError::new_err(m))
+            .map_err(PyValueError::new_err)
     }
+}
+
+/// Register the Python subclass that fast paths instantiate (`reachplan.Trajectory`).
+#[pyfunction]
+fn _set_trajectory_class(py: Python<'_>, class: Bound<'_, PyType>) -> PyResult<()> {
+    if !class.is_subclass_of::<PyTrajectory>()? {
+        return Err(PyTypeError::new_err("the trajectory class must subclass CoreTrajectory"));
+    }
+    let _ = TRAJECTORY_CLASS.set(py, class.unbind());
+    Ok(())
 }
 
 /// Catch a panic without the GIL (inside `allow_threads`), returning its message.
 fn guarded_quiet(f: impl FnOnce()) -> Result<(), String> {
     std::panic::catch_unwind(std::panic::AssertUnwindSafe(f))
         .map_err(|_| "internal error in reachplan-core during evaluation (please report)".to_string())
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyTrajectory>()?;
+    m.add_function(wrap_pyfunction!(_set_trajectory_class, m)?)?;
+    Ok(())
 }
