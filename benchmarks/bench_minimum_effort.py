@@ -10,7 +10,8 @@ changes on a shared machine hit every case alike:
 1. evaluating 10^7 samples of a minimum-jerk trajectory (``traj(t, out=out)`` into a
    preallocated array, and ``traj(t)`` allocating its result) against
    - ``np.copyto(out, src)``: the time NumPy needs just to write an output array of that size
-     (target: within 1.5x), and
+     (target: within 1.5x); for the allocating ``traj(t)`` also against ``src.copy()``, NumPy
+     allocating and writing an array of that size (fresh pages cost the same to both), and
    - NumPy's in-place Horner evaluation of the same quintic polynomial of t
      (``out = c5 t; out += c4; out *= t; ...``, 10 array passes; target: faster);
 2. one sample ``traj(0.2)`` from Python against Ruckig's ``Trajectory.at_time(0.2)`` for a 1-DoF
@@ -138,6 +139,7 @@ def main(argv=None) -> int:
         "reachplan traj(t, out=out)": lambda: reach(t, out=out),
         "reachplan traj(t)": lambda: reach(t),
         "numpy copyto(out, src)": lambda: np.copyto(out, source),
+        "numpy src.copy() (allocates)": lambda: source.copy(),
         "numpy in-place Horner": lambda: numpy_horner(t, scratch, coefficients),
     }
     bulk_times = {name: [] for name in bulk}
@@ -147,12 +149,14 @@ def main(argv=None) -> int:
         bulk_round(bulk, bulk_times)
 
     parameters, generator, ruckig_trajectory = ruckig_problem()
+    # Local names on both sides, so that neither pays for module-global lookups.
+    start, end, duration, plan = START, END, DURATION, rp.minimum_jerk
+    calculate, at_time = generator.calculate, ruckig_trajectory.at_time
     per_call = {
         "reachplan traj(0.2)": lambda: reach(0.2),
-        "ruckig Trajectory.at_time(0.2)": lambda: ruckig_trajectory.at_time(0.2),
-        "reachplan minimum_jerk(0.0, 0.3, 0.5)": lambda: rp.minimum_jerk(START, END, DURATION),
-        "ruckig Ruckig.calculate (1 DoF)": lambda: generator.calculate(parameters,
-                                                                       ruckig_trajectory),
+        "ruckig Trajectory.at_time(0.2)": lambda: at_time(0.2),
+        "reachplan minimum_jerk(0.0, 0.3, 0.5)": lambda: plan(start, end, duration),
+        "ruckig Ruckig.calculate (1 DoF)": lambda: calculate(parameters, ruckig_trajectory),
     }
     call_times = {name: [] for name in per_call}
     per_call_round(per_call, {name: [] for name in per_call}, args.calls // 10)
@@ -171,6 +175,8 @@ def main(argv=None) -> int:
          bulk_times, 1.5, "<= 1.5"),
         ("traj(t) / np.copyto", "reachplan traj(t)", "numpy copyto(out, src)", bulk_times,
          1.5, "<= 1.5"),
+        ("traj(t) / src.copy() (both allocate)", "reachplan traj(t)",
+         "numpy src.copy() (allocates)", bulk_times, 1.5, "<= 1.5"),
         ("traj(t, out=out) / NumPy Horner", "reachplan traj(t, out=out)",
          "numpy in-place Horner", bulk_times, 1.0, "< 1"),
         ("traj(t) / NumPy Horner", "reachplan traj(t)", "numpy in-place Horner", bulk_times,
@@ -180,14 +186,15 @@ def main(argv=None) -> int:
         ("minimum_jerk / ruckig calculate", "reachplan minimum_jerk(0.0, 0.3, 0.5)",
          "ruckig Ruckig.calculate (1 DoF)", call_times, 1.0, "<= 1"),
     ]
-    print(f"\n{'ratio (ours / peer)':<36}{'of best':>10}{'of median':>11}{'target':>9}"
+    print(f"\n{'ratio (ours / peer)':<38}{'of best':>10}{'of median':>11}{'target':>9}"
           f"{'met':>6}")
     for label, ours, peer, table, limit, target in rows:
         best = ratio(ours, peer, table, min)
         median = ratio(ours, peer, table)
-        met = median < limit if target.startswith("<") and "=" not in target else median <= limit
-        print(f"{label:<36}{best:>10.3f}{median:>11.3f}{target:>9}{'yes' if met else 'NO':>6}")
+        met = median <= limit if "=" in target else median < limit
+        print(f"{label:<38}{best:>10.3f}{median:>11.3f}{target:>9}{'yes' if met else 'NO':>6}")
     print(f"\nmax |reachplan - NumPy Horner| over the {args.samples} samples: {agreement:.2e}")
+    print(f"load average at the end: {', '.join(f'{x:.2f}' for x in os.getloadavg())}")
     return 0
 
 

@@ -153,3 +153,18 @@ def test_trajectory_constructor_wraps_a_compiled_trajectory():
 def test_the_trajectory_class_must_subclass_the_compiled_base():
     with pytest.raises(TypeError):
         _core._set_trajectory_class(dict)
+
+
+def test_large_arrays_allocating_and_preallocated_paths_agree():
+    # 2^20 + a few samples: the parallel kernel, streaming stores into a new array, and
+    # normal stores into out= must write identical values; independent check: the closed
+    # form of minimum jerk, x = L (10 s^3 - 15 s^4 + 6 s^5).
+    reach = rp.minimum_jerk(0.0, 0.3, 0.5)
+    t = np.linspace(-0.01, 0.51, (1 << 20) + 5)
+    fresh = reach(t)
+    out = np.empty_like(t)
+    assert reach(t, out=out) is out
+    np.testing.assert_array_equal(fresh, out)
+    s = np.clip(t / 0.5, 0.0, 1.0)
+    np.testing.assert_allclose(fresh, 0.3 * s**3 * (10 - 15 * s + 6 * s * s), rtol=0,
+                               atol=2e-15)

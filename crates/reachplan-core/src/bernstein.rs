@@ -155,49 +155,167 @@ pub fn scaled_horner(c: &[f64], s: f64) -> f64 {
 
 const LANES: usize = 8;
 
+/// The affine map of the fused evaluation kernel: `out = offset + scale * p(s)` with
+/// `s = clamp((t - start) * inverse_duration, 0, 1)`; with `zero_outside`, a time outside
+/// `[start, end]` gives 0 (the derivatives of a trajectory holding its boundary state).
+/// NaN times give NaN.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TimeMap {
+    pub start: f64,
+    pub end: f64,
+    pub inverse_duration: f64,
+    pub scale: f64,
+    pub offset: f64,
+    pub zero_outside: bool,
+    /// Write the output with non-temporal (streaming) stores: for outputs much larger than
+    /// the caches, which then are not read for ownership nor evicted into (AVX2 path only).
+    pub stream: bool,
+}
+
+impl TimeMap {
+    /// The identity map on normalised time s (no clamping effect inside [0, 1]).
+    pub const NORMALIZED: TimeMap = TimeMap {
+        start: 0.0,
+        end: 1.0,
+        inverse_duration: 1.0,
+        scale: 1.0,
+        offset: 0.0,
+        zero_outside: false,
+        stream: false,
+    };
+}
+
+/// `a * b + c`, fused (one rounding) when the kernel is compiled for FMA.
 #[inline(always)]
-fn scaled_horner_slice_generic(c: &[f64], s: &[f64], out: &mut [f64]) {
-    let mut s_chunks = s.chunks_exact(LANES);
-    let mut out_chunks = out.chunks_exact_mut(LANES);
-    for (sc, oc) in (&mut s_chunks).zip(&mut out_chunks) {
-        let mut r = [0.0; LANES];
-        let mut acc = [c[0]; LANES];
-        let mut power = [1.0; LANES];
-        for l in 0..LANES {
-            r[l] = 1.0 - sc[l];
-        }
-        for &cj in &c[1..] {
-            for l in 0..LANES {
-                power[l] *= sc[l];
-                acc[l] = acc[l] * r[l] + cj * power[l];
-            }
-        }
-        oc.copy_from_slice(&acc);
+fn multiply_add<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
+    if FMA {
+        a.mul_add(b, c)
+    } else {
+        a * b + c
     }
-    for (x, o) in s_chunks.remainder().iter().zip(out_chunks.into_remainder()) {
-        *o = scaled_horner(c, *x);
+}
+
+/// One block of LANES samples: the scaled Horner sum of the normalised times, mapped.
+/// Written branch-free (compare and select) so that it vectorises.
+#[inline(always)]
+fn lanes<const FMA: bool>(c: &[f64], t: &[f64; LANES], map: &TimeMap, out: &mut [f64; LANES]) {
+    let (start, end, inverse) = (map.start, map.end, map.inverse_duration);
+    let (scale, offset) = (map.scale, map.offset);
+    let mut s = [0.0; LANES];
+    let mut r = [0.0; LANES];
+    let mut acc = [c[0]; LANES];
+    let mut power = [1.0; LANES];
+    for l in 0..LANES {
+        // Clamp to [0, 1]; NaN fails both comparisons and stays NaN.
+        let x = (t[l] - start) * inverse;
+        let x = if x < 0.0 { 0.0 } else { x };
+        s[l] = if x > 1.0 { 1.0 } else { x };
+        r[l] = 1.0 - s[l];
+    }
+    for &cj in &c[1..] {
+        for l in 0..LANES {
+            power[l] *= s[l];
+            acc[l] = multiply_add::<FMA>(acc[l], r[l], cj * power[l]);
+        }
+    }
+    if map.zero_outside {
+        for l in 0..LANES {
+            let value = multiply_add::<FMA>(scale, acc[l], offset);
+            let outside = (t[l] < start) | (t[l] > end);
+            out[l] = if outside { 0.0 } else { value };
+        }
+    } else {
+        for l in 0..LANES {
+            out[l] = multiply_add::<FMA>(scale, acc[l], offset);
+        }
+    }
+}
+
+#[inline(always)]
+fn affine_slice_generic<const FMA: bool>(c: &[f64], t: &[f64], map: &TimeMap, out: &mut [f64]) {
+    let mut t_chunks = t.chunks_exact(LANES);
+    let mut out_chunks = out.chunks_exact_mut(LANES);
+    for (tc, oc) in (&mut t_chunks).zip(&mut out_chunks) {
+        let tc: &[f64; LANES] = tc.try_into().expect("chunks_exact gives LANES elements");
+        let oc: &mut [f64; LANES] = oc.try_into().expect("chunks_exact gives LANES elements");
+        lanes::<FMA>(c, tc, map, oc);
+    }
+    // The remainder runs through the same lane arithmetic (padded), so every sample of every
+    // call, including a single one, is computed identically.
+    let rest = t_chunks.remainder();
+    if !rest.is_empty() {
+        let mut padded = [map.start; LANES];
+        padded[..rest.len()].copy_from_slice(rest);
+        let mut values = [0.0; LANES];
+        lanes::<FMA>(c, &padded, map, &mut values);
+        out_chunks.into_remainder().copy_from_slice(&values[..rest.len()]);
     }
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn scaled_horner_slice_avx2(c: &[f64], s: &[f64], out: &mut [f64]) {
-    scaled_horner_slice_generic(c, s, out)
+unsafe fn affine_slice_avx2(c: &[f64], t: &[f64], map: &TimeMap, out: &mut [f64]) {
+    affine_slice_generic::<true>(c, t, map, out)
 }
 
-/// Evaluate the scaled Horner sum at every s into out (same length), using AVX2/FMA when
-/// the processor has them.
-pub fn scaled_horner_slice(c: &[f64], s: &[f64], out: &mut [f64]) {
-    debug_assert_eq!(s.len(), out.len());
+/// The AVX2 kernel with streaming stores of the aligned middle part.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn affine_slice_avx2_stream(c: &[f64], t: &[f64], map: &TimeMap, out: &mut [f64]) {
+    use std::arch::x86_64::{_mm256_loadu_pd, _mm256_stream_pd, _mm_sfence};
+    // Streaming stores need 32-byte aligned addresses: the head up to that runs normally.
+    let misaligned = (out.as_ptr() as usize / 8) % 4;
+    let head = ((4 - misaligned) % 4).min(out.len());
+    affine_slice_generic::<true>(c, &t[..head], map, &mut out[..head]);
+    let (t, out) = (&t[head..], &mut out[head..]);
+    let full = t.len() / LANES * LANES;
+    let mut values = [0.0; LANES];
+    for i in (0..full).step_by(LANES) {
+        let block: &[f64; LANES] = t[i..i + LANES].try_into().expect("LANES elements");
+        lanes::<true>(c, block, map, &mut values);
+        // SAFETY: i + LANES <= out.len() and out[i] is 32-byte aligned (head skipped above;
+        // LANES is a multiple of 4).
+        unsafe {
+            let target = out.as_mut_ptr().add(i);
+            _mm256_stream_pd(target, _mm256_loadu_pd(values.as_ptr()));
+            _mm256_stream_pd(target.add(4), _mm256_loadu_pd(values.as_ptr().add(4)));
+        }
+    }
+    _mm_sfence();
+    affine_slice_generic::<true>(c, &t[full..], map, &mut out[full..]);
+}
+
+#[cfg(target_arch = "x86_64")]
+fn has_avx2_fma() -> bool {
+    std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
+}
+
+/// The fused evaluation kernel: `out[i] = map(p(s_i))` for the scaled coefficients `c` of a
+/// polynomial (see [`TimeMap`]), in one pass, with AVX2/FMA when the processor has them
+/// (detected at run time; the portable path gives the same values up to the FMA rounding).
+pub fn scaled_horner_affine_slice(c: &[f64], t: &[f64], map: &TimeMap, out: &mut [f64]) {
+    debug_assert_eq!(t.len(), out.len());
     #[cfg(target_arch = "x86_64")]
     {
-        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+        if has_avx2_fma() {
             // SAFETY: the features were detected at run time.
-            unsafe { scaled_horner_slice_avx2(c, s, out) };
+            unsafe {
+                if map.stream {
+                    affine_slice_avx2_stream(c, t, map, out)
+                } else {
+                    affine_slice_avx2(c, t, map, out)
+                }
+            };
             return;
         }
     }
-    scaled_horner_slice_generic(c, s, out)
+    affine_slice_generic::<false>(c, t, map, out)
+}
+
+/// Evaluate the scaled Horner sum at every normalised time s (in [0, 1], or NaN) into out
+/// (same length); the kernel of [`scaled_horner_affine_slice`] with the identity map.
+pub fn scaled_horner_slice(c: &[f64], s: &[f64], out: &mut [f64]) {
+    scaled_horner_affine_slice(c, s, &TimeMap::NORMALIZED, out)
 }
 
 #[cfg(test)]
@@ -231,8 +349,15 @@ mod tests {
         let mut out = vec![0.0; s.len()];
         scaled_horner_slice(p.scaled_derivative(0).unwrap(), &s, &mut out);
         for (x, o) in s.iter().zip(&out) {
-            let exact = x * x * x * (10.0 - 15.0 * x + 6.0 * x * x);
-            assert!((o - exact).abs() < 1e-15);
+            // The monomial formula itself loses ~10 ulp near s = 1 (10 - 15 s + 6 s^2
+            // cancels), so the bound is that of the reference, not of the kernel (which is
+            // within 1 ulp of the exact rational value at s = 35/36).
+            let monomial = x * x * x * (10.0 - 15.0 * x + 6.0 * x * x);
+            assert!((o - monomial).abs() < 2e-15, "s={x}: {o} vs {monomial}");
         }
+        // s = 35/36 rounded to float: exact rational value of the quintic 0.9997944966786059...
+        let mut one = [0.0];
+        scaled_horner_slice(p.scaled_derivative(0).unwrap(), &[35.0 / 36.0], &mut one);
+        assert!((one[0] - 0.9997944966786059).abs() <= 2.3e-16, "{}", one[0]);
     }
 }

@@ -4,7 +4,7 @@
 //! and scales a profile to physical units. Every model supplies its profile through this trait;
 //! derivatives are with respect to s (the trajectory divides by duration^nu).
 
-use crate::bernstein::{scaled_horner_slice, Bernstein};
+use crate::bernstein::{scaled_horner_affine_slice, scaled_horner_slice, Bernstein, TimeMap};
 use std::fmt::Debug;
 
 /// A normalised profile on [0, 1]. Implementations must accept any s in [0, 1] and NaN
@@ -18,6 +18,13 @@ pub trait NormalizedProfile: Send + Sync + Debug {
         for (x, o) in s.iter().zip(out.iter_mut()) {
             *o = self.evaluate(*x, nu);
         }
+    }
+
+    /// The fused path from times: `out[i] = map(P^(nu)(s_i))` (see [`TimeMap`]). Returns
+    /// false, writing nothing, when the profile has no fused kernel for this `nu`; the caller
+    /// then normalises, evaluates and scales in separate steps.
+    fn evaluate_mapped(&self, _t: &[f64], _nu: usize, _map: &TimeMap, _out: &mut [f64]) -> bool {
+        false
     }
 }
 
@@ -34,6 +41,16 @@ impl NormalizedProfile for Bernstein {
                     *o = 0.0 * x;
                 }
             }
+        }
+    }
+
+    fn evaluate_mapped(&self, t: &[f64], nu: usize, map: &TimeMap, out: &mut [f64]) -> bool {
+        match self.scaled_derivative(nu) {
+            Some(c) => {
+                scaled_horner_affine_slice(c, t, map, out);
+                true
+            }
+            None => false,
         }
     }
 }

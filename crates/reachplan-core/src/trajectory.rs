@@ -9,6 +9,7 @@
 //! at its value at the nearest end and every derivative (nu >= 1) is zero. A NaN time gives
 //! NaN in every output.
 
+use crate::bernstein::TimeMap;
 use crate::error::{require_finite, require_positive, CoreError, Result};
 use crate::profile::NormalizedProfile;
 use rayon::prelude::*;
@@ -42,6 +43,9 @@ pub struct Trajectory {
 const BLOCK: usize = 512;
 /// Arrays at least this long are split over the rayon thread pool.
 const PARALLEL_THRESHOLD: usize = 1 << 16;
+/// Newly allocated outputs at least this long (8 MiB of float64, beyond the caches) are
+/// written with streaming stores.
+const STREAM_THRESHOLD: usize = 1 << 20;
 
 impl Trajectory {
     /// A trajectory from profiles and axes. `cost` is the value of the criterion the model
@@ -124,8 +128,38 @@ impl Trajectory {
         self.cost
     }
 
+    /// The map of the fused kernel for a 1-D trajectory, or None when the scale factor
+    /// overflows (then the stepwise path keeps identically zero derivatives at zero).
+    fn fused_map(&self, nu: usize, stream: bool) -> Option<TimeMap> {
+        if self.axes.len() != 1 {
+            return None;
+        }
+        let axis = self.axes[0];
+        let scale = if nu == 0 { axis.scale } else { axis.scale * self.duration.powf(-(nu as f64)) };
+        scale.is_finite().then(|| TimeMap {
+            start: self.start_time,
+            end: self.end_time(),
+            inverse_duration: 1.0 / self.duration,
+            scale,
+            offset: if nu == 0 { axis.offset } else { 0.0 },
+            zero_outside: nu > 0,
+            stream,
+        })
+    }
+
+    /// The fused one-pass evaluation of a 1-D trajectory; false if it does not apply.
+    fn evaluate_fused(&self, t: &[f64], nu: usize, out: &mut [f64], stream: bool) -> bool {
+        match self.fused_map(nu, stream) {
+            Some(map) => self.profiles[self.axes[0].profile].evaluate_mapped(t, nu, &map, out),
+            None => false,
+        }
+    }
+
     /// The nu-th derivative of every axis at one time, into `out` (length dims).
     pub fn evaluate_at(&self, t: f64, nu: usize, out: &mut [f64]) {
+        if self.evaluate_fused(&[t], nu, &mut out[..1], false) {
+            return;
+        }
         let mut s = [0.0];
         let mut values = [0.0];
         self.normalize(&[t], &mut s);
@@ -138,15 +172,27 @@ impl Trajectory {
     /// The nu-th derivative at every time of `t` into `out`, laid out row-major as
     /// `(t.len(), dims)`. Large arrays are evaluated in parallel.
     pub fn evaluate(&self, t: &[f64], nu: usize, out: &mut [f64]) {
+        self.evaluate_with(t, nu, out, false)
+    }
+
+    /// Like [`Trajectory::evaluate`] for an `out` that was just allocated (not in any cache):
+    /// large outputs are then written with streaming stores, which measured faster there
+    /// (and slower into an array that is reused, so `evaluate` does not).
+    pub fn evaluate_new(&self, t: &[f64], nu: usize, out: &mut [f64]) {
+        self.evaluate_with(t, nu, out, true)
+    }
+
+    fn evaluate_with(&self, t: &[f64], nu: usize, out: &mut [f64], fresh: bool) {
         let dims = self.dims();
         assert_eq!(out.len(), t.len() * dims, "output length must be t.len() * dims");
+        let stream = fresh && out.len() >= STREAM_THRESHOLD;
         if t.len() >= PARALLEL_THRESHOLD {
             let chunk = BLOCK * 16;
             t.par_chunks(chunk)
                 .zip(out.par_chunks_mut(chunk * dims))
-                .for_each(|(tc, oc)| self.evaluate_serial(tc, nu, oc));
+                .for_each(|(tc, oc)| self.evaluate_serial(tc, nu, oc, stream));
         } else {
-            self.evaluate_serial(t, nu, out);
+            self.evaluate_serial(t, nu, out, stream);
         }
     }
 
@@ -169,7 +215,10 @@ impl Trajectory {
         }
     }
 
-    fn evaluate_serial(&self, t: &[f64], nu: usize, out: &mut [f64]) {
+    fn evaluate_serial(&self, t: &[f64], nu: usize, out: &mut [f64], stream: bool) {
+        if self.evaluate_fused(t, nu, out, stream) {
+            return;
+        }
         let dims = self.dims();
         let mut s = [0.0; BLOCK];
         let mut values = [0.0; BLOCK];
@@ -240,6 +289,29 @@ mod tests {
         assert!(out[4].is_nan());
         // Peak velocity of minimum jerk: 15/8 L / T at the midpoint.
         assert!((out[6] - 15.0 / 8.0 * 2.0 / 2.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn streaming_stores_write_the_same_values_at_any_alignment() {
+        let profile = Arc::new(integer_beta_bernstein(3, 3));
+        let traj = Trajectory::straight_line(&[0.5], &[-1.0], 0.25, 2.0, profile, f64::NAN).unwrap();
+        let n = STREAM_THRESHOLD + 77;
+        let t: Vec<f64> = (0..n + 3).map(|i| -0.1 + 2.5 * i as f64 / n as f64).collect();
+        for nu in [0, 1, 3] {
+            for offset in 0..3 {
+                let times = &t[offset..offset + n];
+                let mut normal = vec![0.0; n + 3];
+                let mut streamed = vec![0.0; n + 3];
+                traj.evaluate(times, nu, &mut normal[offset..offset + n]);
+                traj.evaluate_new(times, nu, &mut streamed[offset..offset + n]);
+                assert_eq!(normal, streamed, "nu={nu} offset={offset}");
+                let mut one = [0.0];
+                for i in (0..n).step_by(100_003) {
+                    traj.evaluate_at(times[i], nu, &mut one);
+                    assert_eq!(one[0], streamed[offset + i]);
+                }
+            }
+        }
     }
 
     #[test]

@@ -4,7 +4,7 @@ use crate::errors::guarded;
 use crate::trajectory::PyTrajectory;
 use pyo3::prelude::*;
 use pyo3::sync::GILOnceCell;
-use pyo3::types::{PyDict, PyFloat, PyInt, PyString};
+use pyo3::types::{PyDict, PyFloat, PyInt};
 use reachplan_core::minimum_effort::{self as core_effort, Movement};
 
 fn movement<'a>(start: &'a [f64], end: &'a [f64], start_time: f64, duration: f64) -> Movement<'a> {
@@ -127,33 +127,35 @@ fn fast_rest_to_rest(
         .map(Some)
 }
 
-/// The fast path with keyword options: only `order` (if `allow_order`) and `start_time`
-/// may be given; any other keyword (initial, final, or a misspelt one) means the general path.
-fn fast_with_options(
-    py: Python<'_>,
-    start: &Bound<'_, PyAny>,
-    end: &Bound<'_, PyAny>,
-    duration: &Bound<'_, PyAny>,
-    options: Option<&Bound<'_, PyDict>>,
-    allow_order: bool,
-) -> PyResult<Option<Py<PyAny>>> {
-    let (mut order, mut start_time) = (None, None);
-    if let Some(options) = options {
-        for (key, value) in options.iter() {
-            let Ok(key) = key.downcast::<PyString>() else {
-                return Ok(None);
-            };
-            match key.to_str()? {
-                "order" if allow_order => order = Some(value),
-                "start_time" => start_time = Some(value),
-                _ => return Ok(None),
-            }
-        }
-    }
-    fast_rest_to_rest(py, start, end, duration, start_time.as_ref(), order.as_ref())
+/// A keyword argument as given, or missing (so that an explicit None, which the validating
+/// path rejects for `order`, is told apart from the default).
+pub enum Given<'py> {
+    Value(Bound<'py, PyAny>),
+    Missing,
 }
 
-/// Call the validating Python implementation `reachplan.minimum_effort.<name>`.
+impl<'py> FromPyObject<'py> for Given<'py> {
+    fn extract_bound(object: &Bound<'py, PyAny>) -> PyResult<Self> {
+        Ok(Given::Value(object.clone()))
+    }
+}
+
+impl<'py> Given<'py> {
+    fn value(&self) -> Option<&Bound<'py, PyAny>> {
+        match self {
+            Given::Value(value) => Some(value),
+            Given::Missing => None,
+        }
+    }
+
+    /// Missing or an explicit None (both mean "at rest" for boundary states).
+    fn is_none_or_missing(&self) -> bool {
+        self.value().is_none_or(|value| value.is_none())
+    }
+}
+
+/// Call the validating Python implementation `reachplan.minimum_effort.<name>` with the
+/// keywords that were given.
 fn general_path(
     py: Python<'_>,
     cell: &'static GILOnceCell<Py<PyAny>>,
@@ -161,12 +163,18 @@ fn general_path(
     start: &Bound<'_, PyAny>,
     end: &Bound<'_, PyAny>,
     duration: &Bound<'_, PyAny>,
-    options: Option<&Bound<'_, PyDict>>,
+    keywords: &[(&str, &Given<'_>)],
 ) -> PyResult<Py<PyAny>> {
     let function = cell.get_or_try_init(py, || -> PyResult<Py<PyAny>> {
         Ok(py.import("reachplan.minimum_effort")?.getattr(name)?.unbind())
     })?;
-    function.call(py, (start, end, duration), options)
+    let kwargs = PyDict::new(py);
+    for (key, value) in keywords {
+        if let Some(value) = value.value() {
+            kwargs.set_item(*key, value)?;
+        }
+    }
+    function.call(py, (start, end, duration), Some(&kwargs))
 }
 
 static GENERAL_MINIMUM_EFFORT: GILOnceCell<Py<PyAny>> = GILOnceCell::new();
@@ -211,19 +219,30 @@ static GENERAL_MINIMUM_JERK: GILOnceCell<Py<PyAny>> = GILOnceCell::new();
 /// code (reachplan._core); every other call runs the validating Python implementation
 /// ``reachplan.minimum_effort._minimum_effort``. Both give the same Trajectory.
 #[pyfunction(name = "minimum_effort")]
-#[pyo3(signature = (start, end, duration, **options),
+#[pyo3(signature = (start, end, duration, *, order = Given::Missing, initial = Given::Missing,
+                    r#final = Given::Missing, start_time = Given::Missing),
        text_signature = "(start, end, duration, *, order=3, initial=None, final=None, start_time=0.0)")]
-fn minimum_effort_entry(
-    py: Python<'_>,
-    start: &Bound<'_, PyAny>,
-    end: &Bound<'_, PyAny>,
-    duration: &Bound<'_, PyAny>,
-    options: Option<&Bound<'_, PyDict>>,
+#[allow(clippy::too_many_arguments)]
+fn minimum_effort_entry<'py>(
+    py: Python<'py>,
+    start: &Bound<'py, PyAny>,
+    end: &Bound<'py, PyAny>,
+    duration: &Bound<'py, PyAny>,
+    order: Given<'py>,
+    initial: Given<'py>,
+    r#final: Given<'py>,
+    start_time: Given<'py>,
 ) -> PyResult<Py<PyAny>> {
-    if let Some(planned) = fast_with_options(py, start, end, duration, options, true)? {
-        return Ok(planned);
+    if initial.is_none_or_missing() && r#final.is_none_or_missing() {
+        let planned =
+            fast_rest_to_rest(py, start, end, duration, start_time.value(), order.value())?;
+        if let Some(planned) = planned {
+            return Ok(planned);
+        }
     }
-    general_path(py, &GENERAL_MINIMUM_EFFORT, "_minimum_effort", start, end, duration, options)
+    general_path(py, &GENERAL_MINIMUM_EFFORT, "_minimum_effort", start, end, duration,
+                 &[("order", &order), ("initial", &initial), ("final", &r#final),
+                   ("start_time", &start_time)])
 }
 
 /// The minimum-jerk movement (Flash and Hogan): ``minimum_effort`` with order 3.
@@ -245,19 +264,25 @@ fn minimum_effort_entry(
 /// Trajectory
 ///     ``cost()`` is ``1/2 int (d^3 x / dt^3)^2 dt``.
 #[pyfunction]
-#[pyo3(signature = (start, end, duration, **options),
+#[pyo3(signature = (start, end, duration, *, initial = Given::Missing, r#final = Given::Missing,
+                    start_time = Given::Missing),
        text_signature = "(start, end, duration, *, initial=None, final=None, start_time=0.0)")]
-fn minimum_jerk(
-    py: Python<'_>,
-    start: &Bound<'_, PyAny>,
-    end: &Bound<'_, PyAny>,
-    duration: &Bound<'_, PyAny>,
-    options: Option<&Bound<'_, PyDict>>,
+fn minimum_jerk<'py>(
+    py: Python<'py>,
+    start: &Bound<'py, PyAny>,
+    end: &Bound<'py, PyAny>,
+    duration: &Bound<'py, PyAny>,
+    initial: Given<'py>,
+    r#final: Given<'py>,
+    start_time: Given<'py>,
 ) -> PyResult<Py<PyAny>> {
-    if let Some(planned) = fast_with_options(py, start, end, duration, options, false)? {
-        return Ok(planned);
+    if initial.is_none_or_missing() && r#final.is_none_or_missing() {
+        if let Some(planned) = fast_rest_to_rest(py, start, end, duration, start_time.value(), None)? {
+            return Ok(planned);
+        }
     }
-    general_path(py, &GENERAL_MINIMUM_JERK, "_minimum_jerk", start, end, duration, options)
+    general_path(py, &GENERAL_MINIMUM_JERK, "_minimum_jerk", start, end, duration,
+                 &[("initial", &initial), ("final", &r#final), ("start_time", &start_time)])
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -320,12 +320,12 @@ impl PyTrajectory {
             return Err(PyValueError::new_err("a multi-axis trajectory needs vector output"));
         }
         let times = t.as_slice()?;
-        // SAFETY: every element is written by `evaluate` before the array is returned.
+        // SAFETY: every element is written by `evaluate_new` before the array is returned.
         let out = unsafe { PyArrayDyn::<f64>::new(py, shape, false) };
         {
             let slice = unsafe { out.as_slice_mut()? };
             let inner = &self.inner;
-            py.allow_threads(|| guarded_quiet(|| inner.evaluate(times, nu, slice)))
+            py.allow_threads(|| guarded_quiet(|| inner.evaluate_new(times, nu, slice)))
                 .map_err(PyValueError::new_err)?;
         }
         Ok(out)
