@@ -20,9 +20,10 @@ changes on a shared machine hit every case alike:
    against ``Ruckig.calculate`` for a 1-DoF rest-to-rest move of 0.3 in 0.5 s (max_velocity 1,
    max_acceleration 10, max_jerk 100; no intermediate waypoints) (target: no slower).
 
-Bulk cases report the best and the median of the rounds; per-call cases run ``timeit`` with
-many calls per round and report the median time per call. Ratios are ours / peer (below 1 is
-faster). The script prints a table and exits 0; it asserts nothing about time.
+Every case reports the best and the median of its rounds (per-call cases: ``timeit`` with many
+calls per round, time per call). Ratios are ours / peer (below 1 is faster), of the best
+rounds, of the medians, and paired (median of the per-round ratios). The script prints two
+tables and exits 0; it asserts nothing about time.
 """
 
 from __future__ import annotations
@@ -186,13 +187,22 @@ def main(argv=None) -> int:
         ("minimum_jerk / ruckig calculate", "reachplan minimum_jerk(0.0, 0.3, 0.5)",
          "ruckig Ruckig.calculate (1 DoF)", call_times, 1.0, "<= 1"),
     ]
-    print(f"\n{'ratio (ours / peer)':<38}{'of best':>10}{'of median':>11}{'target':>9}"
-          f"{'met':>6}")
+    def paired(a: str, b: str, table: dict) -> float:
+        """Median over rounds of the ratio within each round (both measured back to back)."""
+        return statistics.median(x / y for x, y in zip(table[a], table[b]))
+
+    print(f"\n{'ratio (ours / peer)':<38}{'of best':>9}{'of median':>11}{'paired':>8}"
+          f"{'target':>8}{'met (best)':>12}")
     for label, ours, peer, table, limit, target in rows:
         best = ratio(ours, peer, table, min)
         median = ratio(ours, peer, table)
-        met = median <= limit if "=" in target else median < limit
-        print(f"{label:<38}{best:>10.3f}{median:>11.3f}{target:>9}{'yes' if met else 'NO':>6}")
+        pair = paired(ours, peer, table)
+        met = best <= limit if "=" in target else best < limit
+        print(f"{label:<38}{best:>9.3f}{median:>11.3f}{pair:>8.3f}{target:>8}"
+              f"{'yes' if met else 'NO':>12}")
+    print("best: ratio of the fastest rounds (the usual estimate on a quiet machine); median: "
+          "of the medians;\npaired: median over rounds of the ratio measured back to back in "
+          "each round (robust to load drifts).")
     print(f"\nmax |reachplan - NumPy Horner| over the {args.samples} samples: {agreement:.2e}")
     print(f"load average at the end: {', '.join(f'{x:.2f}' for x in os.getloadavg())}")
     return 0

@@ -185,6 +185,13 @@ impl TimeMap {
     };
 }
 
+/// Index of the first nonzero coefficient, or 0 when all are zero (then the full sum runs,
+/// so that NaN times still give NaN).
+#[inline(always)]
+fn first_nonzero(c: &[f64]) -> usize {
+    c.iter().position(|x| *x != 0.0).unwrap_or(0)
+}
+
 /// `a * b + c`, fused (one rounding) when the kernel is compiled for FMA.
 #[inline(always)]
 fn multiply_add<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
@@ -197,13 +204,23 @@ fn multiply_add<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
 
 /// One block of LANES samples: the scaled Horner sum of the normalised times, mapped.
 /// Written branch-free (compare and select) so that it vectorises.
+///
+/// `first` is the index of the first nonzero coefficient (0 if all are zero): the terms
+/// before it are exactly zero, so starting there (with `power = s^first`) gives the same
+/// result bit for bit with fewer operations (rest-to-rest profiles start with n zeros).
 #[inline(always)]
-fn lanes<const FMA: bool>(c: &[f64], t: &[f64; LANES], map: &TimeMap, out: &mut [f64; LANES]) {
+fn lanes<const FMA: bool>(
+    c: &[f64],
+    first: usize,
+    t: &[f64; LANES],
+    map: &TimeMap,
+    out: &mut [f64; LANES],
+) {
     let (start, end, inverse) = (map.start, map.end, map.inverse_duration);
     let (scale, offset) = (map.scale, map.offset);
     let mut s = [0.0; LANES];
     let mut r = [0.0; LANES];
-    let mut acc = [c[0]; LANES];
+    let mut acc = [0.0; LANES];
     let mut power = [1.0; LANES];
     for l in 0..LANES {
         // Clamp to [0, 1]; NaN fails both comparisons and stays NaN.
@@ -212,7 +229,15 @@ fn lanes<const FMA: bool>(c: &[f64], t: &[f64; LANES], map: &TimeMap, out: &mut 
         s[l] = if x > 1.0 { 1.0 } else { x };
         r[l] = 1.0 - s[l];
     }
-    for &cj in &c[1..] {
+    for _ in 0..first {
+        for l in 0..LANES {
+            power[l] *= s[l];
+        }
+    }
+    for l in 0..LANES {
+        acc[l] = c[first] * power[l];
+    }
+    for &cj in &c[first + 1..] {
         for l in 0..LANES {
             power[l] *= s[l];
             acc[l] = multiply_add::<FMA>(acc[l], r[l], cj * power[l]);
@@ -233,12 +258,13 @@ fn lanes<const FMA: bool>(c: &[f64], t: &[f64; LANES], map: &TimeMap, out: &mut 
 
 #[inline(always)]
 fn affine_slice_generic<const FMA: bool>(c: &[f64], t: &[f64], map: &TimeMap, out: &mut [f64]) {
+    let first = first_nonzero(c);
     let mut t_chunks = t.chunks_exact(LANES);
     let mut out_chunks = out.chunks_exact_mut(LANES);
     for (tc, oc) in (&mut t_chunks).zip(&mut out_chunks) {
         let tc: &[f64; LANES] = tc.try_into().expect("chunks_exact gives LANES elements");
         let oc: &mut [f64; LANES] = oc.try_into().expect("chunks_exact gives LANES elements");
-        lanes::<FMA>(c, tc, map, oc);
+        lanes::<FMA>(c, first, tc, map, oc);
     }
     // The remainder runs through the same lane arithmetic (padded), so every sample of every
     // call, including a single one, is computed identically.
@@ -247,7 +273,7 @@ fn affine_slice_generic<const FMA: bool>(c: &[f64], t: &[f64], map: &TimeMap, ou
         let mut padded = [map.start; LANES];
         padded[..rest.len()].copy_from_slice(rest);
         let mut values = [0.0; LANES];
-        lanes::<FMA>(c, &padded, map, &mut values);
+        lanes::<FMA>(c, first, &padded, map, &mut values);
         out_chunks.into_remainder().copy_from_slice(&values[..rest.len()]);
     }
 }
@@ -269,10 +295,11 @@ unsafe fn affine_slice_avx2_stream(c: &[f64], t: &[f64], map: &TimeMap, out: &mu
     affine_slice_generic::<true>(c, &t[..head], map, &mut out[..head]);
     let (t, out) = (&t[head..], &mut out[head..]);
     let full = t.len() / LANES * LANES;
+    let first = first_nonzero(c);
     let mut values = [0.0; LANES];
     for i in (0..full).step_by(LANES) {
         let block: &[f64; LANES] = t[i..i + LANES].try_into().expect("LANES elements");
-        lanes::<true>(c, block, map, &mut values);
+        lanes::<true>(c, first, block, map, &mut values);
         // SAFETY: i + LANES <= out.len() and out[i] is 32-byte aligned (head skipped above;
         // LANES is a multiple of 4).
         unsafe {
