@@ -91,6 +91,15 @@ def test_plan_boundary_states_and_format_option(capsys):
     assert samples["acceleration"][-1] == pytest.approx(0.0, abs=1e-14)
 
 
+def test_plan_json_writes_infinite_derivatives_as_null(capsys):
+    # The snap of I(3.5, 3.5) behaves like s^(-1/2) at the start: infinite there.
+    status, out, err = run(capsys, "plan", "--model", "minimum_effort", "--order", "3.5",
+                           "--max-derivative", "4", "--rate", "4", "--format", "json")
+    assert status == 0, err
+    snap = json.loads(out)["samples"]["snap"]
+    assert snap[0] is None and snap[-1] is None and isinstance(snap[1], float)
+
+
 def test_plan_fractional_order(capsys):
     status, out, _ = run(capsys, "plan", "--model", "minimum_effort", "--order", "3.5",
                          "--start", "0", "--end", "1", "--duration", "1", "--rate", "2")
@@ -202,3 +211,18 @@ def test_console_script_and_python_m(tmp_path):
     module = subprocess.run([sys.executable, "-m", "reachplan", "--version"],
                             capture_output=True, text=True, cwd=tmp_path, timeout=120)
     assert module.returncode == 0 and module.stdout.startswith("reachplan ")
+
+
+def test_a_bug_is_reported_in_one_line_with_status_1(capsys, monkeypatch):
+    from reachplan import cli
+
+    def broken(options):
+        raise RuntimeError("boom")
+
+    monkeypatch.setitem(cli.MODELS, "minimum_jerk",
+                        cli.PlanModel(broken, cli.MODELS["minimum_jerk"].options,
+                                      cli.MODELS["minimum_jerk"].defaults, "broken"))
+    status, out, err = run(capsys, "plan")
+    assert status == 1
+    assert err.strip().splitlines() == [
+        "reachplan plan: internal error: RuntimeError: boom (please report this)"]

@@ -231,8 +231,20 @@ def _json_document(trajectory, table, rate: float) -> dict:
         "criterion": trajectory.criterion,
         "cost": _finite_or_none(trajectory.cost()),
         "rate": rate,
-        "samples": {name: table[name].tolist() for name in table.columns},
+        "samples": {name: _json_column(table[name]) for name in table.columns},
     }
+
+
+def _json_column(column) -> list:
+    """Values of a column, non-finite ones as ``null`` (JSON has no inf or NaN; a fractional
+    profile's derivatives above its order are infinite at the two ends)."""
+    import numpy as np
+
+    values = column.to_numpy(dtype=float)
+    finite = np.isfinite(values)
+    if finite.all():
+        return values.tolist()
+    return np.where(finite, values, None).tolist()
 
 
 def _run_plan(args) -> int:
