@@ -168,3 +168,20 @@ def test_large_arrays_allocating_and_preallocated_paths_agree():
     s = np.clip(t / 0.5, 0.0, 1.0)
     np.testing.assert_allclose(fresh, 0.3 * s**3 * (10 - 15 * s + 6 * s * s), rtol=0,
                                atol=2e-15)
+
+
+@pytest.mark.parametrize("order", [1, 3, 7, 12, 20, 30, 40])
+def test_fused_kernel_against_mpmath(order):
+    # Reference: the regularized incomplete Beta function I_tau(n, n) and its derivative
+    # tau^(n-1) (1-tau)^(n-1) / B(n, n), mpmath at 40 digits. Contract: 1e-12 of the distance.
+    import mpmath
+
+    mpmath.mp.dps = 40
+    tau = np.linspace(0.0, 1.0, 21)
+    reach = rp.minimum_effort(0.0, 1.0, 1.0, order=order)
+    position = [float(mpmath.betainc(order, order, 0, mpmath.mpf(x), regularized=True))
+                for x in tau]
+    velocity = [float(mpmath.mpf(x) ** (order - 1) * (1 - mpmath.mpf(x)) ** (order - 1)
+                      / mpmath.beta(order, order)) for x in tau]
+    np.testing.assert_allclose(reach(tau), position, rtol=0, atol=1e-14)
+    np.testing.assert_allclose(reach(tau, 1), velocity, rtol=0, atol=1e-14 * max(velocity))
