@@ -16,6 +16,7 @@ import json
 import math
 import os
 import sys
+import textwrap
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -160,9 +161,10 @@ def _add_plan_parser(commands) -> None:
     plan = commands.add_parser(
         "plan", help="plan one movement and write its samples (CSV or JSON)",
         formatter_class=argparse.RawDescriptionHelpFormatter,
-        description="Plan one movement with a model of the paper and write its samples "
-                    "(time, position, velocity, ...) at a rate, as CSV (default, to stdout) "
-                    "or JSON; optionally save a plot.\n\nModels:\n" + models,
+        description=textwrap.fill(
+            "Plan one movement with a model of the paper and write its samples (time, "
+            "position, velocity, ...) at a rate, as CSV (default, to stdout) or JSON; "
+            "optionally save a plot.", 79) + "\n\nModels:\n" + models,
         epilog="examples:\n"
                "  reachplan plan                                  # minimum jerk, 0 -> 0.3 m "
                "in 0.5 s, CSV on stdout\n"
@@ -325,8 +327,9 @@ def _add_figures_parser(commands) -> None:
 
     figures = commands.add_parser(
         "figures", help="regenerate the paper's figures and Table I",
-        description="Regenerate the paper's figures (image files) and Table I (CSV and "
-                    "Markdown) into a folder. One progress line per item goes to stderr.",
+        description=textwrap.fill(
+            "Regenerate the paper's figures (image files) and Table I (CSV and Markdown) "
+            "into a folder. One progress line per item goes to stderr.", 79),
         epilog="examples:\n  reachplan figures --output figures/\n"
                "  reachplan figures --only figure1 table1 --format svg\n"
                "  reachplan figures --list",
