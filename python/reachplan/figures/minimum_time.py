@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import csv
 from pathlib import Path
-from typing import List
+from typing import List, Sequence
 
-from . import register
+from . import register, register_table1_column
 
 PRINTED_TABLE1 = {1: "1.0", 2: "2.0", 3: "2.0", 4: "2.343", 5: "2.584", 6: "2.823",
                   7: "3.039", 8: "3.242"}
@@ -46,6 +46,13 @@ def _write_table(output: Path, stem: str, orders, with_printed: bool) -> List[Pa
         lines.append(line)
     md_path.write_text("\n".join(lines) + "\n")
     return [csv_path, md_path]
+
+
+@register_table1_column("minimum time")
+def minimum_time_midpoint_velocity(orders: Sequence[int]) -> List[float]:
+    """Normalised velocity at the middle point of the minimum-time movement for each order
+    (Table I, second column), joined into ``table1.csv``/``table1.md``."""
+    return [midpoint_velocity(n) for n in orders]
 
 
 @register("table1_minimum_time")
