@@ -70,7 +70,10 @@ def test_table_writer_joins_every_registered_column(tmp_path, monkeypatch):
     monkeypatch.setitem(figures.TABLE1_COLUMNS, "twice n", lambda orders: [2.0 * n for n in orders])
     figures.write_table(tmp_path / "joined", [1, 2, 3])
     table = pd.read_csv(tmp_path / "joined.csv")
-    assert list(table.columns) == ["n", "minimum effort", "twice n"]
+    # Every registered column, in registration order, then the one added here.
+    assert list(table.columns) == ["n", *[c for c in figures.TABLE1_COLUMNS if c != "twice n"],
+                                   "twice n"]
+    assert "minimum effort" in table.columns
     assert list(table["twice n"]) == [2.0, 4.0, 6.0]
     with pytest.raises(InvalidArgumentError, match="columns"):
         figures.table1([1], columns=["no such column"])

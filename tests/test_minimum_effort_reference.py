@@ -327,7 +327,7 @@ def test_beta_cost_closed_form(a, b):
 
 
 def test_boundary_state_orders_above_the_contract_are_ill_conditioned():
-    limit = rp.minimum_effort.__globals__["MAX_BOUNDARY_STATE_ORDER"]
+    limit = rp.MAX_BOUNDARY_STATE_ORDER
     assert limit == 20
     rp.minimum_effort(0.0, 1.0, 1.0, order=limit, initial=[1.0])
     with pytest.raises(rp.IllConditionedError) as info:

@@ -20,7 +20,13 @@ from .exceptions import (
     InvalidArgumentError,
     ReachplanError,
 )
-from .minimum_effort import MAX_ORDER, beta_profile, minimum_effort, minimum_jerk
+from .minimum_effort import (
+    MAX_BOUNDARY_STATE_ORDER,
+    MAX_ORDER,
+    beta_profile,
+    minimum_effort,
+    minimum_jerk,
+)
 from .preprocessing import Kinematics, preprocess
 from .recordings import Recording, read_recordings, recording_from_arrays, recordings_from_dataframe
 from .segmentation import Segment, find_movements, primary_movement, segment_movements
@@ -36,6 +42,7 @@ __all__ = [
     "minimum_jerk",
     "beta_profile",
     "MAX_ORDER",
+    "MAX_BOUNDARY_STATE_ORDER",
     "Recording",
     "read_recordings",
     "recordings_from_dataframe",

@@ -118,14 +118,9 @@ class MinimumTimeTrajectory(Trajectory):
 
     __slots__ = ("_info",)
 
-    # Shared by every instance (class attributes take the place of the base class's slots,
-    # so that planning stores only four values per object).
-    _model = "minimum_time"
-    _criterion = _CRITERION
-    _cache = MappingProxyType({})  # read-only: the peak below needs no cache
-
     def __init__(self, *args, **kwargs):
-        raise TypeError("MinimumTimeTrajectory objects are made by reachplan.minimum_time")
+        # Instances come from CoreTrajectory.__new__ in _trajectory below.
+        pass
 
     def _peak(self) -> tuple[float, float]:
         """(time, speed) of the largest speed: at T/2 exactly (the velocity of the symmetric
@@ -133,11 +128,6 @@ class MinimumTimeTrajectory(Trajectory):
         middle = self.start_time + 0.5 * self.duration
         velocity = self._core.evaluate_point(middle, 1)
         return middle, float(np.linalg.norm(velocity))
-
-    @property
-    def parameters(self):
-        """The model's parameters (the keyword arguments of :func:`minimum_time`), read-only."""
-        return MappingProxyType(dict(zip(_PARAMETER_NAMES, self._parameters)))
 
     def _per_axis(self, values):
         if self._scalar:
@@ -190,23 +180,19 @@ class MinimumTimeTrajectory(Trajectory):
 
     def __repr__(self) -> str:
         return (f"<MinimumTimeTrajectory order={self._info[0]} duration={self.duration:.6g} s "
-                f"{self._model}({', '.join(f'{k}={v!r}' for k, v in self.parameters.items())})>")
+                f"{self.model}({', '.join(f'{k}={v!r}' for k, v in self.parameters.items())})>")
 
 
-# Planning one movement is a hot path: the object is assembled through the slot descriptors
-# (Trajectory forbids attribute assignment), with the parameters kept as a tuple.
-_new = object.__new__
-_set_core = Trajectory._core.__set__
-_set_scalar = Trajectory._scalar.__set__
-_set_parameters = Trajectory._parameters.__set__
+# Planning one movement is a hot path: the object is made by the compiled base class's
+# constructor and the bang-bang data is stored through the slot descriptor (Trajectory
+# forbids attribute assignment).
+_new = _core.CoreTrajectory.__new__
 _set_info = MinimumTimeTrajectory._info.__set__
 
 
 def _trajectory(core, scalar, parameters, info) -> MinimumTimeTrajectory:
-    trajectory = _new(MinimumTimeTrajectory)
-    _set_core(trajectory, core)
-    _set_scalar(trajectory, scalar)
-    _set_parameters(trajectory, parameters)
+    trajectory = _new(MinimumTimeTrajectory, core, scalar=scalar, model="minimum_time",
+                      parameters=dict(zip(_PARAMETER_NAMES, parameters)), criterion=_CRITERION)
     _set_info(trajectory, info)
     return trajectory
 

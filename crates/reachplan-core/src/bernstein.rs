@@ -353,10 +353,13 @@ fn lanes<const FMA: bool>(
     let mut acc = [0.0; LANES];
     let mut power = [1.0; LANES];
     for l in 0..LANES {
-        // Clamp to [0, 1]; NaN fails both comparisons and stays NaN.
+        // Clamp to [0, 1]; NaN fails every comparison and stays NaN. A time at or after the
+        // end maps to s = 1 exactly ((end - start) * inverse can round to 1 - eps, which
+        // would miss the final boundary state).
         let x = (t[l] - start) * inverse;
         let x = if x < 0.0 { 0.0 } else { x };
-        s[l] = if x > 1.0 { 1.0 } else { x };
+        let x = if x > 1.0 { 1.0 } else { x };
+        s[l] = if t[l] >= end { 1.0 } else { x };
         r[l] = 1.0 - s[l];
         // Exactly 1 for every s in [0, 1], NaN for a NaN time: a constant (the top
         // derivative) must still give NaN at a NaN time.

@@ -9,6 +9,7 @@
 //! Python implementation, which validates it.
 
 use crate::errors::guarded;
+use crate::minimum_effort::Given;
 use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyReadwriteArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::impl_::pyclass_init::PyObjectInit;
@@ -151,13 +152,19 @@ impl PyTrajectory {
     /// Evaluate the `nu`-th time derivative at `t` (see `reachplan.Trajectory.__call__`).
     /// A float `t` with an int `nu` is evaluated here; everything else goes through the
     /// validating Python implementation `reachplan.trajectory._evaluate`.
-    #[pyo3(signature = (t, nu = None, *, out = None))]
+    #[pyo3(signature = (t, nu = Given::Missing, *, out = None))]
     fn __call__(
         slf: &Bound<'_, Self>,
         t: &Bound<'_, PyAny>,
-        nu: Option<&Bound<'_, PyAny>>,
+        nu: Given<'_>,
         out: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Py<PyAny>> {
+        // `nu` left out means 0; an explicit None is an error of the validating path.
+        let nu = match nu {
+            Given::Missing => None,
+            Given::Value(value) => Some(value),
+        };
+        let nu = nu.as_ref();
         let py = slf.py();
         if out.is_none() && t.is_exact_instance_of::<PyFloat>() {
             let order = match nu {
