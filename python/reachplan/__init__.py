@@ -20,6 +20,18 @@ from .exceptions import (
     InvalidArgumentError,
     ReachplanError,
 )
+from .boundary import (
+    BoundaryBatch,
+    BoundaryTrajectory,
+    Weighted,
+    WeightedState,
+    natural,
+    normalize_weight,
+    physical_weight,
+    plan_batch,
+    weighted,
+    weighted_state,
+)
 from .minimum_effort import MAX_ORDER, beta_profile, minimum_effort, minimum_jerk
 from .trajectory import Trajectory
 
@@ -31,6 +43,16 @@ __all__ = [
     "minimum_jerk",
     "beta_profile",
     "MAX_ORDER",
+    "natural",
+    "weighted",
+    "weighted_state",
+    "Weighted",
+    "WeightedState",
+    "normalize_weight",
+    "physical_weight",
+    "BoundaryTrajectory",
+    "plan_batch",
+    "BoundaryBatch",
     "exceptions",
     "ReachplanError",
     "InvalidArgumentError",

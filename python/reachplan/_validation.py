@@ -22,12 +22,22 @@ def _short(value) -> str:
     return text if len(text) <= 80 else text[:77] + "..."
 
 
+def _reject_boundary_entry(name: str, value) -> None:
+    """``natural`` / ``weighted(...)`` where a plain value is required: a ValueError."""
+    if getattr(value, "_reachplan_boundary_entry", False) is True:
+        raise InvalidArgumentError(
+            f"{name} must be a number here, got {value!r}: natural and weighted boundary "
+            f"conditions are accepted only by the boundary entries of minimum_effort "
+            f"(start, end, initial, final) with an integer order", name)
+
+
 def real(name: str, value) -> float:
     """A real number (not bool, not complex) as a float; NaN and inf pass through."""
     kind = type(value)
     if kind is float or kind is int:
         return float(value)
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
+        _reject_boundary_entry(name, value)
         if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf":
             return float(value)
         raise ArgumentTypeError(
@@ -78,6 +88,7 @@ def position(name: str, value) -> tuple[list[float], bool]:
         if not math.isfinite(number):
             raise InvalidArgumentError(f"{name} must be finite, got {number!r}", name)
         return [number], True
+    _reject_boundary_entry(name, value)
     if isinstance(value, str) or value is None:
         raise ArgumentTypeError(
             f"{name} must be a real number or a sequence of real numbers, got {_short(value)}",

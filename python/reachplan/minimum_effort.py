@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 
 from . import _core, _validation
+from . import boundary as _boundary
 from .exceptions import InvalidArgumentError
 from .trajectory import Trajectory
 
@@ -65,10 +66,11 @@ def minimum_effort(start, end, duration, *, order=3, initial=None, final=None, s
 
     Parameters
     ----------
-    start, end : float or array_like of shape (dims,)
+    start, end : float, array_like of shape (dims,), natural or weighted
         Positions at ``start_time`` and ``start_time + duration`` (any length unit, m below).
         Scalars give a 1-D movement; vectors a straight line with the same normalised profile
-        on every axis (unless boundary states say otherwise).
+        on every axis (unless boundary states say otherwise). :data:`reachplan.natural` or
+        :func:`reachplan.weighted` make the position free or soft (Section III).
     duration : float
         Movement time T > 0, s.
     order : int or float, optional
@@ -78,7 +80,12 @@ def minimum_effort(start, end, duration, *, order=3, initial=None, final=None, s
     initial, final : sequence, optional
         Time derivatives 1..order-1 at the start and at the end: ``[velocity, acceleration,
         ...]`` in m/s, m/s**2, ...; each entry a scalar (every axis) or one value per axis.
-        Omitted trailing entries are zero; ``None`` means at rest.
+        Omitted trailing entries are zero; ``None`` means at rest. Any entry may be
+        :data:`reachplan.natural` (free) or :func:`reachplan.weighted` ``(target, weight)``
+        (soft, criterion 26); a :func:`reachplan.weighted_state` replaces the whole list with
+        a matrix weight. Then the result is a :class:`reachplan.BoundaryTrajectory` whose
+        ``cost()`` is the full criterion (26) and whose ``boundary_weights`` are the
+        normalised weights ``wbar_i = w_i T^(2n-1-2i)`` (see docs/boundary-conditions.md).
     start_time : float, optional
         Time of the start, s.
 
@@ -89,6 +96,11 @@ def minimum_effort(start, end, duration, *, order=3, initial=None, final=None, s
         weighted-velocity criterion ``1/2 int xdot^2 / (s (1-s))^(n-1) dt`` that a fractional
         profile minimises.
     """
+    if _boundary.uses_boundary_conditions(start, end, initial, final):
+        parameters = {"start": start, "end": end, "duration": duration, "order": order,
+                      "initial": initial, "final": final, "start_time": start_time}
+        return _boundary.plan(start, end, duration, order=order, initial=initial, final=final,
+                              start_time=start_time, parameters=parameters)
     start_values, end_values, scalar = _validation.start_and_end(start, end)
     duration = _validation.positive("duration", duration)
     start_time = _validation.finite("start_time", start_time)

@@ -9,6 +9,7 @@
 //! integrator x^(n) = u, N = 2n - 1 the degree of the minimum-effort polynomial.
 
 pub mod bernstein;
+pub mod boundary;
 pub mod beta_profile;
 pub mod error;
 pub mod minimum_effort;

@@ -3,6 +3,7 @@
 //! This layer only converts types and maps errors: core errors become the exceptions of
 //! `reachplan.exceptions`, and a panic (a bug) becomes `InternalError`, never a crash.
 
+mod boundary;
 mod errors;
 mod minimum_effort;
 mod trajectory;
@@ -13,6 +14,7 @@ use pyo3::prelude::*;
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<trajectory::PyTrajectory>()?;
     minimum_effort::register(m)?;
+    boundary::register(m)?;
     m.add("MAX_ORDER", reachplan_core::minimum_effort::MAX_ORDER)?;
     Ok(())
 }

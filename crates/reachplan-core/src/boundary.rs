@@ -1,0 +1,1303 @@
+//! Natural and weighted boundary conditions of any order (paper Section III).
+//!
+//! Minimise the criterion (26), in normalised time s = t / T and per axis,
+//!
+//! `Jbar = 1/2 int_0^1 (X^(n))^2 ds + 1/2 sum_i wbar_i (X^(i)(e) - target_i)^2
+//!        + 1/2 (X_S(e) - target_S)^T Wbar (X_S(e) - target_S)`
+//!
+//! over polynomials of degree 2n - 1 (the optimum always lies there), where each boundary
+//! entry (end e in {0, 1}, order i < n) is fixed (a hard constraint), natural (free) or
+//! weighted, plus an optional symmetric PSD matrix weight over a set S of orders at each end.
+//! Physical weights scale as `wbar_i = w_i T^(2n-1-2i)` (NOTES.md point 3), matrix weights as
+//! `Wbar_ij = W_ij T^(2n-1-i-j)`, targets of order i as `T^i target_i`; the physical criterion
+//! is `T^(1-2n) Jbar`.
+//!
+//! The natural conditions of the paper are never coded by hand (their printed signs are
+//! wrong for odd n - 1 - i, NOTES.md point 1): the convex quadratic is minimised directly as
+//! an equality-constrained linear least-squares problem in one of two formulations,
+//!
+//! - [`Formulation::Hermite`]: the unknowns are the 2n boundary derivatives z = (X^(i)(0),
+//!   X^(i)(1)); the Bernstein coefficients are the exact triangular map of z, the energy is
+//!   `|R D M z|^2` with `R^T R` the Gram matrix of the degree n - 1 Bernstein basis, D the
+//!   n-th derivative and M the Hermite map. Fixed entries are eliminated exactly.
+//! - [`Formulation::Control`]: the unknowns are the start state z0 and the coefficients a of
+//!   the control u = X^(n) in the orthonormal shifted Legendre basis (energy `|a|^2`); the end
+//!   state is `z1 = P z0 + Q a` with closed-form P, Q. Fixed end entries are equality
+//!   constraints, eliminated with a QR null-space basis.
+//!
+//! Both reduced problems are solved by SVD of the column-equilibrated matrix (no normal
+//! equations), whose singular values give the condition estimate. The Hermite form is tried
+//! first; when its condition estimate exceeds [`GOOD_CONDITION`] the control form is built
+//! too and the better of the two is used. Above [`CONDITION_LIMIT`] the request fails with
+//! [`ErrorKind::IllConditioned`] instead of returning an inaccurate trajectory.
+//!
+//! Uniqueness (NOTES.md point 2) is decided exactly, in rational arithmetic: the criterion is
+//! strictly convex iff no nonzero polynomial of degree < n vanishes in every constrained order
+//! (fixed, weighted with w > 0, or in the range of a matrix weight) at both ends.
+
+use crate::bernstein::{binomial, Bernstein};
+use crate::error::{CoreError, ErrorKind, Result};
+use crate::minimum_effort::require_order;
+use crate::profile::NormalizedProfile;
+use crate::trajectory::{Axis, Trajectory};
+use nalgebra::{DMatrix, DVector};
+use num_bigint::BigInt;
+use num_rational::BigRational;
+use num_traits::{One, Zero};
+use rayon::prelude::*;
+use statrs::function::gamma::ln_gamma;
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
+
+/// Condition estimate (2-norm, after column equilibration) below which the Hermite form is
+/// used without building the control form.
+pub const GOOD_CONDITION: f64 = 1e6;
+/// Largest accepted condition estimate: above it the plan raises `IllConditioned`. With a
+/// backward-stable solve the relative error of the boundary data is about
+/// `condition * 1e-16`, so this bound keeps it below ~1e-6 in the worst case; the tested
+/// contract (docs/boundary-conditions.md) is much tighter where the estimate is small.
+pub const CONDITION_LIMIT: f64 = 1e10;
+
+/// How one boundary entry (one derivative order at one end) is treated.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Condition {
+    /// A hard ("essential") condition: the derivative equals its value.
+    Fixed,
+    /// Free, settled by the optimisation (eqs. 19-23, corrected).
+    Natural,
+    /// A soft condition: the penalty `1/2 weight (x^(i) - target)^2` joins the criterion (26).
+    /// `weight` >= 0; 0 is natural, +inf is fixed.
+    Weighted(f64),
+}
+
+/// The two ends of the movement.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Side {
+    Start,
+    End,
+}
+
+impl Side {
+    /// The public name of the entry of order `order` at this end (`start`, `initial[0]`, ...).
+    pub fn entry_name(self, order: usize) -> String {
+        match (self, order) {
+            (Side::Start, 0) => "start".to_string(),
+            (Side::End, 0) => "end".to_string(),
+            (Side::Start, i) => format!("initial[{}]", i - 1),
+            (Side::End, i) => format!("final[{}]", i - 1),
+        }
+    }
+
+    /// The public name of the boundary state of this end (`initial` or `final`).
+    pub fn state_name(self) -> &'static str {
+        match self {
+            Side::Start => "initial",
+            Side::End => "final",
+        }
+    }
+
+    fn words(self) -> &'static str {
+        match self {
+            Side::Start => "at the start",
+            Side::End => "at the end",
+        }
+    }
+}
+
+/// A word for the derivative of order i.
+pub fn derivative_word(order: usize) -> String {
+    const NAMES: [&str; 7] = ["position", "velocity", "acceleration", "jerk", "snap", "crackle", "pop"];
+    NAMES.get(order).map(|s| s.to_string()).unwrap_or_else(|| format!("derivative {order}"))
+}
+
+/// A symmetric positive semi-definite weight matrix over a set of orders at one end:
+/// penalty `1/2 (x_S - target_S)^T W (x_S - target_S)` with `x_S` the derivatives of the
+/// listed orders.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MatrixWeight {
+    /// Distinct derivative orders (0 = position) below the order n of the problem.
+    pub orders: Vec<usize>,
+    /// Row-major k x k matrix, k = orders.len().
+    pub weight: Vec<f64>,
+}
+
+/// The conditions of one end: one [`Condition`] per order 0..n-1 and an optional matrix
+/// weight (its penalty adds to the per-order conditions).
+#[derive(Clone, Debug, PartialEq)]
+pub struct EndConditions {
+    pub conditions: Vec<Condition>,
+    pub matrix: Option<MatrixWeight>,
+}
+
+/// Which least-squares formulation solved a plan.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Formulation {
+    /// Unknowns: boundary derivatives (Hermite data); Bernstein energy.
+    Hermite,
+    /// Unknowns: start state and Legendre coefficients of the control.
+    Control,
+}
+
+impl Formulation {
+    pub fn name(self) -> &'static str {
+        match self {
+            Formulation::Hermite => "hermite",
+            Formulation::Control => "control",
+        }
+    }
+}
+
+// ------------------------------------------------------------------------------ normalisation
+
+/// Exponent of the duration in the normalised weight of orders (i, j): 2n - 1 - i - j.
+fn weight_exponent(order: usize, i: usize, j: usize) -> i32 {
+    2 * order as i32 - 1 - i as i32 - j as i32
+}
+
+/// `wbar = w T^(2n-1-2i)` for the entry of derivative order `derivative` (NOTES.md point 3).
+/// 0 and +inf are kept as they are.
+pub fn normalized_weight(weight: f64, order: usize, derivative: usize, duration: f64) -> f64 {
+    if weight == 0.0 || weight.is_infinite() {
+        return weight;
+    }
+    weight * duration.powi(weight_exponent(order, derivative, derivative))
+}
+
+/// The physical weight of a normalised one (inverse of [`normalized_weight`]).
+pub fn physical_weight(normalized: f64, order: usize, derivative: usize, duration: f64) -> f64 {
+    if normalized == 0.0 || normalized.is_infinite() {
+        return normalized;
+    }
+    normalized * duration.powi(-weight_exponent(order, derivative, derivative))
+}
+
+/// `Wbar_ij = W_ij T^(2n-1-i-j)` (a congruence: symmetry and semi-definiteness are kept).
+pub fn normalized_matrix_weight(matrix: &MatrixWeight, order: usize, duration: f64) -> MatrixWeight {
+    let k = matrix.orders.len();
+    let mut weight = matrix.weight.clone();
+    for r in 0..k {
+        for c in 0..k {
+            weight[r * k + c] *= duration.powi(weight_exponent(order, matrix.orders[r], matrix.orders[c]));
+        }
+    }
+    MatrixWeight { orders: matrix.orders.clone(), weight }
+}
+
+// ------------------------------------------------------------------------------ validation
+
+/// Check a weight: >= 0 (inf allowed), not NaN.
+pub fn require_weight(argument: &str, weight: f64) -> Result<f64> {
+    if weight >= 0.0 {
+        Ok(weight)
+    } else {
+        Err(CoreError::invalid(
+            argument,
+            "a weight >= 0 (0 = natural, inf = fixed)",
+            weight,
+        ))
+    }
+}
+
+/// Check a matrix weight for `side` of a problem of order `order`; returns it symmetrised
+/// with tiny negative eigenvalues (rounding) clipped.
+pub fn check_matrix_weight(side: Side, matrix: &MatrixWeight, order: usize) -> Result<MatrixWeight> {
+    let name = format!("{}.weight_matrix", side.state_name());
+    let orders_name = format!("{}.orders", side.state_name());
+    let k = matrix.orders.len();
+    if k == 0 {
+        return Err(CoreError::invalid(&orders_name, "a non-empty list of derivative orders", "[]"));
+    }
+    for (r, &o) in matrix.orders.iter().enumerate() {
+        if o >= order {
+            return Err(CoreError::invalid(
+                &orders_name,
+                &format!("derivative orders from 0 to order - 1 = {}", order - 1),
+                format!("{:?}", matrix.orders),
+            ));
+        }
+        if matrix.orders[..r].contains(&o) {
+            return Err(CoreError::invalid(&orders_name, "distinct derivative orders", format!("{:?}", matrix.orders)));
+        }
+    }
+    if matrix.weight.len() != k * k {
+        return Err(CoreError::invalid(
+            &name,
+            &format!("a {k} x {k} matrix (one row and column per order of {:?})", matrix.orders),
+            format!("{} entries", matrix.weight.len()),
+        ));
+    }
+    if let Some(v) = matrix.weight.iter().find(|v| !v.is_finite()) {
+        return Err(CoreError::invalid(&name, "a matrix of finite numbers", v));
+    }
+    let scale = matrix.weight.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+    let w = DMatrix::from_row_slice(k, k, &matrix.weight);
+    let asymmetry = (&w - w.transpose()).abs().max();
+    if asymmetry > 1e-12 * scale {
+        return Err(CoreError::invalid(
+            &name,
+            "symmetric",
+            format!("a matrix with |W - W^T| = {asymmetry:e}"),
+        ));
+    }
+    let symmetric = (&w + w.transpose()) * 0.5;
+    let eigen = symmetric.clone().symmetric_eigen();
+    let largest = eigen.eigenvalues.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+    let smallest = eigen.eigenvalues.min();
+    if smallest < -1e-12 * largest {
+        return Err(CoreError::invalid(
+            &name,
+            "positive semi-definite",
+            format!("a matrix with eigenvalue {smallest:e}"),
+        ));
+    }
+    let clipped = eigen.eigenvalues.map(|v| v.max(0.0));
+    let rebuilt = &eigen.eigenvectors * DMatrix::from_diagonal(&clipped) * eigen.eigenvectors.transpose();
+    let weight = if smallest < 0.0 { rebuilt } else { symmetric };
+    Ok(MatrixWeight { orders: matrix.orders.clone(), weight: weight.transpose().as_slice().to_vec() })
+}
+
+fn check_end(side: Side, end: &EndConditions, order: usize) -> Result<EndConditions> {
+    if end.conditions.len() != order {
+        return Err(CoreError::invalid(
+            side.state_name(),
+            &format!("one condition per derivative order 0..{}", order - 1),
+            format!("{} conditions", end.conditions.len()),
+        ));
+    }
+    for (i, c) in end.conditions.iter().enumerate() {
+        if let Condition::Weighted(w) = c {
+            require_weight(&format!("{}.weight", side.entry_name(i)), *w)?;
+        }
+    }
+    let matrix = match &end.matrix {
+        Some(m) => Some(check_matrix_weight(side, m, order)?),
+        None => None,
+    };
+    Ok(EndConditions { conditions: end.conditions.clone(), matrix })
+}
+
+// ------------------------------------------------------------------------------ uniqueness
+
+/// The constrained entries of one end for the uniqueness test: per-order mask and the matrix
+/// weight (normalised).
+fn constrained(end: &EndConditions) -> Vec<bool> {
+    end.conditions
+        .iter()
+        .map(|c| match c {
+            Condition::Fixed => true,
+            Condition::Natural => false,
+            Condition::Weighted(w) => *w > 0.0,
+        })
+        .collect()
+}
+
+fn falling_int(k: usize, i: usize) -> BigInt {
+    let mut v = BigInt::one();
+    for m in 0..i {
+        v *= BigInt::from(k - m);
+    }
+    v
+}
+
+/// Row of the i-th derivative of the monomials s^k (k < n) at one end.
+fn derivative_row(side: Side, i: usize, n: usize) -> Vec<BigRational> {
+    (0..n)
+        .map(|k| match side {
+            Side::Start => {
+                if k == i {
+                    BigRational::from_integer(falling_int(k, i))
+                } else {
+                    BigRational::zero()
+                }
+            }
+            Side::End => {
+                if k >= i {
+                    BigRational::from_integer(falling_int(k, i))
+                } else {
+                    BigRational::zero()
+                }
+            }
+        })
+        .collect()
+}
+
+fn rational_rank(mut rows: Vec<Vec<BigRational>>, n: usize) -> usize {
+    let mut rank = 0;
+    for col in 0..n {
+        let Some(p) = (rank..rows.len()).find(|&r| !rows[r][col].is_zero()) else { continue };
+        rows.swap(rank, p);
+        let pivot = rows[rank][col].clone();
+        for r in 0..rows.len() {
+            if r != rank && !rows[r][col].is_zero() {
+                let factor = &rows[r][col] / &pivot;
+                for c in col..n {
+                    let delta = &factor * &rows[rank][c];
+                    rows[r][c] -= delta;
+                }
+            }
+        }
+        rank += 1;
+        if rank == rows.len() {
+            break;
+        }
+    }
+    rank
+}
+
+fn matrix_rows(side: Side, m: &MatrixWeight, n: usize) -> Vec<Vec<BigRational>> {
+    let k = m.orders.len();
+    let derivative: Vec<Vec<BigRational>> = m.orders.iter().map(|&o| derivative_row(side, o, n)).collect();
+    (0..k)
+        .map(|r| {
+            let mut row = vec![BigRational::zero(); n];
+            for c in 0..k {
+                let w = m.weight[r * k + c];
+                if w == 0.0 {
+                    continue;
+                }
+                let w = BigRational::from_float(w).unwrap_or_else(BigRational::zero);
+                for (x, d) in row.iter_mut().zip(&derivative[c]) {
+                    *x += &w * d;
+                }
+            }
+            row
+        })
+        .collect()
+}
+
+/// Whether the constrained orders determine every polynomial of degree < n (then the
+/// criterion is strictly convex and the optimum unique).
+fn is_unique(n: usize, mask: [&[bool]; 2], matrices: [Option<&MatrixWeight>; 2]) -> bool {
+    if matrices.iter().all(|m| m.is_none()) {
+        if mask[0].iter().all(|b| *b) || mask[1].iter().all(|b| *b) {
+            return true;
+        }
+        // Contiguous orders 0..k0 and 0..kT: unique iff k0 + kT + 2 >= n (NOTES.md point 2).
+        let contiguous = |m: &[bool]| -> Option<usize> {
+            let count = m.iter().take_while(|b| **b).count();
+            if m[count..].iter().any(|b| *b) {
+                None
+            } else {
+                Some(count)
+            }
+        };
+        if let (Some(a), Some(b)) = (contiguous(mask[0]), contiguous(mask[1])) {
+            return a + b >= n;
+        }
+    }
+    let mut rows = Vec::new();
+    for (s, side) in [Side::Start, Side::End].into_iter().enumerate() {
+        for (i, c) in mask[s].iter().enumerate() {
+            if *c {
+                rows.push(derivative_row(side, i, n));
+            }
+        }
+        if let Some(m) = matrices[s] {
+            rows.extend(matrix_rows(side, m, n));
+        }
+    }
+    rational_rank(rows, n) == n
+}
+
+/// The ill-posed error: which entries to constrain (greedy, lowest orders first).
+fn ill_posed_error(n: usize, mask: [&[bool]; 2], matrices: [Option<&MatrixWeight>; 2]) -> CoreError {
+    let mut masks = [mask[0].to_vec(), mask[1].to_vec()];
+    let mut suggestions: Vec<(Side, usize)> = Vec::new();
+    while !is_unique(n, [&masks[0], &masks[1]], matrices) && suggestions.len() < 2 * n {
+        let mut added = false;
+        'search: for i in 0..n {
+            for (s, side) in [Side::Start, Side::End].into_iter().enumerate() {
+                if masks[s][i] {
+                    continue;
+                }
+                let mut trial = masks.clone();
+                trial[s][i] = true;
+                let before = rank_of(n, [&masks[0], &masks[1]], matrices);
+                let after = rank_of(n, [&trial[0], &trial[1]], matrices);
+                if after > before {
+                    masks = trial;
+                    suggestions.push((side, i));
+                    added = true;
+                    break 'search;
+                }
+            }
+        }
+        if !added {
+            break;
+        }
+    }
+    let fixed_words: Vec<String> = [Side::Start, Side::End]
+        .into_iter()
+        .enumerate()
+        .flat_map(|(s, side)| {
+            mask[s]
+                .iter()
+                .enumerate()
+                .filter(|(_, c)| **c)
+                .map(move |(i, _)| format!("{} {}", derivative_word(i), side.words()))
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    let have = if fixed_words.is_empty() {
+        "with no constrained boundary entry".to_string()
+    } else {
+        format!("with only {} constrained", fixed_words.join(", "))
+    };
+    let advice: Vec<String> = suggestions
+        .iter()
+        .map(|(side, i)| format!("{} {} ({})", derivative_word(*i), side.words(), side.entry_name(*i)))
+        .collect();
+    let argument = suggestions.first().map(|(s, i)| s.entry_name(*i)).unwrap_or_else(|| "initial".to_string());
+    CoreError::new(
+        ErrorKind::IllPosed,
+        &argument,
+        format!(
+            "the boundary conditions do not determine a unique optimum of order {n}: {have}, a \
+             nonzero polynomial of degree < {n} meets every constrained entry and costs nothing. \
+             Fix or weight (weight > 0) also the {} (with orders 0..k0 constrained at the start \
+             and 0..kT at the end, k0 + kT + 2 >= order is needed)",
+            advice.join(" and the ")
+        ),
+    )
+}
+
+fn rank_of(n: usize, mask: [&[bool]; 2], matrices: [Option<&MatrixWeight>; 2]) -> usize {
+    let mut rows = Vec::new();
+    for (s, side) in [Side::Start, Side::End].into_iter().enumerate() {
+        for (i, c) in mask[s].iter().enumerate() {
+            if *c {
+                rows.push(derivative_row(side, i, n));
+            }
+        }
+        if let Some(m) = matrices[s] {
+            rows.extend(matrix_rows(side, m, n));
+        }
+    }
+    rational_rank(rows, n)
+}
+
+// ------------------------------------------------------------------------------ bases
+
+/// The order-dependent matrices of both formulations (computed once per order).
+#[derive(Clone, Debug)]
+pub struct Bases {
+    n: usize,
+    /// Hermite form: energy rows `R D M` (n x 2n), or None when the Gram matrix's Cholesky
+    /// factorisation fails in float64 (very high orders).
+    hermite_energy: Option<DMatrix<f64>>,
+    /// Control form: z1 = P z0 + Q a.
+    p: DMatrix<f64>,
+    q: DMatrix<f64>,
+}
+
+impl Bases {
+    pub fn new(n: usize) -> Bases {
+        let big_n = 2 * n - 1;
+        // Hermite map M: z -> Bernstein coefficients (columns = images of unit vectors).
+        let mut m = DMatrix::zeros(2 * n, 2 * n);
+        for c in 0..2 * n {
+            let mut initial = vec![0.0; n];
+            let mut final_ = vec![0.0; n];
+            if c < n {
+                initial[c] = 1.0;
+            } else {
+                final_[c - n] = 1.0;
+            }
+            let b = Bernstein::from_endpoint_derivatives(&initial, &final_);
+            for (r, v) in b.coefficients().iter().enumerate() {
+                m[(r, c)] = *v;
+            }
+        }
+        // n-th derivative: degree N Bernstein -> degree n - 1.
+        let factor: f64 = (0..n).map(|k| (big_n - k) as f64).product();
+        let mut d = DMatrix::zeros(n, 2 * n);
+        for k in 0..n {
+            for l in 0..=n {
+                let sign = if (n - l) % 2 == 0 { 1.0 } else { -1.0 };
+                d[(k, k + l)] = factor * sign * binomial(n, l);
+            }
+        }
+        // Gram matrix of the degree n - 1 Bernstein basis.
+        let deg = n - 1;
+        let gram = DMatrix::from_fn(n, n, |i, j| {
+            binomial(deg, i) * binomial(deg, j) / ((2 * deg + 1) as f64 * binomial(2 * deg, i + j))
+        });
+        let hermite_energy = gram.cholesky().map(|ch| ch.l().transpose() * &d * &m);
+        // Control form.
+        let ln_factorial = |k: usize| ln_gamma(k as f64 + 1.0);
+        let p = DMatrix::from_fn(n, n, |i, j| if j >= i { (-ln_factorial(j - i)).exp() } else { 0.0 });
+        let q = DMatrix::from_fn(n, n, |i, j| {
+            let mm = n - 1 - i;
+            if j > mm {
+                return 0.0;
+            }
+            let sign = if j % 2 == 0 { 1.0 } else { -1.0 };
+            sign * ((2 * j + 1) as f64).sqrt()
+                * (ln_factorial(mm) - ln_factorial(mm - j) - ln_factorial(mm + j + 1)).exp()
+        });
+        Bases { n, hermite_energy, p, q }
+    }
+}
+
+// ------------------------------------------------------------------------------ solver
+
+/// A factorised normalised problem: maps its data (fixed values, targets) to the optimal
+/// boundary derivatives z = (X^(i)(0), X^(i)(1)), i < n. Shared by every axis.
+#[derive(Clone, Debug)]
+pub struct Solver {
+    n: usize,
+    formulation: Formulation,
+    condition: f64,
+    /// z indices of the fixed entries (the data vector f in this order).
+    fixed: Vec<usize>,
+    /// (z index, wbar) of the soft scalar entries (targets t in this order).
+    weighted: Vec<(usize, f64)>,
+    /// Normalised matrix weights per end (z indices, Wbar row-major).
+    matrices: Vec<(Vec<usize>, Vec<f64>)>,
+    /// z = kf f + kt t.
+    kf: DMatrix<f64>,
+    kt: DMatrix<f64>,
+}
+
+struct Assembled {
+    /// y -> z.
+    z: DMatrix<f64>,
+    /// Least-squares rows (energy, then penalties) in y.
+    a: DMatrix<f64>,
+    /// Targets -> right-hand side of the rows of a.
+    rt: DMatrix<f64>,
+    /// Equality rows in y (fixed entries).
+    e: DMatrix<f64>,
+    /// Whether e is a row selection of the identity (no QR needed).
+    selection: bool,
+}
+
+/// (kf, kt, condition) of one formulation.
+fn reduce(asm: &Assembled, fixed: &[usize]) -> Option<(DMatrix<f64>, DMatrix<f64>, f64)> {
+    let size = asm.a.ncols();
+    let k = asm.e.nrows();
+    // Particular solution map ep (size x k) and null-space basis nb (size x f).
+    let (ep, nb, e_condition) = if asm.selection {
+        let mut ep = DMatrix::zeros(size, k);
+        for (c, &idx) in fixed.iter().enumerate() {
+            ep[(idx, c)] = 1.0;
+        }
+        let free: Vec<usize> = (0..size).filter(|i| !fixed.contains(i)).collect();
+        let mut nb = DMatrix::zeros(size, free.len());
+        for (c, &idx) in free.iter().enumerate() {
+            nb[(idx, c)] = 1.0;
+        }
+        (ep, nb, 1.0)
+    } else {
+        // Row-equilibrate E, QR of the square padded E^T: Q = [Q1 Q2], E^T = Q1 R1.
+        let mut e = asm.e.clone();
+        let mut row_scale = vec![1.0; k];
+        for r in 0..k {
+            let norm = e.row(r).norm();
+            if norm == 0.0 || !norm.is_finite() {
+                return None;
+            }
+            row_scale[r] = 1.0 / norm;
+            e.row_mut(r).scale_mut(1.0 / norm);
+        }
+        let mut padded = DMatrix::zeros(size, size);
+        padded.view_mut((0, 0), (size, k)).copy_from(&e.transpose());
+        let qr = padded.qr();
+        let q = qr.q();
+        let r1 = qr.r().view((0, 0), (k, k)).into_owned();
+        let diag: Vec<f64> = (0..k).map(|i| r1[(i, i)].abs()).collect();
+        let (lo, hi) = diag.iter().fold((f64::INFINITY, 0.0_f64), |(a, b), v| (a.min(*v), b.max(*v)));
+        if !(lo > 0.0) {
+            return None;
+        }
+        let sv = r1.clone().singular_values();
+        let e_condition = sv.max() / sv.min();
+        let _ = hi;
+        // ep = Q1 R1^-T diag(row_scale).
+        let r1t_inv = r1.transpose().try_inverse()?;
+        let ep = q.view((0, 0), (size, k)) * r1t_inv * DMatrix::from_diagonal(&DVector::from_vec(row_scale));
+        let nb = q.view((0, k), (size, size - k)).into_owned();
+        (ep, nb, e_condition)
+    };
+    let ntargets = asm.rt.ncols();
+    if nb.ncols() == 0 {
+        let kf = &asm.z * &ep;
+        let kt = DMatrix::zeros(asm.z.nrows(), ntargets);
+        return Some((kf, kt, e_condition));
+    }
+    let mut reduced = &asm.a * &nb;
+    let f = reduced.ncols();
+    let mut col_scale = vec![1.0; f];
+    for c in 0..f {
+        let norm = reduced.column(c).norm();
+        if norm == 0.0 || !norm.is_finite() {
+            return None;
+        }
+        col_scale[c] = 1.0 / norm;
+        reduced.column_mut(c).scale_mut(1.0 / norm);
+    }
+    let svd = reduced.svd(true, true);
+    let sv = &svd.singular_values;
+    let (smin, smax) = (sv.min(), sv.max());
+    if !(smin > 0.0) || !smin.is_finite() || !smax.is_finite() {
+        return None;
+    }
+    let condition = (smax / smin).max(e_condition);
+    let u = svd.u.as_ref()?;
+    let vt = svd.v_t.as_ref()?;
+    // pinv = S V diag(1/sigma) U^T.
+    let mut pinv = vt.transpose() * DMatrix::from_diagonal(&sv.map(|s| 1.0 / s)) * u.transpose();
+    for c in 0..f {
+        pinv.row_mut(c).scale_mut(col_scale[c]);
+    }
+    let nbp = &nb * &pinv;
+    let kf = &asm.z * (&ep - &nbp * (&asm.a * &ep));
+    let kt = &asm.z * (&nbp * &asm.rt);
+    Some((kf, kt, condition))
+}
+
+/// Penalty rows over z: returns (rows in z (count x 2n), rt (count x ntargets)).
+fn penalty_rows(n: usize, weighted: &[(usize, f64)], matrices: &[(Vec<usize>, Vec<f64>)]) -> (DMatrix<f64>, DMatrix<f64>) {
+    let ntargets = weighted.len() + matrices.iter().map(|(ix, _)| ix.len()).sum::<usize>();
+    let mut rows: Vec<Vec<f64>> = Vec::new();
+    let mut rhs: Vec<Vec<f64>> = Vec::new();
+    for (t, &(idx, w)) in weighted.iter().enumerate() {
+        let root = w.sqrt();
+        let mut row = vec![0.0; 2 * n];
+        row[idx] = root;
+        let mut r = vec![0.0; ntargets];
+        r[t] = root;
+        rows.push(row);
+        rhs.push(r);
+    }
+    let mut offset = weighted.len();
+    for (indices, weight) in matrices {
+        let k = indices.len();
+        let eigen = DMatrix::from_row_slice(k, k, weight).symmetric_eigen();
+        for e in 0..k {
+            let lambda = eigen.eigenvalues[e];
+            if lambda <= 0.0 {
+                continue;
+            }
+            let root = lambda.sqrt();
+            let mut row = vec![0.0; 2 * n];
+            let mut r = vec![0.0; ntargets];
+            for (c, &idx) in indices.iter().enumerate() {
+                row[idx] += root * eigen.eigenvectors[(c, e)];
+                r[offset + c] = root * eigen.eigenvectors[(c, e)];
+            }
+            rows.push(row);
+            rhs.push(r);
+        }
+        offset += k;
+    }
+    let count = rows.len();
+    (
+        DMatrix::from_fn(count, 2 * n, |r, c| rows[r][c]),
+        DMatrix::from_fn(count, ntargets, |r, c| rhs[r][c]),
+    )
+}
+
+fn assemble(bases: &Bases, formulation: Formulation, fixed: &[usize], prows: &DMatrix<f64>, prt: &DMatrix<f64>) -> Option<Assembled> {
+    let n = bases.n;
+    let (z, energy) = match formulation {
+        Formulation::Hermite => (DMatrix::identity(2 * n, 2 * n), bases.hermite_energy.clone()?),
+        Formulation::Control => {
+            let mut z = DMatrix::zeros(2 * n, 2 * n);
+            z.view_mut((0, 0), (n, n)).fill_with_identity();
+            z.view_mut((n, 0), (n, n)).copy_from(&bases.p);
+            z.view_mut((n, n), (n, n)).copy_from(&bases.q);
+            let mut energy = DMatrix::zeros(n, 2 * n);
+            energy.view_mut((0, n), (n, n)).fill_with_identity();
+            (z, energy)
+        }
+    };
+    let penalties = prows * &z;
+    let mut a = DMatrix::zeros(n + penalties.nrows(), 2 * n);
+    a.view_mut((0, 0), (n, 2 * n)).copy_from(&energy);
+    a.view_mut((n, 0), (penalties.nrows(), 2 * n)).copy_from(&penalties);
+    let mut rt = DMatrix::zeros(n + prt.nrows(), prt.ncols());
+    rt.view_mut((n, 0), (prt.nrows(), prt.ncols())).copy_from(prt);
+    let e = DMatrix::from_fn(fixed.len(), 2 * n, |r, c| z[(fixed[r], c)]);
+    let selection = match formulation {
+        Formulation::Hermite => true,
+        Formulation::Control => fixed.iter().all(|&i| i < n),
+    };
+    Some(Assembled { z, a, rt, e, selection })
+}
+
+/// Uniqueness cache key: order and constrained masks (no matrix weights).
+type UniqueKey = (usize, Vec<bool>, Vec<bool>);
+
+fn unique_cache() -> &'static Mutex<HashMap<UniqueKey, bool>> {
+    static CACHE: std::sync::OnceLock<Mutex<HashMap<UniqueKey, bool>>> = std::sync::OnceLock::new();
+    CACHE.get_or_init(|| Mutex::new(HashMap::new()))
+}
+
+fn bases_cache(n: usize) -> Arc<Bases> {
+    static CACHE: std::sync::OnceLock<Mutex<HashMap<usize, Arc<Bases>>>> = std::sync::OnceLock::new();
+    let cache = CACHE.get_or_init(|| Mutex::new(HashMap::new()));
+    if let Some(b) = cache.lock().unwrap().get(&n) {
+        return b.clone();
+    }
+    let b = Arc::new(Bases::new(n));
+    cache.lock().unwrap().insert(n, b.clone());
+    b
+}
+
+/// Check uniqueness exactly (cached for problems without matrix weights).
+pub fn check_unique(n: usize, start: &EndConditions, end: &EndConditions) -> Result<()> {
+    let masks = [constrained(start), constrained(end)];
+    let matrices = [start.matrix.as_ref(), end.matrix.as_ref()];
+    let unique = if matrices.iter().all(|m| m.is_none()) {
+        let key = (n, masks[0].clone(), masks[1].clone());
+        let cached = unique_cache().lock().unwrap().get(&key).copied();
+        match cached {
+            Some(u) => u,
+            None => {
+                let u = is_unique(n, [&masks[0], &masks[1]], matrices);
+                unique_cache().lock().unwrap().insert(key, u);
+                u
+            }
+        }
+    } else {
+        is_unique(n, [&masks[0], &masks[1]], matrices)
+    };
+    if unique {
+        Ok(())
+    } else {
+        Err(ill_posed_error(n, [&masks[0], &masks[1]], matrices))
+    }
+}
+
+impl Solver {
+    /// Factorise the normalised problem of order n (conditions with normalised weights).
+    /// Checks uniqueness (IllPosed) and conditioning (IllConditioned).
+    pub fn new(n: usize, start: &EndConditions, end: &EndConditions) -> Result<Solver> {
+        check_unique(n, start, end)?;
+        let bases = bases_cache(n);
+        let mut fixed = Vec::new();
+        let mut weighted = Vec::new();
+        for (s, conditions) in [&start.conditions, &end.conditions].into_iter().enumerate() {
+            for (i, c) in conditions.iter().enumerate() {
+                let idx = s * n + i;
+                match c {
+                    Condition::Fixed => fixed.push(idx),
+                    Condition::Weighted(w) if w.is_infinite() => fixed.push(idx),
+                    Condition::Weighted(w) if *w > 0.0 => weighted.push((idx, *w)),
+                    _ => {}
+                }
+            }
+        }
+        let mut matrices = Vec::new();
+        for (s, (side, m)) in [(Side::Start, &start.matrix), (Side::End, &end.matrix)].into_iter().enumerate() {
+            if let Some(m) = m {
+                if m.weight.iter().any(|v| !v.is_finite()) {
+                    return Err(CoreError::new(
+                        ErrorKind::IllConditioned,
+                        &format!("{}.weight_matrix", side.state_name()),
+                        format!(
+                            "the normalised weight matrix {} (W_ij T^(2n-1-i-j)) overflows float64: \
+                             use a duration or weights of moderate size",
+                            side.words()
+                        ),
+                    ));
+                }
+                matrices.push((m.orders.iter().map(|o| s * n + o).collect(), m.weight.clone()));
+            }
+        }
+        for &(idx, w) in &weighted {
+            if !w.is_finite() {
+                let _ = idx;
+            }
+        }
+        let (prows, prt) = penalty_rows(n, &weighted, &matrices);
+        let mut best: Option<(Formulation, DMatrix<f64>, DMatrix<f64>, f64)> = None;
+        for formulation in [Formulation::Hermite, Formulation::Control] {
+            if let Some(b) = &best {
+                if b.3 <= GOOD_CONDITION {
+                    break;
+                }
+            }
+            let Some(asm) = assemble(&bases, formulation, &fixed, &prows, &prt) else { continue };
+            if let Some((kf, kt, condition)) = reduce(&asm, &fixed) {
+                if best.as_ref().map_or(true, |b| condition < b.3) {
+                    best = Some((formulation, kf, kt, condition));
+                }
+            }
+        }
+        let describe = || {
+            let names = |c: &EndConditions| -> String {
+                c.conditions
+                    .iter()
+                    .map(|x| match x {
+                        Condition::Fixed => "fixed".to_string(),
+                        Condition::Natural => "natural".to_string(),
+                        Condition::Weighted(w) => format!("weighted(wbar={w:.3e})"),
+                    })
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
+            format!("start [{}], end [{}]", names(start), names(end))
+        };
+        match best {
+            Some((formulation, kf, kt, condition)) if condition <= CONDITION_LIMIT => Ok(Solver {
+                n,
+                formulation,
+                condition,
+                fixed,
+                weighted,
+                matrices,
+                kf,
+                kt,
+            }),
+            Some((_, _, _, condition)) => Err(CoreError::new(
+                ErrorKind::IllConditioned,
+                "order",
+                format!(
+                    "float64 cannot meet the accuracy contract for order {n} with these boundary \
+                     conditions ({}): the best condition estimate of the Hermite and control \
+                     formulations is {condition:.2e} > {CONDITION_LIMIT:.0e}. Use a lower order, fix \
+                     more boundary entries, or weights (normalised wbar_i = w_i T^(2n-1-2i)) \
+                     closer to 1",
+                    describe()
+                ),
+            )),
+            None => Err(CoreError::new(
+                ErrorKind::IllConditioned,
+                "order",
+                format!(
+                    "float64 cannot factorise the least-squares problem of order {n} with these \
+                     boundary conditions ({}): use a lower order or fix more boundary entries",
+                    describe()
+                ),
+            )),
+        }
+    }
+
+    pub fn formulation(&self) -> Formulation {
+        self.formulation
+    }
+
+    pub fn condition(&self) -> f64 {
+        self.condition
+    }
+
+    /// Optimal normalised boundary derivatives z (length 2n) for fixed values `f` (one per
+    /// fixed entry, start orders then end orders) and targets `t` (one per weighted entry,
+    /// then the matrix targets of the start and the end in the order of their orders).
+    /// Fixed entries are reproduced exactly.
+    pub fn solve(&self, f: &[f64], t: &[f64]) -> Vec<f64> {
+        let mut z = vec![0.0; 2 * self.n];
+        for r in 0..2 * self.n {
+            let mut v = 0.0;
+            for (c, x) in f.iter().enumerate() {
+                v += self.kf[(r, c)] * x;
+            }
+            for (c, x) in t.iter().enumerate() {
+                v += self.kt[(r, c)] * x;
+            }
+            z[r] = v;
+        }
+        for (c, &idx) in self.fixed.iter().enumerate() {
+            z[idx] = f[c];
+        }
+        z
+    }
+
+    /// The normalised penalty part of the criterion at z.
+    pub fn penalty(&self, z: &[f64], t: &[f64]) -> f64 {
+        let mut total = 0.0;
+        for (c, &(idx, w)) in self.weighted.iter().enumerate() {
+            let d = z[idx] - t[c];
+            total += 0.5 * w * d * d;
+        }
+        let mut offset = self.weighted.len();
+        for (indices, weight) in &self.matrices {
+            let k = indices.len();
+            for r in 0..k {
+                for c in 0..k {
+                    let dr = z[indices[r]] - t[offset + r];
+                    let dc = z[indices[c]] - t[offset + c];
+                    total += 0.5 * weight[r * k + c] * dr * dc;
+                }
+            }
+            offset += k;
+        }
+        total
+    }
+}
+
+// ------------------------------------------------------------------------------ physical plans
+
+/// The data of one end for a plan with `dims` axes, physical units.
+#[derive(Clone, Debug)]
+pub struct EndData {
+    pub conditions: EndConditions,
+    /// `values[i][d]`: the value (fixed) or target (weighted) of order i on axis d; ignored
+    /// for natural entries.
+    pub values: Vec<Vec<f64>>,
+    /// Targets of the matrix weight, `matrix_targets[r][d]` for its r-th order.
+    pub matrix_targets: Vec<Vec<f64>>,
+}
+
+/// A solved plan.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    pub trajectory: Trajectory,
+    pub formulation: Formulation,
+    pub condition: f64,
+    /// Normalised Bernstein coefficients per axis (positions, s in [0, 1]).
+    pub coefficients: Vec<Vec<f64>>,
+}
+
+fn normalize_end(end: &EndConditions, n: usize, duration: f64) -> EndConditions {
+    EndConditions {
+        conditions: end
+            .conditions
+            .iter()
+            .enumerate()
+            .map(|(i, c)| match c {
+                Condition::Weighted(w) => Condition::Weighted(normalized_weight(*w, n, i, duration)),
+                other => *other,
+            })
+            .collect(),
+        matrix: end.matrix.as_ref().map(|m| normalized_matrix_weight(m, n, duration)),
+    }
+}
+
+fn check_values(side: Side, data: &EndData, n: usize, dims: usize) -> Result<()> {
+    if data.values.len() != n {
+        return Err(CoreError::invalid(
+            side.state_name(),
+            &format!("one value per derivative order 0..{}", n - 1),
+            format!("{} values", data.values.len()),
+        ));
+    }
+    for (i, c) in data.conditions.conditions.iter().enumerate() {
+        let name = side.entry_name(i);
+        if data.values[i].len() != dims {
+            return Err(CoreError::invalid(&name, &format!("a value per axis ({dims})"), format!("{} values", data.values[i].len())));
+        }
+        if !matches!(c, Condition::Natural) {
+            if let Some(v) = data.values[i].iter().find(|v| !v.is_finite()) {
+                let what = if matches!(c, Condition::Fixed) { "value" } else { "target" };
+                return Err(CoreError::invalid(&name, &format!("a finite {what}"), v));
+            }
+        }
+    }
+    if let Some(m) = &data.conditions.matrix {
+        let name = format!("{}.targets", side.state_name());
+        if data.matrix_targets.len() != m.orders.len() {
+            return Err(CoreError::invalid(&name, &format!("one target per order of {:?}", m.orders), format!("{} targets", data.matrix_targets.len())));
+        }
+        for row in &data.matrix_targets {
+            if row.len() != dims {
+                return Err(CoreError::invalid(&name, &format!("a value per axis ({dims})"), format!("{} values", row.len())));
+            }
+            if let Some(v) = row.iter().find(|v| !v.is_finite()) {
+                return Err(CoreError::invalid(&name, "finite", v));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Split the physical data of one axis into the solver's (f, t) vectors, normalised.
+fn axis_data(_order: usize, duration: f64, ends: [&EndData; 2], d: usize, f: &mut Vec<f64>, t: &mut Vec<f64>) {
+    f.clear();
+    t.clear();
+    let scale = |i: usize| duration.powi(i as i32);
+    for data in ends {
+        for (i, c) in data.conditions.conditions.iter().enumerate() {
+            let v = data.values[i][d] * scale(i);
+            match c {
+                Condition::Fixed => f.push(v),
+                Condition::Weighted(w) if w.is_infinite() => f.push(v),
+                _ => {}
+            }
+        }
+    }
+    for data in ends {
+        for (i, c) in data.conditions.conditions.iter().enumerate() {
+            if let Condition::Weighted(w) = c {
+                if *w > 0.0 && w.is_finite() {
+                    t.push(data.values[i][d] * scale(i));
+                }
+            }
+        }
+    }
+    for data in ends {
+        if let Some(m) = &data.conditions.matrix {
+            for (r, o) in m.orders.iter().enumerate() {
+                t.push(data.matrix_targets[r][d] * scale(*o));
+            }
+        }
+    }
+}
+
+/// Plan the movement minimising criterion (26) with the given boundary conditions.
+/// Values are physical (derivative i in unit/s^i); weights physical (NOTES.md point 3).
+pub fn plan(order: usize, start_time: f64, duration: f64, start: &EndData, end: &EndData) -> Result<Plan> {
+    require_order(order)?;
+    crate::error::require_finite("start_time", start_time)?;
+    crate::error::require_positive("duration", duration)?;
+    let n = order;
+    let start_conditions = check_end(Side::Start, &start.conditions, n)?;
+    let end_conditions = check_end(Side::End, &end.conditions, n)?;
+    let dims = start.values.first().map(|v| v.len()).unwrap_or(0);
+    if dims == 0 {
+        return Err(CoreError::invalid("start", "a position with at least one axis", "none"));
+    }
+    check_values(Side::Start, start, n, dims)?;
+    check_values(Side::End, end, n, dims)?;
+    let start = EndData { conditions: start_conditions, ..start.clone() };
+    let end = EndData { conditions: end_conditions, ..end.clone() };
+    let solver = Solver::new(
+        n,
+        &normalize_end(&start.conditions, n, duration),
+        &normalize_end(&end.conditions, n, duration),
+    )?;
+    let mut f = Vec::new();
+    let mut t = Vec::new();
+    let mut profiles: Vec<Arc<dyn NormalizedProfile>> = Vec::with_capacity(dims);
+    let mut coefficients = Vec::with_capacity(dims);
+    let mut axes = Vec::with_capacity(dims);
+    let mut normalized_cost = 0.0;
+    for d in 0..dims {
+        axis_data(n, duration, [&start, &end], d, &mut f, &mut t);
+        let z = solver.solve(&f, &t);
+        let profile = Bernstein::from_endpoint_derivatives(&z[..n], &z[n..]);
+        normalized_cost += 0.5 * profile.integral_of_squared_derivative(n) + solver.penalty(&z, &t);
+        coefficients.push(profile.coefficients().to_vec());
+        profiles.push(Arc::new(profile));
+        axes.push(Axis { profile: d, offset: 0.0, scale: 1.0 });
+    }
+    let cost = normalized_cost * duration.powi(1 - 2 * n as i32);
+    let trajectory = Trajectory::new(start_time, duration, profiles, axes, cost)?;
+    Ok(Plan { trajectory, formulation: solver.formulation(), condition: solver.condition(), coefficients })
+}
+
+// ------------------------------------------------------------------------------ batch
+
+/// The kind of an entry in a batch (its weight varies per plan).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    Fixed,
+    Natural,
+    Weighted,
+}
+
+/// Many 1-D plans of one structure: `values[side][i][k]` (value or target of order i of plan
+/// k, physical), `weights[side][i][k]` (physical; read for weighted entries only).
+pub struct BatchInput<'a> {
+    pub order: usize,
+    pub kinds: [&'a [Kind]; 2],
+    pub durations: &'a [f64],
+    pub values: [&'a [Vec<f64>]; 2],
+    pub weights: [&'a [Vec<f64>]; 2],
+}
+
+/// Results of a batch: row-major `(plans, 2n)` normalised Bernstein coefficients of the
+/// position (physical position units, s in [0, 1]), the criterion (26) per plan (physical),
+/// and the condition estimate per plan.
+pub struct BatchOutput {
+    pub coefficients: Vec<f64>,
+    pub cost: Vec<f64>,
+    pub condition: Vec<f64>,
+}
+
+/// Plan a batch (in parallel over plans). The first failing plan's error names it.
+pub fn plan_batch(input: &BatchInput) -> Result<BatchOutput> {
+    let n = require_order(input.order)?;
+    let count = input.durations.len();
+    for (s, side) in [Side::Start, Side::End].into_iter().enumerate() {
+        if input.kinds[s].len() != n || input.values[s].len() != n || input.weights[s].len() != n {
+            return Err(CoreError::invalid(side.state_name(), &format!("one entry per derivative order 0..{}", n - 1), input.kinds[s].len()));
+        }
+        for i in 0..n {
+            if input.values[s][i].len() != count || input.weights[s][i].len() != count {
+                return Err(CoreError::invalid(
+                    &side.entry_name(i),
+                    &format!("an array of one value per plan ({count})"),
+                    format!("{} values", input.values[s][i].len().min(input.weights[s][i].len())),
+                ));
+            }
+        }
+    }
+    let results: Vec<Result<(Vec<f64>, f64, f64)>> = (0..count)
+        .into_par_iter()
+        .with_min_len(256)
+        .map(|k| plan_one_of_batch(input, n, k))
+        .collect();
+    let mut out = BatchOutput {
+        coefficients: Vec::with_capacity(count * 2 * n),
+        cost: Vec::with_capacity(count),
+        condition: Vec::with_capacity(count),
+    };
+    for r in results {
+        let (c, cost, cond) = r?;
+        out.coefficients.extend_from_slice(&c);
+        out.cost.push(cost);
+        out.condition.push(cond);
+    }
+    Ok(out)
+}
+
+fn plan_one_of_batch(input: &BatchInput, n: usize, k: usize) -> Result<(Vec<f64>, f64, f64)> {
+    let prefix = |e: CoreError| CoreError::new(e.kind, &e.argument, format!("plan {k}: {}", e.message));
+    let duration = input.durations[k];
+    crate::error::require_positive("duration", duration).map_err(prefix)?;
+    let mut ends = Vec::with_capacity(2);
+    for (s, side) in [Side::Start, Side::End].into_iter().enumerate() {
+        let mut conditions = Vec::with_capacity(n);
+        let mut values = Vec::with_capacity(n);
+        for i in 0..n {
+            let v = input.values[s][i][k];
+            let c = match input.kinds[s][i] {
+                Kind::Fixed => Condition::Fixed,
+                Kind::Natural => Condition::Natural,
+                Kind::Weighted => Condition::Weighted(
+                    require_weight(&format!("{}.weight", side.entry_name(i)), input.weights[s][i][k]).map_err(prefix)?,
+                ),
+            };
+            if !matches!(c, Condition::Natural) && !v.is_finite() {
+                return Err(prefix(CoreError::invalid(&side.entry_name(i), "finite", v)));
+            }
+            conditions.push(c);
+            values.push(vec![v]);
+        }
+        ends.push(EndData { conditions: EndConditions { conditions, matrix: None }, values, matrix_targets: vec![] });
+    }
+    let solver = Solver::new(
+        n,
+        &normalize_end(&ends[0].conditions, n, duration),
+        &normalize_end(&ends[1].conditions, n, duration),
+    )
+    .map_err(prefix)?;
+    let (mut f, mut t) = (Vec::new(), Vec::new());
+    axis_data(n, duration, [&ends[0], &ends[1]], 0, &mut f, &mut t);
+    let z = solver.solve(&f, &t);
+    let profile = Bernstein::from_endpoint_derivatives(&z[..n], &z[n..]);
+    let cost = (0.5 * profile.integral_of_squared_derivative(n) + solver.penalty(&z, &t))
+        * duration.powi(1 - 2 * n as i32);
+    Ok((profile.coefficients().to_vec(), cost, solver.condition()))
+}
+
+/// Evaluate the nu-th time derivative of many 1-D Bernstein plans (row-major `(plans, N+1)`
+/// coefficients over s in [0, 1], durations per plan) at normalised times `s` (in [0, 1]):
+/// row-major `(plans, s.len())`.
+pub fn evaluate_batch(coefficients: &[f64], degree: usize, durations: &[f64], s: &[f64], nu: usize) -> Result<Vec<f64>> {
+    let width = degree + 1;
+    if coefficients.len() != durations.len() * width {
+        return Err(CoreError::invalid("coefficients", &format!("{} x {width} values", durations.len()), coefficients.len()));
+    }
+    for x in s {
+        if !(*x >= 0.0 && *x <= 1.0) {
+            return Err(CoreError::invalid("fraction", "normalised times in [0, 1]", x));
+        }
+    }
+    let mut out = vec![0.0; durations.len() * s.len()];
+    out.par_chunks_mut(s.len().max(1))
+        .zip(coefficients.par_chunks(width))
+        .zip(durations.par_iter())
+        .with_min_len(64)
+        .for_each(|((o, c), duration)| {
+            let p = Bernstein::new(c.to_vec());
+            p.evaluate_slice(s, nu, o);
+            let scale = duration.powi(-(nu as i32));
+            if nu > 0 {
+                for v in o.iter_mut() {
+                    *v *= scale;
+                }
+            }
+        });
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn end(conditions: Vec<Condition>, values: Vec<f64>) -> EndData {
+        EndData {
+            conditions: EndConditions { conditions, matrix: None },
+            values: values.into_iter().map(|v| vec![v]).collect(),
+            matrix_targets: vec![],
+        }
+    }
+
+    /// Eq. 30: x = tau^2 (30 + 10 w tau - 15 (2 + w) tau^2 + 6 (2 + w) tau^3) / (12 + w).
+    #[test]
+    fn equation_30() {
+        for w in [0.0, 1.0, 6.0, 12.0, 60.0, 1000.0] {
+            let start = end(vec![Condition::Fixed, Condition::Fixed, Condition::Weighted(w)], vec![0.0, 0.0, 0.0]);
+            let stop = end(vec![Condition::Fixed, Condition::Fixed, Condition::Weighted(w)], vec![1.0, 0.0, 0.0]);
+            let plan = plan(3, 0.0, 1.0, &start, &stop).unwrap();
+            for i in 0..=10 {
+                let s = i as f64 / 10.0;
+                let exact = s * s * (30.0 + 10.0 * w * s - 15.0 * (2.0 + w) * s * s + 6.0 * (2.0 + w) * s * s * s) / (12.0 + w);
+                let mut out = [0.0];
+                plan.trajectory.evaluate_at(s, 0, &mut out);
+                assert!((out[0] - exact).abs() < 1e-13, "w={w} s={s}: {} vs {exact}", out[0]);
+            }
+            let cost = 360.0 * (w + 2.0) / (w + 12.0);
+            assert!((plan.trajectory.cost() - cost).abs() < 1e-10 * cost, "{} vs {cost}", plan.trajectory.cost());
+        }
+    }
+
+    /// NOTES.md counter-example: n = 2, velocities fixed at 0, weight w on both positions.
+    #[test]
+    fn notes_counter_example() {
+        for w in [0.5, 24.0, 100.0] {
+            let start = end(vec![Condition::Weighted(w), Condition::Fixed], vec![0.0, 0.0]);
+            let stop = end(vec![Condition::Weighted(w), Condition::Fixed], vec![1.0, 0.0]);
+            let plan = plan(2, 0.0, 1.0, &start, &stop).unwrap();
+            let mut out = [0.0];
+            plan.trajectory.evaluate_at(0.0, 0, &mut out);
+            assert!((out[0] - 12.0 / (w + 24.0)).abs() < 1e-13);
+            plan.trajectory.evaluate_at(1.0, 0, &mut out);
+            assert!((out[0] - (w + 12.0) / (w + 24.0)).abs() < 1e-13);
+        }
+    }
+
+    #[test]
+    fn ill_posed_is_an_error() {
+        let start = end(vec![Condition::Fixed, Condition::Natural, Condition::Natural], vec![0.0, 0.0, 0.0]);
+        let stop = end(vec![Condition::Fixed, Condition::Natural, Condition::Natural], vec![1.0, 0.0, 0.0]);
+        let error = plan(3, 0.0, 1.0, &start, &stop).unwrap_err();
+        assert_eq!(error.kind, ErrorKind::IllPosed);
+        assert!(error.message.contains("velocity"), "{}", error.message);
+        // Degenerate but unique (2(k+1) = n): minimum snap with position and velocity fixed.
+        let start = end(vec![Condition::Fixed, Condition::Fixed, Condition::Natural, Condition::Natural], vec![0.0; 4]);
+        let stop = end(vec![Condition::Fixed, Condition::Fixed, Condition::Natural, Condition::Natural], vec![1.0, 0.0, 0.0, 0.0]);
+        let plan = plan(4, 0.0, 1.0, &start, &stop).unwrap();
+        let mut out = [0.0];
+        plan.trajectory.evaluate_at(0.3, 0, &mut out);
+        assert!((out[0] - (3.0 * 0.09 - 2.0 * 0.027)).abs() < 1e-13);
+    }
+
+    #[test]
+    fn rational_rank_matches_the_contiguous_rule() {
+        for n in 1..=8 {
+            for k0 in 0..=n {
+                for kt in 0..=n {
+                    let a: Vec<bool> = (0..n).map(|i| i < k0).collect();
+                    let b: Vec<bool> = (0..n).map(|i| i < kt).collect();
+                    let exact = rank_of(n, [&a, &b], [None, None]) == n;
+                    assert_eq!(exact, k0 + kt >= n, "n={n} k0={k0} kt={kt}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn rejects_bad_weights() {
+        let start = end(vec![Condition::Fixed, Condition::Fixed, Condition::Weighted(-1.0)], vec![0.0; 3]);
+        let stop = end(vec![Condition::Fixed, Condition::Fixed, Condition::Natural], vec![1.0, 0.0, 0.0]);
+        let e = plan(3, 0.0, 1.0, &start, &stop).unwrap_err();
+        assert_eq!(e.argument, "initial[1].weight");
+        let start = end(vec![Condition::Fixed, Condition::Fixed, Condition::Weighted(f64::NAN)], vec![0.0; 3]);
+        assert!(plan(3, 0.0, 1.0, &start, &stop).is_err());
+    }
+}
