@@ -16,7 +16,7 @@
 //! wrong for odd n - 1 - i, NOTES.md point 1): the convex quadratic is minimised directly as
 //! an equality-constrained linear least-squares problem in one of two formulations,
 //!
-//! - [`Formulation::Hermite`]: the unknowns are the 2n boundary derivatives z = (X^(i)(0),
+//! - [`Formulation::Bernstein`]: the unknowns are the 2n boundary derivatives z = (X^(i)(0),
 //!   X^(i)(1)); the Bernstein coefficients are the exact triangular map of z, the energy is
 //!   `|R D M z|^2` with `R^T R` the Gram matrix of the degree n - 1 Bernstein basis, D the
 //!   n-th derivative and M the Hermite map. Fixed entries are eliminated exactly.
@@ -49,14 +49,14 @@ use statrs::function::gamma::ln_gamma;
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 
-/// Condition estimate (2-norm, after column equilibration) below which the Hermite form is
-/// used without building the control form.
+/// Condition estimate (2-norm, after column equilibration) below which the control form is
+/// preferred to the Bernstein form (its effort |a|^2 has no cancellation).
 pub const GOOD_CONDITION: f64 = 1e6;
 /// Largest accepted condition estimate: above it the plan raises `IllConditioned`. With a
 /// backward-stable solve the relative error of the boundary data is about
 /// `condition * 1e-16`, so this bound keeps it below ~1e-6 in the worst case; the tested
 /// contract (docs/boundary-conditions.md) is much tighter where the estimate is small.
-pub const CONDITION_LIMIT: f64 = 1e10;
+pub const CONDITION_LIMIT: f64 = 1e8;
 
 /// How one boundary entry (one derivative order at one end) is treated.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -132,8 +132,9 @@ pub struct EndConditions {
 /// Which least-squares formulation solved a plan.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Formulation {
-    /// Unknowns: boundary derivatives (Hermite data); Bernstein energy.
-    Hermite,
+    /// Unknowns: Bernstein coefficients of the position; fixed entries are difference
+    /// constraints eliminated by a QR null-space basis.
+    Bernstein,
     /// Unknowns: start state and Legendre coefficients of the control.
     Control,
 }
@@ -141,7 +142,7 @@ pub enum Formulation {
 impl Formulation {
     pub fn name(self) -> &'static str {
         match self {
-            Formulation::Hermite => "hermite",
+            Formulation::Bernstein => "bernstein",
             Formulation::Control => "control",
         }
     }
@@ -482,9 +483,14 @@ fn rank_of(n: usize, mask: [&[bool]; 2], matrices: [Option<&MatrixWeight>; 2]) -
 #[derive(Clone, Debug)]
 pub struct Bases {
     n: usize,
-    /// Hermite form: energy rows `R D M` (n x 2n), or None when the Gram matrix's Cholesky
-    /// factorisation fails in float64 (very high orders).
-    hermite_energy: Option<DMatrix<f64>>,
+    /// z = zb b: boundary derivatives (s-derivatives 0..n-1 at s = 0, then at s = 1) of the
+    /// Bernstein coefficients b of degree N = 2n - 1.
+    zb: DMatrix<f64>,
+    /// b = m z: the exact triangular Hermite map (inverse of zb).
+    m: DMatrix<f64>,
+    /// Bernstein form: energy rows `R D` (n x 2n), or None when the Cholesky factorisation
+    /// of the Gram matrix fails in float64 (very high orders).
+    bernstein_energy: Option<DMatrix<f64>>,
     /// Control form: z1 = P z0 + Q a.
     p: DMatrix<f64>,
     q: DMatrix<f64>,
@@ -508,6 +514,17 @@ impl Bases {
                 m[(r, c)] = *v;
             }
         }
+        // Boundary derivatives of a Bernstein polynomial: forward / backward differences.
+        let mut zb = DMatrix::zeros(2 * n, 2 * n);
+        for i in 0..n {
+            let factor: f64 = (0..i).map(|k| (big_n - k) as f64).product();
+            for l in 0..=i {
+                let sign = if (i - l) % 2 == 0 { 1.0 } else { -1.0 };
+                zb[(i, l)] = factor * sign * binomial(i, l);
+                let sign_end = if l % 2 == 0 { 1.0 } else { -1.0 };
+                zb[(n + i, big_n - l)] = factor * sign_end * binomial(i, l);
+            }
+        }
         // n-th derivative: degree N Bernstein -> degree n - 1.
         let factor: f64 = (0..n).map(|k| (big_n - k) as f64).product();
         let mut d = DMatrix::zeros(n, 2 * n);
@@ -522,7 +539,7 @@ impl Bases {
         let gram = DMatrix::from_fn(n, n, |i, j| {
             binomial(deg, i) * binomial(deg, j) / ((2 * deg + 1) as f64 * binomial(2 * deg, i + j))
         });
-        let hermite_energy = gram.cholesky().map(|ch| ch.l().transpose() * &d * &m);
+        let bernstein_energy = gram.cholesky().map(|ch| ch.l().transpose() * &d);
         // Control form.
         let ln_factorial = |k: usize| ln_gamma(k as f64 + 1.0);
         let p = DMatrix::from_fn(n, n, |i, j| if j >= i { (-ln_factorial(j - i)).exp() } else { 0.0 });
@@ -535,33 +552,56 @@ impl Bases {
             sign * ((2 * j + 1) as f64).sqrt()
                 * (ln_factorial(mm) - ln_factorial(mm - j) - ln_factorial(mm + j + 1)).exp()
         });
-        Bases { n, hermite_energy, p, q }
+        Bases { n, zb, m, bernstein_energy, p, q }
     }
 }
 
 // ------------------------------------------------------------------------------ solver
 
-/// A factorised normalised problem: maps its data (fixed values, targets) to the optimal
-/// boundary derivatives z = (X^(i)(0), X^(i)(1)), i < n. Shared by every axis.
+/// One factorised formulation: y = yf f + yt t, b = to_b y.
+#[derive(Clone, Debug)]
+struct Factorized {
+    formulation: Formulation,
+    condition: f64,
+    yf: DMatrix<f64>,
+    yt: DMatrix<f64>,
+    /// None when y already is b (Bernstein form).
+    to_b: Option<DMatrix<f64>>,
+    /// Energy rows in y: the effort integral is |energy y|^2 (no cancellation through b).
+    energy: DMatrix<f64>,
+    /// z = zy y: boundary derivatives from y.
+    zy: DMatrix<f64>,
+}
+
+/// The optimum of one axis in normalised units.
+#[derive(Clone, Debug)]
+pub struct Solution {
+    /// Bernstein coefficients of the position over s in [0, 1] (degree 2n - 1).
+    pub coefficients: Vec<f64>,
+    pub formulation: Formulation,
+    /// A-posteriori error estimate (condition x cancellation), <= CONDITION_LIMIT.
+    pub estimate: f64,
+    /// The normalised criterion (26): effort plus penalties.
+    pub cost: f64,
+}
+
+/// A factorised normalised problem: maps its data (fixed values, targets) to the Bernstein
+/// coefficients of the optimum. Shared by every axis.
 #[derive(Clone, Debug)]
 pub struct Solver {
     n: usize,
-    formulation: Formulation,
-    condition: f64,
+    /// The better-conditioned formulation first.
+    candidates: Vec<Factorized>,
     /// z indices of the fixed entries (the data vector f in this order).
     fixed: Vec<usize>,
     /// (z index, wbar) of the soft scalar entries (targets t in this order).
     weighted: Vec<(usize, f64)>,
     /// Normalised matrix weights per end (z indices, Wbar row-major).
     matrices: Vec<(Vec<usize>, Vec<f64>)>,
-    /// z = kf f + kt t.
-    kf: DMatrix<f64>,
-    kt: DMatrix<f64>,
+    description: String,
 }
 
 struct Assembled {
-    /// y -> z.
-    z: DMatrix<f64>,
     /// Least-squares rows (energy, then penalties) in y.
     a: DMatrix<f64>,
     /// Targets -> right-hand side of the rows of a.
@@ -570,9 +610,12 @@ struct Assembled {
     e: DMatrix<f64>,
     /// Whether e is a row selection of the identity (no QR needed).
     selection: bool,
+    to_b: Option<DMatrix<f64>>,
+    energy: DMatrix<f64>,
+    zy: DMatrix<f64>,
 }
 
-/// (kf, kt, condition) of one formulation.
+/// (yf, yt, condition) of one formulation.
 fn reduce(asm: &Assembled, fixed: &[usize]) -> Option<(DMatrix<f64>, DMatrix<f64>, f64)> {
     let size = asm.a.ncols();
     let k = asm.e.nrows();
@@ -588,6 +631,8 @@ fn reduce(asm: &Assembled, fixed: &[usize]) -> Option<(DMatrix<f64>, DMatrix<f64
             nb[(idx, c)] = 1.0;
         }
         (ep, nb, 1.0)
+    } else if k == 0 {
+        (DMatrix::zeros(size, 0), DMatrix::identity(size, size), 1.0)
     } else {
         // Row-equilibrate E, QR of the square padded E^T: Q = [Q1 Q2], E^T = Q1 R1.
         let mut e = asm.e.clone();
@@ -605,14 +650,11 @@ fn reduce(asm: &Assembled, fixed: &[usize]) -> Option<(DMatrix<f64>, DMatrix<f64
         let qr = padded.qr();
         let q = qr.q();
         let r1 = qr.r().view((0, 0), (k, k)).into_owned();
-        let diag: Vec<f64> = (0..k).map(|i| r1[(i, i)].abs()).collect();
-        let (lo, hi) = diag.iter().fold((f64::INFINITY, 0.0_f64), |(a, b), v| (a.min(*v), b.max(*v)));
-        if !(lo > 0.0) {
+        let sv = r1.clone().singular_values();
+        if !(sv.min() > 0.0) {
             return None;
         }
-        let sv = r1.clone().singular_values();
         let e_condition = sv.max() / sv.min();
-        let _ = hi;
         // ep = Q1 R1^-T diag(row_scale).
         let r1t_inv = r1.transpose().try_inverse()?;
         let ep = q.view((0, 0), (size, k)) * r1t_inv * DMatrix::from_diagonal(&DVector::from_vec(row_scale));
@@ -621,9 +663,7 @@ fn reduce(asm: &Assembled, fixed: &[usize]) -> Option<(DMatrix<f64>, DMatrix<f64
     };
     let ntargets = asm.rt.ncols();
     if nb.ncols() == 0 {
-        let kf = &asm.z * &ep;
-        let kt = DMatrix::zeros(asm.z.nrows(), ntargets);
-        return Some((kf, kt, e_condition));
+        return Some((ep, DMatrix::zeros(size, ntargets), e_condition));
     }
     let mut reduced = &asm.a * &nb;
     let f = reduced.ncols();
@@ -651,9 +691,9 @@ fn reduce(asm: &Assembled, fixed: &[usize]) -> Option<(DMatrix<f64>, DMatrix<f64
         pinv.row_mut(c).scale_mut(col_scale[c]);
     }
     let nbp = &nb * &pinv;
-    let kf = &asm.z * (&ep - &nbp * (&asm.a * &ep));
-    let kt = &asm.z * (&nbp * &asm.rt);
-    Some((kf, kt, condition))
+    let yf = &ep - &nbp * (&asm.a * &ep);
+    let yt = &nbp * &asm.rt;
+    Some((yf, yt, condition))
 }
 
 /// Penalty rows over z: returns (rows in z (count x 2n), rt (count x ntargets)).
@@ -700,8 +740,9 @@ fn penalty_rows(n: usize, weighted: &[(usize, f64)], matrices: &[(Vec<usize>, Ve
 
 fn assemble(bases: &Bases, formulation: Formulation, fixed: &[usize], prows: &DMatrix<f64>, prt: &DMatrix<f64>) -> Option<Assembled> {
     let n = bases.n;
-    let (z, energy) = match formulation {
-        Formulation::Hermite => (DMatrix::identity(2 * n, 2 * n), bases.hermite_energy.clone()?),
+    // z = zy y, energy rows in y.
+    let (zy, energy, to_b) = match formulation {
+        Formulation::Bernstein => (bases.zb.clone(), bases.bernstein_energy.clone()?, None),
         Formulation::Control => {
             let mut z = DMatrix::zeros(2 * n, 2 * n);
             z.view_mut((0, 0), (n, n)).fill_with_identity();
@@ -709,21 +750,22 @@ fn assemble(bases: &Bases, formulation: Formulation, fixed: &[usize], prows: &DM
             z.view_mut((n, n), (n, n)).copy_from(&bases.q);
             let mut energy = DMatrix::zeros(n, 2 * n);
             energy.view_mut((0, n), (n, n)).fill_with_identity();
-            (z, energy)
+            let to_b = &bases.m * &z;
+            (z, energy, Some(to_b))
         }
     };
-    let penalties = prows * &z;
+    let penalties = prows * &zy;
     let mut a = DMatrix::zeros(n + penalties.nrows(), 2 * n);
     a.view_mut((0, 0), (n, 2 * n)).copy_from(&energy);
     a.view_mut((n, 0), (penalties.nrows(), 2 * n)).copy_from(&penalties);
     let mut rt = DMatrix::zeros(n + prt.nrows(), prt.ncols());
     rt.view_mut((n, 0), (prt.nrows(), prt.ncols())).copy_from(prt);
-    let e = DMatrix::from_fn(fixed.len(), 2 * n, |r, c| z[(fixed[r], c)]);
+    let e = DMatrix::from_fn(fixed.len(), 2 * n, |r, c| zy[(fixed[r], c)]);
     let selection = match formulation {
-        Formulation::Hermite => true,
+        Formulation::Bernstein => false,
         Formulation::Control => fixed.iter().all(|&i| i < n),
     };
-    Some(Assembled { z, a, rt, e, selection })
+    Some(Assembled { a, rt, e, selection, to_b, energy, zy })
 }
 
 /// Uniqueness cache key: order and constrained masks (no matrix weights).
@@ -770,6 +812,39 @@ pub fn check_unique(n: usize, start: &EndConditions, end: &EndConditions) -> Res
     }
 }
 
+fn describe(start: &EndConditions, end: &EndConditions) -> String {
+    let names = |c: &EndConditions| -> String {
+        let mut parts: Vec<String> = c
+            .conditions
+            .iter()
+            .map(|x| match x {
+                Condition::Fixed => "fixed".to_string(),
+                Condition::Natural => "natural".to_string(),
+                Condition::Weighted(w) => format!("weighted(wbar={w:.3e})"),
+            })
+            .collect();
+        if let Some(m) = &c.matrix {
+            parts.push(format!("matrix weight over orders {:?}", m.orders));
+        }
+        parts.join(", ")
+    };
+    format!("start [{}], end [{}]", names(start), names(end))
+}
+
+fn ill_conditioned(n: usize, description: &str, estimate: f64) -> CoreError {
+    CoreError::new(
+        ErrorKind::IllConditioned,
+        "order",
+        format!(
+            "float64 cannot meet the accuracy contract for order {n} with these boundary \
+             conditions ({description}): the error estimate (condition x cancellation) of the \
+             Bernstein and control formulations is {estimate:.2e} > {CONDITION_LIMIT:.0e}. Use \
+             a lower order, fix more boundary entries, or normalised weights \
+             wbar_i = w_i T^(2n-1-2i) closer to 1"
+        ),
+    )
+}
+
 impl Solver {
     /// Factorise the normalised problem of order n (conditions with normalised weights).
     /// Checks uniqueness (IllPosed) and conditioning (IllConditioned).
@@ -789,6 +864,7 @@ impl Solver {
                 }
             }
         }
+        let description = describe(start, end);
         let mut matrices = Vec::new();
         for (s, (side, m)) in [(Side::Start, &start.matrix), (Side::End, &end.matrix)].into_iter().enumerate() {
             if let Some(m) = m {
@@ -806,107 +882,128 @@ impl Solver {
                 matrices.push((m.orders.iter().map(|o| s * n + o).collect(), m.weight.clone()));
             }
         }
-        for &(idx, w) in &weighted {
-            if !w.is_finite() {
-                let _ = idx;
-            }
+        if let Some((_, w)) = weighted.iter().find(|(_, w)| !w.is_finite()) {
+            return Err(ill_conditioned(n, &description, *w));
         }
         let (prows, prt) = penalty_rows(n, &weighted, &matrices);
-        let mut best: Option<(Formulation, DMatrix<f64>, DMatrix<f64>, f64)> = None;
-        for formulation in [Formulation::Hermite, Formulation::Control] {
-            if let Some(b) = &best {
-                if b.3 <= GOOD_CONDITION {
-                    break;
-                }
-            }
+        let mut candidates: Vec<Factorized> = Vec::new();
+        // Both formulations; the control form first when it is well conditioned (its
+        // unknowns give the effort |a|^2 without cancellation), else the better conditioned
+        // first. `solve` falls back to the other when the a-posteriori estimate fails.
+        for formulation in [Formulation::Control, Formulation::Bernstein] {
             let Some(asm) = assemble(&bases, formulation, &fixed, &prows, &prt) else { continue };
-            if let Some((kf, kt, condition)) = reduce(&asm, &fixed) {
-                if best.as_ref().map_or(true, |b| condition < b.3) {
-                    best = Some((formulation, kf, kt, condition));
+            if let Some((yf, yt, condition)) = reduce(&asm, &fixed) {
+                if condition <= CONDITION_LIMIT {
+                    candidates.push(Factorized {
+                        formulation,
+                        condition,
+                        yf,
+                        yt,
+                        to_b: asm.to_b,
+                        energy: asm.energy,
+                        zy: asm.zy,
+                    });
                 }
             }
         }
-        let describe = || {
-            let names = |c: &EndConditions| -> String {
-                c.conditions
-                    .iter()
-                    .map(|x| match x {
-                        Condition::Fixed => "fixed".to_string(),
-                        Condition::Natural => "natural".to_string(),
-                        Condition::Weighted(w) => format!("weighted(wbar={w:.3e})"),
-                    })
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            };
-            format!("start [{}], end [{}]", names(start), names(end))
+        let rank = |c: &Factorized| {
+            if c.formulation == Formulation::Control && c.condition <= GOOD_CONDITION {
+                0.0
+            } else {
+                c.condition
+            }
         };
-        match best {
-            Some((formulation, kf, kt, condition)) if condition <= CONDITION_LIMIT => Ok(Solver {
-                n,
-                formulation,
-                condition,
-                fixed,
-                weighted,
-                matrices,
-                kf,
-                kt,
-            }),
-            Some((_, _, _, condition)) => Err(CoreError::new(
-                ErrorKind::IllConditioned,
-                "order",
-                format!(
-                    "float64 cannot meet the accuracy contract for order {n} with these boundary \
-                     conditions ({}): the best condition estimate of the Hermite and control \
-                     formulations is {condition:.2e} > {CONDITION_LIMIT:.0e}. Use a lower order, fix \
-                     more boundary entries, or weights (normalised wbar_i = w_i T^(2n-1-2i)) \
-                     closer to 1",
-                    describe()
-                ),
-            )),
-            None => Err(CoreError::new(
-                ErrorKind::IllConditioned,
-                "order",
-                format!(
-                    "float64 cannot factorise the least-squares problem of order {n} with these \
-                     boundary conditions ({}): use a lower order or fix more boundary entries",
-                    describe()
-                ),
-            )),
+        candidates.sort_by(|a, b| rank(a).total_cmp(&rank(b)));
+        if candidates.is_empty() {
+            return Err(ill_conditioned(n, &description, f64::INFINITY));
         }
+        Ok(Solver { n, candidates, fixed, weighted, matrices, description })
     }
 
+    /// Formulation and condition estimate of the preferred factorisation.
     pub fn formulation(&self) -> Formulation {
-        self.formulation
+        self.candidates[0].formulation
     }
 
     pub fn condition(&self) -> f64 {
-        self.condition
+        self.candidates[0].condition
     }
 
-    /// Optimal normalised boundary derivatives z (length 2n) for fixed values `f` (one per
+    /// Optimal normalised Bernstein coefficients (length 2n) for fixed values `f` (one per
     /// fixed entry, start orders then end orders) and targets `t` (one per weighted entry,
     /// then the matrix targets of the start and the end in the order of their orders).
-    /// Fixed entries are reproduced exactly.
-    pub fn solve(&self, f: &[f64], t: &[f64]) -> Vec<f64> {
-        let mut z = vec![0.0; 2 * self.n];
-        for r in 0..2 * self.n {
-            let mut v = 0.0;
-            for (c, x) in f.iter().enumerate() {
-                v += self.kf[(r, c)] * x;
+    /// Returns (coefficients, formulation used, error estimate). Fixed positions are
+    /// reproduced exactly. A formulation whose a-posteriori error estimate (condition x
+    /// cancellation in forming b) exceeds the limit is not used.
+    pub fn solve(&self, f: &[f64], t: &[f64]) -> Result<Solution> {
+        let size = 2 * self.n;
+        let mut worst = 0.0_f64;
+        for candidate in &self.candidates {
+            let y: Vec<f64> = (0..size)
+                .map(|r| {
+                    let mut v = 0.0;
+                    for (c, x) in f.iter().enumerate() {
+                        v += candidate.yf[(r, c)] * x;
+                    }
+                    for (c, x) in t.iter().enumerate() {
+                        v += candidate.yt[(r, c)] * x;
+                    }
+                    v
+                })
+                .collect();
+            let y_copy = y.clone();
+            let (mut b, amplification) = match &candidate.to_b {
+                None => (y, 1.0),
+                Some(to_b) => {
+                    // The solve's error is norm-wise in y (~ eps condition |y|): its image
+                    // in b is bounded by |y|_inf |to_b|_inf, relative to the size of b.
+                    let mut b = vec![0.0; size];
+                    let mut row_norm = 0.0_f64;
+                    for r in 0..size {
+                        let mut v = 0.0;
+                        let mut m = 0.0;
+                        for c in 0..size {
+                            v += to_b[(r, c)] * y[c];
+                            m += to_b[(r, c)].abs();
+                        }
+                        b[r] = v;
+                        row_norm = row_norm.max(m);
+                    }
+                    let y_norm = y.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+                    let scale = b.iter().chain(f).chain(t).fold(0.0_f64, |a, v| a.max(v.abs()));
+                    let amplification =
+                        if y_norm == 0.0 { 1.0 } else { (y_norm * row_norm / scale).max(1.0) };
+                    (b, amplification)
+                }
+            };
+            let estimate = candidate.condition * amplification;
+            if !(estimate <= CONDITION_LIMIT) || b.iter().any(|v| !v.is_finite()) {
+                worst = worst.max(estimate);
+                continue;
             }
-            for (c, x) in t.iter().enumerate() {
-                v += self.kt[(r, c)] * x;
+            // Exact end positions when they are fixed.
+            for (c, &idx) in self.fixed.iter().enumerate() {
+                if idx == 0 {
+                    b[0] = f[c];
+                } else if idx == self.n {
+                    b[size - 1] = f[c];
+                }
             }
-            z[r] = v;
+            // The criterion from the solver's own unknowns: |energy y|^2 and z = zy y.
+            let yv = DVector::from_vec(y_copy);
+            let energy = 0.5 * (&candidate.energy * &yv).norm_squared();
+            let mut z: Vec<f64> = (&candidate.zy * &yv).iter().copied().collect();
+            for (c, &idx) in self.fixed.iter().enumerate() {
+                z[idx] = f[c];
+            }
+            let cost = energy + self.penalty_at(&z, t);
+            return Ok(Solution { coefficients: b, formulation: candidate.formulation, estimate, cost });
         }
-        for (c, &idx) in self.fixed.iter().enumerate() {
-            z[idx] = f[c];
-        }
-        z
+        Err(ill_conditioned(self.n, &self.description, worst))
     }
 
-    /// The normalised penalty part of the criterion at z.
-    pub fn penalty(&self, z: &[f64], t: &[f64]) -> f64 {
+    /// The normalised penalty part of the criterion at boundary derivatives z.
+    fn penalty_at(&self, z: &[f64], t: &[f64]) -> f64 {
         let mut total = 0.0;
         for (c, &(idx, w)) in self.weighted.iter().enumerate() {
             let d = z[idx] - t[c];
@@ -1064,18 +1161,22 @@ pub fn plan(order: usize, start_time: f64, duration: f64, start: &EndData, end: 
     let mut coefficients = Vec::with_capacity(dims);
     let mut axes = Vec::with_capacity(dims);
     let mut normalized_cost = 0.0;
+    let mut formulation = solver.formulation();
+    let mut condition = 0.0_f64;
     for d in 0..dims {
         axis_data(n, duration, [&start, &end], d, &mut f, &mut t);
-        let z = solver.solve(&f, &t);
-        let profile = Bernstein::from_endpoint_derivatives(&z[..n], &z[n..]);
-        normalized_cost += 0.5 * profile.integral_of_squared_derivative(n) + solver.penalty(&z, &t);
+        let solution = solver.solve(&f, &t)?;
+        formulation = solution.formulation;
+        condition = condition.max(solution.estimate);
+        normalized_cost += solution.cost;
+        let profile = Bernstein::new(solution.coefficients);
         coefficients.push(profile.coefficients().to_vec());
         profiles.push(Arc::new(profile));
         axes.push(Axis { profile: d, offset: 0.0, scale: 1.0 });
     }
     let cost = normalized_cost * duration.powi(1 - 2 * n as i32);
     let trajectory = Trajectory::new(start_time, duration, profiles, axes, cost)?;
-    Ok(Plan { trajectory, formulation: solver.formulation(), condition: solver.condition(), coefficients })
+    Ok(Plan { trajectory, formulation, condition, coefficients })
 }
 
 // ------------------------------------------------------------------------------ batch
@@ -1177,11 +1278,9 @@ fn plan_one_of_batch(input: &BatchInput, n: usize, k: usize) -> Result<(Vec<f64>
     .map_err(prefix)?;
     let (mut f, mut t) = (Vec::new(), Vec::new());
     axis_data(n, duration, [&ends[0], &ends[1]], 0, &mut f, &mut t);
-    let z = solver.solve(&f, &t);
-    let profile = Bernstein::from_endpoint_derivatives(&z[..n], &z[n..]);
-    let cost = (0.5 * profile.integral_of_squared_derivative(n) + solver.penalty(&z, &t))
-        * duration.powi(1 - 2 * n as i32);
-    Ok((profile.coefficients().to_vec(), cost, solver.condition()))
+    let solution = solver.solve(&f, &t).map_err(prefix)?;
+    let cost = solution.cost * duration.powi(1 - 2 * n as i32);
+    Ok((solution.coefficients, cost, solution.estimate))
 }
 
 /// Evaluate the nu-th time derivative of many 1-D Bernstein plans (row-major `(plans, N+1)`
