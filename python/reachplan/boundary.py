@@ -458,19 +458,27 @@ def is_boundary_entry(value) -> bool:
     return getattr(value, "_reachplan_boundary_entry", False) is True
 
 
+_BOUNDARY_TYPES = frozenset()  # filled below, once the classes exist
+
+
 def uses_boundary_conditions(start, end, initial, final) -> bool:
     """Whether some entry is not a plain number (then :func:`plan` solves it)."""
-    if is_boundary_entry(start) or is_boundary_entry(end):
+    types = _BOUNDARY_TYPES
+    if type(start) in types or type(end) in types:
         return True
     for value in (initial, final):
         if value is None:
             continue
-        if is_boundary_entry(value):
+        if type(value) in types:
             return True
-        if isinstance(value, (list, tuple)) and any(is_boundary_entry(v) for v in value):
-            return True
+        if type(value) is list or type(value) is tuple:
+            for v in value:
+                if type(v) in types:
+                    return True
     return False
 
+
+_BOUNDARY_TYPES = frozenset((_Natural, Weighted, WeightedState))
 
 # ------------------------------------------------------------------------------ trajectories
 class BoundaryTrajectory(Trajectory):
@@ -487,7 +495,7 @@ class BoundaryTrajectory(Trajectory):
         super().__init__(core, scalar=scalar, model=model, parameters=parameters,
                          criterion=criterion)
         set_ = object.__setattr__
-        set_(self, "_boundary_weights", MappingProxyType(dict(boundary_weights)))
+        set_(self, "_boundary_weights", boundary_weights)
         set_(self, "_formulation", formulation)
         set_(self, "_condition", float(condition))
 
@@ -496,8 +504,8 @@ class BoundaryTrajectory(Trajectory):
         """Normalised weights ``wbar_i = w_i T^(2n-1-2i)`` by entry name (``"start"``,
         ``"initial[1]"``, ``"final[0]"``, ...; ``"initial.weight_matrix"`` for a matrix
         weight, ``Wbar_ij = W_ij T^(2n-1-i-j)``). Only soft (weighted) entries appear; inf
-        means the entry was weighted as fixed."""
-        return self._boundary_weights
+        means the entry was weighted as fixed. Read-only."""
+        return MappingProxyType(self._boundary_weights)
 
     @property
     def formulation(self) -> str:
@@ -519,7 +527,8 @@ def _entry_name(side: int, i: int) -> str:
 
 def _axes_of(value, name: str) -> int | None:
     """The number of axes a boundary entry implies (None if it implies nothing)."""
-    if value is None or value is natural:
+    kind = type(value)
+    if kind is float or kind is int or value is natural or value is None:
         return None
     if isinstance(value, Weighted):
         return None if isinstance(value.target, float) else int(np.size(value.target))
@@ -529,8 +538,25 @@ def _axes_of(value, name: str) -> int | None:
 
 def _entry(name: str, value, dims: int, order: int, derivative: int, duration: float):
     """(kind, physical weight, values per axis, normalised weight or None)."""
+    kind = type(value)
+    if kind is float or kind is int:
+        number = float(value)
+        if not math.isfinite(number):
+            raise InvalidArgumentError(f"{name} must be finite, got {number!r}", name)
+        return _FIXED, 0.0, [number] * dims, None
     if value is natural:
         return _NATURAL, 0.0, [0.0] * dims, None
+    if kind is Weighted and type(value._target) is float and (
+            type(value._weight) is float or type(value._normalized_weight) is float):
+        # Scalar fast path (duration already validated): wbar = w T^(2n-1-2i).
+        exponent = _exponent(order, derivative)
+        if value._weight is not None:
+            weight = value._weight
+            wbar = weight if weight == 0.0 or weight == math.inf else weight * duration**exponent
+        else:
+            wbar = value._normalized_weight
+            weight = wbar if wbar == 0.0 or wbar == math.inf else wbar * duration**-exponent
+        return _WEIGHTED, weight, [value._target] * dims, wbar
     if isinstance(value, Weighted):
         if isinstance(value.weight, np.ndarray) or isinstance(value.normalized_weight, np.ndarray):
             raise InvalidArgumentError(
@@ -550,11 +576,62 @@ def _entry(name: str, value, dims: int, order: int, derivative: int, duration: f
     return _FIXED, 0.0, _validation.boundary_vector(name, value, dims), None
 
 
-def plan(start, end, duration, *, order, initial, final, start_time, parameters) -> BoundaryTrajectory:
-    """Solve :func:`~reachplan.minimum_effort` with natural/weighted entries (internal entry
-    point; call ``minimum_effort``)."""
-    duration = _validation.positive("duration", duration)
-    start_time = _validation.finite("start_time", start_time)
+_ENTRY_NAMES = {}
+
+
+def _entry_names(n: int):
+    """Entry names per side for order n: (["start", "initial[0]", ...], ["end", ...])."""
+    names = _ENTRY_NAMES.get(n)
+    if names is None:
+        names = ([_entry_name(0, i) for i in range(n)], [_entry_name(1, i) for i in range(n)])
+        _ENTRY_NAMES[n] = names
+    return names
+
+
+def _scalar_lane(start, end, initial, final, n, duration):
+    """Flat (kinds, weights, values, normalised weights) for a 1-D problem whose entries are
+    plain numbers, natural or scalar weighted entries; None otherwise (general path)."""
+    kinds, weights, values, normalized = [], [], [], {}
+    for side, (position, state) in enumerate(((start, initial), (end, final))):
+        if state is None:
+            entries = ()
+        elif type(state) is list or type(state) is tuple:
+            entries = state
+            if len(entries) > n - 1:
+                return None
+        else:
+            return None
+        for i in range(n):
+            value = position if i == 0 else (entries[i - 1] if i <= len(entries) else 0.0)
+            kind = type(value)
+            if kind is float or kind is int:
+                kinds.append(_FIXED)
+                weights.append(0.0)
+                values.append(float(value))
+            elif value is natural:
+                kinds.append(_NATURAL)
+                weights.append(0.0)
+                values.append(0.0)
+            elif kind is Weighted and type(value._target) is float:
+                exponent = 2 * n - 1 - 2 * i
+                if type(value._weight) is float:
+                    weight = value._weight
+                    wbar = weight if weight == 0.0 or weight == math.inf else weight * duration**exponent
+                elif type(value._normalized_weight) is float:
+                    wbar = value._normalized_weight
+                    weight = wbar if wbar == 0.0 or wbar == math.inf else wbar * duration**-exponent
+                else:
+                    return None
+                kinds.append(_WEIGHTED)
+                weights.append(weight)
+                values.append(value._target)
+                normalized[_entry_name(side, i)] = wbar
+            else:
+                return None
+    return kinds, weights, values, normalized
+
+
+def _integer_order(order) -> int:
     if type(order) is not int:
         if isinstance(order, float) and order.is_integer():
             order = int(order)
@@ -567,14 +644,34 @@ def plan(start, end, duration, *, order, initial, final, start_time, parameters)
     if not 1 <= order <= _core.MAX_ORDER:
         raise InvalidArgumentError(f"order must be an integer from 1 to {_core.MAX_ORDER}, got {order!r}",
                                    "order")
-    n = order
+    return order
+
+
+def plan(start, end, duration, *, order, initial, final, start_time, parameters) -> BoundaryTrajectory:
+    """Solve :func:`~reachplan.minimum_effort` with natural/weighted entries (internal entry
+    point; call ``minimum_effort``)."""
+    duration = _validation.positive("duration", duration)
+    start_time = _validation.finite("start_time", start_time)
+    n = _integer_order(order)
+    lane = _scalar_lane(start, end, initial, final, n, duration)
+    if lane is not None:
+        kinds, weights, values, normalized = lane
+        core, formulation, condition = _core.boundary_plan_scalar(n, start_time, duration, kinds,
+                                                                  weights, values)
+        return BoundaryTrajectory(core, scalar=True, model="minimum_effort",
+                                  parameters=parameters, criterion=_criterion(n),
+                                  boundary_weights=normalized, formulation=formulation,
+                                  condition=condition)
+    names = _entry_names(n)
     # Rows of entries per end: order 0 from start/end, orders 1..n-1 from initial/final.
     ends = []
     matrices = []
-    for side, (position, state, state_name) in enumerate(
-            ((start, initial, "initial"), (end, final, "final"))):
+    for side, (position, state) in enumerate(((start, initial), (end, final))):
+        state_name = "initial" if side == 0 else "final"
         matrix = None
-        if isinstance(state, WeightedState):
+        if state is None:
+            entries = [0.0] * (n - 1)
+        elif type(state) is WeightedState:
             for o in state.orders:
                 if o >= n:
                     raise InvalidArgumentError(
@@ -582,8 +679,6 @@ def plan(start, end, duration, *, order, initial, final, start_time, parameters)
                         f"{n - 1}, got {state.orders!r}", f"{state_name}.orders")
             matrix = state
             entries = [natural] * (n - 1)
-        elif state is None:
-            entries = [0.0] * (n - 1)
         else:
             if isinstance(state, (str, bytes)) or not hasattr(state, "__len__"):
                 state = [state]
@@ -592,42 +687,41 @@ def plan(start, end, duration, *, order, initial, final, start_time, parameters)
                 raise InvalidArgumentError(
                     f"{state_name} must give at most order - 1 = {n - 1} derivatives "
                     f"(1..{n - 1}), got {len(entries)}", state_name)
-            entries = entries + [0.0] * (n - 1 - len(entries))
+            entries.extend([0.0] * (n - 1 - len(entries)))
         ends.append([position] + entries)
         matrices.append(matrix)
     dims = None
     for side in range(2):
         for i, value in enumerate(ends[side]):
-            axes = _axes_of(value, _entry_name(side, i))
+            kind = type(value)
+            if kind is float or kind is int or value is natural:
+                continue
+            axes = _axes_of(value, names[side][i])
             if axes is not None:
                 dims = axes if dims is None else dims
                 if axes != dims and axes != 1:
                     raise InvalidArgumentError(
-                        f"{_entry_name(side, i)} must have one value per axis ({dims}), got {axes}",
-                        _entry_name(side, i))
+                        f"{names[side][i]} must have one value per axis ({dims}), got {axes}",
+                        names[side][i])
     for matrix in matrices:
         if matrix is not None and matrix.targets.ndim == 2:
             dims = matrix.targets.shape[1] if dims is None else dims
     scalar = dims is None
     if dims is None:
         dims = 1
-    kinds, weights, values, normalized = [], [], [], {}
+    kinds, weights, values, normalized = ([], []), ([], []), ([], []), {}
     for side in range(2):
-        side_kinds, side_weights, side_values = [], [], []
+        side_kinds, side_weights, side_values = kinds[side], weights[side], values[side]
         for i, value in enumerate(ends[side]):
-            kind, weight, vals, wbar = _entry(_entry_name(side, i), value, dims, n, i, duration)
+            kind, weight, vals, wbar = _entry(names[side][i], value, dims, n, i, duration)
             side_kinds.append(kind)
             side_weights.append(weight)
             side_values.append(vals)
             if wbar is not None:
-                normalized[_entry_name(side, i)] = wbar
-        kinds.append(side_kinds)
-        weights.append(side_weights)
-        values.append(side_values)
-    core_matrices = []
+                normalized[names[side][i]] = wbar
+    core_matrices = [None, None]
     for side, matrix in enumerate(matrices):
         if matrix is None:
-            core_matrices.append(None)
             continue
         state_name = "initial" if side == 0 else "final"
         targets = matrix.targets
@@ -638,16 +732,19 @@ def plan(start, end, duration, *, order, initial, final, start_time, parameters)
                 f"{state_name}.targets must have one column per axis ({dims}), got shape "
                 f"{targets.shape}", f"{state_name}.targets")
         physical = matrix.physical(n, duration)
-        core_matrices.append((list(matrix.orders), physical.tolist(), targets.tolist()))
+        core_matrices[side] = (list(matrix.orders), physical.tolist(), targets.tolist())
         normalized[f"{state_name}.weight_matrix"] = _readonly(matrix.normalized(n, duration))
     core, formulation, condition = _core.boundary_plan(
         n, start_time, duration, kinds[0], weights[0], values[0], kinds[1], weights[1], values[1],
         core_matrices[0], core_matrices[1])
-    criterion = (f"1/2 int_0^T (d^{n} x / dt^{n})^2 dt + 1/2 sum of the boundary penalties "
-                 f"w_i (x^(i) - target_i)^2 (eq. 26)")
     return BoundaryTrajectory(core, scalar=scalar, model="minimum_effort", parameters=parameters,
-                              criterion=criterion, boundary_weights=normalized,
+                              criterion=_criterion(n), boundary_weights=normalized,
                               formulation=formulation, condition=condition)
+
+
+def _criterion(n: int) -> str:
+    return (f"1/2 int_0^T (d^{n} x / dt^{n})^2 dt + 1/2 sum of the boundary penalties "
+            f"w_i (x^(i) - target_i)^2 (eq. 26)")
 
 
 def _readonly(array) -> np.ndarray:
@@ -685,7 +782,7 @@ class BoundaryBatch:
             value.setflags(write=False)
             set_(self, name, value)
         set_(self, "_order", order)
-        set_(self, "_boundary_weights", MappingProxyType(dict(boundary_weights)))
+        set_(self, "_boundary_weights", boundary_weights)
         set_(self, "_arguments", arguments)
 
     def __setattr__(self, name, value):

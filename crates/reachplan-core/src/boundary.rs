@@ -618,6 +618,47 @@ struct Assembled {
 /// (yf, yt, condition) of one formulation.
 fn reduce(asm: &Assembled, fixed: &[usize]) -> Option<(DMatrix<f64>, DMatrix<f64>, f64)> {
     let size = asm.a.ncols();
+    let (ep, nb, e_condition) = particular_and_null_space(asm, fixed)?;
+    let ntargets = asm.rt.ncols();
+    if nb.ncols() == 0 {
+        return Some((ep, DMatrix::zeros(size, ntargets), e_condition));
+    }
+    let mut reduced = &asm.a * &nb;
+    let f = reduced.ncols();
+    let mut col_scale = vec![1.0; f];
+    for c in 0..f {
+        let norm = reduced.column(c).norm();
+        if norm == 0.0 || !norm.is_finite() {
+            return None;
+        }
+        col_scale[c] = 1.0 / norm;
+        reduced.column_mut(c).scale_mut(1.0 / norm);
+    }
+    let svd = reduced.svd(true, true);
+    let sv = &svd.singular_values;
+    let (smin, smax) = (sv.min(), sv.max());
+    if !(smin > 0.0) || !smin.is_finite() || !smax.is_finite() {
+        return None;
+    }
+    let condition = (smax / smin).max(e_condition);
+    let u = svd.u.as_ref()?;
+    let vt = svd.v_t.as_ref()?;
+    // pinv = S V diag(1/sigma) U^T.
+    let mut pinv = vt.transpose() * DMatrix::from_diagonal(&sv.map(|s| 1.0 / s)) * u.transpose();
+    for c in 0..f {
+        pinv.row_mut(c).scale_mut(col_scale[c]);
+    }
+    let nbp = &nb * &pinv;
+    let yf = &ep - &nbp * (&asm.a * &ep);
+    let yt = &nbp * &asm.rt;
+    Some((yf, yt, condition))
+}
+
+
+/// The equality constraints E y = f: particular-solution map ep (y = ep f + nb w), a
+/// null-space basis nb of E, and the condition of the row-equilibrated E.
+fn particular_and_null_space(asm: &Assembled, fixed: &[usize]) -> Option<(DMatrix<f64>, DMatrix<f64>, f64)> {
+    let size = asm.a.ncols();
     let k = asm.e.nrows();
     // Particular solution map ep (size x k) and null-space basis nb (size x f).
     let (ep, nb, e_condition) = if asm.selection {
@@ -661,39 +702,7 @@ fn reduce(asm: &Assembled, fixed: &[usize]) -> Option<(DMatrix<f64>, DMatrix<f64
         let nb = q.view((0, k), (size, size - k)).into_owned();
         (ep, nb, e_condition)
     };
-    let ntargets = asm.rt.ncols();
-    if nb.ncols() == 0 {
-        return Some((ep, DMatrix::zeros(size, ntargets), e_condition));
-    }
-    let mut reduced = &asm.a * &nb;
-    let f = reduced.ncols();
-    let mut col_scale = vec![1.0; f];
-    for c in 0..f {
-        let norm = reduced.column(c).norm();
-        if norm == 0.0 || !norm.is_finite() {
-            return None;
-        }
-        col_scale[c] = 1.0 / norm;
-        reduced.column_mut(c).scale_mut(1.0 / norm);
-    }
-    let svd = reduced.svd(true, true);
-    let sv = &svd.singular_values;
-    let (smin, smax) = (sv.min(), sv.max());
-    if !(smin > 0.0) || !smin.is_finite() || !smax.is_finite() {
-        return None;
-    }
-    let condition = (smax / smin).max(e_condition);
-    let u = svd.u.as_ref()?;
-    let vt = svd.v_t.as_ref()?;
-    // pinv = S V diag(1/sigma) U^T.
-    let mut pinv = vt.transpose() * DMatrix::from_diagonal(&sv.map(|s| 1.0 / s)) * u.transpose();
-    for c in 0..f {
-        pinv.row_mut(c).scale_mut(col_scale[c]);
-    }
-    let nbp = &nb * &pinv;
-    let yf = &ep - &nbp * (&asm.a * &ep);
-    let yt = &nbp * &asm.rt;
-    Some((yf, yt, condition))
+    Some((ep, nb, e_condition))
 }
 
 /// Penalty rows over z: returns (rows in z (count x 2n), rt (count x ntargets)).
@@ -1133,6 +1142,184 @@ fn axis_data(_order: usize, duration: f64, ends: [&EndData; 2], d: usize, f: &mu
     }
 }
 
+fn lean_cache() -> &'static Mutex<HashMap<(usize, Vec<u8>), Option<Arc<Lean>>>> {
+    static CACHE: std::sync::OnceLock<Mutex<HashMap<(usize, Vec<u8>), Option<Arc<Lean>>>>> = std::sync::OnceLock::new();
+    CACHE.get_or_init(|| Mutex::new(HashMap::new()))
+}
+
+fn kind_of(c: &Condition) -> Kind {
+    match c {
+        Condition::Fixed => Kind::Fixed,
+        Condition::Natural => Kind::Natural,
+        Condition::Weighted(_) => Kind::Weighted,
+    }
+}
+
+/// Single plans without matrix weights: the cached control-form kernel of their structure
+/// (the factorisation does not depend on the weights), used when its estimate is at most
+/// [`GOOD_CONDITION`]; None sends the plan to the general two-formulation solver.
+fn plan_cached(n: usize, start_time: f64, duration: f64, start: &EndData, end: &EndData, dims: usize) -> Result<Option<Plan>> {
+    if start.conditions.matrix.is_some() || end.conditions.matrix.is_some() || 2 * n > LEAN_SIZE {
+        return Ok(None);
+    }
+    let normalized = [normalize_end(&start.conditions, n, duration), normalize_end(&end.conditions, n, duration)];
+    let ends = [
+        EndData { conditions: normalized[0].clone(), values: vec![], matrix_targets: vec![] },
+        EndData { conditions: normalized[1].clone(), values: vec![], matrix_targets: vec![] },
+    ];
+    let key = structure_key(&ends);
+    let cached = lean_cache().lock().unwrap().get(&(n, key.clone())).cloned();
+    let lean = match cached {
+        Some(lean) => lean,
+        None => {
+            check_unique(n, &normalized[0], &normalized[1])?;
+            let fixed: Vec<usize> = key.iter().enumerate().filter(|(_, c)| **c == 0).map(|(i, _)| i).collect();
+            let weighted: Vec<usize> = key.iter().enumerate().filter(|(_, c)| **c == 2).map(|(i, _)| i).collect();
+            let lean = BatchGroup::new(n, Formulation::Control, fixed, weighted)
+                .and_then(|g| Lean::new(&g))
+                .map(Arc::new);
+            lean_cache().lock().unwrap().insert((n, key), lean.clone());
+            lean
+        }
+    };
+    let Some(lean) = lean else { return Ok(None) };
+    let data = [start, end];
+    let kinds: Vec<Vec<Kind>> = data.iter().map(|e| e.conditions.conditions.iter().map(kind_of).collect()).collect();
+    let weights: Vec<Vec<[f64; 1]>> = data
+        .iter()
+        .map(|e| {
+            e.conditions
+                .conditions
+                .iter()
+                .map(|c| [if let Condition::Weighted(w) = c { *w } else { 0.0 }])
+                .collect()
+        })
+        .collect();
+    let weight_slices: Vec<Vec<&[f64]>> = weights.iter().map(|w| w.iter().map(|x| x.as_slice()).collect()).collect();
+    let size = 2 * n;
+    let mut tri = vec![0.0; size * size];
+    let mut profiles: Vec<Arc<dyn NormalizedProfile>> = Vec::with_capacity(dims);
+    let mut coefficients = Vec::with_capacity(dims);
+    let mut axes = Vec::with_capacity(dims);
+    let mut cost = 0.0;
+    let mut condition = 0.0_f64;
+    let durations = [duration];
+    for d in 0..dims {
+        let values: Vec<Vec<[f64; 1]>> = data.iter().map(|e| e.values.iter().map(|v| [v[d]]).collect()).collect();
+        let value_slices: Vec<Vec<&[f64]>> = values.iter().map(|v| v.iter().map(|x| x.as_slice()).collect()).collect();
+        let input = BatchInput {
+            order: n,
+            kinds: [&kinds[0], &kinds[1]],
+            durations: &durations,
+            values: [&value_slices[0], &value_slices[1]],
+            weights: [&weight_slices[0], &weight_slices[1]],
+        };
+        let mut out = vec![0.0; size];
+        let Some((value, estimate)) = lean.solve(&input, 0, &mut out, &mut tri, GOOD_CONDITION) else { return Ok(None) };
+        cost += value;
+        condition = condition.max(estimate);
+        let profile = Bernstein::new(out);
+        coefficients.push(profile.coefficients().to_vec());
+        profiles.push(Arc::new(profile));
+        axes.push(Axis { profile: d, offset: 0.0, scale: 1.0 });
+    }
+    let trajectory = Trajectory::new(start_time, duration, profiles, axes, cost)?;
+    Ok(Some(Plan { trajectory, formulation: Formulation::Control, condition, coefficients }))
+}
+
+/// One 1-D plan without matrix weights from flat arrays (the fast entry of the Python
+/// binding): `kinds[e * n + i]`, physical `weights` (read for weighted entries) and
+/// `values` (value or target; ignored for natural entries), start orders then end orders.
+pub fn plan_scalar(order: usize, start_time: f64, duration: f64, kinds: &[Kind], weights: &[f64], values: &[f64]) -> Result<Plan> {
+    let n = require_order(order)?;
+    crate::error::require_finite("start_time", start_time)?;
+    crate::error::require_positive("duration", duration)?;
+    let size = 2 * n;
+    if kinds.len() != size || weights.len() != size || values.len() != size {
+        return Err(CoreError::invalid("initial", &format!("2 x {n} boundary entries"), kinds.len()));
+    }
+    let side_of = |z: usize| if z < n { (Side::Start, z) } else { (Side::End, z - n) };
+    let mut key = Vec::with_capacity(size);
+    for z in 0..size {
+        let (side, i) = side_of(z);
+        match kinds[z] {
+            Kind::Natural => key.push(1),
+            Kind::Fixed | Kind::Weighted => {
+                if !values[z].is_finite() {
+                    let what = if kinds[z] == Kind::Fixed { "a finite value" } else { "a finite target" };
+                    return Err(CoreError::invalid(&side.entry_name(i), what, values[z]));
+                }
+                if kinds[z] == Kind::Fixed {
+                    key.push(0);
+                } else {
+                    let w = require_weight(&format!("{}.weight", side.entry_name(i)), weights[z])?;
+                    let wbar = normalized_weight(w, n, i, duration);
+                    key.push(if wbar == 0.0 { 1 } else if wbar.is_infinite() { 0 } else { 2 });
+                }
+            }
+        }
+    }
+    if size <= LEAN_SIZE {
+        let cached = lean_cache().lock().unwrap().get(&(n, key.clone())).cloned();
+        let lean = match cached {
+            Some(lean) => lean,
+            None => {
+                let structure = |e: usize| EndConditions {
+                    conditions: (0..n)
+                        .map(|i| match key[e * n + i] {
+                            0 => Condition::Fixed,
+                            1 => Condition::Natural,
+                            _ => Condition::Weighted(1.0),
+                        })
+                        .collect(),
+                    matrix: None,
+                };
+                check_unique(n, &structure(0), &structure(1))?;
+                let fixed: Vec<usize> = key.iter().enumerate().filter(|(_, c)| **c == 0).map(|(i, _)| i).collect();
+                let weighted: Vec<usize> = key.iter().enumerate().filter(|(_, c)| **c == 2).map(|(i, _)| i).collect();
+                let lean = BatchGroup::new(n, Formulation::Control, fixed, weighted).and_then(|g| Lean::new(&g)).map(Arc::new);
+                lean_cache().lock().unwrap().insert((n, key.clone()), lean.clone());
+                lean
+            }
+        };
+        if let Some(lean) = lean {
+            let value_slices: Vec<&[f64]> = values.chunks(1).collect();
+            let weight_slices: Vec<&[f64]> = weights.chunks(1).collect();
+            let input = BatchInput {
+                order: n,
+                kinds: [&kinds[..n], &kinds[n..]],
+                durations: &[duration],
+                values: [&value_slices[..n], &value_slices[n..]],
+                weights: [&weight_slices[..n], &weight_slices[n..]],
+            };
+            let mut out = vec![0.0; size];
+            let mut tri = vec![0.0; size * size];
+            if let Some((cost, estimate)) = lean.solve(&input, 0, &mut out, &mut tri, GOOD_CONDITION) {
+                let profile = Bernstein::new(out);
+                let coefficients = vec![profile.coefficients().to_vec()];
+                let trajectory = Trajectory::new(start_time, duration, vec![Arc::new(profile)], vec![Axis { profile: 0, offset: 0.0, scale: 1.0 }], cost)?;
+                return Ok(Plan { trajectory, formulation: Formulation::Control, condition: estimate, coefficients });
+            }
+        }
+    }
+    // The general solver.
+    let end_data = |e: usize| EndData {
+        conditions: EndConditions {
+            conditions: (0..n)
+                .map(|i| match kinds[e * n + i] {
+                    Kind::Fixed => Condition::Fixed,
+                    Kind::Natural => Condition::Natural,
+                    Kind::Weighted => Condition::Weighted(weights[e * n + i]),
+                })
+                .collect(),
+            matrix: None,
+        },
+        values: (0..n).map(|i| vec![if kinds[e * n + i] == Kind::Natural { 0.0 } else { values[e * n + i] }]).collect(),
+        matrix_targets: vec![],
+    };
+    plan(n, start_time, duration, &end_data(0), &end_data(1))
+}
+
 /// Plan the movement minimising criterion (26) with the given boundary conditions.
 /// Values are physical (derivative i in unit/s^i); weights physical (NOTES.md point 3).
 pub fn plan(order: usize, start_time: f64, duration: f64, start: &EndData, end: &EndData) -> Result<Plan> {
@@ -1150,6 +1337,9 @@ pub fn plan(order: usize, start_time: f64, duration: f64, start: &EndData, end: 
     check_values(Side::End, end, n, dims)?;
     let start = EndData { conditions: start_conditions, ..start.clone() };
     let end = EndData { conditions: end_conditions, ..end.clone() };
+    if let Some(plan) = plan_cached(n, start_time, duration, &start, &end, dims)? {
+        return Ok(plan);
+    }
     let solver = Solver::new(
         n,
         &normalize_end(&start.conditions, n, duration),
@@ -1195,8 +1385,8 @@ pub struct BatchInput<'a> {
     pub order: usize,
     pub kinds: [&'a [Kind]; 2],
     pub durations: &'a [f64],
-    pub values: [&'a [Vec<f64>]; 2],
-    pub weights: [&'a [Vec<f64>]; 2],
+    pub values: [&'a [&'a [f64]]; 2],
+    pub weights: [&'a [&'a [f64]]; 2],
 }
 
 /// Results of a batch: row-major `(plans, 2n)` normalised Bernstein coefficients of the
@@ -1206,6 +1396,545 @@ pub struct BatchOutput {
     pub coefficients: Vec<f64>,
     pub cost: Vec<f64>,
     pub condition: Vec<f64>,
+}
+
+/// The weight-independent factorisation shared by every plan of a batch with the same
+/// structure (which entries are fixed, natural and soft). Per plan only a small stacked
+/// least-squares problem `[R_G; sqrt(wbar_j) p_j] w = [-C f; sqrt(wbar_j) (t_j - q_j f)]`
+/// remains (QR of the normalised weights' rows on top of the QR factor of the effort rows).
+struct BatchGroup {
+    n: usize,
+    fixed: Vec<usize>,
+    weighted: Vec<usize>,
+    e_condition: f64,
+    ep: DMatrix<f64>,
+    nb: DMatrix<f64>,
+    r_g: DMatrix<f64>,
+    c_f: DMatrix<f64>,
+    p_n: DMatrix<f64>,
+    p_ep: DMatrix<f64>,
+    energy: DMatrix<f64>,
+    zy: DMatrix<f64>,
+    to_b: Option<DMatrix<f64>>,
+}
+
+impl BatchGroup {
+    fn new(n: usize, formulation: Formulation, fixed: Vec<usize>, weighted: Vec<usize>) -> Option<BatchGroup> {
+        let bases = bases_cache(n);
+        let unit: Vec<(usize, f64)> = weighted.iter().map(|i| (*i, 1.0)).collect();
+        let (prows, prt) = penalty_rows(n, &unit, &[]);
+        let asm = assemble(&bases, formulation, &fixed, &prows, &prt)?;
+        let (ep, nb, e_condition) = particular_and_null_space(&asm, &fixed)?;
+        let energy_rows = asm.a.rows(0, n).into_owned();
+        let penalty = asm.a.rows(n, weighted.len()).into_owned();
+        let g = &energy_rows * &nb;
+        let (r_g, c_f) = if nb.ncols() == 0 {
+            (DMatrix::zeros(0, 0), DMatrix::zeros(0, fixed.len()))
+        } else {
+            let qr = g.qr();
+            let q = qr.q();
+            (qr.r(), q.transpose() * (&energy_rows * &ep))
+        };
+        Some(BatchGroup {
+            n,
+            p_n: &penalty * &nb,
+            p_ep: &penalty * &ep,
+            fixed,
+            weighted,
+            e_condition,
+            ep,
+            nb,
+            r_g,
+            c_f,
+            energy: asm.energy,
+            zy: asm.zy,
+            to_b: asm.to_b,
+        })
+    }
+
+    /// (coefficients, normalised cost, estimate) or None when the estimate fails (then the
+    /// caller uses the full solver).
+    fn solve(&self, f: &[f64], t: &[f64], wbar: &[f64]) -> Option<(Vec<f64>, f64, f64)> {
+        let size = 2 * self.n;
+        let nf = self.nb.ncols();
+        let fv = DVector::from_column_slice(f);
+        let mut y = &self.ep * &fv;
+        let mut condition = self.e_condition;
+        if nf > 0 {
+            let r0 = self.r_g.nrows();
+            let p = self.weighted.len();
+            let mut m = DMatrix::zeros(r0 + p, nf);
+            let mut rhs = DVector::zeros(r0 + p);
+            m.rows_mut(0, r0).copy_from(&self.r_g);
+            rhs.rows_mut(0, r0).copy_from(&(-(&self.c_f * &fv)));
+            let pf = &self.p_ep * &fv;
+            for j in 0..p {
+                let root = wbar[j].sqrt();
+                for c in 0..nf {
+                    m[(r0 + j, c)] = root * self.p_n[(j, c)];
+                }
+                rhs[r0 + j] = root * (t[j] - pf[j]);
+            }
+            let mut scale = vec![1.0; nf];
+            for c in 0..nf {
+                let norm = m.column(c).norm();
+                if !(norm > 0.0 && norm.is_finite()) {
+                    return None;
+                }
+                scale[c] = 1.0 / norm;
+                m.column_mut(c).scale_mut(scale[c]);
+            }
+            let qr = m.qr();
+            let r = qr.r();
+            let qtb = qr.q().transpose() * rhs;
+            let mut w = r.solve_upper_triangular(&qtb)?;
+            let inverse = r.solve_upper_triangular(&DMatrix::identity(nf, nf))?;
+            // 1-norm condition of the column-equilibrated factor.
+            let norm1 = |x: &DMatrix<f64>| (0..x.ncols()).map(|c| x.column(c).abs().sum()).fold(0.0, f64::max);
+            condition = condition.max(norm1(&r) * norm1(&inverse));
+            for c in 0..nf {
+                w[c] *= scale[c];
+            }
+            y += &self.nb * w;
+        }
+        let (mut b, amplification) = match &self.to_b {
+            None => (y.iter().copied().collect::<Vec<f64>>(), 1.0),
+            Some(to_b) => {
+                let b: Vec<f64> = (to_b * &y).iter().copied().collect();
+                let row_norm = (0..size).map(|r| to_b.row(r).abs().sum()).fold(0.0, f64::max);
+                let y_norm = y.amax();
+                let scale = b.iter().chain(f).chain(t).fold(0.0_f64, |a, v| a.max(v.abs()));
+                let amplification = if y_norm == 0.0 { 1.0 } else { (y_norm * row_norm / scale).max(1.0) };
+                (b, amplification)
+            }
+        };
+        let estimate = condition * amplification;
+        if !(estimate <= CONDITION_LIMIT) || b.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        let mut z: Vec<f64> = (&self.zy * &y).iter().copied().collect();
+        for (c, &idx) in self.fixed.iter().enumerate() {
+            z[idx] = f[c];
+            if idx == 0 {
+                b[0] = f[c];
+            } else if idx == self.n {
+                b[size - 1] = f[c];
+            }
+        }
+        let mut cost = 0.5 * (&self.energy * &y).norm_squared();
+        for (j, &idx) in self.weighted.iter().enumerate() {
+            let d = z[idx] - t[j];
+            cost += 0.5 * wbar[j] * d * d;
+        }
+        Some((b, cost, estimate))
+    }
+}
+
+/// Largest 2n handled by the allocation-free batch kernel (larger orders use [`BatchGroup`]).
+const LEAN_SIZE: usize = 24;
+
+fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
+    let mut out = Vec::with_capacity(m.len());
+    for r in 0..m.nrows() {
+        for c in 0..m.ncols() {
+            out.push(m[(r, c)]);
+        }
+    }
+    out
+}
+
+/// The allocation-free per-plan kernel of a batch group: the same mathematics as
+/// [`BatchGroup::solve`], on stack arrays. The stacked rows `sqrt(wbar_j) p_j` are folded
+/// into the QR factor of the effort rows by Givens rotations (coefficients from nalgebra's
+/// `GivensRotation::cancel_y`), the standard QR row update.
+struct Lean {
+    n: usize,
+    k: usize,
+    p: usize,
+    nf: usize,
+    r0: usize,
+    /// (side, order) of the fixed and soft entries, in the solver's order.
+    fixed_entries: Vec<(usize, usize)>,
+    weighted_entries: Vec<(usize, usize)>,
+    /// Entries natural in this group (a weighted kind must then have weight 0).
+    natural_entries: Vec<(usize, usize)>,
+    fixed_z: Vec<usize>,
+    weighted_z: Vec<usize>,
+    e_condition: f64,
+    ep: Vec<f64>,
+    nb: Vec<f64>,
+    r_g: Vec<f64>,
+    r_g_colnorm2: Vec<f64>,
+    c_f: Vec<f64>,
+    p_n: Vec<f64>,
+    p_ep: Vec<f64>,
+    energy: Vec<f64>,
+    zy_weighted: Vec<f64>,
+    to_b: Option<(Vec<f64>, f64)>,
+}
+
+impl Lean {
+    fn new(group: &BatchGroup) -> Option<Lean> {
+        let n = group.n;
+        let size = 2 * n;
+        let nf = group.nb.ncols();
+        if size > LEAN_SIZE {
+            return None;
+        }
+        let entry = |z: usize| if z < n { (0, z) } else { (1, z - n) };
+        let r_g = row_major(&group.r_g);
+        let r0 = group.r_g.nrows().min(nf);
+        let r_g_colnorm2 = (0..nf).map(|c| (0..r0).map(|r| group.r_g[(r, c)].powi(2)).sum()).collect();
+        let zy_weighted = group.weighted.iter().flat_map(|&i| group.zy.row(i).iter().copied().collect::<Vec<_>>()).collect();
+        Some(Lean {
+            n,
+            k: group.fixed.len(),
+            p: group.weighted.len(),
+            nf,
+            r0,
+            fixed_entries: group.fixed.iter().map(|&z| entry(z)).collect(),
+            weighted_entries: group.weighted.iter().map(|&z| entry(z)).collect(),
+            natural_entries: (0..size)
+                .filter(|z| !group.fixed.contains(z) && !group.weighted.contains(z))
+                .map(entry)
+                .collect(),
+            fixed_z: group.fixed.clone(),
+            weighted_z: group.weighted.clone(),
+            e_condition: group.e_condition,
+            ep: row_major(&group.ep),
+            nb: row_major(&group.nb),
+            r_g: if r0 > 0 { r_g[..r0 * nf].to_vec() } else { vec![] },
+            r_g_colnorm2,
+            c_f: if r0 > 0 { row_major(&group.c_f)[..r0 * group.fixed.len()].to_vec() } else { vec![] },
+            p_n: row_major(&group.p_n),
+            p_ep: row_major(&group.p_ep),
+            energy: row_major(&group.energy),
+            zy_weighted,
+            to_b: group.to_b.as_ref().map(|m| {
+                let norm = (0..size).map(|r| m.row(r).abs().sum()).fold(0.0, f64::max);
+                (row_major(m), norm)
+            }),
+        })
+    }
+
+    /// Plan k of the batch into `out` (2n coefficients); returns (physical cost,
+    /// estimate), or None when the plan does not fit this group or fails its estimate.
+    fn solve(&self, input: &BatchInput, k: usize, out: &mut [f64], tri: &mut [f64], limit: f64) -> Option<(f64, f64)> {
+        // Monomorphised on the array size (small stack arrays, known loop bounds).
+        match 2 * self.n {
+            0..=4 => self.solve_sized::<4>(input, k, out, tri, limit),
+            5..=8 => self.solve_sized::<8>(input, k, out, tri, limit),
+            9..=12 => self.solve_sized::<12>(input, k, out, tri, limit),
+            _ => self.solve_sized::<LEAN_SIZE>(input, k, out, tri, limit),
+        }
+    }
+
+    #[inline(always)]
+    fn solve_sized<const S: usize>(&self, input: &BatchInput, k: usize, out: &mut [f64], tri: &mut [f64], limit: f64) -> Option<(f64, f64)> {
+        let (n, size, nf, p, kk) = (self.n, 2 * self.n, self.nf, self.p, self.k);
+        let duration = input.durations[k];
+        if !(duration > 0.0 && duration.is_finite()) {
+            return None;
+        }
+        let mut f = [0.0; S];
+        let mut t = [0.0; S];
+        let mut wbar = [0.0; S];
+        // Powers T^0 .. T^(2n-1) of the duration.
+        let mut power = [1.0; S];
+        for i in 1..size {
+            power[i] = power[i - 1] * duration;
+        }
+        for &(s, i) in &self.natural_entries {
+            if input.kinds[s][i] == Kind::Weighted && input.weights[s][i][k] != 0.0 {
+                return None;
+            }
+        }
+        for (c, &(s, i)) in self.fixed_entries.iter().enumerate() {
+            if input.kinds[s][i] == Kind::Weighted && input.weights[s][i][k] != f64::INFINITY {
+                return None;
+            }
+            f[c] = input.values[s][i][k] * power[i];
+            if !f[c].is_finite() {
+                return None;
+            }
+        }
+        for (j, &(s, i)) in self.weighted_entries.iter().enumerate() {
+            let w = input.weights[s][i][k];
+            if !(w > 0.0 && w.is_finite()) {
+                return None;
+            }
+            wbar[j] = w * power[2 * n - 1 - 2 * i];
+            t[j] = input.values[s][i][k] * power[i];
+            if !(wbar[j] > 0.0 && wbar[j].is_finite() && t[j].is_finite()) {
+                return None;
+            }
+        }
+        // y = ep f (+ nb w).
+        let mut y = [0.0; S];
+        for r in 0..size {
+            let mut v = 0.0;
+            for c in 0..kk {
+                v += self.ep[r * kk + c] * f[c];
+            }
+            y[r] = v;
+        }
+        let mut condition = self.e_condition;
+        if nf > 0 {
+            let mut scale = [0.0; S];
+            for c in 0..nf {
+                let mut norm2 = self.r_g_colnorm2[c];
+                for j in 0..p {
+                    norm2 += wbar[j] * self.p_n[j * nf + c].powi(2);
+                }
+                if !(norm2 > 0.0) {
+                    return None;
+                }
+                scale[c] = 1.0 / norm2.sqrt();
+            }
+            // Triangle (nf x nf) and its right-hand side.
+            let tri = &mut tri[..nf * nf];
+            tri.fill(0.0);
+            let mut rhs = [0.0; S];
+            for r in 0..self.r0 {
+                for c in r..nf {
+                    tri[r * nf + c] = self.r_g[r * nf + c] * scale[c];
+                }
+                let mut v = 0.0;
+                for c in 0..kk {
+                    v += self.c_f[r * kk + c] * f[c];
+                }
+                rhs[r] = -v;
+            }
+            let mut row = [0.0; S];
+            for j in 0..p {
+                let root = wbar[j].sqrt();
+                for c in 0..nf {
+                    row[c] = root * self.p_n[j * nf + c] * scale[c];
+                }
+                let mut pf = 0.0;
+                for c in 0..kk {
+                    pf += self.p_ep[j * kk + c] * f[c];
+                }
+                let mut value = root * (t[j] - pf);
+                for c in 0..nf {
+                    if row[c] == 0.0 {
+                        continue;
+                    }
+                    let pair = nalgebra::Vector2::new(tri[c * nf + c], row[c]);
+                    let Some((rotation, _)) = nalgebra::linalg::givens::GivensRotation::cancel_y(&pair) else { continue };
+                    let (cs, sn) = (rotation.c(), rotation.s());
+                    for cc in c..nf {
+                        let (a, b) = (tri[c * nf + cc], row[cc]);
+                        tri[c * nf + cc] = cs * a - sn * b;
+                        row[cc] = sn * a + cs * b;
+                    }
+                    let (a, b) = (rhs[c], value);
+                    rhs[c] = cs * a - sn * b;
+                    value = sn * a + cs * b;
+                }
+            }
+            // Back substitution and the 1-norm condition of the triangle.
+            let mut w = [0.0; S];
+            for r in (0..nf).rev() {
+                let d = tri[r * nf + r];
+                if d == 0.0 || !d.is_finite() {
+                    return None;
+                }
+                let mut v = rhs[r];
+                for c in r + 1..nf {
+                    v -= tri[r * nf + c] * w[c];
+                }
+                w[r] = v / d;
+            }
+            let mut norm_t = 0.0_f64;
+            let mut norm_inverse = 0.0_f64;
+            let mut column = [0.0; S];
+            for c in 0..nf {
+                norm_t = norm_t.max((0..=c).map(|r| tri[r * nf + c].abs()).sum());
+                // Column c of the inverse: solve tri x = e_c.
+                for r in (0..nf).rev() {
+                    let mut v = if r == c { 1.0 } else { 0.0 };
+                    for cc in r + 1..nf {
+                        v -= tri[r * nf + cc] * column[cc];
+                    }
+                    column[r] = v / tri[r * nf + r];
+                }
+                norm_inverse = norm_inverse.max(column[..nf].iter().map(|v| v.abs()).sum());
+            }
+            condition = condition.max(norm_t * norm_inverse);
+            for c in 0..nf {
+                w[c] *= scale[c];
+            }
+            for r in 0..size {
+                let mut v = 0.0;
+                for c in 0..nf {
+                    v += self.nb[r * nf + c] * w[c];
+                }
+                y[r] += v;
+            }
+        }
+        let mut amplification = 1.0;
+        match &self.to_b {
+            None => out[..size].copy_from_slice(&y[..size]),
+            Some((to_b, row_norm)) => {
+                let mut scale = 0.0_f64;
+                for r in 0..size {
+                    let mut v = 0.0;
+                    for c in 0..size {
+                        v += to_b[r * size + c] * y[c];
+                    }
+                    out[r] = v;
+                    scale = scale.max(v.abs());
+                }
+                for v in f[..kk].iter().chain(&t[..p]) {
+                    scale = scale.max(v.abs());
+                }
+                let y_norm = y[..size].iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+                if y_norm > 0.0 {
+                    amplification = (y_norm * row_norm / scale).max(1.0);
+                }
+            }
+        }
+        let estimate = condition * amplification;
+        if !(estimate <= limit) || out[..size].iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        for (c, &idx) in self.fixed_z.iter().enumerate() {
+            if idx == 0 {
+                out[0] = f[c];
+            } else if idx == n {
+                out[size - 1] = f[c];
+            }
+        }
+        let mut cost = 0.0;
+        for r in 0..n {
+            let mut v = 0.0;
+            for c in 0..size {
+                v += self.energy[r * size + c] * y[c];
+            }
+            cost += 0.5 * v * v;
+        }
+        for j in 0..p {
+            let mut z = 0.0;
+            for c in 0..size {
+                z += self.zy_weighted[j * size + c] * y[c];
+            }
+            let _ = self.weighted_z[j];
+            let d = z - t[j];
+            cost += 0.5 * wbar[j] * d * d;
+        }
+        Some((cost / power[size - 1], estimate))
+    }
+}
+
+/// One plan of a batch: normalised conditions, data (f, t) and soft weights.
+fn batch_plan_data(input: &BatchInput, n: usize, k: usize) -> Result<(Vec<EndData>, Vec<f64>)> {
+    let duration = input.durations[k];
+    crate::error::require_positive("duration", duration)?;
+    let mut ends = Vec::with_capacity(2);
+    let mut wbar = Vec::new();
+    for (s, side) in [Side::Start, Side::End].into_iter().enumerate() {
+        let mut conditions = Vec::with_capacity(n);
+        let mut values = Vec::with_capacity(n);
+        for i in 0..n {
+            let v = input.values[s][i][k];
+            let c = match input.kinds[s][i] {
+                Kind::Fixed => Condition::Fixed,
+                Kind::Natural => Condition::Natural,
+                Kind::Weighted => {
+                    let w = require_weight(&format!("{}.weight", side.entry_name(i)), input.weights[s][i][k])?;
+                    Condition::Weighted(normalized_weight(w, n, i, duration))
+                }
+            };
+            if !matches!(c, Condition::Natural) && !v.is_finite() {
+                return Err(CoreError::invalid(&side.entry_name(i), "finite", v));
+            }
+            conditions.push(c);
+            values.push(vec![v]);
+        }
+        ends.push(EndData { conditions: EndConditions { conditions, matrix: None }, values, matrix_targets: vec![] });
+    }
+    for end in &ends {
+        for c in &end.conditions.conditions {
+            if let Condition::Weighted(w) = c {
+                if *w > 0.0 && w.is_finite() {
+                    wbar.push(*w);
+                }
+            }
+        }
+    }
+    Ok((ends, wbar))
+}
+
+/// The structure key of a plan: per entry 0 fixed (or weight inf), 1 natural (or weight
+/// 0), 2 soft.
+fn structure_key(ends: &[EndData]) -> Vec<u8> {
+    ends.iter()
+        .flat_map(|e| e.conditions.conditions.iter())
+        .map(|c| match c {
+            Condition::Fixed => 0,
+            Condition::Weighted(w) if w.is_infinite() => 0,
+            Condition::Natural => 1,
+            Condition::Weighted(w) if *w == 0.0 => 1,
+            Condition::Weighted(_) => 2,
+        })
+        .collect()
+}
+
+/// The fast path of [`plan_batch`]: one structure (taken from plan 0), allocation-free
+/// kernel per plan; plans that do not fit (another structure, a failed estimate) go through
+/// the general path. Returns None when the structure is not handled by the kernel.
+fn plan_batch_lean(input: &BatchInput, n: usize) -> Result<Option<BatchOutput>> {
+    let count = input.durations.len();
+    if count == 0 || 2 * n > LEAN_SIZE {
+        return Ok(None);
+    }
+    let prefix = |k: usize| move |e: CoreError| CoreError::new(e.kind, &e.argument, format!("plan {k}: {}", e.message));
+    let (ends, _) = batch_plan_data(input, n, 0).map_err(prefix(0))?;
+    let solver = Solver::new(n, &ends[0].conditions, &ends[1].conditions).map_err(prefix(0))?;
+    let key = structure_key(&ends);
+    let fixed: Vec<usize> = key.iter().enumerate().filter(|(_, c)| **c == 0).map(|(i, _)| i).collect();
+    let weighted: Vec<usize> = key.iter().enumerate().filter(|(_, c)| **c == 2).map(|(i, _)| i).collect();
+    let Some(group) = BatchGroup::new(n, solver.formulation(), fixed, weighted) else { return Ok(None) };
+    let Some(lean) = Lean::new(&group) else { return Ok(None) };
+    let size = 2 * n;
+    let mut coefficients = vec![0.0; count * size];
+    let mut cost = vec![0.0; count];
+    let mut condition = vec![0.0; count];
+    let chunk = 1024;
+    let failures: Vec<usize> = coefficients
+        .par_chunks_mut(chunk * size)
+        .zip(cost.par_chunks_mut(chunk))
+        .zip(condition.par_chunks_mut(chunk))
+        .enumerate()
+        .flat_map_iter(|(block, ((coefficients, cost), condition))| {
+            let mut failed = Vec::new();
+            let mut tri = vec![0.0; LEAN_SIZE * LEAN_SIZE];
+            for (i, (c, (j, e))) in coefficients.chunks_mut(size).zip(cost.iter_mut().zip(condition.iter_mut())).enumerate() {
+                let k = block * chunk + i;
+                match lean.solve(input, k, c, &mut tri, CONDITION_LIMIT) {
+                    Some((value, estimate)) => {
+                        *j = value;
+                        *e = estimate;
+                    }
+                    None => failed.push(k),
+                }
+            }
+            failed
+        })
+        .collect();
+    for k in failures {
+        let (ends, _) = batch_plan_data(input, n, k).map_err(prefix(k))?;
+        let duration = input.durations[k];
+        let solver = Solver::new(n, &ends[0].conditions, &ends[1].conditions).map_err(prefix(k))?;
+        let (mut f, mut t) = (Vec::new(), Vec::new());
+        axis_data(n, duration, [&ends[0], &ends[1]], 0, &mut f, &mut t);
+        let solution = solver.solve(&f, &t).map_err(prefix(k))?;
+        coefficients[k * size..(k + 1) * size].copy_from_slice(&solution.coefficients);
+        cost[k] = solution.cost * duration.powi(1 - 2 * n as i32);
+        condition[k] = solution.estimate;
+    }
+    Ok(Some(BatchOutput { coefficients, cost, condition }))
 }
 
 /// Plan a batch (in parallel over plans). The first failing plan's error names it.
@@ -1226,10 +1955,49 @@ pub fn plan_batch(input: &BatchInput) -> Result<BatchOutput> {
             }
         }
     }
+    let prefix = |k: usize| move |e: CoreError| CoreError::new(e.kind, &e.argument, format!("plan {k}: {}", e.message));
+    if let Some(out) = plan_batch_lean(input, n)? {
+        return Ok(out);
+    }
+    // Structures: validated (uniqueness, conditioning) on their first plan, factorised once.
+    let keys: Vec<Result<Vec<u8>>> = (0..count)
+        .into_par_iter()
+        .with_min_len(1024)
+        .map(|k| batch_plan_data(input, n, k).map(|(ends, _)| structure_key(&ends)).map_err(prefix(k)))
+        .collect();
+    let mut groups: HashMap<Vec<u8>, Option<Arc<BatchGroup>>> = HashMap::new();
+    let mut plan_keys = Vec::with_capacity(count);
+    for (k, key) in keys.into_iter().enumerate() {
+        let key = key?;
+        if !groups.contains_key(&key) {
+            let (ends, _) = batch_plan_data(input, n, k).map_err(prefix(k))?;
+            let solver = Solver::new(n, &ends[0].conditions, &ends[1].conditions).map_err(prefix(k))?;
+            let fixed: Vec<usize> = key.iter().enumerate().filter(|(_, c)| **c == 0).map(|(i, _)| i).collect();
+            let weighted: Vec<usize> = key.iter().enumerate().filter(|(_, c)| **c == 2).map(|(i, _)| i).collect();
+            let group = BatchGroup::new(n, solver.formulation(), fixed, weighted).map(Arc::new);
+            groups.insert(key.clone(), group);
+        }
+        plan_keys.push(key);
+    }
     let results: Vec<Result<(Vec<f64>, f64, f64)>> = (0..count)
         .into_par_iter()
-        .with_min_len(256)
-        .map(|k| plan_one_of_batch(input, n, k))
+        .with_min_len(512)
+        .map(|k| {
+            let (ends, wbar) = batch_plan_data(input, n, k).map_err(prefix(k))?;
+            let duration = input.durations[k];
+            let (mut f, mut t) = (Vec::new(), Vec::new());
+            axis_data(n, duration, [&ends[0], &ends[1]], 0, &mut f, &mut t);
+            let fast = groups[&plan_keys[k]].as_ref().and_then(|g| g.solve(&f, &t, &wbar));
+            let (b, cost, estimate) = match fast {
+                Some(v) => v,
+                None => {
+                    let solver = Solver::new(n, &ends[0].conditions, &ends[1].conditions).map_err(prefix(k))?;
+                    let solution = solver.solve(&f, &t).map_err(prefix(k))?;
+                    (solution.coefficients, solution.cost, solution.estimate)
+                }
+            };
+            Ok((b, cost * duration.powi(1 - 2 * n as i32), estimate))
+        })
         .collect();
     let mut out = BatchOutput {
         coefficients: Vec::with_capacity(count * 2 * n),
@@ -1243,44 +2011,6 @@ pub fn plan_batch(input: &BatchInput) -> Result<BatchOutput> {
         out.condition.push(cond);
     }
     Ok(out)
-}
-
-fn plan_one_of_batch(input: &BatchInput, n: usize, k: usize) -> Result<(Vec<f64>, f64, f64)> {
-    let prefix = |e: CoreError| CoreError::new(e.kind, &e.argument, format!("plan {k}: {}", e.message));
-    let duration = input.durations[k];
-    crate::error::require_positive("duration", duration).map_err(prefix)?;
-    let mut ends = Vec::with_capacity(2);
-    for (s, side) in [Side::Start, Side::End].into_iter().enumerate() {
-        let mut conditions = Vec::with_capacity(n);
-        let mut values = Vec::with_capacity(n);
-        for i in 0..n {
-            let v = input.values[s][i][k];
-            let c = match input.kinds[s][i] {
-                Kind::Fixed => Condition::Fixed,
-                Kind::Natural => Condition::Natural,
-                Kind::Weighted => Condition::Weighted(
-                    require_weight(&format!("{}.weight", side.entry_name(i)), input.weights[s][i][k]).map_err(prefix)?,
-                ),
-            };
-            if !matches!(c, Condition::Natural) && !v.is_finite() {
-                return Err(prefix(CoreError::invalid(&side.entry_name(i), "finite", v)));
-            }
-            conditions.push(c);
-            values.push(vec![v]);
-        }
-        ends.push(EndData { conditions: EndConditions { conditions, matrix: None }, values, matrix_targets: vec![] });
-    }
-    let solver = Solver::new(
-        n,
-        &normalize_end(&ends[0].conditions, n, duration),
-        &normalize_end(&ends[1].conditions, n, duration),
-    )
-    .map_err(prefix)?;
-    let (mut f, mut t) = (Vec::new(), Vec::new());
-    axis_data(n, duration, [&ends[0], &ends[1]], 0, &mut f, &mut t);
-    let solution = solver.solve(&f, &t).map_err(prefix)?;
-    let cost = solution.cost * duration.powi(1 - 2 * n as i32);
-    Ok((solution.coefficients, cost, solution.estimate))
 }
 
 /// Evaluate the nu-th time derivative of many 1-D Bernstein plans (row-major `(plans, N+1)`

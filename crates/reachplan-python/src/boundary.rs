@@ -69,6 +69,23 @@ fn boundary_plan(
     Ok((PyTrajectory::wrap(plan.trajectory), plan.formulation.name().to_string(), plan.condition))
 }
 
+/// One 1-D plan from flat entry arrays (start orders then end orders); returns
+/// (trajectory, formulation name, condition estimate).
+#[pyfunction]
+fn boundary_plan_scalar(
+    py: Python<'_>,
+    order: usize,
+    start_time: f64,
+    duration: f64,
+    kinds_codes: Vec<u8>,
+    weights: Vec<f64>,
+    values: Vec<f64>,
+) -> PyResult<(PyTrajectory, &'static str, f64)> {
+    let kinds = kinds(&kinds_codes)?;
+    let plan = guarded(py, || boundary::plan_scalar(order, start_time, duration, &kinds, &weights, &values))?;
+    Ok((PyTrajectory::wrap(plan.trajectory), plan.formulation.name(), plan.condition))
+}
+
 fn kinds(codes: &[u8]) -> PyResult<Vec<Kind>> {
     codes
         .iter()
@@ -81,8 +98,8 @@ fn kinds(codes: &[u8]) -> PyResult<Vec<Kind>> {
         .collect()
 }
 
-fn vectors(arrays: Vec<PyReadonlyArray1<'_, f64>>) -> PyResult<Vec<Vec<f64>>> {
-    arrays.iter().map(|a| Ok(a.as_slice()?.to_vec())).collect()
+fn slices<'a>(arrays: &'a [PyReadonlyArray1<'_, f64>]) -> PyResult<Vec<&'a [f64]>> {
+    arrays.iter().map(|a| Ok(a.as_slice()?)).collect()
 }
 
 /// Plan many 1-D movements of one structure; returns (coefficients (plans, 2n), cost,
@@ -102,15 +119,15 @@ fn boundary_plan_batch<'py>(
 ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
     let kinds_start = kinds(&start_kinds)?;
     let kinds_end = kinds(&end_kinds)?;
-    let durations = durations.as_slice()?.to_vec();
-    let values = [vectors(start_values)?, vectors(end_values)?];
-    let weights = [vectors(start_weights)?, vectors(end_weights)?];
+    let durations = durations.as_slice()?;
+    let values = [slices(&start_values)?, slices(&end_values)?];
+    let weights = [slices(&start_weights)?, slices(&end_weights)?];
     let output = py.allow_threads(|| {
         std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
             boundary::plan_batch(&BatchInput {
                 order,
                 kinds: [&kinds_start, &kinds_end],
-                durations: &durations,
+                durations,
                 values: [&values[0], &values[1]],
                 weights: [&weights[0], &weights[1]],
             })
@@ -156,6 +173,7 @@ fn boundary_evaluate_batch<'py>(
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(boundary_plan, m)?)?;
+    m.add_function(wrap_pyfunction!(boundary_plan_scalar, m)?)?;
     m.add_function(wrap_pyfunction!(boundary_plan_batch, m)?)?;
     m.add_function(wrap_pyfunction!(boundary_evaluate_batch, m)?)?;
     m.add("BOUNDARY_CONDITION_LIMIT", boundary::CONDITION_LIMIT)?;
