@@ -45,8 +45,34 @@ MODELS: Dict[str, Callable] = {
 """Model name of ``reachplan plan --model`` -> function(parsed arguments) -> Trajectory."""
 
 
+def _boundary_token(text: str):
+    """Natural/weighted boundary entries (Sec. III): ``natural``, ``TARGET~WEIGHT`` (physical
+    weight) or ``TARGET~wbar=WBAR`` (normalised weight); None for anything else. 1-D targets
+    only (the weight applies to every axis)."""
+    token = text.strip()
+    if token == "natural":
+        from .boundary import natural
+
+        return natural
+    if "~" not in token:
+        return None
+    from .boundary import weighted
+
+    target, _, weight = token.partition("~")
+    try:
+        if weight.startswith("wbar="):
+            return weighted(float(target), normalized_weight=float(weight[len("wbar="):]))
+        return weighted(float(target), float(weight))
+    except ValueError as error:  # float() or the weight check
+        raise argparse.ArgumentTypeError(
+            f"expected TARGET~WEIGHT or TARGET~wbar=WBAR, got {text!r} ({error})")
+
+
 def _position(text: str):
-    """A position option: ``0.3`` or ``0,0.1,0.3``."""
+    """A position option: ``0.3`` or ``0,0.1,0.3``; or ``natural`` / ``TARGET~WEIGHT``."""
+    entry = _boundary_token(text)
+    if entry is not None:
+        return entry
     parts = [p for p in text.split(",") if p.strip()]
     try:
         values = [float(p) for p in parts]
@@ -65,12 +91,17 @@ def _states(text: str):
         part = part.strip()
         if not part:
             continue
+        entry = _boundary_token(part)
+        if entry is not None:
+            entries.append(entry)
+            continue
         axes = part.split(":")
         try:
             values = [float(a) for a in axes]
         except ValueError:
             raise argparse.ArgumentTypeError(
-                f"expected comma-separated derivatives (axes separated by ':'), got {text!r}")
+                f"expected comma-separated derivatives (axes separated by ':'; an entry may be "
+                f"natural, TARGET~WEIGHT or TARGET~wbar=WBAR), got {text!r}")
         entries.append(values[0] if len(values) == 1 else values)
     return entries
 
@@ -96,9 +127,11 @@ def build_parser() -> argparse.ArgumentParser:
     plan.add_argument("--order", type=float, default=3,
                       help="order n of minimum_effort (integer or real, default 3)")
     plan.add_argument("--initial", type=_states, default=None,
-                      help="initial derivatives 1..n-1, comma-separated (axes split by ':')")
+                      help="initial derivatives 1..n-1, comma-separated (axes split by ':'); "
+                           "an entry may be natural, TARGET~WEIGHT or TARGET~wbar=WBAR")
     plan.add_argument("--final", type=_states, default=None,
-                      help="final derivatives 1..n-1, comma-separated (axes split by ':')")
+                      help="final derivatives 1..n-1, comma-separated (axes split by ':'); "
+                           "an entry may be natural, TARGET~WEIGHT or TARGET~wbar=WBAR")
     plan.add_argument("--a", type=float, default=3.0, help="Beta shape a (default 3)")
     plan.add_argument("--b", type=float, default=3.0, help="Beta shape b (default 3)")
     plan.add_argument("--rate", type=float, default=100.0, help="sampling rate, Hz (default 100)")
