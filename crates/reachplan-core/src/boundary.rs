@@ -2120,6 +2120,57 @@ mod tests {
         }
     }
 
+    /// Both formulations, and the batch kernels, give the same optimum (order 6, mixed
+    /// fixed / natural / weighted entries).
+    #[test]
+    fn formulations_and_kernels_agree() {
+        let n = 6;
+        let start = EndConditions {
+            conditions: vec![Condition::Fixed, Condition::Weighted(2.0), Condition::Natural, Condition::Fixed, Condition::Natural, Condition::Weighted(0.5)],
+            matrix: None,
+        };
+        let end = EndConditions {
+            conditions: vec![Condition::Fixed, Condition::Fixed, Condition::Weighted(8.0), Condition::Natural, Condition::Natural, Condition::Natural],
+            matrix: None,
+        };
+        let solver = Solver::new(n, &start, &end).unwrap();
+        // f: fixed (start 0, start 3, end 0, end 1); t: weighted (start 1, start 5, end 2).
+        let f = [0.1, -0.5, 1.0, 0.2];
+        let t = [0.3, 2.0, -1.0];
+        let mut results = Vec::new();
+        let bases = bases_cache(n);
+        let fixed = vec![0, 3, 6, 7];
+        let weighted = vec![(1, 2.0), (5, 0.5), (8, 8.0)];
+        let (prows, prt) = penalty_rows(n, &weighted, &[]);
+        for formulation in [Formulation::Bernstein, Formulation::Control] {
+            let asm = assemble(&bases, formulation, &fixed, &prows, &prt).unwrap();
+            let (yf, yt, _) = reduce(&asm, &fixed).unwrap();
+            let y = &yf * DVector::from_column_slice(&f) + &yt * DVector::from_column_slice(&t);
+            let b: Vec<f64> = match &asm.to_b {
+                None => y.iter().copied().collect(),
+                Some(m) => (m * &y).iter().copied().collect(),
+            };
+            results.push(b);
+        }
+        let solution = solver.solve(&f, &t).unwrap();
+        for b in &results {
+            for (x, y) in b.iter().zip(&solution.coefficients) {
+                assert!((x - y).abs() < 1e-10, "{x} vs {y}");
+            }
+        }
+        // The batch kernels (general group and allocation-free) on the same plan.
+        let keyed_fixed = fixed.clone();
+        let keyed_weighted: Vec<usize> = weighted.iter().map(|w| w.0).collect();
+        for formulation in [Formulation::Bernstein, Formulation::Control] {
+            let group = BatchGroup::new(n, formulation, keyed_fixed.clone(), keyed_weighted.clone()).unwrap();
+            let (b, cost, _) = group.solve(&f, &t, &[2.0, 0.5, 8.0]).unwrap();
+            for (x, y) in b.iter().zip(&solution.coefficients) {
+                assert!((x - y).abs() < 1e-10, "{formulation:?}: {x} vs {y}");
+            }
+            assert!((cost - solution.cost).abs() < 1e-9 * solution.cost);
+        }
+    }
+
     #[test]
     fn rejects_bad_weights() {
         let start = end(vec![Condition::Fixed, Condition::Fixed, Condition::Weighted(-1.0)], vec![0.0; 3]);
