@@ -206,3 +206,21 @@ def test_weighted_object_and_normalisation_helpers():
 def test_plain_numbers_keep_the_fast_path():
     reach = rp.minimum_effort(0.0, 1.0, 1.0, order=3, initial=[0.0, 0.0])
     assert type(reach) is rp.Trajectory
+
+
+def test_multi_axis_plans_are_per_axis_plans():
+    """Axes are independent: a 2-axis plan (matrix weight with per-axis targets) equals the
+    two 1-D plans."""
+    W = [[2.0, 0.5], [0.5, 1.0]]
+    both = rp.minimum_effort([0.0, 1.0], [0.3, 0.2], 0.7, order=4, initial=[0.0, rp.natural, 0.0],
+                             final=rp.weighted_state([[0.1, -0.2], [0.0, 1.0]], W, orders=[1, 2]))
+    t = np.linspace(0.0, 0.7, 15)
+    for axis, (a, b, targets) in enumerate([(0.0, 0.3, [0.1, 0.0]), (1.0, 0.2, [-0.2, 1.0])]):
+        single = rp.minimum_effort(a, b, 0.7, order=4, initial=[0.0, rp.natural, 0.0],
+                                   final=rp.weighted_state(targets, W, orders=[1, 2]))
+        for nu in range(4):
+            assert np.max(np.abs(both(t, nu)[:, axis] - single(t, nu))) <= 1e-12 * (1 + np.abs(single(t, nu)).max())
+    total = sum(rp.minimum_effort(a, b, 0.7, order=4, initial=[0.0, rp.natural, 0.0],
+                                  final=rp.weighted_state(tg, W, orders=[1, 2])).cost()
+                for a, b, tg in [(0.0, 0.3, [0.1, 0.0]), (1.0, 0.2, [-0.2, 1.0])])
+    assert both.cost() == pytest.approx(total, rel=1e-12)
