@@ -492,12 +492,12 @@ class BoundaryTrajectory(Trajectory):
 
     def __init__(self, core, *, scalar, model, parameters, criterion, boundary_weights,
                  formulation, condition):
-        super().__init__(core, scalar=scalar, model=model, parameters=parameters,
-                         criterion=criterion)
+        Trajectory.__init__(self, core, scalar=scalar, model=model, parameters=parameters,
+                            criterion=criterion)
         set_ = object.__setattr__
         set_(self, "_boundary_weights", boundary_weights)
         set_(self, "_formulation", formulation)
-        set_(self, "_condition", float(condition))
+        set_(self, "_condition", condition)
 
     @property
     def boundary_weights(self) -> Mapping[str, Any]:

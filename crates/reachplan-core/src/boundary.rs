@@ -1142,8 +1142,9 @@ fn axis_data(_order: usize, duration: f64, ends: [&EndData; 2], d: usize, f: &mu
     }
 }
 
-fn lean_cache() -> &'static Mutex<HashMap<(usize, Vec<u8>), Option<Arc<Lean>>>> {
-    static CACHE: std::sync::OnceLock<Mutex<HashMap<(usize, Vec<u8>), Option<Arc<Lean>>>>> = std::sync::OnceLock::new();
+/// Cached kernels by structure key (its length 2n gives the order).
+fn lean_cache() -> &'static Mutex<HashMap<Vec<u8>, Option<Arc<Lean>>>> {
+    static CACHE: std::sync::OnceLock<Mutex<HashMap<Vec<u8>, Option<Arc<Lean>>>>> = std::sync::OnceLock::new();
     CACHE.get_or_init(|| Mutex::new(HashMap::new()))
 }
 
@@ -1168,7 +1169,7 @@ fn plan_cached(n: usize, start_time: f64, duration: f64, start: &EndData, end: &
         EndData { conditions: normalized[1].clone(), values: vec![], matrix_targets: vec![] },
     ];
     let key = structure_key(&ends);
-    let cached = lean_cache().lock().unwrap().get(&(n, key.clone())).cloned();
+    let cached = lean_cache().lock().unwrap().get(&key).cloned();
     let lean = match cached {
         Some(lean) => lean,
         None => {
@@ -1178,7 +1179,7 @@ fn plan_cached(n: usize, start_time: f64, duration: f64, start: &EndData, end: &
             let lean = BatchGroup::new(n, Formulation::Control, fixed, weighted)
                 .and_then(|g| Lean::new(&g))
                 .map(Arc::new);
-            lean_cache().lock().unwrap().insert((n, key), lean.clone());
+            lean_cache().lock().unwrap().insert(key, lean.clone());
             lean
         }
     };
@@ -1260,7 +1261,7 @@ pub fn plan_scalar(order: usize, start_time: f64, duration: f64, kinds: &[Kind],
         }
     }
     if size <= LEAN_SIZE {
-        let cached = lean_cache().lock().unwrap().get(&(n, key.clone())).cloned();
+        let cached = lean_cache().lock().unwrap().get(&key).cloned();
         let lean = match cached {
             Some(lean) => lean,
             None => {
@@ -1278,7 +1279,7 @@ pub fn plan_scalar(order: usize, start_time: f64, duration: f64, kinds: &[Kind],
                 let fixed: Vec<usize> = key.iter().enumerate().filter(|(_, c)| **c == 0).map(|(i, _)| i).collect();
                 let weighted: Vec<usize> = key.iter().enumerate().filter(|(_, c)| **c == 2).map(|(i, _)| i).collect();
                 let lean = BatchGroup::new(n, Formulation::Control, fixed, weighted).and_then(|g| Lean::new(&g)).map(Arc::new);
-                lean_cache().lock().unwrap().insert((n, key.clone()), lean.clone());
+                lean_cache().lock().unwrap().insert(key.clone(), lean.clone());
                 lean
             }
         };
