@@ -43,8 +43,35 @@ def _number(text: str) -> float:
         raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
 
 
+def _boundary_token(text: str):
+    """Natural/weighted boundary entries (Sec. III): ``natural``, ``TARGET~WEIGHT`` (physical
+    weight) or ``TARGET~wbar=WBAR`` (normalised weight); None for anything else. 1-D targets
+    only (the weight applies to every axis)."""
+    token = text.strip()
+    if token == "natural":
+        from .boundary import natural
+
+        return natural
+    if "~" not in token:
+        return None
+    from .boundary import weighted
+
+    target, _, weight = token.partition("~")
+    try:
+        if weight.startswith("wbar="):
+            return weighted(float(target), normalized_weight=float(weight[len("wbar="):]))
+        return weighted(float(target), float(weight))
+    except ValueError as error:  # float() or the weight check
+        raise argparse.ArgumentTypeError(
+            f"expected TARGET~WEIGHT or TARGET~wbar=WBAR, got {text!r} ({error})") from None
+
+
 def _vector(text: str):
-    """A position-like option: ``0.3`` (1-D) or comma-separated axes ``0,0.1,0.3``."""
+    """A position-like option: ``0.3`` (1-D) or comma-separated axes ``0,0.1,0.3``; for
+    boundary entries also ``natural``, ``TARGET~WEIGHT`` or ``TARGET~wbar=WBAR``."""
+    entry = _boundary_token(text)
+    if entry is not None:
+        return entry
     parts = [part.strip() for part in text.split(",")]
     try:
         values = [float(part) for part in parts]

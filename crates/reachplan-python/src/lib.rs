@@ -3,6 +3,7 @@
 //! This layer only converts types and maps errors: core errors become the exceptions of
 //! `reachplan.exceptions`, and a panic (a bug) becomes `InternalError`, never a crash.
 
+mod boundary;
 mod errors;
 mod minimum_effort;
 mod minimum_time;
@@ -15,6 +16,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     trajectory::register(m)?;
     minimum_effort::register(m)?;
     minimum_time::register(m)?;
+    boundary::register(m)?;
     m.add("MAX_ORDER", reachplan_core::minimum_effort::MAX_ORDER)?;
     m.add("MAX_BOUNDARY_STATE_ORDER", reachplan_core::minimum_effort::MAX_BOUNDARY_STATE_ORDER)?;
     Ok(())

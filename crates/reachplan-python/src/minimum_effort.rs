@@ -184,10 +184,11 @@ static GENERAL_MINIMUM_JERK: GILOnceCell<Py<PyAny>> = GILOnceCell::new();
 ///
 /// Parameters
 /// ----------
-/// start, end : float or array_like of shape (dims,)
+/// start, end : float, array_like of shape (dims,), natural or weighted
 ///     Positions at ``start_time`` and ``start_time + duration`` (any length unit, m below).
 ///     Scalars give a 1-D movement; vectors a straight line with the same normalised profile
-///     on every axis (unless boundary states say otherwise).
+///     on every axis (unless boundary states say otherwise). ``reachplan.natural`` or
+///     ``reachplan.weighted(target, weight)`` make the position free or soft (Section III).
 /// duration : float
 ///     Movement time T > 0, s.
 /// order : int or float, optional
@@ -197,7 +198,14 @@ static GENERAL_MINIMUM_JERK: GILOnceCell<Py<PyAny>> = GILOnceCell::new();
 /// initial, final : sequence, optional
 ///     Time derivatives 1..order-1 at the start and at the end: ``[velocity, acceleration,
 ///     ...]`` in m/s, m/s**2, ...; each entry a scalar (every axis) or one value per axis.
-///     Omitted trailing entries are zero; ``None`` means at rest.
+///     Omitted trailing entries are zero; ``None`` means at rest. Non-rest states need an
+///     integer order up to ``MAX_BOUNDARY_STATE_ORDER`` (20; above it IllConditionedError).
+///     Any entry may be ``reachplan.natural`` (free, settled by the optimisation) or
+///     ``reachplan.weighted(target, weight)`` (soft, criterion 26); a
+///     ``reachplan.weighted_state(...)`` gives a matrix weight over several orders. Then the
+///     result is a ``reachplan.BoundaryTrajectory``: ``cost()`` is the full criterion (26) and
+///     ``boundary_weights`` the normalised weights ``wbar_i = w_i T^(2n-1-2i)``
+///     (docs/boundary-conditions.md).
 /// start_time : float, optional
 ///     Time of the start, s (default 0).
 ///
