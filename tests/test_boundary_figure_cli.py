@@ -52,8 +52,8 @@ def test_plan_accepts_natural_and_weighted_entries():
 
 
 def test_plan_reports_bad_boundary_tokens(capsys):
-    with pytest.raises(SystemExit):
-        cli.main(["plan", "--initial", "0,weighted"])
+    assert cli.main(["plan", "--initial", "0,weighted"]) == 2
+    assert "--initial" in capsys.readouterr().err
     status = cli.main(["plan", "--initial", "natural", "--initial", "natural",
                        "--final", "natural", "--final", "natural"])
     assert status == 2

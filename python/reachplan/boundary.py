@@ -490,10 +490,15 @@ class BoundaryTrajectory(Trajectory):
 
     __slots__ = ("_boundary_weights", "_formulation", "_condition")
 
+    def __new__(cls, core, *, scalar, model, parameters, criterion, boundary_weights,
+                formulation, condition):
+        # The compiled base class takes the trajectory and its description; the boundary
+        # data lives in this class's slots (set in __init__).
+        return Trajectory.__new__(cls, core, scalar=scalar, model=model, parameters=parameters,
+                                  criterion=criterion)
+
     def __init__(self, core, *, scalar, model, parameters, criterion, boundary_weights,
                  formulation, condition):
-        Trajectory.__init__(self, core, scalar=scalar, model=model, parameters=parameters,
-                            criterion=criterion)
         set_ = object.__setattr__
         set_(self, "_boundary_weights", boundary_weights)
         set_(self, "_formulation", formulation)
