@@ -119,8 +119,21 @@ class MinimumTimeTrajectory(Trajectory):
     __slots__ = ("_info",)
 
     def __init__(self, *args, **kwargs):
-        # Instances come from CoreTrajectory.__new__ in _trajectory below.
+        # Instances come from CoreTrajectory.__new__ in _trajectory below, or from the
+        # compiled fast path of minimum_time.
         pass
+
+    def _bang_bang(self) -> tuple:
+        """(order, bound per axis, |x^(n)| per axis, direction per axis)."""
+        try:
+            return self._info
+        except AttributeError:
+            # Planned by the compiled fast path: a 1-D movement with a given bound, which is
+            # then the limiting axis (|x^(n)| equals the bound).
+            parameters = self.parameters
+            bound = (float(parameters["max_control"]),)
+            direction = 1.0 if parameters["end"] > parameters["start"] else -1.0
+            return (parameters["order"], bound, bound, (direction,))
 
     def _peak(self) -> tuple[float, float]:
         """(time, speed) of the largest speed: at T/2 exactly (the velocity of the symmetric
@@ -140,12 +153,12 @@ class MinimumTimeTrajectory(Trajectory):
     @property
     def order(self) -> int:
         """Order n of the integrator (number of bang-bang intervals)."""
-        return self._info[0]
+        return self._bang_bang()[0]
 
     @property
     def switch_fractions(self) -> np.ndarray:
         """Normalised switching times ``tau_i = sin^2(pi i / 2n)``, read-only, shape (n+1,)."""
-        values = np.array(_fractions(self._info[0]))
+        values = np.array(_fractions(self._bang_bang()[0]))
         values.setflags(write=False)
         return values
 
@@ -153,7 +166,7 @@ class MinimumTimeTrajectory(Trajectory):
     def switch_times(self) -> np.ndarray:
         """The n+1 switching instants ``t_0 = start_time, ..., t_n = end_time`` (eq. 43), s;
         read-only array of shape (n+1,)."""
-        times = self.start_time + self.duration * np.array(_fractions(self._info[0]))
+        times = self.start_time + self.duration * np.array(_fractions(self._bang_bang()[0]))
         times[0], times[-1] = self.start_time, self.end_time
         times.setflags(write=False)
         return times
@@ -162,7 +175,7 @@ class MinimumTimeTrajectory(Trajectory):
     def control_signs(self) -> np.ndarray:
         """Sign of ``x^(n)`` on each of the n intervals, read-only: shape (n,) for a 1-D
         movement, (n, dims) otherwise (0 on an axis that does not move)."""
-        order, _, _, signs = self._info
+        order, _, _, signs = self._bang_bang()
         pattern = np.where(np.arange(order) % 2 == 0, 1.0, -1.0)
         result = pattern * signs[0] if self._scalar else np.outer(pattern, signs)
         result.setflags(write=False)
@@ -171,15 +184,15 @@ class MinimumTimeTrajectory(Trajectory):
     @property
     def max_control(self):
         """The bound on ``|x^(n)|`` per axis, m/s**n (float for a 1-D movement)."""
-        return self._per_axis(self._info[1])
+        return self._per_axis(self._bang_bang()[1])
 
     @property
     def control_magnitude(self):
         """``|x^(n)|`` on every interval per axis, m/s**n (float for a 1-D movement)."""
-        return self._per_axis(self._info[2])
+        return self._per_axis(self._bang_bang()[2])
 
     def __repr__(self) -> str:
-        return (f"<MinimumTimeTrajectory order={self._info[0]} duration={self.duration:.6g} s "
+        return (f"<MinimumTimeTrajectory order={self._bang_bang()[0]} duration={self.duration:.6g} s "
                 f"{self.model}({', '.join(f'{k}={v!r}' for k, v in self.parameters.items())})>")
 
 
@@ -197,12 +210,11 @@ def _trajectory(core, scalar, parameters, info) -> MinimumTimeTrajectory:
     return trajectory
 
 
-_NUMBER = (float, int)
-_scalar_plan = _core.minimum_time_scalar
 
 
-def minimum_time(start, end, *, order=3, max_control=None, duration=None, start_time=0.0):
-    """Plan the rest-to-rest minimum-time movement with ``|d^n x / dt^n| <= max_control``.
+def _minimum_time(start, end, *, order=3, max_control=None, duration=None, start_time=0.0):
+    """Plan the rest-to-rest minimum-time movement with ``|d^n x / dt^n| <= max_control``
+    (the validating implementation behind :func:`minimum_time`).
 
     Parameters
     ----------
@@ -236,14 +248,6 @@ def minimum_time(start, end, *, order=3, max_control=None, duration=None, start_
     IllConditionedError
         ``order`` above :data:`MAX_ORDER`.
     """
-    if (type(start) in _NUMBER and type(end) in _NUMBER and type(max_control) in _NUMBER
-            and duration is None and type(order) is int and 1 <= order <= MAX_ORDER
-            and type(start_time) in _NUMBER):
-        # Fast path: a 1-D movement with a bound (the core checks every value).
-        bound = (float(max_control),)
-        return _trajectory(_scalar_plan(start, end, start_time, order, max_control), True,
-                           (start, end, order, max_control, duration, start_time),
-                           (order, bound, bound, (1.0 if end > start else -1.0,)))
     parameters = (start, end, order, max_control, duration, start_time)
     start_values, end_values, scalar = _validation.start_and_end(start, end)
     start_time = _validation.finite("start_time", start_time)
@@ -267,3 +271,11 @@ def minimum_time(start, end, *, order=3, max_control=None, duration=None, start_
     signs = tuple(1.0 if b > a else (-1.0 if b < a else 0.0)
                   for a, b in zip(start_values, end_values))
     return _trajectory(core, scalar, parameters, (n, tuple(used), tuple(magnitudes), signs))
+
+
+# The public entry point is compiled: a 1-D movement with a bound given by plain numbers is
+# planned without running Python code (it instantiates MinimumTimeTrajectory directly); every
+# other call goes to _minimum_time above. Its docstring lives in
+# crates/reachplan-python/src/minimum_time.rs.
+minimum_time = _core.minimum_time
+_core._set_minimum_time_class(MinimumTimeTrajectory)

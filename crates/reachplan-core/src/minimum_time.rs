@@ -193,6 +193,15 @@ pub fn normalized_control(order: usize) -> f64 {
     (1..order).fold(power, |acc, k| acc * k as f64)
 }
 
+/// normalized_control(order)^(1/order), computed once per order (planning is a hot path).
+fn normalized_control_root(order: usize) -> f64 {
+    static ROOTS: [OnceLock<f64>; MAX_ORDER + 1] = [const { OnceLock::new() }; MAX_ORDER + 1];
+    match ROOTS.get(order) {
+        Some(cell) => *cell.get_or_init(|| normalized_control(order).powf(1.0 / order as f64)),
+        None => normalized_control(order).powf(1.0 / order as f64),
+    }
+}
+
 /// Check the order of the minimum-time model: 1..=MAX_ORDER; above it the accuracy contract
 /// does not hold (IllConditioned), 0 is invalid.
 pub fn require_minimum_time_order(order: usize) -> Result<usize> {
@@ -221,9 +230,15 @@ pub fn minimum_duration(order: usize, distance: f64, max_control: f64) -> f64 {
     }
     let inv = 1.0 / order as f64;
     let ratio = distance / max_control;
-    let c = normalized_control(order).powf(inv);
+    let c = normalized_control_root(order);
     if ratio.is_finite() && ratio > 0.0 && ratio.is_normal() {
-        c * ratio.powf(inv)
+        // The n-th root; the common orders use the (faster, correctly rounded) sqrt / cbrt.
+        c * match order {
+            1 => ratio,
+            2 => ratio.sqrt(),
+            3 => ratio.cbrt(),
+            _ => ratio.powf(inv),
+        }
     } else {
         c * distance.powf(inv) / max_control.powf(inv)
     }
@@ -716,8 +731,7 @@ pub fn plan_scalar(start: f64, end: f64, start_time: f64, order: usize, max_cont
         ));
     }
     let profile: Arc<dyn NormalizedProfile> = minimum_time_profile(n)?;
-    let axes = vec![Axis { profile: 0, offset: start, scale: end - start }];
-    Trajectory::new(start_time, duration, vec![profile], axes, duration)
+    Trajectory::straight_line(&[start], &[end], start_time, duration, profile, duration)
 }
 
 // ------------------------------------------------------------------------------ planning

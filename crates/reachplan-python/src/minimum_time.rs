@@ -1,8 +1,12 @@
 //! Bindings of the minimum-time model and piecewise-constant-control profiles (Section IV).
 
 use crate::errors::guarded;
+use crate::minimum_effort::Given;
 use crate::trajectory::PyTrajectory;
+use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
+use pyo3::sync::GILOnceCell;
+use pyo3::types::{PyDict, PyFloat, PyInt, PyType};
 use reachplan_core::minimum_time::{self, AxisControl, Limit};
 
 /// Plan a minimum-time movement: (trajectory, switch fractions tau_0..tau_n, bound per axis,
@@ -105,7 +109,156 @@ fn piecewise_control_trajectory(
     .map(PyTrajectory::wrap)
 }
 
+/// `reachplan.MinimumTimeTrajectory`, once registered.
+static MINIMUM_TIME_CLASS: GILOnceCell<Py<PyType>> = GILOnceCell::new();
+/// `reachplan.minimum_time._minimum_time`, the validating implementation.
+static GENERAL_MINIMUM_TIME: GILOnceCell<Py<PyAny>> = GILOnceCell::new();
+
+/// Register the Python subclass that the fast path instantiates (`MinimumTimeTrajectory`).
+#[pyfunction]
+fn _set_minimum_time_class(py: Python<'_>, class: Bound<'_, PyType>) -> PyResult<()> {
+    if !class.is_subclass_of::<PyTrajectory>()? {
+        return Err(PyTypeError::new_err("the minimum-time class must subclass CoreTrajectory"));
+    }
+    let _ = MINIMUM_TIME_CLASS.set(py, class.unbind());
+    Ok(())
+}
+
+/// A plain finite real number given as an exact Python float or int, else None.
+fn plain_number(value: &Bound<'_, PyAny>) -> Option<f64> {
+    let number = if value.is_exact_instance_of::<PyFloat>() {
+        value.downcast::<PyFloat>().ok()?.value()
+    } else if value.is_exact_instance_of::<PyInt>() {
+        value.extract::<i64>().ok()? as f64
+    } else {
+        return None;
+    };
+    number.is_finite().then_some(number)
+}
+
+/// Plan the rest-to-rest minimum-time movement with ``|d^n x / dt^n| <= max_control``.
+///
+/// Parameters
+/// ----------
+/// start, end : float or array_like of shape (dims,)
+///     Positions at the start and at the end (any length unit, m below); they must differ.
+///     Vectors give a straight line synchronised to the slowest axis: every axis follows the
+///     same normalised profile, the bound is met on the limiting axis and respected on the
+///     others.
+/// order : int, optional
+///     Order n of the integrator (1 velocity, 2 acceleration, 3 jerk (default), 4 snap, ...),
+///     1..``MAX_ORDER`` (30).
+/// max_control : float or array_like of shape (dims,), optional
+///     Bound U on ``|x^(n)|``, m/s**n: a scalar (every axis) or one per axis.
+/// duration : float, optional
+///     Movement time T, s, instead of ``max_control``: gives the smallest bound achieving it
+///     (per axis, ``2^(2(n-1)) (n-1)! |L_d| / T^n``). Exactly one of the two is required.
+/// start_time : float, optional
+///     Time of the start, s (default 0).
+///
+/// Returns
+/// -------
+/// MinimumTimeTrajectory
+///     ``cost()`` is the duration (criterion (31)); ``switch_times``, ``control_signs``,
+///     ``max_control`` and ``control_magnitude`` describe the bang-bang control.
+///
+/// Raises
+/// ------
+/// InvalidArgumentError
+///     Bad bound or duration, both or neither given, order < 1 or not an integer,
+///     start == end (a zero-length movement takes no time: there is no trajectory).
+/// IllConditionedError
+///     ``order`` above ``MAX_ORDER``.
+///
+/// Notes
+/// -----
+/// A 1-D movement given by plain numbers with a bound is planned in compiled code; every other
+/// call runs the validating Python implementation ``reachplan.minimum_time._minimum_time``.
+/// Both give the same trajectory.
+#[pyfunction(name = "minimum_time")]
+#[pyo3(signature = (start, end, *, order = Given::Missing, max_control = Given::Missing,
+                    duration = Given::Missing, start_time = Given::Missing),
+       text_signature = "(start, end, *, order=3, max_control=None, duration=None, start_time=0.0)")]
+fn minimum_time_entry<'py>(
+    py: Python<'py>,
+    start: &Bound<'py, PyAny>,
+    end: &Bound<'py, PyAny>,
+    order: Given<'py>,
+    max_control: Given<'py>,
+    duration: Given<'py>,
+    start_time: Given<'py>,
+) -> PyResult<Py<PyAny>> {
+    if let Some(planned) = fast_minimum_time(py, start, end, &order, &max_control, &duration, &start_time)? {
+        return Ok(planned);
+    }
+    let function = GENERAL_MINIMUM_TIME.get_or_try_init(py, || -> PyResult<Py<PyAny>> {
+        Ok(py.import("reachplan.minimum_time")?.getattr("_minimum_time")?.unbind())
+    })?;
+    let kwargs = PyDict::new(py);
+    for (key, value) in [("order", &order), ("max_control", &max_control), ("duration", &duration),
+                         ("start_time", &start_time)] {
+        if let Given::Value(value) = value {
+            kwargs.set_item(key, value)?;
+        }
+    }
+    function.call(py, (start, end), Some(&kwargs))
+}
+
+/// The 1-D fast path: plain numbers, an int order, a bound and no duration; None otherwise
+/// (including every invalid value, which the validating path reports).
+fn fast_minimum_time(
+    py: Python<'_>,
+    start: &Bound<'_, PyAny>,
+    end: &Bound<'_, PyAny>,
+    order: &Given<'_>,
+    max_control: &Given<'_>,
+    duration: &Given<'_>,
+    start_time: &Given<'_>,
+) -> PyResult<Option<Py<PyAny>>> {
+    let Some(class) = MINIMUM_TIME_CLASS.get(py) else { return Ok(None) };
+    match duration {
+        Given::Missing => {}
+        Given::Value(value) if value.is_none() => {}
+        Given::Value(_) => return Ok(None),
+    }
+    let Given::Value(bound_object) = max_control else { return Ok(None) };
+    let t0 = match start_time {
+        Given::Missing => Some(0.0),
+        Given::Value(value) => plain_number(value),
+    };
+    let (Some(a), Some(b), Some(bound), Some(t0)) =
+        (plain_number(start), plain_number(end), plain_number(bound_object), t0)
+    else {
+        return Ok(None);
+    };
+    let n = match order {
+        Given::Missing => 3,
+        Given::Value(value) if value.is_exact_instance_of::<PyInt>() => match value.extract::<usize>() {
+            Ok(n) if (1..=minimum_time::MAX_ORDER).contains(&n) => n,
+            _ => return Ok(None),
+        },
+        Given::Value(_) => return Ok(None),
+    };
+    if !(bound > 0.0) || a == b {
+        return Ok(None);
+    }
+    let Ok(inner) = minimum_time::plan_scalar(a, b, t0, n, bound) else { return Ok(None) };
+    PyTrajectory::minimum_time_scalar(
+        py,
+        inner,
+        start.clone().unbind(),
+        end.clone().unbind(),
+        n,
+        bound_object.clone().unbind(),
+        t0,
+    )
+    .into_instance_of(py, Some(class))
+    .map(Some)
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(minimum_time_entry, m)?)?;
+    m.add_function(wrap_pyfunction!(_set_minimum_time_class, m)?)?;
     m.add_function(wrap_pyfunction!(minimum_time_plan, m)?)?;
     m.add_function(wrap_pyfunction!(minimum_time_scalar, m)?)?;
     m.add_function(wrap_pyfunction!(minimum_time_switch_fractions, m)?)?;

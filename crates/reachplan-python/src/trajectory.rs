@@ -25,6 +25,9 @@ use std::sync::OnceLock;
 enum Parameters {
     Given(Py<PyDict>),
     RestToRest { start: Py<PyAny>, end: Py<PyAny>, duration: f64, order: usize, start_time: f64 },
+    /// `reachplan.minimum_time(start, end, order=..., max_control=..., start_time=...)` of a
+    /// 1-D movement (duration None).
+    MinimumTime { start: Py<PyAny>, end: Py<PyAny>, order: usize, max_control: Py<PyAny>, start_time: f64 },
 }
 
 /// What `cost()` evaluates: a given text, or the effort criterion of an integer order.
@@ -83,6 +86,50 @@ impl PyTrajectory {
         }
     }
 
+    /// A 1-D minimum-time trajectory with its metadata, as `reachplan.minimum_time` would
+    /// describe it (given a bound, no duration).
+    pub fn minimum_time_scalar(
+        py: Python<'_>,
+        inner: Trajectory,
+        start: Py<PyAny>,
+        end: Py<PyAny>,
+        order: usize,
+        max_control: Py<PyAny>,
+        start_time: f64,
+    ) -> Self {
+        static NAME: GILOnceCell<Py<PyAny>> = GILOnceCell::new();
+        static CRITERION: GILOnceCell<Py<PyAny>> = GILOnceCell::new();
+        let model = NAME.get_or_init(py, || PyString::intern(py, "minimum_time").into_any().unbind());
+        let criterion = CRITERION.get_or_init(py, || {
+            PyString::intern(py, MINIMUM_TIME_CRITERION).into_any().unbind()
+        });
+        PyTrajectory {
+            inner,
+            scalar: true,
+            model: Some(model.clone_ref(py)),
+            parameters: Some(Parameters::MinimumTime { start, end, order, max_control, start_time }),
+            criterion: Some(Criterion::Given(criterion.clone_ref(py))),
+            cache: OnceLock::new(),
+        }
+    }
+
+    /// A new instance of `class` (a registered subclass of CoreTrajectory), or of this class
+    /// when none is registered yet.
+    pub fn into_instance_of(self, py: Python<'_>, class: Option<&Py<PyType>>) -> PyResult<Py<PyAny>> {
+        match class {
+            Some(class) => {
+                // SAFETY: the registering function checked that the class is a subclass of
+                // CoreTrajectory, which is what `into_new_object` requires.
+                unsafe {
+                    let object = PyClassInitializer::from(self)
+                        .into_new_object(py, class.as_ptr().cast::<pyo3::ffi::PyTypeObject>())?;
+                    Ok(Py::from_owned_ptr(py, object))
+                }
+            }
+            None => Ok(Py::new(py, self)?.into_any()),
+        }
+    }
+
     /// A new instance of the registered `reachplan.Trajectory` (or of this class before
     /// registration).
     pub fn into_instance(self, py: Python<'_>) -> PyResult<Py<PyAny>> {
@@ -106,6 +153,9 @@ fn minimum_effort_name(py: Python<'_>) -> Py<PyAny> {
     static NAME: GILOnceCell<Py<PyAny>> = GILOnceCell::new();
     NAME.get_or_init(py, || PyString::intern(py, "minimum_effort").into_any().unbind()).clone_ref(py)
 }
+
+/// What `cost()` of a minimum-time trajectory is (as `reachplan.minimum_time` writes it).
+pub const MINIMUM_TIME_CRITERION: &str = "T = int_0^T dt (the movement time, s)";
 
 /// The effort criterion's text (as `reachplan.minimum_effort` writes it).
 pub fn effort_criterion(order: usize) -> String {
@@ -273,6 +323,16 @@ impl PyTrajectory {
                 dict.set_item("end", end)?;
                 dict.set_item("duration", *duration)?;
                 dict.set_item("order", *order)?;
+                dict.set_item("start_time", *start_time)?;
+                dict
+            }
+            Some(Parameters::MinimumTime { start, end, order, max_control, start_time }) => {
+                let dict = PyDict::new(py);
+                dict.set_item("start", start)?;
+                dict.set_item("end", end)?;
+                dict.set_item("order", *order)?;
+                dict.set_item("max_control", max_control)?;
+                dict.set_item("duration", py.None())?;
                 dict.set_item("start_time", *start_time)?;
                 dict
             }
