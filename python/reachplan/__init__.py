@@ -22,6 +22,7 @@ from .exceptions import (
 )
 from .minimum_effort import MAX_ORDER, beta_profile, minimum_effort, minimum_jerk
 from .trajectory import Trajectory
+from .fitting import FitFailure, FitResult, compare, fit, fit_batch, fit_segment, summarize
 
 __version__ = "0.1.0"
 
@@ -31,6 +32,13 @@ __all__ = [
     "minimum_jerk",
     "beta_profile",
     "MAX_ORDER",
+    "fit",
+    "fit_segment",
+    "compare",
+    "summarize",
+    "fit_batch",
+    "FitResult",
+    "FitFailure",
     "exceptions",
     "ReachplanError",
     "InvalidArgumentError",

@@ -28,6 +28,13 @@ _AXIS_NAMES = ("x", "y", "z")
 _DERIVATIVE_NAMES = ("position", "velocity", "acceleration", "jerk", "snap", "crackle", "pop")
 
 
+def _rebuild(model: str, parameters: dict) -> "Trajectory":
+    """Unpickle a Trajectory: call ``reachplan.<model>(**parameters)``."""
+    import reachplan
+
+    return getattr(reachplan, model)(**parameters)
+
+
 def derivative_name(nu: int) -> str:
     """``position``, ``velocity``, ... for nu = 0, 1, ...; ``derivative_<nu>`` beyond."""
     return _DERIVATIVE_NAMES[nu] if nu < len(_DERIVATIVE_NAMES) else f"derivative_{nu}"
@@ -60,6 +67,10 @@ class Trajectory:
 
     def __delattr__(self, name):
         raise AttributeError(f"Trajectory objects are immutable; cannot delete {name!r}")
+
+    def __reduce__(self):
+        # Pickle by rebuilding from the model function and its arguments (parallel fitting).
+        return (_rebuild, (self._model, dict(self._parameters)))
 
     # ----------------------------------------------------------------------------- evaluation
     def __call__(self, t, nu=0, *, out=None):

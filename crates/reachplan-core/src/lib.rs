@@ -11,6 +11,7 @@
 pub mod bernstein;
 pub mod beta_profile;
 pub mod error;
+pub mod fitting_kernels;
 pub mod minimum_effort;
 pub mod profile;
 pub mod trajectory;

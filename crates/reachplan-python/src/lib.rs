@@ -4,6 +4,7 @@
 //! `reachplan.exceptions`, and a panic (a bug) becomes `InternalError`, never a crash.
 
 mod errors;
+mod fitting;
 mod minimum_effort;
 mod trajectory;
 
@@ -13,6 +14,7 @@ use pyo3::prelude::*;
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<trajectory::PyTrajectory>()?;
     minimum_effort::register(m)?;
+    fitting::register(m)?;
     m.add("MAX_ORDER", reachplan_core::minimum_effort::MAX_ORDER)?;
     Ok(())
 }

@@ -1,0 +1,134 @@
+//! Model and analytic Jacobian of the Beta speed profile over a sample array (fitting).
+//!
+//! The fitted speed model is v(t) = (L / T) f(s; a, b) with s = (t - t0) / T and f the Beta
+//! density s^(a-1) (1-s)^(b-1) / B(a, b) on 0 < s < 1, zero outside (rest). It covers the
+//! rest-to-rest minimum-effort family (a = b = order, minimum jerk a = b = 3) and the
+//! asymmetric Beta profile I_s(a, b) of eq. 17, whose time derivative it is.
+//!
+//! Partial derivatives (f' = df/ds = f ((a-1)/s - (b-1)/(1-s)), psi the digamma function):
+//!   dv/dt0 = -(L/T^2) f'(s)
+//!   dv/dT  = -(L/T^2) (f(s) + s f'(s))
+//!   dv/dL  = f(s) / T
+//!   dv/da  = (L/T) f(s) (ln s - psi(a) + psi(a+b))
+//!   dv/db  = (L/T) f(s) (ln(1-s) - psi(b) + psi(a+b))
+//! At the ends (s = 0 or 1) and outside the movement every entry is 0: the model is at rest
+//! there, and f' may be unbounded at the ends for 1 < a < 2 (a set of measure zero).
+
+use crate::beta_profile::require_shape;
+use crate::error::{CoreError, Result};
+use statrs::function::beta::ln_beta;
+use statrs::function::gamma::digamma;
+
+/// Number of Jacobian columns: (start_time, duration, amplitude, a, b).
+pub const BETA_SPEED_PARAMETERS: usize = 5;
+
+/// Evaluate the Beta speed model at `time` into `value` (length N) and its Jacobian into
+/// `jacobian` (row-major N x 5: start_time, duration, amplitude, a, b).
+pub fn beta_speed_profile(
+    time: &[f64],
+    start_time: f64,
+    duration: f64,
+    amplitude: f64,
+    a: f64,
+    b: f64,
+    value: &mut [f64],
+    jacobian: &mut [f64],
+) -> Result<()> {
+    if !start_time.is_finite() {
+        return Err(CoreError::invalid("start_time", "finite", start_time));
+    }
+    if !(duration.is_finite() && duration > 0.0) {
+        return Err(CoreError::invalid("duration", "positive and finite", duration));
+    }
+    if !amplitude.is_finite() {
+        return Err(CoreError::invalid("amplitude", "finite", amplitude));
+    }
+    require_shape("a", a)?;
+    require_shape("b", b)?;
+    let n = time.len();
+    if value.len() != n || jacobian.len() != n * BETA_SPEED_PARAMETERS {
+        return Err(CoreError::invalid(
+            "value",
+            "arrays of length N and N x 5 for N times",
+            value.len() as f64,
+        ));
+    }
+    let log_beta = ln_beta(a, b);
+    let psi_ab = digamma(a + b);
+    let psi_a = digamma(a) - psi_ab;
+    let psi_b = digamma(b) - psi_ab;
+    let scale = amplitude / duration;
+    let scale2 = amplitude / (duration * duration);
+    for (i, &t) in time.iter().enumerate() {
+        let row = &mut jacobian[i * BETA_SPEED_PARAMETERS..(i + 1) * BETA_SPEED_PARAMETERS];
+        let s = (t - start_time) / duration;
+        if !(s > 0.0 && s < 1.0) {
+            value[i] = if t.is_nan() { f64::NAN } else { 0.0 };
+            row.iter_mut().for_each(|x| *x = 0.0);
+            continue;
+        }
+        let ln_s = s.ln();
+        let ln_r = (-s).ln_1p();
+        let f = ((a - 1.0) * ln_s + (b - 1.0) * ln_r - log_beta).exp();
+        let fs = f * ((a - 1.0) / s - (b - 1.0) / (1.0 - s));
+        value[i] = scale * f;
+        row[0] = -scale2 * fs;
+        row[1] = -scale2 * (f + s * fs);
+        row[2] = f / duration;
+        row[3] = scale * f * (ln_s - psi_a);
+        row[4] = scale * f * (ln_r - psi_b);
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn model(p: &[f64; 5], t: &[f64]) -> Vec<f64> {
+        let mut v = vec![0.0; t.len()];
+        let mut j = vec![0.0; t.len() * 5];
+        beta_speed_profile(t, p[0], p[1], p[2], p[3], p[4], &mut v, &mut j).unwrap();
+        v
+    }
+
+    #[test]
+    fn jacobian_matches_central_differences() {
+        let t: Vec<f64> = (0..50).map(|i| 0.1 + 0.013 * i as f64).collect();
+        let p = [0.12, 0.55, 0.3, 2.3, 4.1];
+        let mut v = vec![0.0; t.len()];
+        let mut j = vec![0.0; t.len() * 5];
+        beta_speed_profile(&t, p[0], p[1], p[2], p[3], p[4], &mut v, &mut j).unwrap();
+        for k in 0..5 {
+            let h = 1e-6 * p[k].abs().max(1.0);
+            let (mut hi, mut lo) = (p, p);
+            hi[k] += h;
+            lo[k] -= h;
+            let (vh, vl) = (model(&hi, &t), model(&lo, &t));
+            for i in 0..t.len() {
+                let numeric = (vh[i] - vl[i]) / (2.0 * h);
+                let analytic = j[i * 5 + k];
+                assert!((numeric - analytic).abs() < 1e-6 * (1.0 + analytic.abs()), "k={k} i={i} {numeric} {analytic}");
+            }
+        }
+    }
+
+    #[test]
+    fn density_integrates_to_amplitude() {
+        // Riemann sum of v over the movement = L (the density has unit mass).
+        let m = 200_000;
+        let t: Vec<f64> = (0..m).map(|i| (i as f64 + 0.5) / m as f64).collect();
+        let v = model(&[0.0, 1.0, 0.25, 2.5, 3.5], &t);
+        let total: f64 = v.iter().sum::<f64>() / m as f64;
+        assert!((total - 0.25).abs() < 1e-7, "{total}");
+    }
+
+    #[test]
+    fn rejects_bad_arguments() {
+        let mut v = vec![0.0; 1];
+        let mut j = vec![0.0; 5];
+        assert!(beta_speed_profile(&[0.0], 0.0, -1.0, 1.0, 3.0, 3.0, &mut v, &mut j).is_err());
+        assert!(beta_speed_profile(&[0.0], 0.0, 1.0, 1.0, 0.5, 3.0, &mut v, &mut j).is_err());
+        assert!(beta_speed_profile(&[0.0], 0.0, 1.0, 1.0, 3.0, 3.0, &mut v, &mut [0.0; 4]).is_err());
+    }
+}

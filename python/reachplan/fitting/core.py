@@ -1,0 +1,538 @@
+"""Fitting one model to one movement: ``fit`` (raw recording) and ``fit_segment``.
+
+Method (the decisions the issue left open):
+
+1. The recording is preprocessed (:func:`reachplan.preprocess`: resampling, zero-phase
+   Butterworth low-pass, differentiation) and segmented (:func:`reachplan.segment_movements`).
+2. Timing and shape come from a nonlinear least-squares fit of the **speed profile**
+   ``v(t) = (L/T) p'(s)`` to the observed speed over a window around the segment (the
+   segment widened by ``margin`` times its duration on each side, so the fitted onset can
+   precede the threshold crossing and the rest samples pin it down): parameters
+   ``start_time``, ``duration``, ``amplitude`` L and the shape. scipy's
+   ``least_squares`` (trust-region reflective, bounds) with the analytic Jacobian.
+3. The positions ``start`` and ``end`` then follow from the **positions** by linear least
+   squares, ``x(t) = start + (end - start) p(s)`` per axis (exact, no iteration).
+4. Standard errors from the Jacobian J at the solution. The residuals of filtered,
+   differentiated data are autocorrelated over about ``rate / cutoff`` samples, which makes
+   the textbook ``s^2 (J^T J)^-1`` too small by a factor of ~2-4; by default
+   (``covariance="hac"``) the Newey-West sandwich ``(J^T J)^-1 S (J^T J)^-1`` with Bartlett
+   weights over that many lags is used. ``covariance="classic"`` gives ``s^2 (J^T J)^-1``.
+   A singular J gives NaN and a diagnostic.
+5. AIC = n ln(RSS/n) + 2k and BIC = n ln(RSS/n) + k ln n over the n speed samples of the
+   window, with k the number of free speed-model parameters (timing, amplitude, shape; for
+   ``minimum_time`` the chosen order counts as one). ``start``/``end`` and the noise
+   variance are the same for every model and are not counted.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings as _warnings
+from typing import Any, Dict, Mapping, Optional, Tuple
+
+import numpy as np
+
+from .. import _validation
+from ..exceptions import DataError, InvalidArgumentError, ReachplanError
+from .models import SpeedModel, get_model, parameter_names
+from .result import FitResult
+from scipy.integrate import trapezoid as _trapezoid
+
+__all__ = ["fit", "fit_segment"]
+
+_POSITION_NAMES = ("start", "end")
+
+
+# ------------------------------------------------------------------------------ raw input
+def _as_recording_arrays(t, positions) -> Tuple[np.ndarray, np.ndarray, bool]:
+    try:
+        time = np.asarray(t, dtype=float)
+    except (TypeError, ValueError):
+        raise DataError(f"t must be an array of times in s, got {_short(t)}", "t") from None
+    try:
+        pos = np.asarray(positions, dtype=float)
+    except (TypeError, ValueError):
+        raise DataError(f"positions must be an array of shape (N,) or (N, dims), got "
+                        f"{_short(positions)}", "positions") from None
+    if time.ndim != 1:
+        raise DataError(f"t must be 1-D (N,), got shape {time.shape}", "t")
+    scalar = pos.ndim == 1
+    if scalar:
+        pos = pos[:, None]
+    if pos.ndim != 2 or pos.shape[0] != time.size:
+        raise DataError(f"positions must have shape (N,) or (N, dims) with N = len(t) = "
+                        f"{time.size}, got {np.shape(positions)}", "positions")
+    return time, pos, scalar
+
+
+def _short(value) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _segment_distance(kinematics, segment) -> float:
+    i, j = segment.onset_index, segment.offset_index
+    return float(np.nansum(kinematics.speed[i:j + 1]) / kinematics.rate)
+
+
+def _select_segment(kinematics, segments, segment):
+    from ..segmentation import Segment
+
+    if isinstance(segment, Segment):
+        return segment
+    if isinstance(segment, str):
+        if segment != "largest":
+            raise InvalidArgumentError(
+                f"segment must be 'largest', an index or a Segment, got {segment!r}", "segment")
+        accepted = [s for s in segments if s.accepted]
+        if not accepted:
+            reasons = "; ".join(f"{s.onset:.3g}-{s.offset:.3g} s: {s.reason}" for s in segments)
+            raise DataError("no accepted movement segment in the recording"
+                            + (f" (rejected: {reasons})" if reasons else
+                               " (the speed never rose above the threshold)"), "positions")
+        return max(accepted, key=lambda s: _segment_distance(kinematics, s))
+    index = _validation.integer("segment", segment)
+    if not -len(segments) <= index < len(segments):
+        raise InvalidArgumentError(
+            f"segment index must be in range for the {len(segments)} segments found, got "
+            f"{index}", "segment")
+    chosen = segments[index]
+    if not chosen.accepted:
+        raise DataError(f"segment {index} was rejected: {chosen.reason}", "segment")
+    return chosen
+
+
+def fit(t, positions, *, model: str = "minimum_jerk", segment="largest",
+        fixed: Optional[Mapping[str, Any]] = None, bounds: Optional[Mapping[str, Any]] = None,
+        initial: Optional[Mapping[str, Any]] = None, margin: float = 0.3,
+        covariance: str = "hac", filter_model: bool = True, rate=None, cutoff=10.0, filter_order=2, max_gap=0.05,
+        differentiation="central", threshold=0.05, min_duration=0.1, dwell=0.0,
+        min_peak_speed=None, movement=None) -> FitResult:
+    """Fit a model to one recorded movement.
+
+    Parameters
+    ----------
+    t : array_like, shape (N,)
+        Sample times, s, strictly increasing (irregular spacing is resampled).
+    positions : array_like, shape (N,) or (N, dims)
+        Positions as recorded (rest before and after the movement), NaN where missing.
+    model : str
+        ``"minimum_jerk"``, ``"minimum_effort"`` (real ``order``), ``"beta"`` (``a``, ``b``),
+        ``"weighted"`` (``normalized_weight``) or ``"minimum_time"`` (integer ``order``).
+    segment : "largest", int or Segment
+        Which movement of the recording: the accepted segment covering the largest
+        distance (default), an index into the segments found, or a Segment.
+    fixed : mapping, optional
+        Parameters held fixed, e.g. ``{"order": 3.5}`` or ``{"start": [0, 0, 0]}``.
+    bounds : mapping, optional
+        ``{name: (low, high)}`` overriding the default bounds.
+    initial : mapping, optional
+        Starting values overriding the automatic ones.
+    margin : float
+        Fit window: the segment widened by ``margin`` times its duration on each side.
+    covariance : {"hac", "classic"}
+        Standard errors from the autocorrelation-robust sandwich (default) or
+        ``s^2 (J^T J)^-1``.
+    filter_model : bool
+        Pass the model's speed through the same low-pass filter as the data before comparing
+        (default True; removes the filter's bias on duration and shape).
+    rate, cutoff, filter_order, max_gap, differentiation
+        Preprocessing options of :func:`reachplan.preprocess`.
+    threshold, min_duration, dwell, min_peak_speed
+        Segmentation options of :func:`reachplan.segment_movements`.
+    movement : object, optional
+        An identifier stored in the result (``result.movement``).
+
+    Returns
+    -------
+    FitResult
+
+    Raises
+    ------
+    DataError
+        The recording cannot be used (no movement, all missing, too few samples, ...).
+    """
+    from ..preprocessing import preprocess
+    from ..segmentation import segment_movements
+
+    adapter = get_model(model)
+    time, pos, scalar = _as_recording_arrays(t, positions)
+    kinematics = preprocess(time, pos, rate=rate, cutoff=cutoff, filter_order=filter_order,
+                            max_gap=max_gap, differentiation=differentiation)
+    segments = segment_movements(kinematics.time, kinematics.speed, threshold=threshold,
+                                 min_duration=min_duration, dwell=dwell,
+                                 min_peak_speed=min_peak_speed)
+    chosen = _select_segment(kinematics, segments, segment)
+    return fit_segment(kinematics, chosen, model=adapter, fixed=fixed, bounds=bounds,
+                       initial=initial, margin=margin, covariance=covariance,
+                       filter_model=filter_model, filter_order=filter_order, scalar=scalar,
+                       movement=movement, neighbours=segments)
+
+
+# ------------------------------------------------------------------------------ one segment
+def _window(kinematics, segment, margin, neighbours):
+    """Contiguous window of the uniform kinematics grid around the segment: (grid times,
+    mask of usable samples, speed, positions) of the window."""
+    time = np.asarray(kinematics.time, dtype=float)
+    onset, offset = float(segment.onset), float(segment.offset)
+    span = offset - onset
+    lo, hi = onset - margin * span, offset + margin * span
+    for other in neighbours or ():
+        if other.offset < onset:
+            lo = max(lo, 0.5 * (other.offset + onset))
+        elif other.onset > offset:
+            hi = min(hi, 0.5 * (other.onset + offset))
+    i0, i1 = np.searchsorted(time, [lo, hi], side="left")
+    i1 = min(max(i1, i0 + 1), time.size)
+    speed = np.asarray(kinematics.speed, dtype=float)[i0:i1]
+    positions = np.asarray(kinematics.positions, dtype=float)
+    if positions.ndim == 1:
+        positions = positions[:, None]
+    positions = positions[i0:i1]
+    usable = np.isfinite(speed) & np.all(np.isfinite(positions), axis=1)
+    return time[i0:i1], usable, speed, positions
+
+
+class _ModelFilter:
+    """The preprocessing's zero-phase Butterworth low-pass applied to the model's velocity
+    along the path (a linear operation, so it applies to the Jacobian columns too): the
+    fitted model is compared with the data as the data were processed, which removes the
+    bias of the filter (a 10 Hz filter widens a 0.45 s minimum-jerk profile into an order
+    ~3.15 one)."""
+
+    def __init__(self, rate, cutoff, order):
+        from scipy.signal import butter
+
+        self.sos = butter(int(order), float(cutoff), fs=float(rate), output="sos")
+
+    def __call__(self, velocity, jacobian):
+        from scipy.signal import sosfiltfilt
+
+        stacked = np.column_stack([velocity, jacobian])
+        if stacked.shape[0] <= 3 * (2 * len(self.sos) + 1):
+            return velocity, jacobian
+        out = sosfiltfilt(self.sos, stacked, axis=0)
+        sign = np.where(out[:, 0] < 0.0, -1.0, 1.0)
+        return np.abs(out[:, 0]), out[:, 1:] * sign[:, None]
+
+
+def _bounds_for(adapter: SpeedModel, names, segment, time, rate, user_bounds):
+    span = float(segment.offset - segment.onset)
+    dt = 1.0 / rate
+    default = {
+        "start_time": (float(time[0]) - span, float(segment.peak_time) - dt),
+        "duration": (max(3.0 * dt, 0.2 * span), 5.0 * span + 10.0 * dt),
+        "amplitude": (0.0, math.inf),
+    }
+    default.update(adapter.shape_bounds)
+    for name, value in (user_bounds or {}).items():
+        if name not in default:
+            continue
+        try:
+            lo, hi = (float(v) for v in value)
+        except (TypeError, ValueError):
+            raise InvalidArgumentError(
+                f"bounds[{name!r}] must be a pair (low, high), got {value!r}", "bounds") from None
+        if not lo < hi:
+            raise InvalidArgumentError(
+                f"bounds[{name!r}] must have low < high, got {value!r}", "bounds")
+        default[name] = (lo, hi)
+    return {name: default[name] for name in names}
+
+
+def _check_names(kind, mapping, allowed):
+    if mapping is None:
+        return {}
+    if not isinstance(mapping, Mapping):
+        raise InvalidArgumentError(f"{kind} must be a mapping of parameter names, got "
+                                   f"{_short(mapping)}", kind)
+    unknown = [k for k in mapping if k not in allowed]
+    if unknown:
+        raise InvalidArgumentError(
+            f"{kind} has unknown parameter {unknown[0]!r}; this model has "
+            f"{', '.join(allowed)}", kind)
+    return dict(mapping)
+
+
+def _hac_covariance(jacobian, residuals, lags, method, warnings_list, names):
+    n, k = jacobian.shape
+    if k == 0:
+        return np.zeros((0, 0))
+    singular = np.linalg.svd(jacobian, compute_uv=False)
+    if not np.all(np.isfinite(singular)) or singular[-1] <= 1e-10 * singular[0]:
+        warnings_list.append(
+            "the Jacobian is singular at the solution: no error bars (some of "
+            f"{', '.join(names)} are not determined by the data; fix one or narrow the window)")
+        return np.full((k, k), np.nan)
+    inverse = np.linalg.inv(jacobian.T @ jacobian)
+    dof = max(n - k, 1)
+    if method == "classic":
+        return inverse * float(residuals @ residuals) / dof
+    g = jacobian * residuals[:, None]
+    meat = g.T @ g
+    for lag in range(1, min(lags, n - 1) + 1):
+        gamma = g[lag:].T @ g[:-lag]
+        meat += (1.0 - lag / (lags + 1.0)) * (gamma + gamma.T)
+    return inverse @ meat @ inverse * (n / dof)
+
+
+def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds=None,
+                initial=None, margin=0.3, covariance="hac", filter_model=True,
+                filter_order=None, scalar=None, movement=None, neighbours=None) -> FitResult:
+    """Fit a model to one segment of preprocessed kinematics.
+
+    ``kinematics`` is a :class:`reachplan.Kinematics` (``time``, ``positions``, ``speed``,
+    ``rate``, ``cutoff``), ``segment`` a :class:`reachplan.Segment` of it; the other options
+    are those of :func:`fit` (``scalar``: return float positions, default: 1-D data;
+    ``filter_order``: of the preprocessing filter, default ``kinematics.filter_order`` or 2).
+    """
+    from scipy.optimize import least_squares
+
+    adapter = get_model(model)
+    if covariance not in ("hac", "classic"):
+        raise InvalidArgumentError(
+            f"covariance must be 'hac' or 'classic', got {covariance!r}", "covariance")
+    margin = _validation.real("margin", margin)
+    if not (math.isfinite(margin) and margin >= 0):
+        raise InvalidArgumentError(f"margin must be a finite number >= 0, got {margin!r}",
+                                   "margin")
+    names = parameter_names(adapter)
+    allowed = names + _POSITION_NAMES
+    fixed = _check_names("fixed", fixed, allowed)
+    initial = _check_names("initial", initial, allowed)
+    _check_names("bounds", bounds, allowed)
+    rate = float(kinematics.rate)
+    grid, usable, speed, positions = _window(kinematics, segment, margin, neighbours)
+    cutoff = getattr(kinematics, "cutoff", None)
+    filter_ = None
+    if filter_model and cutoff:
+        if filter_order is None:
+            filter_order = getattr(kinematics, "filter_order", 2)
+        filter_ = _ModelFilter(rate, cutoff, filter_order)
+    time, speed, positions = grid[usable], speed[usable], positions[usable]
+    dims = positions.shape[1] if positions.ndim == 2 else 1
+    if scalar is None:
+        scalar = dims == 1
+    if time.size < len(names) + 3:
+        raise DataError(f"the fit window of the segment {segment.onset:.4g}-{segment.offset:.4g} s "
+                        f"holds {time.size} usable samples, fewer than the "
+                        f"{len(names) + 3} needed for model {adapter.name!r}", "positions")
+    peak_speed_data = float(np.max(speed))
+    if not peak_speed_data > 0:
+        raise DataError("the speed is zero throughout the segment: no movement", "positions")
+    box = _bounds_for(adapter, names, segment, time, rate, bounds)
+
+    # -------- starting values from the data
+    inside = (time >= segment.onset) & (time <= segment.offset)
+    span = float(segment.offset - segment.onset)
+    distance = float(_trapezoid(speed[inside], time[inside])) if inside.sum() > 1 else 0.0
+    if not distance > 0:
+        distance = peak_speed_data * span / 1.875
+    peak_fraction = (float(segment.peak_time) - float(segment.onset)) / span if span > 0 else 0.5
+    shape0 = adapter.shape_guess(peak_fraction)
+    shape0.update({k: v for k, v in initial.items() if k in adapter.shape_names})
+    shape0.update({k: v for k, v in fixed.items() if k in adapter.shape_names})
+    fraction, ratio = adapter.peak(shape0)
+    amplitude0 = float(initial.get("amplitude", fixed.get("amplitude", distance / 0.97)))
+    duration0 = float(initial.get("duration", fixed.get("duration",
+                                                        ratio * amplitude0 / peak_speed_data)))
+    start0 = float(initial.get("start_time", fixed.get(
+        "start_time", float(segment.peak_time) - fraction * duration0)))
+    start_values = {"start_time": start0, "duration": duration0, "amplitude": amplitude0}
+    start_values.update(shape0)
+
+    # -------- discrete shape parameters (minimum_time order): try every allowed value
+    discrete_choices = [{}]
+    for name in adapter.discrete:
+        if name in fixed:
+            value = _validation.integer(name, fixed[name], minimum=1)
+            discrete_choices = [{name: value}]
+        else:
+            lo, hi = box[name]
+            discrete_choices = [{name: k} for k in range(int(math.ceil(lo)), int(hi) + 1)]
+            if not discrete_choices:
+                raise InvalidArgumentError(f"bounds[{name!r}] holds no integer, got {box[name]}",
+                                           "bounds")
+    free = tuple(n for n in names if n not in fixed and n not in adapter.discrete)
+    columns = [names.index(n) for n in free]
+    for name in free:
+        lo, hi = box[name]
+        value = float(start_values[name])
+        if not math.isfinite(value):
+            value = 0.5 * (lo + hi) if math.isfinite(lo + hi) else 1.0
+        width = (hi - lo) if math.isfinite(hi - lo) else max(abs(value), 1.0)
+        start_values[name] = min(max(value, lo + 1e-6 * width), hi - 1e-6 * width)
+    for name, value in fixed.items():
+        if name in names:
+            start_values[name] = float(value)
+
+    best = None
+    for choice in discrete_choices:
+        values = dict(start_values)
+        values.update(choice)
+        cache = {}
+
+        def evaluate(x, values=values, cache=cache):
+            key = x.tobytes()
+            if cache.get("key") != key:
+                for name, v in zip(free, x):
+                    values[name] = float(v)
+                shape = {n: values[n] for n in adapter.shape_names}
+                model_speed, jac = adapter.speed(grid, values["start_time"], values["duration"],
+                                                 values["amplitude"], shape)
+                if filter_ is not None:
+                    model_speed, jac = filter_(model_speed, jac)
+                model_speed, jac = model_speed[usable], jac[usable]
+                cache["key"], cache["value"], cache["jac"] = key, model_speed, jac
+            return cache["value"], cache["jac"]
+
+        x0 = np.array([values[n] for n in free], dtype=float)
+        lower = np.array([box[n][0] for n in free], dtype=float)
+        upper = np.array([box[n][1] for n in free], dtype=float)
+        if free:
+            try:
+                with np.errstate(all="ignore"):
+                    solution = least_squares(
+                        lambda x: evaluate(x)[0] - speed,
+                        x0, jac=lambda x: evaluate(x)[1][:, columns],
+                        bounds=(lower, upper), method="trf", x_scale="jac")
+            except ReachplanError as error:
+                raise DataError(f"model {adapter.name!r} cannot be fitted to this segment: "
+                                f"{error}", "positions") from None
+            x, status, message = solution.x, int(solution.status), str(solution.message)
+            active = solution.active_mask
+        else:
+            x, status, message, active = x0, 1, "all parameters fixed", np.zeros(0)
+        model_speed, jac = evaluate(x)
+        residual = model_speed - speed
+        rss = float(residual @ residual)
+        if not math.isfinite(rss):
+            continue
+        if best is None or rss < best[0]:
+            best = (rss, dict(values), x, status, message, active, residual, model_speed,
+                    jac[:, columns])
+    if best is None:
+        raise DataError(f"model {adapter.name!r}: the fit produced no finite result for this "
+                        "segment", "positions")
+    rss, values, x, status, message, active, residual, model_speed, jac = best
+    notes = []
+
+    # -------- standard errors of the speed-model parameters
+    lags = int(math.ceil(rate / cutoff)) if cutoff else int(math.ceil(4 * (time.size / 100) ** (2 / 9)))
+    cov = _hac_covariance(jac, residual, lags, covariance, notes, free)
+    stderr = {n: 0.0 for n in names}
+    for i, name in enumerate(free):
+        stderr[name] = float(math.sqrt(cov[i, i])) if cov[i, i] >= 0 else math.nan
+    for name in adapter.discrete:
+        stderr[name] = 0.0 if name in fixed else math.nan
+
+    # -------- start and end positions: linear least squares on the positions
+    shape = {n: values[n] for n in adapter.shape_names}
+    s = (time - values["start_time"]) / values["duration"]
+    p = adapter.profile(s, shape)
+    design = np.column_stack([1.0 - p, p])
+    coef = np.empty((2, dims))
+    pos_err = np.zeros((2, dims))
+    known = {k: np.broadcast_to(np.asarray(fixed[k], dtype=float), (dims,))
+             for k in _POSITION_NAMES if k in fixed}
+    target = positions.copy()
+    regress = [i for i, k in enumerate(_POSITION_NAMES) if k not in known]
+    for i, k in enumerate(_POSITION_NAMES):
+        if k in known:
+            coef[i] = known[k]
+            target -= design[:, [i]] * known[k][None, :]
+    if regress:
+        sub = design[:, regress]
+        solved, *_ = np.linalg.lstsq(sub, target, rcond=None)
+        coef[regress] = solved
+        pos_residual = target - sub @ solved
+        for d in range(dims):
+            c = _hac_covariance(sub, pos_residual[:, d], lags, covariance, [], ())
+            pos_err[regress, d] = np.sqrt(np.clip(np.diag(c), 0, None))
+    fitted_positions = design @ coef
+    position_residual = fitted_positions - positions
+    start, end = coef[0], coef[1]
+
+    # -------- goodness of fit and information criteria
+    n = time.size
+    k = len(free) + sum(1 for d in adapter.discrete if d not in fixed)
+    tss = float(np.sum((speed - speed.mean()) ** 2))
+    r_squared = 1.0 - rss / tss if tss > 0 else math.nan
+    log_term = n * math.log(max(rss, 1e-300) / n)
+    aic = log_term + 2 * k
+    bic = log_term + k * math.log(n)
+    rmse_speed = math.sqrt(rss / n)
+    rmse_position = float(math.sqrt(np.mean(np.sum(position_residual ** 2, axis=1))))
+
+    at_bounds = tuple(name for name, a in zip(free, active) if a != 0)
+    for name in at_bounds:
+        notes.append(f"{name} = {values[name]:.4g} is at its bound {box[name]}: the optimum "
+                     "lies beyond it (widen the bound or question the model)")
+    for name in adapter.discrete:
+        if name not in fixed and values[name] in box[name]:
+            notes.append(f"{name} = {values[name]} is at the end of the range tried {box[name]}")
+    converged = status > 0
+    if not converged:
+        notes.append(f"the optimizer did not converge: {message}")
+    if math.isfinite(r_squared) and r_squared < 0.9:
+        notes.append(f"poor fit: R^2 = {r_squared:.3f} < 0.9 (several submovements? wrong "
+                     "segment? try another model or threshold)")
+    distance_fit = float(np.linalg.norm(end - start))
+    if values["amplitude"] > 0 and abs(distance_fit - values["amplitude"]) > 0.15 * values["amplitude"]:
+        notes.append(f"the path length from the speed ({values['amplitude']:.4g}) differs from "
+                     f"the straight-line distance start-end ({distance_fit:.4g}) by more than "
+                     "15 %: a curved path or a poor segment")
+    for name, (lo, hi) in box.items():
+        if name in fixed and name not in adapter.discrete and not lo <= float(fixed[name]) <= hi:
+            notes.append(f"fixed {name} = {fixed[name]!r} lies outside its usual range {(lo, hi)}")
+
+    # -------- the trajectory and kinematic summaries
+    start_out = float(start[0]) if scalar else _readonly_vector(start)
+    end_out = float(end[0]) if scalar else _readonly_vector(end)
+    try:
+        trajectory = adapter.trajectory(start_out if scalar else start.tolist(),
+                                        end_out if scalar else end.tolist(),
+                                        values["duration"], values["start_time"], shape)
+    except ReachplanError as error:
+        raise DataError(f"model {adapter.name!r}: the fitted parameters give no trajectory: "
+                        f"{error}", "positions") from None
+    fraction, ratio = adapter.peak(shape)
+    params = {"start_time": values["start_time"], "duration": values["duration"],
+              "amplitude": values["amplitude"], "start": start_out, "end": end_out}
+    errors = {"start_time": stderr["start_time"], "duration": stderr["duration"],
+              "amplitude": stderr["amplitude"],
+              "start": float(pos_err[0, 0]) if scalar else _readonly_vector(pos_err[0]),
+              "end": float(pos_err[1, 0]) if scalar else _readonly_vector(pos_err[1])}
+    for name in adapter.shape_names:
+        params[name] = int(values[name]) if name in adapter.discrete else float(values[name])
+        errors[name] = stderr[name]
+    data_distance = float(np.linalg.norm(positions[inside][-1] - positions[inside][0])) \
+        if inside.any() else math.nan
+    peak_index = int(np.argmax(np.where(inside, speed, -np.inf)))
+    segment_summary = {
+        "duration": span,
+        "distance": data_distance,
+        "peak_speed": float(speed[peak_index]),
+        "peak_time_fraction": (float(time[peak_index]) - float(segment.onset)) / span
+        if span > 0 else math.nan,
+        "vmax_t_over_l": float(speed[peak_index]) * span / data_distance
+        if data_distance > 0 else math.nan,
+    }
+    return FitResult(
+        model=adapter.name, params=params, stderr=errors, trajectory=trajectory, time=time,
+        speed=speed, fitted_speed=model_speed, residuals=residual, positions=positions,
+        fitted_positions=fitted_positions, rmse_position=rmse_position, rmse_speed=rmse_speed,
+        r_squared=r_squared, aic=aic, bic=bic, n_samples=n, n_parameters=k,
+        converged=converged, at_bounds=at_bounds, fixed=tuple(fixed),
+        peak_speed=values["amplitude"] / values["duration"] * ratio,
+        peak_time_fraction=fraction, vmax_t_over_l=ratio, segment=segment,
+        segment_summary=segment_summary, covariance=cov, free=free,
+        bounds={k_: tuple(v) for k_, v in box.items()},
+        initial={k_: float(v) for k_, v in start_values.items()}, message=message,
+        warnings=tuple(notes), covariance_method=covariance, movement=movement)
+
+
+def _readonly_vector(values) -> np.ndarray:
+    array = np.array(values, dtype=float)
+    array.setflags(write=False)
+    return array

@@ -1,0 +1,246 @@
+"""The immutable result of fitting one model to one movement, and the failure record."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from types import MappingProxyType
+from typing import Any, Mapping, Optional, Tuple
+
+import numpy as np
+
+__all__ = ["FitResult", "FitFailure"]
+
+_MAPPINGS = ("params", "stderr", "bounds", "segment_summary", "initial")
+
+
+def _readonly(array) -> np.ndarray:
+    array = np.array(array, dtype=float, copy=True)
+    array.setflags(write=False)
+    return array
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class FitResult:
+    """One model fitted to one movement (build it with :func:`reachplan.fit`).
+
+    Attributes
+    ----------
+    model : str
+        Model name (``"minimum_jerk"``, ``"minimum_effort"``, ``"beta"``, ``"weighted"``,
+        ``"minimum_time"``).
+    params : Mapping[str, float or numpy.ndarray]
+        ``start_time`` (s), ``duration`` (s), ``amplitude`` (path length from the speed fit,
+        m), ``start``, ``end`` (positions, float for 1-D data, else arrays ``(dims,)``) and
+        the shape parameters (``order``, ``a``, ``b``, ``normalized_weight``).
+    stderr : Mapping[str, float or numpy.ndarray]
+        Standard errors of the same keys (0 for fixed parameters, NaN where undetermined).
+    trajectory : reachplan.Trajectory
+        The fitted movement, a normal trajectory of the model's planning function.
+    time, speed, fitted_speed, residuals : numpy.ndarray
+        The fit window: times (s), observed speed (m/s), model speed and
+        ``residuals = fitted_speed - speed`` (m/s), shape ``(n,)``.
+    positions, fitted_positions : numpy.ndarray
+        Observed (filtered) and fitted positions in the window, ``(n, dims)``.
+    rmse_position, rmse_speed : float
+        Root mean square of the Euclidean position residual (m) and of the speed residual
+        (m/s) over the window.
+    r_squared : float
+        ``1 - RSS / TSS`` of the speed fit.
+    aic, bic : float
+        ``n ln(RSS/n) + 2k`` and ``n ln(RSS/n) + k ln n`` with RSS the speed residual sum
+        of squares, ``n`` samples and ``k = n_parameters`` free speed-model parameters.
+    n_samples, n_parameters : int
+    converged : bool
+        The optimizer met a convergence test (scipy status > 0).
+    at_bounds : tuple of str
+        Free parameters that ended on a bound.
+    fixed : tuple of str
+        Parameters held at given values.
+    peak_speed : float
+        Peak speed of the fitted model, m/s.
+    peak_time_fraction : float
+        Time of the peak speed as a fraction of the duration.
+    vmax_t_over_l : float
+        Peak speed times duration over amplitude (1.875 for minimum jerk).
+    segment : Segment or None
+        The segment of the recording that was fitted.
+    segment_summary : Mapping[str, float]
+        The same summaries read from the data between the segment's onset and offset
+        (``duration``, ``distance``, ``peak_speed``, ``vmax_t_over_l``, ``peak_time_fraction``).
+    covariance : numpy.ndarray
+        Covariance of ``free`` (speed-model parameters), ``(k, k)``.
+    free : tuple of str
+    message : str
+        The optimizer's message.
+    warnings : tuple of str
+        Diagnostics (singular Jacobian, parameter at a bound, poor fit, ...).
+    movement : object
+        Identifier of the movement (trial) in batch work.
+    """
+
+    model: str
+    params: Mapping[str, Any]
+    stderr: Mapping[str, Any]
+    trajectory: Any
+    time: np.ndarray
+    speed: np.ndarray
+    fitted_speed: np.ndarray
+    residuals: np.ndarray
+    positions: np.ndarray
+    fitted_positions: np.ndarray
+    rmse_position: float
+    rmse_speed: float
+    r_squared: float
+    aic: float
+    bic: float
+    n_samples: int
+    n_parameters: int
+    converged: bool
+    at_bounds: Tuple[str, ...]
+    fixed: Tuple[str, ...]
+    peak_speed: float
+    peak_time_fraction: float
+    vmax_t_over_l: float
+    segment: Any
+    segment_summary: Mapping[str, float]
+    covariance: np.ndarray
+    free: Tuple[str, ...]
+    bounds: Mapping[str, Tuple[float, float]]
+    initial: Mapping[str, float]
+    message: str
+    warnings: Tuple[str, ...]
+    covariance_method: str = "hac"
+    movement: Any = None
+
+    ok = True
+
+    def __post_init__(self):
+        set_ = object.__setattr__
+        for name in _MAPPINGS:
+            set_(self, name, MappingProxyType(dict(getattr(self, name))))
+        for name in ("time", "speed", "fitted_speed", "residuals", "positions",
+                     "fitted_positions", "covariance"):
+            set_(self, name, _readonly(getattr(self, name)))
+
+    def __reduce__(self):
+        state = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+        for name in _MAPPINGS:
+            state[name] = dict(state[name])
+        return (_rebuild_result, (state,))
+
+    def replace(self, **changes) -> "FitResult":
+        """A copy with some fields changed (e.g. ``movement``)."""
+        state = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+        for name in _MAPPINGS:
+            state[name] = dict(state[name])
+        state.update(changes)
+        return FitResult(**state)
+
+    # --------------------------------------------------------------------------- reporting
+    @property
+    def shape(self) -> dict:
+        """The shape parameters only (``order``, ``a``, ``b``, ...)."""
+        return {k: v for k, v in self.params.items()
+                if k not in ("start_time", "duration", "amplitude", "start", "end")}
+
+    def report(self) -> str:
+        """A text report: parameters with standard errors, goodness of fit, diagnostics."""
+        lines = [f"reachplan fit: model {self.model!r}"
+                 + (f", movement {self.movement!r}" if self.movement is not None else "")]
+        if self.segment is not None:
+            lines.append(f"  segment {self.segment.onset:.4g}-{self.segment.offset:.4g} s, "
+                         f"window {self.time[0]:.4g}-{self.time[-1]:.4g} s, "
+                         f"{self.n_samples} samples")
+        lines.append("  parameter            estimate       stderr")
+        for name, value in self.params.items():
+            err = self.stderr.get(name, math.nan)
+            note = " (fixed)" if name in self.fixed else (
+                " (at bound)" if name in self.at_bounds else "")
+            for label, v, e in _flatten(name, value, err):
+                lines.append(f"  {label:<18} {v:>11.5g}  {e:>11.3g}{note}")
+        lines.append(f"  RMSE speed {self.rmse_speed:.4g} m/s, RMSE position "
+                     f"{self.rmse_position:.4g} m, R^2 {self.r_squared:.4f}")
+        lines.append(f"  AIC {self.aic:.2f}, BIC {self.bic:.2f} (n = {self.n_samples}, "
+                     f"k = {self.n_parameters})")
+        lines.append(f"  peak speed {self.peak_speed:.4g} m/s at {self.peak_time_fraction:.3f} "
+                     f"of the duration, Vmax*T/L = {self.vmax_t_over_l:.4g}")
+        seg = self.segment_summary
+        if seg:
+            lines.append(f"  data segment: duration {seg['duration']:.4g} s, distance "
+                         f"{seg['distance']:.4g} m, Vmax*T/L = {seg['vmax_t_over_l']:.4g}")
+        lines.append(f"  optimizer: {'converged' if self.converged else 'NOT converged'} "
+                     f"({self.message})")
+        if self.warnings:
+            lines.append("  diagnostics:")
+            lines.extend(f"    - {w}" for w in self.warnings)
+        else:
+            lines.append("  diagnostics: none")
+        return "\n".join(lines)
+
+    def __repr__(self):
+        shown = ", ".join(f"{k}={v:.4g}" for k, v in self.params.items()
+                          if isinstance(v, float))
+        return f"<FitResult {self.model}({shown}) rmse_speed={self.rmse_speed:.3g}>"
+
+    def plot(self, *, figure=None):
+        """Data vs fit: positions (per axis) and speed over the fit window. Returns the
+        matplotlib Figure."""
+        import matplotlib.pyplot as plt
+
+        if figure is None:
+            figure = plt.figure(figsize=(6.4, 5.2))
+        top, bottom = figure.subplots(2, 1, sharex=True)
+        dims = self.positions.shape[1]
+        names = ("x", "y", "z") if dims <= 3 else [str(i) for i in range(dims)]
+        for d in range(dims):
+            line, = top.plot(self.time, self.positions[:, d], ".", ms=3, alpha=0.6,
+                             label=f"data {names[d]}")
+            top.plot(self.time, self.fitted_positions[:, d], "-", color=line.get_color(),
+                     label=f"fit {names[d]}")
+        top.set_ylabel("position (m)")
+        top.legend(fontsize="x-small", ncol=2)
+        bottom.plot(self.time, self.speed, ".", ms=3, color="0.4", label="data")
+        bottom.plot(self.time, self.fitted_speed, "-", color="C3", label=f"{self.model} fit")
+        if self.segment is not None:
+            for panel in (top, bottom):
+                for edge in (self.segment.onset, self.segment.offset):
+                    panel.axvline(edge, color="0.7", ls=":", lw=1)
+        bottom.set_ylabel("speed (m/s)")
+        bottom.set_xlabel("time (s)")
+        bottom.legend(fontsize="x-small")
+        shape = ", ".join(f"{k}={v:.3g}" for k, v in self.shape.items())
+        top.set_title(f"{self.model}({shape})  R²={self.r_squared:.3f}", fontsize="small")
+        for panel in (top, bottom):
+            panel.grid(True, alpha=0.3)
+        figure.tight_layout()
+        return figure
+
+
+def _flatten(name, value, err):
+    if np.ndim(value) == 0:
+        return [(name, float(value), float(err))]
+    err = np.broadcast_to(np.asarray(err, dtype=float), np.shape(value))
+    axes = ("x", "y", "z")
+    return [(f"{name}[{axes[i] if len(value) <= 3 else i}]", float(v), float(e))
+            for i, (v, e) in enumerate(zip(value, err))]
+
+
+def _rebuild_result(state):
+    return FitResult(**state)
+
+
+@dataclasses.dataclass(frozen=True)
+class FitFailure:
+    """A movement that could not be fitted in batch work: ``reason`` says why."""
+
+    movement: Any
+    model: str
+    reason: str
+    error: str = "DataError"
+
+    ok = False
+
+    def report(self) -> str:
+        return f"reachplan fit: model {self.model!r}, movement {self.movement!r}: FAILED " \
+               f"({self.error}): {self.reason}"
