@@ -21,6 +21,9 @@ from .exceptions import (
     ReachplanError,
 )
 from .minimum_effort import MAX_ORDER, beta_profile, minimum_effort, minimum_jerk
+from .preprocessing import Kinematics, preprocess
+from .recordings import Recording, read_recordings, recording_from_arrays, recordings_from_dataframe
+from .segmentation import Segment, find_movements, segment_movements
 from .trajectory import Trajectory
 from .fitting import FitFailure, FitResult, compare, fit, fit_batch, fit_segment, summarize
 
@@ -39,6 +42,15 @@ __all__ = [
     "fit_batch",
     "FitResult",
     "FitFailure",
+    "Recording",
+    "read_recordings",
+    "recordings_from_dataframe",
+    "recording_from_arrays",
+    "Kinematics",
+    "preprocess",
+    "Segment",
+    "segment_movements",
+    "find_movements",
     "exceptions",
     "ReachplanError",
     "InvalidArgumentError",
