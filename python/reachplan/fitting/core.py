@@ -104,10 +104,11 @@ def _select_segment(kinematics, segments, segment):
 
 def fit(t, positions, *, model: str = "minimum_jerk", segment="largest",
         fixed: Optional[Mapping[str, Any]] = None, bounds: Optional[Mapping[str, Any]] = None,
-        initial: Optional[Mapping[str, Any]] = None, margin: float = 0.3,
+        initial: Optional[Mapping[str, Any]] = None, margin: float = 0.5,
         covariance: str = "hac", filter_model: bool = True, rate=None, cutoff=10.0, filter_order=2, max_gap=0.05,
         differentiation="central", threshold=0.05, min_duration=0.1, dwell=0.0,
-        min_peak_speed=None, movement=None) -> FitResult:
+        min_peak_speed=None, movement=None, preprocessing: Optional[Mapping] = None,
+        segmentation: Optional[Mapping] = None) -> FitResult:
     """Fit a model to one recorded movement.
 
     Parameters
@@ -142,6 +143,9 @@ def fit(t, positions, *, model: str = "minimum_jerk", segment="largest",
         Segmentation options of :func:`reachplan.segment_movements`.
     movement : object, optional
         An identifier stored in the result (``result.movement``).
+    preprocessing, segmentation : mapping, optional
+        Further options of :func:`reachplan.preprocess` (``interpolation``, ``max_speed``,
+        ``jump_ratio``, ...) and :func:`reachplan.segment_movements` (``noise_ratio``).
 
     Returns
     -------
@@ -158,10 +162,11 @@ def fit(t, positions, *, model: str = "minimum_jerk", segment="largest",
     adapter = get_model(model)
     time, pos, scalar = _as_recording_arrays(t, positions)
     kinematics = preprocess(time, pos, rate=rate, cutoff=cutoff, filter_order=filter_order,
-                            max_gap=max_gap, differentiation=differentiation)
+                            max_gap=max_gap, differentiation=differentiation,
+                            **dict(preprocessing or {}))
     segments = segment_movements(kinematics.time, kinematics.speed, threshold=threshold,
                                  min_duration=min_duration, dwell=dwell,
-                                 min_peak_speed=min_peak_speed)
+                                 min_peak_speed=min_peak_speed, **dict(segmentation or {}))
     chosen = _select_segment(kinematics, segments, segment)
     return fit_segment(kinematics, chosen, model=adapter, fixed=fixed, bounds=bounds,
                        initial=initial, margin=margin, covariance=covariance,
@@ -216,11 +221,13 @@ class _ModelFilter:
         return np.abs(out[:, 0]), out[:, 1:] * sign[:, None]
 
 
-def _bounds_for(adapter: SpeedModel, names, segment, time, rate, user_bounds):
+def _bounds_for(adapter: SpeedModel, names, segment, time, rate, user_bounds, use_end):
     span = float(segment.offset - segment.onset)
     dt = 1.0 / rate
+    peak = float(segment.peak_time)
     default = {
-        "start_time": (float(time[0]) - span, float(segment.peak_time) - dt),
+        "start_time": (float(time[0]) - (0.0 if use_end else span), peak - dt),
+        "end_time": (peak + dt, float(time[-1]) + dt),
         "duration": (max(3.0 * dt, 0.2 * span), 5.0 * span + 10.0 * dt),
         "amplitude": (0.0, math.inf),
     }
@@ -277,7 +284,7 @@ def _hac_covariance(jacobian, residuals, lags, method, warnings_list, names):
 
 
 def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds=None,
-                initial=None, margin=0.3, covariance="hac", filter_model=True,
+                initial=None, margin=0.5, covariance="hac", filter_model=True,
                 filter_order=None, scalar=None, movement=None, neighbours=None) -> FitResult:
     """Fit a model to one segment of preprocessed kinematics.
 
@@ -300,7 +307,7 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     allowed = names + _POSITION_NAMES
     fixed = _check_names("fixed", fixed, allowed)
     initial = _check_names("initial", initial, allowed)
-    _check_names("bounds", bounds, allowed)
+    _check_names("bounds", bounds, allowed + ("end_time",))
     rate = float(kinematics.rate)
     grid, usable, speed, positions = _window(kinematics, segment, margin, neighbours)
     cutoff = getattr(kinematics, "cutoff", None)
@@ -320,7 +327,11 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     peak_speed_data = float(np.max(speed))
     if not peak_speed_data > 0:
         raise DataError("the speed is zero throughout the segment: no movement", "positions")
-    box = _bounds_for(adapter, names, segment, time, rate, bounds)
+    # The movement must lie inside the window: unless the duration is fixed or bounded, the
+    # fit runs on (start_time, end_time) with start_time < peak < end_time inside the window.
+    use_end = "duration" not in fixed and "duration" not in (bounds or {})
+    inames = tuple("end_time" if (n == "duration" and use_end) else n for n in names)
+    box = _bounds_for(adapter, inames, segment, grid, rate, bounds, use_end)
 
     # -------- starting values from the data
     inside = (time >= segment.onset) & (time <= segment.offset)
@@ -338,7 +349,8 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
                                                         ratio * amplitude0 / peak_speed_data)))
     start0 = float(initial.get("start_time", fixed.get(
         "start_time", float(segment.peak_time) - fraction * duration0)))
-    start_values = {"start_time": start0, "duration": duration0, "amplitude": amplitude0}
+    start_values = {"start_time": start0, "duration": duration0, "amplitude": amplitude0,
+                    "end_time": start0 + duration0}
     start_values.update(shape0)
 
     # -------- discrete shape parameters (minimum_time order): try every allowed value
@@ -353,8 +365,13 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
             if not discrete_choices:
                 raise InvalidArgumentError(f"bounds[{name!r}] holds no integer, got {box[name]}",
                                            "bounds")
-    free = tuple(n for n in names if n not in fixed and n not in adapter.discrete)
-    columns = [names.index(n) for n in free]
+    free = tuple(n for n in inames if n not in fixed and n not in adapter.discrete)
+    # Jacobian of the internal parameters from the model's (start_time, duration, ...)
+    transform = np.eye(len(names))
+    if use_end:
+        i0, i1 = names.index("start_time"), names.index("duration")
+        transform[i1, i0] = -1.0  # d/d start_time at fixed end_time = d/dt0 - d/dT
+    transform = transform[:, [inames.index(n) for n in free]]
     for name in free:
         lo, hi = box[name]
         value = float(start_values[name])
@@ -377,6 +394,8 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
             if cache.get("key") != key:
                 for name, v in zip(free, x):
                     values[name] = float(v)
+                if use_end:
+                    values["duration"] = values["end_time"] - values["start_time"]
                 shape = {n: values[n] for n in adapter.shape_names}
                 model_speed, jac = adapter.speed(grid, values["start_time"], values["duration"],
                                                  values["amplitude"], shape)
@@ -394,7 +413,7 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
                 with np.errstate(all="ignore"):
                     solution = least_squares(
                         lambda x: evaluate(x)[0] - speed,
-                        x0, jac=lambda x: evaluate(x)[1][:, columns],
+                        x0, jac=lambda x: evaluate(x)[1] @ transform,
                         bounds=(lower, upper), method="trf", x_scale="jac")
             except ReachplanError as error:
                 raise DataError(f"model {adapter.name!r} cannot be fitted to this segment: "
@@ -410,7 +429,7 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
             continue
         if best is None or rss < best[0]:
             best = (rss, dict(values), x, status, message, active, residual, model_speed,
-                    jac[:, columns])
+                    jac @ transform)
     if best is None:
         raise DataError(f"model {adapter.name!r}: the fit produced no finite result for this "
                         "segment", "positions")
@@ -423,6 +442,12 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     stderr = {n: 0.0 for n in names}
     for i, name in enumerate(free):
         stderr[name] = float(math.sqrt(cov[i, i])) if cov[i, i] >= 0 else math.nan
+    if use_end:
+        # duration = end_time - start_time (delta method)
+        gradient = np.array([1.0 if n == "end_time" else -1.0 if n == "start_time" else 0.0
+                             for n in free])
+        variance = float(gradient @ cov @ gradient) if free else 0.0
+        stderr["duration"] = math.sqrt(variance) if variance >= 0 else math.nan
     for name in adapter.discrete:
         stderr[name] = 0.0 if name in fixed else math.nan
 
