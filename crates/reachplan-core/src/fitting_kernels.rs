@@ -81,6 +81,91 @@ pub fn beta_speed_profile(
     Ok(())
 }
 
+/// The preprocessing of recorded speeds as a linear operator on model velocities along a
+/// uniform time grid: optionally the central difference (as Simpson's rule on velocities,
+/// (v[i-1] + 4 v[i] + v[i+1]) / 6, exact to O(h^4)), then a zero-phase forward-backward pass of a
+/// cascade of second-order sections (the Butterworth low-pass, coefficients from scipy) with
+/// zero initial state and `pad` zeros on both ends: for a model at rest at the window's ends
+/// this equals the convolution with the filter's impulse response.
+#[derive(Clone, Debug)]
+pub struct SpeedOperator {
+    pub central: bool,
+    /// Sections [b0, b1, b2, a0, a1, a2] with a0 = 1.
+    pub sections: Vec<[f64; 6]>,
+    pub pad: usize,
+}
+
+impl SpeedOperator {
+    pub fn new(central: bool, sections: Vec<[f64; 6]>, pad: usize) -> Result<Self> {
+        for section in &sections {
+            if section.iter().any(|c| !c.is_finite()) || (section[3] - 1.0).abs() > 1e-12 {
+                return Err(CoreError::invalid("sos", "finite sections with a0 = 1", section[3]));
+            }
+        }
+        Ok(SpeedOperator { central, sections, pad })
+    }
+
+    fn filter_pass(&self, buffer: &mut [f64]) {
+        for s in &self.sections {
+            let (b0, b1, b2, a1, a2) = (s[0], s[1], s[2], s[4], s[5]);
+            let (mut z1, mut z2) = (0.0, 0.0);
+            for x in buffer.iter_mut() {
+                let input = *x;
+                let y = b0 * input + z1;
+                z1 = b1 * input - a1 * y + z2;
+                z2 = b2 * input - a2 * y;
+                *x = y;
+            }
+        }
+    }
+
+    /// Apply to every column of a row-major (n, m) array in place.
+    pub fn apply(&self, values: &mut [f64], n: usize, m: usize) {
+        if n == 0 || m == 0 {
+            return;
+        }
+        let total = n + 2 * self.pad;
+        let mut buffer = vec![0.0; total];
+        for c in 0..m {
+            buffer.iter_mut().for_each(|x| *x = 0.0);
+            for i in 0..n {
+                buffer[self.pad + i] = values[i * m + c];
+            }
+            if self.central && n >= 3 {
+                let (mut previous, mut current) = (buffer[self.pad], buffer[self.pad + 1]);
+                for i in 1..n - 1 {
+                    let next = buffer[self.pad + i + 1];
+                    buffer[self.pad + i] = (previous + 4.0 * current + next) / 6.0;
+                    previous = current;
+                    current = next;
+                }
+            }
+            if !self.sections.is_empty() {
+                self.filter_pass(&mut buffer);
+                buffer.reverse();
+                self.filter_pass(&mut buffer);
+                buffer.reverse();
+            }
+            for i in 0..n {
+                values[i * m + c] = buffer[self.pad + i];
+            }
+        }
+    }
+
+    /// Apply to a speed column 0 and its Jacobian columns 1..m, then take |speed| (flipping
+    /// the Jacobian row's sign where the processed model velocity is negative).
+    pub fn apply_to_speed(&self, values: &mut [f64], n: usize, m: usize) {
+        self.apply(values, n, m);
+        for i in 0..n {
+            if values[i * m] < 0.0 {
+                for c in 0..m {
+                    values[i * m + c] = -values[i * m + c];
+                }
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -121,6 +206,27 @@ mod tests {
         let v = model(&[0.0, 1.0, 0.25, 2.5, 3.5], &t);
         let total: f64 = v.iter().sum::<f64>() / m as f64;
         assert!((total - 0.25).abs() < 1e-7, "{total}");
+    }
+
+    #[test]
+    fn operator_matches_direct_convolution_of_simpson() {
+        // Without sections the operator is Simpson's (1, 4, 1) / 6 smoothing in the interior.
+        let op = SpeedOperator::new(true, vec![], 3).unwrap();
+        let mut v: Vec<f64> = (0..6).map(|i| (i * i) as f64).collect();
+        op.apply(&mut v, 6, 1);
+        assert_eq!(v[0], 0.0);
+        assert!((v[2] - (1.0 + 16.0 + 9.0) / 6.0).abs() < 1e-15);
+        // A first-order section y = x + 0.5 y[-1] forward and backward: impulse response
+        // 0.5^|k| * 4/3 at the centre of a long zero-padded signal.
+        let op = SpeedOperator::new(false, vec![[1.0, 0.0, 0.0, 1.0, -0.5, 0.0]], 60).unwrap();
+        let mut x = vec![0.0; 21];
+        x[10] = 1.0;
+        op.apply(&mut x, 21, 1);
+        for k in 0..=10usize {
+            let expected = 0.5f64.powi(k as i32) * 4.0 / 3.0;
+            assert!((x[10 + k] - expected).abs() < 1e-12, "{k} {} {expected}", x[10 + k]);
+            assert!((x[10 - k] - expected).abs() < 1e-12);
+        }
     }
 
     #[test]

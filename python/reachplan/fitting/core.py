@@ -26,8 +26,8 @@ Method (the decisions the issue left open):
 
 from __future__ import annotations
 
+import functools
 import math
-import warnings as _warnings
 from typing import Any, Dict, Mapping, Optional, Tuple
 
 import numpy as np
@@ -105,7 +105,7 @@ def _select_segment(kinematics, segments, segment):
 def fit(t, positions, *, model: str = "minimum_jerk", segment="largest",
         fixed: Optional[Mapping[str, Any]] = None, bounds: Optional[Mapping[str, Any]] = None,
         initial: Optional[Mapping[str, Any]] = None, margin: float = 0.5,
-        covariance: str = "hac", filter_model: bool = True, rate=None, cutoff=10.0, filter_order=2, max_gap=0.05,
+        covariance: str = "noise", filter_model: bool = True, rate=None, cutoff=10.0, filter_order=2, max_gap=0.05,
         differentiation="central", threshold=0.05, min_duration=0.1, dwell=0.0,
         min_peak_speed=None, movement=None, preprocessing: Optional[Mapping] = None,
         segmentation: Optional[Mapping] = None) -> FitResult:
@@ -198,27 +198,53 @@ def _window(kinematics, segment, margin, neighbours):
     return time[i0:i1], usable, speed, positions
 
 
+@functools.lru_cache(maxsize=32)
+def _butter(rate: float, cutoff: float, order: int) -> np.ndarray:
+    from scipy.signal import butter
+
+    sos = butter(int(order), float(cutoff), fs=float(rate), output="sos")
+    return sos
+
+
+@functools.lru_cache(maxsize=32)
+def _filter_response(rate: float, cutoff, order: int) -> np.ndarray:
+    """Impulse response (odd length, symmetric) of the zero-phase Butterworth low-pass
+    (sosfiltfilt of butter(order, cutoff)) at ``rate``, truncated below 1e-10 of its peak."""
+    from scipy.signal import butter, sosfiltfilt
+
+    if not cutoff:
+        return np.ones(1)
+    half = int(20 * rate / cutoff) + 20
+    impulse = np.zeros(2 * half + 1)
+    impulse[half] = 1.0
+    response = sosfiltfilt(_butter(rate, cutoff, order), impulse, padlen=0)
+    keep = np.nonzero(np.abs(response) > 1e-10 * np.abs(response).max())[0]
+    width = int(max(half - keep[0], keep[-1] - half))
+    response = response[half - width:half + width + 1]
+    return 0.5 * (response + response[::-1])
+
+
 class _ModelFilter:
-    """The preprocessing's zero-phase Butterworth low-pass applied to the model's velocity
-    along the path (a linear operation, so it applies to the Jacobian columns too): the
-    fitted model is compared with the data as the data were processed, which removes the
-    bias of the filter (a 10 Hz filter widens a 0.45 s minimum-jerk profile into an order
-    ~3.15 one)."""
+    """The preprocessing applied to the model's velocity along the path: the zero-phase
+    Butterworth low-pass and the central difference (both linear, so they apply to the
+    Jacobian columns too). The fitted model is compared with the data as the data were
+    processed, which removes their bias: a 10 Hz filter turns a Beta(2, 4) profile of 0.5 s
+    into a Beta(2.3, 4.9)-like one, and central differences at 100 Hz bias b by 5 %.
 
-    def __init__(self, rate, cutoff, order):
-        from scipy.signal import butter
+    Inside a recording the zero-phase filter is a convolution with its (symmetric) impulse
+    response; the model is at rest outside the movement, so zero padding is exact at the
+    window's ends. A central difference of positions is the mean velocity over
+    [t - h, t + h]; Simpson's rule gives it from the model velocity as (v[i-1] + 4 v[i] +
+    v[i+1]) / 6 with an O(h^4) error. Both are folded into one kernel."""
 
-        self.sos = butter(int(order), float(cutoff), fs=float(rate), output="sos")
-
-    def __call__(self, velocity, jacobian):
-        from scipy.signal import sosfiltfilt
-
-        stacked = np.column_stack([velocity, jacobian])
-        if stacked.shape[0] <= 3 * (2 * len(self.sos) + 1):
-            return velocity, jacobian
-        out = sosfiltfilt(self.sos, stacked, axis=0)
-        sign = np.where(out[:, 0] < 0.0, -1.0, 1.0)
-        return np.abs(out[:, 0]), out[:, 1:] * sign[:, None]
+    def __init__(self, rate, cutoff, order, central):
+        self.rate, self.cutoff, self.order, self.central = float(rate), cutoff, int(order), central
+        self.sos, self.pad = None, 0
+        if cutoff:
+            self.sos = np.ascontiguousarray(_butter(self.rate, float(cutoff), self.order))
+            # zeros appended so that the forward pass's tail has decayed (< 1e-10) before the
+            # backward pass starts: the IIR forward-backward pass then equals the convolution
+            self.pad = _filter_response(self.rate, cutoff, self.order).size // 2 + 1
 
 
 def _bounds_for(adapter: SpeedModel, names, segment, time, rate, user_bounds, use_end):
@@ -261,7 +287,28 @@ def _check_names(kind, mapping, allowed):
     return dict(mapping)
 
 
-def _hac_covariance(jacobian, residuals, lags, method, warnings_list, names):
+@functools.lru_cache(maxsize=64)
+def _noise_correlation(rate: float, cutoff, order: int, central: bool) -> np.ndarray:
+    """Autocorrelation (lags 0, 1, ...) of white position noise after the preprocessing: the
+    low-pass filter, for speeds (``central``) after the central difference
+    (x[i+1] - x[i-1]) / 2h."""
+    response = _filter_response(rate, cutoff, order)
+    if central:
+        response = np.convolve(response, np.array([0.5, 0.0, -0.5]))
+    full = np.correlate(response, response, mode="full")[response.size - 1:]
+    full = full / full[0]
+    cut = np.nonzero(np.abs(full) > 1e-5)[0]
+    return full[:cut[-1] + 1] if cut.size else full[:1]
+
+
+def _correlation(operator, positions_only=False) -> np.ndarray:
+    if operator is None:
+        return np.ones(1)
+    return _noise_correlation(operator.rate, operator.cutoff, operator.order,
+                              operator.central and not positions_only)
+
+
+def _hac_covariance(jacobian, residuals, lags, method, warnings_list, names, correlation=None):
     n, k = jacobian.shape
     if k == 0:
         return np.zeros((0, 0))
@@ -275,17 +322,26 @@ def _hac_covariance(jacobian, residuals, lags, method, warnings_list, names):
     dof = max(n - k, 1)
     if method == "classic":
         return inverse * float(residuals @ residuals) / dof
+    from scipy.ndimage import convolve1d
+
+    # sum over lags l of w_l (G[l:]^T G[:-l] + transpose) = G^T (W G), W Toeplitz with w_|l|
+    if method == "noise":
+        rho = correlation if correlation is not None else np.ones(1)
+        weights = np.concatenate([rho[:0:-1], rho])
+        meat = jacobian.T @ convolve1d(jacobian, weights, axis=0, mode="constant")
+        variance = float(residuals @ residuals) / dof
+        return inverse @ meat @ inverse * variance
     g = jacobian * residuals[:, None]
-    meat = g.T @ g
-    for lag in range(1, min(lags, n - 1) + 1):
-        gamma = g[lag:].T @ g[:-lag]
-        meat += (1.0 - lag / (lags + 1.0)) * (gamma + gamma.T)
+    bartlett = 1.0 - np.arange(lags + 1) / (lags + 1.0)
+    weights = np.concatenate([bartlett[:0:-1], bartlett])
+    meat = g.T @ convolve1d(g, weights, axis=0, mode="constant")
     return inverse @ meat @ inverse * (n / dof)
 
 
 def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds=None,
-                initial=None, margin=0.5, covariance="hac", filter_model=True,
-                filter_order=None, scalar=None, movement=None, neighbours=None) -> FitResult:
+                initial=None, margin=0.5, covariance="noise", filter_model=True,
+                filter_order=None, scalar=None, movement=None, neighbours=None,
+                force_bounded=False) -> FitResult:
     """Fit a model to one segment of preprocessed kinematics.
 
     ``kinematics`` is a :class:`reachplan.Kinematics` (``time``, ``positions``, ``speed``,
@@ -296,9 +352,9 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     from scipy.optimize import least_squares
 
     adapter = get_model(model)
-    if covariance not in ("hac", "classic"):
+    if covariance not in ("noise", "hac", "classic"):
         raise InvalidArgumentError(
-            f"covariance must be 'hac' or 'classic', got {covariance!r}", "covariance")
+            f"covariance must be 'noise', 'hac' or 'classic', got {covariance!r}", "covariance")
     margin = _validation.real("margin", margin)
     if not (math.isfinite(margin) and margin >= 0):
         raise InvalidArgumentError(f"margin must be a finite number >= 0, got {margin!r}",
@@ -311,11 +367,11 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     rate = float(kinematics.rate)
     grid, usable, speed, positions = _window(kinematics, segment, margin, neighbours)
     cutoff = getattr(kinematics, "cutoff", None)
-    filter_ = None
-    if filter_model and cutoff:
-        if filter_order is None:
-            filter_order = getattr(kinematics, "filter_order", 2)
-        filter_ = _ModelFilter(rate, cutoff, filter_order)
+    central = getattr(kinematics, "differentiation", "central") == "central"
+    if filter_order is None:
+        filter_order = getattr(kinematics, "filter_order", 2)
+    operator = _ModelFilter(rate, cutoff, filter_order, central) if (cutoff or central) else None
+    filter_ = operator if filter_model else None
     time, speed, positions = grid[usable], speed[usable], positions[usable]
     dims = positions.shape[1] if positions.ndim == 2 else 1
     if scalar is None:
@@ -397,10 +453,17 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
                 if use_end:
                     values["duration"] = values["end_time"] - values["start_time"]
                 shape = {n: values[n] for n in adapter.shape_names}
-                model_speed, jac = adapter.speed(grid, values["start_time"], values["duration"],
-                                                 values["amplitude"], shape)
-                if filter_ is not None:
-                    model_speed, jac = filter_(model_speed, jac)
+                try:
+                    model_speed, jac = adapter.speed(grid, values["start_time"],
+                                                     values["duration"], values["amplitude"],
+                                                     shape, filter_)
+                except ReachplanError:
+                    if not cache.get("soft"):
+                        raise
+                    # outside the model's domain (a < 1, duration < 0, ...) during the
+                    # unbounded first attempt: a large residual makes the step shrink
+                    model_speed = np.full(grid.size, 1e3 * peak_speed_data)
+                    jac = np.zeros((grid.size, len(names)))
                 model_speed, jac = model_speed[usable], jac[usable]
                 cache["key"], cache["value"], cache["jac"] = key, model_speed, jac
             return cache["value"], cache["jac"]
@@ -411,10 +474,26 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
         if free:
             try:
                 with np.errstate(all="ignore"):
-                    solution = least_squares(
-                        lambda x: evaluate(x)[0] - speed,
-                        x0, jac=lambda x: evaluate(x)[1] @ transform,
-                        bounds=(lower, upper), method="trf", x_scale="jac")
+                    # Levenberg-Marquardt (MINPACK) without bounds first: fast, and the
+                    # optimum is usually inside the box; otherwise trust-region reflective
+                    # with the bounds from the same start.
+                    solution = None
+                    if len(free) <= speed.size and not force_bounded:
+                        cache["soft"] = True
+                        attempt = least_squares(
+                            lambda x: evaluate(x)[0] - speed,
+                            x0, jac=lambda x: evaluate(x)[1] @ transform,
+                            method="lm", x_scale="jac")
+                        cache["soft"] = False
+                        if attempt.status > 0 and np.all(attempt.x > lower) and \
+                                np.all(attempt.x < upper) and np.all(np.isfinite(attempt.fun)):
+                            solution = attempt
+                            solution.active_mask = np.zeros(len(free), dtype=int)
+                    if solution is None:
+                        solution = least_squares(
+                            lambda x: evaluate(x)[0] - speed,
+                            x0, jac=lambda x: evaluate(x)[1] @ transform,
+                            bounds=(lower, upper), method="trf", x_scale="jac")
             except ReachplanError as error:
                 raise DataError(f"model {adapter.name!r} cannot be fitted to this segment: "
                                 f"{error}", "positions") from None
@@ -438,7 +517,8 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
 
     # -------- standard errors of the speed-model parameters
     lags = int(math.ceil(rate / cutoff)) if cutoff else int(math.ceil(4 * (time.size / 100) ** (2 / 9)))
-    cov = _hac_covariance(jac, residual, lags, covariance, notes, free)
+    cov = _hac_covariance(jac, residual, lags, covariance, notes, free,
+                          _correlation(operator) if covariance == "noise" else None)
     stderr = {n: 0.0 for n in names}
     for i, name in enumerate(free):
         stderr[name] = float(math.sqrt(cov[i, i])) if cov[i, i] >= 0 else math.nan
@@ -466,13 +546,15 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
         if k in known:
             coef[i] = known[k]
             target -= design[:, [i]] * known[k][None, :]
+    position_correlation = _correlation(operator, True) if covariance == "noise" else None
     if regress:
         sub = design[:, regress]
         solved, *_ = np.linalg.lstsq(sub, target, rcond=None)
         coef[regress] = solved
         pos_residual = target - sub @ solved
         for d in range(dims):
-            c = _hac_covariance(sub, pos_residual[:, d], lags, covariance, [], ())
+            c = _hac_covariance(sub, pos_residual[:, d], lags, covariance, [], (),
+                                position_correlation)
             pos_err[regress, d] = np.sqrt(np.clip(np.diag(c), 0, None))
     fitted_positions = design @ coef
     position_residual = fitted_positions - positions

@@ -58,8 +58,18 @@ class SpeedModel:
         return value
 
     def speed(self, t: np.ndarray, start_time: float, duration: float, amplitude: float,
-              shape: Dict[str, float]) -> Tuple[np.ndarray, np.ndarray]:
-        """Speed (N,) at times ``t`` (N,) and its Jacobian (N, 3 + len(shape_names))."""
+              shape: Dict[str, float], operator=None) -> Tuple[np.ndarray, np.ndarray]:
+        """Speed (N,) at times ``t`` (N,) and its Jacobian (N, 3 + len(shape_names)),
+        passed through the preprocessing ``operator`` if given (uniform ``t``)."""
+        value, jacobian = self.raw_speed(t, start_time, duration, amplitude, shape)
+        if operator is None:
+            return value, jacobian
+        out = _core.apply_speed_operator(np.column_stack([value, jacobian]), operator.sos,
+                                         operator.central, operator.pad)
+        return out[:, 0], out[:, 1:]
+
+    def raw_speed(self, t, start_time, duration, amplitude, shape):
+        """The model speed and Jacobian without preprocessing."""
         raise NotImplementedError
 
     def profile(self, s: np.ndarray, shape: Dict[str, float]) -> np.ndarray:
@@ -90,10 +100,14 @@ def _from_normalized(t, start_time, duration, amplitude, velocity, acceleration,
 class _BetaFamily(SpeedModel):
     """Models whose speed is a Beta density: evaluated with its Jacobian in the Rust core."""
 
-    def _beta(self, t, start_time, duration, amplitude, a, b):
+    def _beta(self, t, start_time, duration, amplitude, a, b, operator):
         t = np.ascontiguousarray(t, dtype=np.float64)
+        if operator is None:
+            return _core.beta_speed_profile(t, float(start_time), float(duration),
+                                            float(amplitude), float(a), float(b))
         return _core.beta_speed_profile(t, float(start_time), float(duration), float(amplitude),
-                                        float(a), float(b))
+                                        float(a), float(b), operator.sos, operator.central,
+                                        operator.pad)
 
 
 class MinimumJerk(_BetaFamily):
@@ -104,8 +118,8 @@ class MinimumJerk(_BetaFamily):
     def peak(self, shape):
         return 0.5, 1.875
 
-    def speed(self, t, start_time, duration, amplitude, shape):
-        value, jac = self._beta(t, start_time, duration, amplitude, 3.0, 3.0)
+    def speed(self, t, start_time, duration, amplitude, shape, operator=None):
+        value, jac = self._beta(t, start_time, duration, amplitude, 3.0, 3.0, operator)
         return value, jac[:, :3]
 
     def profile(self, s, shape):
@@ -133,9 +147,9 @@ class MinimumEffort(_BetaFamily):
         n = shape["order"]
         return 0.5, math.exp((n - 1) * math.log(0.25) - _ln_beta(n, n))
 
-    def speed(self, t, start_time, duration, amplitude, shape):
+    def speed(self, t, start_time, duration, amplitude, shape, operator=None):
         n = shape["order"]
-        value, jac = self._beta(t, start_time, duration, amplitude, n, n)
+        value, jac = self._beta(t, start_time, duration, amplitude, n, n, operator)
         return value, np.column_stack([jac[:, :3], jac[:, 3] + jac[:, 4]])
 
     def trajectory(self, start, end, duration, start_time, shape):
@@ -167,8 +181,8 @@ class Beta(_BetaFamily):
         return mode, math.exp((a - 1) * math.log(mode) + (b - 1) * math.log1p(-mode)
                               - _ln_beta(a, b))
 
-    def speed(self, t, start_time, duration, amplitude, shape):
-        return self._beta(t, start_time, duration, amplitude, shape["a"], shape["b"])
+    def speed(self, t, start_time, duration, amplitude, shape, operator=None):
+        return self._beta(t, start_time, duration, amplitude, shape["a"], shape["b"], operator)
 
     def trajectory(self, start, end, duration, start_time, shape):
         from ..minimum_effort import beta_profile
@@ -219,7 +233,7 @@ class Weighted(SpeedModel):
         d = 12.0 + w
         return (a0 + w * b0) / d, (a1 + w * b1) / d, (a2 + w * b2) / d, (12.0 * b1 - a1) / (d * d)
 
-    def speed(self, t, start_time, duration, amplitude, shape):
+    def raw_speed(self, t, start_time, duration, amplitude, shape):
         t = np.asarray(t, dtype=float)
         s = (t - start_time) / duration
         _, p1, p2, dw = self.normalized(s, float(shape["normalized_weight"]))
@@ -267,7 +281,7 @@ class MinimumTime(SpeedModel):
     def shape_guess(self, peak_fraction):
         return {"order": 3}
 
-    def speed(self, t, start_time, duration, amplitude, shape):
+    def raw_speed(self, t, start_time, duration, amplitude, shape):
         t = np.asarray(t, dtype=float)
         unit = _unit_minimum_time(int(shape["order"]))
         s = np.clip((t - start_time) / duration, 0.0, 1.0)
