@@ -105,16 +105,26 @@ impl SpeedOperator {
         Ok(SpeedOperator { central, sections, pad })
     }
 
-    fn filter_pass(&self, buffer: &mut [f64]) {
+    /// One causal pass of every section over a row-major (len, m) buffer, the m columns
+    /// side by side (independent recursions interleaved: the loop is latency bound).
+    fn filter_pass(&self, buffer: &mut [f64], m: usize, reverse: bool) {
+        let rows = buffer.len() / m;
+        let mut z1 = vec![0.0; m];
+        let mut z2 = vec![0.0; m];
         for s in &self.sections {
             let (b0, b1, b2, a1, a2) = (s[0], s[1], s[2], s[4], s[5]);
-            let (mut z1, mut z2) = (0.0, 0.0);
-            for x in buffer.iter_mut() {
-                let input = *x;
-                let y = b0 * input + z1;
-                z1 = b1 * input - a1 * y + z2;
-                z2 = b2 * input - a2 * y;
-                *x = y;
+            z1.iter_mut().for_each(|z| *z = 0.0);
+            z2.iter_mut().for_each(|z| *z = 0.0);
+            for step in 0..rows {
+                let row = if reverse { rows - 1 - step } else { step };
+                let values = &mut buffer[row * m..(row + 1) * m];
+                for c in 0..m {
+                    let input = values[c];
+                    let y = b0 * input + z1[c];
+                    z1[c] = b1 * input - a1 * y + z2[c];
+                    z2[c] = b2 * input - a2 * y;
+                    values[c] = y;
+                }
             }
         }
     }
@@ -125,31 +135,25 @@ impl SpeedOperator {
             return;
         }
         let total = n + 2 * self.pad;
-        let mut buffer = vec![0.0; total];
-        for c in 0..m {
-            buffer.iter_mut().for_each(|x| *x = 0.0);
-            for i in 0..n {
-                buffer[self.pad + i] = values[i * m + c];
-            }
-            if self.central && n >= 3 {
-                let (mut previous, mut current) = (buffer[self.pad], buffer[self.pad + 1]);
-                for i in 1..n - 1 {
-                    let next = buffer[self.pad + i + 1];
-                    buffer[self.pad + i] = (previous + 4.0 * current + next) / 6.0;
-                    previous = current;
-                    current = next;
+        let mut buffer = vec![0.0; total * m];
+        buffer[self.pad * m..(self.pad + n) * m].copy_from_slice(&values[..n * m]);
+        if self.central && n >= 3 {
+            let start = self.pad * m;
+            let original = values[..n * m].to_vec();
+            for i in 1..n - 1 {
+                for c in 0..m {
+                    buffer[start + i * m + c] = (original[(i - 1) * m + c]
+                        + 4.0 * original[i * m + c]
+                        + original[(i + 1) * m + c])
+                        / 6.0;
                 }
             }
-            if !self.sections.is_empty() {
-                self.filter_pass(&mut buffer);
-                buffer.reverse();
-                self.filter_pass(&mut buffer);
-                buffer.reverse();
-            }
-            for i in 0..n {
-                values[i * m + c] = buffer[self.pad + i];
-            }
         }
+        if !self.sections.is_empty() {
+            self.filter_pass(&mut buffer, m, false);
+            self.filter_pass(&mut buffer, m, true);
+        }
+        values[..n * m].copy_from_slice(&buffer[self.pad * m..(self.pad + n) * m]);
     }
 
     /// Apply to a speed column 0 and its Jacobian columns 1..m, then take |speed| (flipping

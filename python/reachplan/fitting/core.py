@@ -312,30 +312,59 @@ def _hac_covariance(jacobian, residuals, lags, method, warnings_list, names, cor
     n, k = jacobian.shape
     if k == 0:
         return np.zeros((0, 0))
-    singular = np.linalg.svd(jacobian, compute_uv=False)
-    if not np.all(np.isfinite(singular)) or singular[-1] <= 1e-10 * singular[0]:
+    normal = jacobian.T @ jacobian
+    # singular values of J are the square roots of the eigenvalues of J^T J; scale the columns
+    # first so that the test is about identifiability, not units
+    norms = np.sqrt(np.diag(normal))
+    with np.errstate(all="ignore"):
+        scaled = normal / np.outer(norms, norms)
+        eigen = np.linalg.eigvalsh(scaled) if np.all(np.isfinite(scaled)) else np.full(k, np.nan)
+    if not np.all(np.isfinite(eigen)) or not np.all(norms > 0) or eigen[0] <= 1e-20 * eigen[-1]:
         warnings_list.append(
             "the Jacobian is singular at the solution: no error bars (some of "
             f"{', '.join(names)} are not determined by the data; fix one or narrow the window)")
         return np.full((k, k), np.nan)
-    inverse = np.linalg.inv(jacobian.T @ jacobian)
+    inverse = np.linalg.inv(normal)
     dof = max(n - k, 1)
     if method == "classic":
         return inverse * float(residuals @ residuals) / dof
-    from scipy.ndimage import convolve1d
-
-    # sum over lags l of w_l (G[l:]^T G[:-l] + transpose) = G^T (W G), W Toeplitz with w_|l|
+    # sum over lags l of w_l (G[l:]^T G[:-l] + transpose) = G^T W G, W Toeplitz with w_|l|
     if method == "noise":
         rho = correlation if correlation is not None else np.ones(1)
-        weights = np.concatenate([rho[:0:-1], rho])
-        meat = jacobian.T @ convolve1d(jacobian, weights, axis=0, mode="constant")
+        meat = _toeplitz_quadratic(jacobian, rho)
         variance = float(residuals @ residuals) / dof
         return inverse @ meat @ inverse * variance
     g = jacobian * residuals[:, None]
     bartlett = 1.0 - np.arange(lags + 1) / (lags + 1.0)
-    weights = np.concatenate([bartlett[:0:-1], bartlett])
-    meat = g.T @ convolve1d(g, weights, axis=0, mode="constant")
+    meat = _toeplitz_quadratic(g, bartlett)
     return inverse @ meat @ inverse * (n / dof)
+
+
+def _toeplitz_quadratic(matrix, weights):
+    """``matrix.T @ W @ matrix`` for the symmetric Toeplitz W with first row ``weights``
+    (zero beyond), by FFT: the circular correlation equals the linear one once the length
+    covers n + len(weights)."""
+    n = matrix.shape[0]
+    if weights.size == 1:
+        return weights[0] * (matrix.T @ matrix)
+    size = 1 << int(math.ceil(math.log2(n + weights.size)))
+    spectrum = _toeplitz_spectrum(size, weights.tobytes())
+    transform = np.fft.rfft(np.ascontiguousarray(matrix.T), n=size)
+    return ((transform.conj() * spectrum) @ transform.T).real / size
+
+
+@functools.lru_cache(maxsize=64)
+def _toeplitz_spectrum(size, weights_bytes):
+    weights = np.frombuffer(weights_bytes)
+    kernel = np.zeros(size)
+    kernel[:weights.size] = weights
+    kernel[size - weights.size + 1:] = weights[:0:-1]
+    spectrum = np.fft.rfft(kernel).real
+    multiplicity = np.full(spectrum.size, 2.0)
+    multiplicity[0] = 1.0
+    if size % 2 == 0:
+        multiplicity[-1] = 1.0
+    return spectrum * multiplicity
 
 
 def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds=None,
@@ -349,7 +378,7 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     are those of :func:`fit` (``scalar``: return float positions, default: 1-D data;
     ``filter_order``: of the preprocessing filter, default ``kinematics.filter_order`` or 2).
     """
-    from scipy.optimize import least_squares
+    from scipy.optimize import OptimizeResult, least_squares, leastsq
 
     adapter = get_model(model)
     if covariance not in ("noise", "hac", "classic"):
@@ -372,7 +401,11 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
         filter_order = getattr(kinematics, "filter_order", 2)
     operator = _ModelFilter(rate, cutoff, filter_order, central) if (cutoff or central) else None
     filter_ = operator if filter_model else None
-    time, speed, positions = grid[usable], speed[usable], positions[usable]
+    all_usable = bool(usable.all())
+    if not all_usable:
+        time, speed, positions = grid[usable], speed[usable], positions[usable]
+    else:
+        time = grid
     dims = positions.shape[1] if positions.ndim == 2 else 1
     if scalar is None:
         scalar = dims == 1
@@ -464,7 +497,8 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
                     # unbounded first attempt: a large residual makes the step shrink
                     model_speed = np.full(grid.size, 1e3 * peak_speed_data)
                     jac = np.zeros((grid.size, len(names)))
-                model_speed, jac = model_speed[usable], jac[usable]
+                if not all_usable:
+                    model_speed, jac = model_speed[usable], jac[usable]
                 cache["key"], cache["value"], cache["jac"] = key, model_speed, jac
             return cache["value"], cache["jac"]
 
@@ -480,15 +514,17 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
                     solution = None
                     if len(free) <= speed.size and not force_bounded:
                         cache["soft"] = True
-                        attempt = least_squares(
-                            lambda x: evaluate(x)[0] - speed,
-                            x0, jac=lambda x: evaluate(x)[1] @ transform,
-                            method="lm", x_scale="jac")
+                        # scipy's MINPACK wrapper (the engine of least_squares(method="lm"),
+                        # with less per-call overhead); column scaling as x_scale="jac"
+                        x_lm, _, _, text, ier = leastsq(
+                            lambda x: evaluate(x)[0] - speed, x0,
+                            Dfun=lambda x: evaluate(x)[1] @ transform, full_output=True,
+                            ftol=1e-8, xtol=1e-8, maxfev=100 * (len(free) + 1))
                         cache["soft"] = False
-                        if attempt.status > 0 and np.all(attempt.x > lower) and \
-                                np.all(attempt.x < upper) and np.all(np.isfinite(attempt.fun)):
-                            solution = attempt
-                            solution.active_mask = np.zeros(len(free), dtype=int)
+                        if 1 <= ier <= 4 and np.all(x_lm > lower) and np.all(x_lm < upper) \
+                                and np.all(np.isfinite(evaluate(x_lm)[0])):
+                            solution = OptimizeResult(x=x_lm, status=ier, message=str(text),
+                                                      active_mask=np.zeros(len(free), int))
                     if solution is None:
                         solution = least_squares(
                             lambda x: evaluate(x)[0] - speed,
@@ -552,10 +588,19 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
         solved, *_ = np.linalg.lstsq(sub, target, rcond=None)
         coef[regress] = solved
         pos_residual = target - sub @ solved
-        for d in range(dims):
-            c = _hac_covariance(sub, pos_residual[:, d], lags, covariance, [], (),
+        if covariance == "noise":
+            # same design and noise correlation on every axis: one sandwich, scaled per axis
+            c = _hac_covariance(sub, np.ones(sub.shape[0]), lags, covariance, [], (),
                                 position_correlation)
-            pos_err[regress, d] = np.sqrt(np.clip(np.diag(c), 0, None))
+            scale = np.sum(pos_residual ** 2, axis=0) / max(sub.shape[0] - sub.shape[1], 1)
+            scale = scale / (sub.shape[0] / max(sub.shape[0] - sub.shape[1], 1))
+            pos_err[regress] = np.sqrt(np.clip(np.diag(c), 0, None))[:, None] * \
+                np.sqrt(scale)[None, :]
+        else:
+            for d in range(dims):
+                c = _hac_covariance(sub, pos_residual[:, d], lags, covariance, [], (),
+                                    position_correlation)
+                pos_err[regress, d] = np.sqrt(np.clip(np.diag(c), 0, None))
     fitted_positions = design @ coef
     position_residual = fitted_positions - positions
     start, end = coef[0], coef[1]

@@ -152,6 +152,12 @@ class MinimumEffort(_BetaFamily):
         value, jac = self._beta(t, start_time, duration, amplitude, n, n, operator)
         return value, np.column_stack([jac[:, :3], jac[:, 3] + jac[:, 4]])
 
+    def profile(self, s, shape):
+        from scipy.special import betainc
+
+        n = float(shape["order"])
+        return betainc(n, n, np.clip(np.asarray(s, dtype=float), 0.0, 1.0))
+
     def trajectory(self, start, end, duration, start_time, shape):
         from ..minimum_effort import minimum_effort
 
@@ -183,6 +189,12 @@ class Beta(_BetaFamily):
 
     def speed(self, t, start_time, duration, amplitude, shape, operator=None):
         return self._beta(t, start_time, duration, amplitude, shape["a"], shape["b"], operator)
+
+    def profile(self, s, shape):
+        from scipy.special import betainc
+
+        return betainc(float(shape["a"]), float(shape["b"]),
+                       np.clip(np.asarray(s, dtype=float), 0.0, 1.0))
 
     def trajectory(self, start, end, duration, start_time, shape):
         from ..minimum_effort import beta_profile
