@@ -20,14 +20,16 @@ Every candidate comes back as a :class:`Segment` with ``accepted`` and a human-r
 - ``"too short: 0.04 s < min_duration 0.1 s"``;
 - ``"peak speed 0.002 m/s below min_peak_speed 0.05 m/s"``;
 - ``"peak speed 0.011 m/s is within the noise: < 20 x the rest speed 0.0009 m/s"`` (only when
-  ``min_peak_speed`` is None: the rest speed is the smallest median speed over any window of
-  ``max(dwell, 0.1)`` s -- the noise level of the quietest stretch);
+  ``min_peak_speed`` is None: the rest speed is the smallest root-mean-square speed over any
+  window of ``max(dwell, 0.1)`` s -- the noise level of the quietest stretch);
 - ``"less than dwell 0.1 s below threshold before onset (0.06 s)"`` (or after offset).
 
 The shortening effect of the threshold: for a minimum-jerk movement of duration T and
-amplitude L, the speed ``30 L/T s^2 (1 - s)^2`` crosses 5 % of its peak ``15/8 L/T`` at
-``s = 0.0603`` and ``0.9397``, so the segmented duration is ``0.8794 T`` and Vmax * T / L reads
-``1.875 * 0.8794 = 1.649`` (see ``docs/data.md``).
+amplitude L, the speed ``30 L/T s^2 (1 - s)^2`` is ``16 s^2 (1 - s)^2`` times its peak
+``15/8 L/T``, so it crosses 5 % of the peak at ``s = (1 - sqrt(1 - sqrt(0.05))) / 2 = 0.05943``
+and ``1 - 0.05943``. The segmented duration is ``0.88113 T``, the distance covered between onset
+and offset ``0.99617 L``, and Vmax * T / L reads ``1.875 * 0.88113 / 0.99617 = 1.6585``, not
+1.875 (see ``docs/data.md``).
 """
 
 from __future__ import annotations
@@ -39,7 +41,7 @@ import numpy as np
 
 from .exceptions import ArgumentTypeError, DataError, InvalidArgumentError
 
-__all__ = ["Segment", "segment_movements", "find_movements"]
+__all__ = ["Segment", "segment_movements", "find_movements", "primary_movement"]
 
 
 @dataclass(frozen=True)
@@ -63,8 +65,8 @@ class Segment:
     threshold_speed : float
         Speed threshold used (``threshold * recording peak``).
     amplitude : float
-        Distance between the positions at onset and offset (NaN unless positions were given,
-        as in :func:`find_movements`).
+        Distance between the positions at the onset and offset times (linearly interpolated
+        between samples; NaN unless positions were given, as in :func:`find_movements`).
     """
 
     onset: float
@@ -87,6 +89,10 @@ class Segment:
     def slice(self) -> slice:
         """Index slice ``onset_index : offset_index + 1``."""
         return slice(self.onset_index, self.offset_index + 1)
+
+
+NO_MOVEMENT_SPEED = 1e-10
+"""Peak speeds at or below this (units/s) mean constant positions: rounding, not movement."""
 
 
 def _real(name, value, *, allow_none=False, minimum=0.0, inclusive=True):
@@ -122,16 +128,17 @@ def _longest_gap(finite: np.ndarray) -> int:
 
 
 def _rest_speed(t, v, window: float) -> float:
-    """Speed at rest: the smallest median speed over any ``window`` seconds of valid samples."""
+    """Speed at rest: the smallest root-mean-square speed over any ``window`` seconds of valid
+    samples (the RMS, unlike the median, is not fooled by the zero crossings of 1-D speed)."""
     step = float(np.median(np.diff(t)))
     width = max(3, int(round(window / step)))
     if v.size < width:
-        return float(np.nanmedian(v))
+        return float(np.sqrt(np.nanmean(v**2)))
     windows = np.lib.stride_tricks.sliding_window_view(v, width)
     complete = np.isfinite(windows).all(axis=1)
     if not complete.any():
-        return float(np.nanmedian(v))
-    return float(np.min(np.median(windows[complete], axis=1)))
+        return float(np.sqrt(np.nanmean(v**2)))
+    return float(np.sqrt(np.min(np.mean(windows[complete] ** 2, axis=1))))
 
 
 def _fmt(value: float) -> str:
@@ -166,7 +173,7 @@ def segment_movements(
         dips merge neighbouring movements (default 0: no requirement, no merging).
     min_peak_speed : float, optional
         Smallest accepted peak speed (m/s for metres). Default None: a peak must exceed
-        ``noise_ratio`` times the rest speed (the smallest median speed over any window of
+        ``noise_ratio`` times the rest speed (the smallest RMS speed over any window of
         ``max(dwell, 0.1)`` s) instead.
     noise_ratio : float
         See ``min_peak_speed`` (default 20).
@@ -207,11 +214,13 @@ def segment_movements(
         raise DataError("speed: every sample is NaN (nothing to segment)", "speed")
     peak = float(np.max(v[finite]))
     level = threshold * peak
-    if peak <= 0.0:
+    if peak <= NO_MOVEMENT_SPEED:
         return [
             Segment(
                 float(t[0]), float(t[-1]), 0, t.size - 1, 0.0, float(t[0]), False,
-                "no movement: the speed is zero throughout (constant positions)", 0.0,
+                f"no movement: the speed is zero throughout (constant positions; peak "
+                f"{peak:.3g} <= {NO_MOVEMENT_SPEED:g})",
+                0.0,
             )
         ]
     above = finite & (v >= level)
@@ -305,6 +314,7 @@ def find_movements(
     dwell=0.0,
     min_peak_speed=None,
     noise_ratio=20.0,
+    min_amplitude=None,
     **preprocessing,
 ):
     """Preprocess a recording and segment it into movements.
@@ -315,6 +325,10 @@ def find_movements(
         As in :func:`reachplan.preprocess` (a Recording may be passed as ``time``).
     threshold, min_duration, dwell, min_peak_speed, noise_ratio
         As in :func:`segment_movements`.
+    min_amplitude : float, optional
+        Smallest accepted distance between the positions at onset and offset (m for metres);
+        smaller movements are rejected with ``"amplitude 0.018 m below min_amplitude 0.05 m"``.
+        Default None: no requirement.
     **preprocessing
         Options of :func:`reachplan.preprocess`: ``rate``, ``cutoff`` (10 Hz),
         ``filter_order`` (2), ``max_gap`` (0.05 s), ``differentiation`` ("central"),
@@ -324,8 +338,8 @@ def find_movements(
     Returns
     -------
     (Kinematics, list of Segment)
-        Segments carry ``amplitude``: the distance between the filtered positions at onset and
-        offset index.
+        Segments carry ``amplitude``: the distance between the filtered positions at the onset
+        and offset times.
     """
     from .preprocessing import preprocess
 
@@ -336,6 +350,7 @@ def find_movements(
             f"{list(_PREPROCESS)}",
             unknown[0],
         )
+    min_amplitude = _real("min_amplitude", min_amplitude, allow_none=True)
     kinematics = preprocess(time, positions, **preprocessing)
     segments = segment_movements(
         kinematics.time,
@@ -349,7 +364,40 @@ def find_movements(
     p = kinematics.positions
     out = []
     for segment in segments:
-        a, b = p[segment.onset_index], p[segment.offset_index]
+        ends = []
+        for when in (segment.onset, segment.offset):
+            ends.append([np.interp(when, kinematics.time, p[:, k]) for k in range(p.shape[1])])
+        a, b = np.asarray(ends[0]), np.asarray(ends[1])
         amplitude = float(np.linalg.norm(b - a)) if np.isfinite(a).all() and np.isfinite(b).all() else math.nan
-        out.append(replace(segment, amplitude=amplitude))
+        segment = replace(segment, amplitude=amplitude)
+        if segment.accepted and min_amplitude is not None and not amplitude >= min_amplitude:
+            segment = replace(
+                segment,
+                accepted=False,
+                reason=f"amplitude {_fmt(amplitude)} m below min_amplitude {_fmt(min_amplitude)} m",
+            )
+        out.append(segment)
     return kinematics, out
+
+
+def primary_movement(segments, *, by="peak_speed"):
+    """The main accepted movement of a recording, or None if none was accepted.
+
+    Parameters
+    ----------
+    segments : sequence of Segment
+    by : {"peak_speed", "amplitude", "duration", "first"}
+        Criterion: the largest peak speed (default), amplitude or duration, or the first
+        accepted movement in time.
+    """
+    if by not in ("peak_speed", "amplitude", "duration", "first"):
+        raise InvalidArgumentError(
+            f"by must be 'peak_speed', 'amplitude', 'duration' or 'first', got {by!r}", "by"
+        )
+    accepted = [s for s in segments if s.accepted]
+    if not accepted:
+        return None
+    if by == "first":
+        return accepted[0]
+    key = (lambda s: s.duration) if by == "duration" else (lambda s: getattr(s, by))
+    return max(accepted, key=lambda s: (np.nan_to_num(key(s), nan=-np.inf)))
