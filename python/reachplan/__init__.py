@@ -20,6 +20,18 @@ from .exceptions import (
     InvalidArgumentError,
     ReachplanError,
 )
+from .boundary import (
+    BoundaryBatch,
+    BoundaryTrajectory,
+    Weighted,
+    WeightedState,
+    natural,
+    normalize_weight,
+    physical_weight,
+    plan_batch,
+    weighted,
+    weighted_state,
+)
 from .minimum_effort import MAX_ORDER, beta_profile, minimum_effort, minimum_jerk
 from .preprocessing import Kinematics, preprocess
 from .recordings import Recording, read_recordings, recording_from_arrays, recordings_from_dataframe
@@ -52,6 +64,16 @@ __all__ = [
     "segment_movements",
     "find_movements",
     "primary_movement",
+    "natural",
+    "weighted",
+    "weighted_state",
+    "Weighted",
+    "WeightedState",
+    "normalize_weight",
+    "physical_weight",
+    "BoundaryTrajectory",
+    "plan_batch",
+    "BoundaryBatch",
     "exceptions",
     "ReachplanError",
     "InvalidArgumentError",

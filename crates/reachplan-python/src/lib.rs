@@ -3,6 +3,7 @@
 //! This layer only converts types and maps errors: core errors become the exceptions of
 //! `reachplan.exceptions`, and a panic (a bug) becomes `InternalError`, never a crash.
 
+mod boundary;
 mod errors;
 mod fitting;
 mod minimum_effort;
@@ -15,6 +16,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<trajectory::PyTrajectory>()?;
     minimum_effort::register(m)?;
     fitting::register(m)?;
+    boundary::register(m)?;
     m.add("MAX_ORDER", reachplan_core::minimum_effort::MAX_ORDER)?;
     Ok(())
 }
