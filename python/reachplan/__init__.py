@@ -36,6 +36,8 @@ from .minimum_effort import MAX_ORDER, beta_profile, minimum_effort, minimum_jer
 from .preprocessing import Kinematics, preprocess
 from .recordings import Recording, read_recordings, recording_from_arrays, recordings_from_dataframe
 from .segmentation import Segment, find_movements, primary_movement, segment_movements
+from .minimum_time import MinimumTimeTrajectory, minimum_time
+from .bounded_effort import bounded_effort
 from .trajectory import Trajectory
 from .fitting import FitFailure, FitResult, compare, fit, fit_batch, fit_segment, summarize
 
@@ -74,6 +76,9 @@ __all__ = [
     "BoundaryTrajectory",
     "plan_batch",
     "BoundaryBatch",
+    "minimum_time",
+    "MinimumTimeTrajectory",
+    "bounded_effort",
     "exceptions",
     "ReachplanError",
     "InvalidArgumentError",

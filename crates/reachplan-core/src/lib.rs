@@ -14,6 +14,7 @@ pub mod beta_profile;
 pub mod error;
 pub mod fitting_kernels;
 pub mod minimum_effort;
+pub mod minimum_time;
 pub mod profile;
 pub mod trajectory;
 

@@ -7,6 +7,7 @@ mod boundary;
 mod errors;
 mod fitting;
 mod minimum_effort;
+mod minimum_time;
 mod trajectory;
 
 use pyo3::prelude::*;
@@ -17,6 +18,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     minimum_effort::register(m)?;
     fitting::register(m)?;
     boundary::register(m)?;
+    minimum_time::register(m)?;
     m.add("MAX_ORDER", reachplan_core::minimum_effort::MAX_ORDER)?;
     Ok(())
 }
