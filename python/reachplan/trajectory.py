@@ -70,7 +70,7 @@ class Trajectory:
 
     def __reduce__(self):
         # Pickle by rebuilding from the model function and its arguments (parallel fitting).
-        return (_rebuild, (self._model, dict(self._parameters)))
+        return (_rebuild, (self._model, dict(self.parameters)))
 
     # ----------------------------------------------------------------------------- evaluation
     def __call__(self, t, nu=0, *, out=None):

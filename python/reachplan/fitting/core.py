@@ -456,11 +456,13 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
                                            "bounds")
     free = tuple(n for n in inames if n not in fixed and n not in adapter.discrete)
     # Jacobian of the internal parameters from the model's (start_time, duration, ...)
-    transform = np.eye(len(names))
+    jac_names = tuple(n for n in names if n not in adapter.discrete)
+    jac_inames = tuple(n for n in inames if n not in adapter.discrete)
+    transform = np.eye(len(jac_names))
     if use_end:
-        i0, i1 = names.index("start_time"), names.index("duration")
+        i0, i1 = jac_names.index("start_time"), jac_names.index("duration")
         transform[i1, i0] = -1.0  # d/d start_time at fixed end_time = d/dt0 - d/dT
-    transform = transform[:, [inames.index(n) for n in free]]
+    transform = transform[:, [jac_inames.index(n) for n in free]]
     for name in free:
         lo, hi = box[name]
         value = float(start_values[name])
@@ -496,7 +498,7 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
                     # outside the model's domain (a < 1, duration < 0, ...) during the
                     # unbounded first attempt: a large residual makes the step shrink
                     model_speed = np.full(grid.size, 1e3 * peak_speed_data)
-                    jac = np.zeros((grid.size, len(names)))
+                    jac = np.zeros((grid.size, len(jac_names)))
                 if not all_usable:
                     model_speed, jac = model_speed[usable], jac[usable]
                 cache["key"], cache["value"], cache["jac"] = key, model_speed, jac
