@@ -319,12 +319,16 @@ def _hac_covariance(jacobian, residuals, lags, method, warnings_list, names, cor
     with np.errstate(all="ignore"):
         scaled = normal / np.outer(norms, norms)
         eigen = np.linalg.eigvalsh(scaled) if np.all(np.isfinite(scaled)) else np.full(k, np.nan)
-    if not np.all(np.isfinite(eigen)) or not np.all(norms > 0) or eigen[0] <= 1e-20 * eigen[-1]:
+    if not np.all(np.isfinite(eigen)) or not np.all(norms > 0) or eigen[0] <= 1e-13 * eigen[-1]:
         warnings_list.append(
             "the Jacobian is singular at the solution: no error bars (some of "
             f"{', '.join(names)} are not determined by the data; fix one or narrow the window)")
         return np.full((k, k), np.nan)
-    inverse = np.linalg.inv(normal)
+    try:
+        inverse = np.linalg.inv(normal)
+    except np.linalg.LinAlgError:
+        warnings_list.append("the Jacobian is singular at the solution: no error bars")
+        return np.full((k, k), np.nan)
     dof = max(n - k, 1)
     if method == "classic":
         return inverse * float(residuals @ residuals) / dof
@@ -618,7 +622,14 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     rmse_speed = math.sqrt(rss / n)
     rmse_position = float(math.sqrt(np.mean(np.sum(position_residual ** 2, axis=1))))
 
-    at_bounds = tuple(name for name, a in zip(free, active) if a != 0)
+    def _on_bound(name, flag):
+        lo, hi = box[name]
+        value = values[name]
+        tol = 1e-6 * max(abs(lo) if math.isfinite(lo) else 0.0,
+                         abs(hi) if math.isfinite(hi) else 0.0, 1e-3)
+        return flag != 0 or value - lo <= tol or hi - value <= tol
+
+    at_bounds = tuple(name for name, a in zip(free, active) if _on_bound(name, a))
     for name in at_bounds:
         notes.append(f"{name} = {values[name]:.4g} is at its bound {box[name]}: the optimum "
                      "lies beyond it (widen the bound or question the model)")
