@@ -118,6 +118,10 @@ def build_parser() -> argparse.ArgumentParser:
     figures.add_argument("--only", nargs="+", default=None, metavar="NAME",
                          help="generate only these (default: all)")
     figures.set_defaults(run=_run_figures)
+
+    from .cli_fit import add_fit_command
+
+    add_fit_command(commands)
     return parser
 
 

@@ -189,6 +189,13 @@ def compare(t, positions=None, *, models: Sequence[str] = DEFAULT_MODELS, execut
         ``delta_bic`` (difference to the movement's best model) and the booleans
         ``best_aic`` and ``best_bic``. :func:`summarize` condenses it over movements.
     """
+    return _compare(t, positions, models=models, executor=executor, workers=workers,
+                    progress=progress, **options)[0]
+
+
+def _compare(t, positions=None, *, models=DEFAULT_MODELS, executor=None, workers=None,
+             progress=True, **options):
+    """compare() returning (table, results) (the results in table order)."""
     if isinstance(models, str):
         models = [models]
     models = list(models)
@@ -219,7 +226,7 @@ def compare(t, positions=None, *, models: Sequence[str] = DEFAULT_MODELS, execut
         table.loc[ok, f"delta_{criterion}"] = table.loc[ok, criterion] - best
         table[f"best_{criterion}"] = False
         table.loc[ok, f"best_{criterion}"] = table.loc[ok, f"delta_{criterion}"] == 0.0
-    return table
+    return table, results
 
 
 def summarize(table) -> "pandas.DataFrame":
