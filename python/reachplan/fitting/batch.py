@@ -163,6 +163,8 @@ def _row(result) -> dict:
                vmax_t_over_l=result.vmax_t_over_l,
                segment_onset=result.segment.onset if result.segment is not None else np.nan,
                segment_offset=result.segment.offset if result.segment is not None else np.nan)
+    for name, value in result.segment_summary.items():
+        row[f"segment_{name}"] = value
     return row
 
 
