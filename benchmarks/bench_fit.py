@@ -9,12 +9,13 @@ and segmented (5 % threshold) once, outside the timings; both fitters then get t
 window, starting values and bounds. Errors are relative errors of a, b and the duration
 against the generating values.
 
-    python benchmarks/bench_fit.py [--movements 1000] [--batch 200]
+    python benchmarks/bench_fit.py [--movements 1000] [--batch 600] [--repeat 3]
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import sys
 import time
@@ -53,8 +54,10 @@ def relative_errors(estimates, truths):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--movements", type=int, default=1000)
-    parser.add_argument("--batch", type=int, default=200,
-                        help="movements in the 1-vs-2-worker batch timing (default 200)")
+    parser.add_argument("--batch", type=int, default=600,
+                        help="raw recordings in the 1-vs-2-worker batch timing (default 600)")
+    parser.add_argument("--repeat", type=int, default=3,
+                        help="timing repetitions, the fastest counts (default 3)")
     args = parser.parse_args(argv)
 
     data = movements(args.movements)
@@ -87,16 +90,19 @@ def main(argv=None):
         return [rp.fit_segment(k, s, model="beta", filter_model=filter_model).params
                 for k, s in prepared]
 
+    # The machine may be shared: every fitter runs --repeat times, interleaved, and the
+    # fastest run of each counts (as timeit does).
     timings = {}
     results = {}
-    for name, runner in (("baseline (NumPy, numeric Jacobian)", run_baseline),
-                         ("reachplan, same objective (filter_model=False)",
-                          lambda: run_reachplan(False)),
-                         ("reachplan default (model filtered like the data)",
-                          lambda: run_reachplan(True))):
-        start = time.perf_counter()
-        results[name] = runner()
-        timings[name] = time.perf_counter() - start
+    runners = (("baseline (NumPy, numeric Jacobian)", run_baseline),
+               ("reachplan, same objective (filter_model=False)", lambda: run_reachplan(False)),
+               ("reachplan default (model filtered like the data)", lambda: run_reachplan(True)))
+    for _ in range(args.repeat):
+        for name, runner in runners:
+            start = time.perf_counter()
+            results[name] = runner()
+            elapsed = time.perf_counter() - start
+            timings[name] = min(timings.get(name, math.inf), elapsed)
 
     base = "baseline (NumPy, numeric Jacobian)"
     print(f"Beta speed-profile fits of {args.movements} segmented movements")
@@ -110,11 +116,12 @@ def main(argv=None):
     # Batch scaling: fit_batch over raw recordings (preprocessing + segmentation + fit).
     raw = [xy for xy, _ in data[:args.batch]]
     batch = {}
-    for workers in (1, 2):
-        start = time.perf_counter()
-        out = rp.fit_batch(raw, model="beta", workers=workers, progress=False)
-        batch[workers] = time.perf_counter() - start
-        assert all(r.ok for r in out)
+    for _ in range(2):
+        for workers in (1, 2):
+            start = time.perf_counter()
+            out = rp.fit_batch(raw, model="beta", workers=workers, progress=False)
+            batch[workers] = min(batch.get(workers, math.inf), time.perf_counter() - start)
+            assert all(r.ok for r in out)
     print(f"fit_batch of {len(raw)} raw recordings: 1 worker {batch[1]:.2f} s, 2 workers "
           f"{batch[2]:.2f} s, speed-up {batch[1] / batch[2]:.2f}x (os.cpu_count() = "
           f"{os.cpu_count()})")

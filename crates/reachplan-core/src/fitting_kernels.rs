@@ -81,6 +81,28 @@ pub fn beta_speed_profile(
     Ok(())
 }
 
+/// The position profile I_s(a, b) (regularized incomplete Beta function, statrs) at every s,
+/// clamped to [0, 1] (rest outside the movement); NaN stays NaN.
+pub fn beta_position_profile(s: &[f64], a: f64, b: f64, out: &mut [f64]) -> Result<()> {
+    require_shape("a", a)?;
+    require_shape("b", b)?;
+    if out.len() != s.len() {
+        return Err(CoreError::invalid("out", "an array as long as s", out.len() as f64));
+    }
+    for (o, &x) in out.iter_mut().zip(s) {
+        *o = if x.is_nan() {
+            f64::NAN
+        } else if x <= 0.0 {
+            0.0
+        } else if x >= 1.0 {
+            1.0
+        } else {
+            statrs::function::beta::beta_reg(a, b, x)
+        };
+    }
+    Ok(())
+}
+
 /// The preprocessing of recorded speeds as a linear operator on model velocities along a
 /// uniform time grid: optionally the central difference (as Simpson's rule on velocities,
 /// (v[i-1] + 4 v[i] + v[i+1]) / 6, exact to O(h^4)), then a zero-phase forward-backward pass of a

@@ -94,7 +94,25 @@ fn apply_speed_operator<'py>(
     Ok(data.into_pyarray(py).reshape([n, m])?)
 }
 
+/// I_s(a, b) at a float64 array of normalised times (clamped to [0, 1]).
+#[pyfunction]
+fn beta_position_profile<'py>(
+    py: Python<'py>,
+    s: PyReadonlyArray1<'py, f64>,
+    a: f64,
+    b: f64,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let s = s.as_slice()?;
+    let out = guarded(py, || {
+        let mut out = vec![0.0; s.len()];
+        reachplan_core::fitting_kernels::beta_position_profile(s, a, b, &mut out)?;
+        Ok(out)
+    })?;
+    Ok(out.into_pyarray(py))
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(beta_position_profile, m)?)?;
     m.add_function(wrap_pyfunction!(beta_speed_profile, m)?)?;
     m.add_function(wrap_pyfunction!(apply_speed_operator, m)?)?;
     Ok(())

@@ -35,7 +35,7 @@ import numpy as np
 from .. import _validation
 from ..exceptions import DataError, InvalidArgumentError, ReachplanError
 from .models import SpeedModel, get_model, parameter_names
-from .result import FitResult
+from .result import FitResult, _TrajectorySpec
 from scipy.integrate import trapezoid as _trapezoid
 
 __all__ = ["fit", "fit_segment"]
@@ -654,13 +654,11 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     # -------- the trajectory and kinematic summaries
     start_out = float(start[0]) if scalar else _readonly_vector(start)
     end_out = float(end[0]) if scalar else _readonly_vector(end)
-    try:
-        trajectory = adapter.trajectory(start_out if scalar else start.tolist(),
-                                        end_out if scalar else end.tolist(),
-                                        values["duration"], values["start_time"], shape)
-    except ReachplanError as error:
-        raise DataError(f"model {adapter.name!r}: the fitted parameters give no trajectory: "
-                        f"{error}", "positions") from None
+    # built on first access of result.trajectory (the parameters are inside the bounds the
+    # planning functions accept)
+    trajectory = _TrajectorySpec(adapter.name, start_out if scalar else start.tolist(),
+                                 end_out if scalar else end.tolist(), values["duration"],
+                                 values["start_time"], dict(shape))
     fraction, ratio = adapter.peak(shape)
     params = {"start_time": values["start_time"], "duration": values["duration"],
               "amplitude": values["amplitude"], "start": start_out, "end": end_out}
@@ -684,7 +682,7 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
         if data_distance > 0 else math.nan,
     }
     return FitResult(
-        model=adapter.name, params=params, stderr=errors, trajectory=trajectory, time=time,
+        model=adapter.name, params=params, stderr=errors, _trajectory=trajectory, time=time,
         speed=speed, fitted_speed=model_speed, residuals=residual, positions=positions,
         fitted_positions=fitted_positions, rmse_position=rmse_position, rmse_speed=rmse_speed,
         r_squared=r_squared, aic=aic, bic=bic, n_samples=n, n_parameters=k,

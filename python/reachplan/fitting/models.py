@@ -153,10 +153,8 @@ class MinimumEffort(_BetaFamily):
         return value, np.column_stack([jac[:, :3], jac[:, 3] + jac[:, 4]])
 
     def profile(self, s, shape):
-        from scipy.special import betainc
-
         n = float(shape["order"])
-        return betainc(n, n, np.clip(np.asarray(s, dtype=float), 0.0, 1.0))
+        return _core.beta_position_profile(np.ascontiguousarray(s, dtype=np.float64), n, n)
 
     def trajectory(self, start, end, duration, start_time, shape):
         from ..minimum_effort import minimum_effort
@@ -191,10 +189,8 @@ class Beta(_BetaFamily):
         return self._beta(t, start_time, duration, amplitude, shape["a"], shape["b"], operator)
 
     def profile(self, s, shape):
-        from scipy.special import betainc
-
-        return betainc(float(shape["a"]), float(shape["b"]),
-                       np.clip(np.asarray(s, dtype=float), 0.0, 1.0))
+        return _core.beta_position_profile(np.ascontiguousarray(s, dtype=np.float64),
+                                           float(shape["a"]), float(shape["b"]))
 
     def trajectory(self, start, end, duration, start_time, shape):
         from ..minimum_effort import beta_profile

@@ -82,7 +82,7 @@ class FitResult:
     model: str
     params: Mapping[str, Any]
     stderr: Mapping[str, Any]
-    trajectory: Any
+    _trajectory: Any
     time: np.ndarray
     speed: np.ndarray
     fitted_speed: np.ndarray
@@ -114,6 +114,14 @@ class FitResult:
     movement: Any = None
 
     ok = True
+
+    @property
+    def trajectory(self):
+        """The fitted movement, a normal reachplan Trajectory (built on first access)."""
+        spec = self._trajectory
+        if isinstance(spec, _TrajectorySpec):
+            object.__setattr__(self, "_trajectory", spec.build())
+        return self._trajectory
 
     def __post_init__(self):
         set_ = object.__setattr__
@@ -224,6 +232,23 @@ def _flatten(name, value, err):
     axes = ("x", "y", "z")
     return [(f"{name}[{axes[i] if len(value) <= 3 else i}]", float(v), float(e))
             for i, (v, e) in enumerate(zip(value, err))]
+
+
+class _TrajectorySpec:
+    """What builds a fit's trajectory: the model adapter's name and its arguments."""
+
+    __slots__ = ("model", "arguments")
+
+    def __init__(self, model, *arguments):
+        self.model, self.arguments = model, arguments
+
+    def build(self):
+        from .models import MODELS
+
+        return MODELS[self.model].trajectory(*self.arguments)
+
+    def __reduce__(self):
+        return (_TrajectorySpec, (self.model, *self.arguments))
 
 
 def _rebuild_result(state):
