@@ -330,15 +330,20 @@ def test_preset_options_can_be_overridden():
     np.testing.assert_allclose(rec.time, raw[:, 0])
     assert rec.dims == 2
     recs = rp.read_recordings(KINESIS, preset="kinesis", markers=[["indexXraw", "indexYraw", "indexZraw"]],
-                              occlusion_columns=None)
+                              occlusion_columns=[])
     assert not recs[1].missing.any()
+    # None means "not given": a CLI may pass None for every option it did not set
+    same = rp.read_recordings(KINESIS, preset="kinesis", time_column=None, position_columns=None,
+                              markers=None, trial_column=None, occlusion_columns=None,
+                              time_unit=None, length_unit=None)
+    assert [r.missing.sum() for r in same] == [0, 32, 62]
 
 
 # --------------------------------------------------------------------------------------------
 # C3D
 
 
-def write_c3d(path, labels, points, rate):
+def write_c3d(path, labels, points, rate, invalid=()):
     ezc3d = pytest.importorskip("ezc3d")
     c3d = ezc3d.c3d()
     c3d["parameters"]["POINT"]["RATE"]["value"] = [rate]
@@ -346,6 +351,13 @@ def write_c3d(path, labels, points, rate):
     data = np.ones((4, len(labels), points.shape[-1]))
     data[:3] = points
     c3d["data"]["points"] = data
+    residuals = np.zeros((1, len(labels), points.shape[-1]))
+    for marker, frame in invalid:
+        residuals[0, marker, frame] = -1.0  # the C3D code of an invalid sample
+    c3d["data"]["meta_points"] = {
+        "residuals": residuals,
+        "camera_masks": np.zeros((7, len(labels), points.shape[-1]), dtype=bool),
+    }
     c3d.write(str(path))
     return path
 
@@ -357,11 +369,13 @@ def test_c3d_markers(tmp_path):
     thumb = index + np.array([[10.0], [0.0], [0.0]])
     index[:, 10] = np.nan  # an invalid sample
     points = np.stack([index, thumb], axis=1)  # (3, markers, frames), mm
-    path = write_c3d(tmp_path / "reach.c3d", ["index", "thumb"], points, rate)
+    path = write_c3d(tmp_path / "reach.c3d", ["index", "thumb"], points, rate, invalid=[(1, 30)])
     (rec,) = rp.read_recordings(path, markers=["index", "thumb"])
     np.testing.assert_allclose(rec.time, t, atol=1e-12)
     expected = (np.stack([np.linspace(0, 200, n) + 5.0, np.full(n, 5.0), np.full(n, 7.0)]).T) / 1000
-    assert np.flatnonzero(rec.missing).tolist() == [10]
+    assert np.flatnonzero(rec.missing).tolist() == [10, 30]
+    (one,) = rp.read_recordings(path, markers=["thumb"], length_unit="mm")
+    assert np.flatnonzero(one.missing).tolist() == [30]
     np.testing.assert_allclose(rec.positions[~rec.missing], expected[~rec.missing], rtol=1e-6)
     with pytest.raises(DataError, match="marker 'wrist' not found"):
         rp.read_recordings(path, markers=["wrist"])
@@ -384,3 +398,81 @@ def test_c3d_without_ezc3d_says_how_to_install(tmp_path, monkeypatch):
     path.write_bytes(b"\x00" * 512)
     with pytest.raises(DataError, match=r"pip install reachplan\[c3d\]"):
         rp.read_recordings(path)
+
+
+def test_the_kinesis_time_column_resets_and_is_refused_by_trial():
+    with pytest.raises(DataError, match=r"\(trial 1\): time stamps must be strictly increasing, "
+                                        r"got 117.07508 then 10.9615 at samples 8 and 9"):
+        rp.read_recordings(KINESIS, preset="kinesis", time_column="time")
+
+
+def test_named_column_in_a_file_without_header(tmp_path):
+    t, p = sample_rows()
+    path = write_table(tmp_path / "n.csv", np.column_stack([t, p]).tolist())
+    with pytest.raises(DataError, match=r"position column 'x' not found; columns are: 0, 1, 2, 3"):
+        rp.read_recordings(path, position_columns=["x"])
+
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+
+@settings(derandomize=True, deadline=None, max_examples=40)
+@given(
+    seed=st.integers(0, 2**31),
+    dims=st.integers(1, 3),
+    time_unit=st.sampled_from(["s", "ms", "us"]),
+    length_unit=st.sampled_from(["m", "cm", "mm", 0.0254]),
+    sep=st.sampled_from([",", "\t", ";", " "]),
+    header=st.booleans(),
+    rate=st.floats(50.0, 1000.0),
+)
+def test_round_trip_through_a_file(tmp_path_factory, seed, dims, time_unit, length_unit, sep,
+                                   header, rate):
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(5, 80))
+    t = 3.0 + np.cumsum(rng.uniform(0.5, 1.5, n)) / rate
+    p = rng.uniform(-0.5, 0.5, (n, dims))
+    per_second = {"s": 1.0, "ms": 1e-3, "us": 1e-6}[time_unit]
+    per_metre = {"m": 1.0, "cm": 1e-2, "mm": 1e-3}.get(length_unit, length_unit)
+    rows = np.column_stack([t / per_second, p / per_metre])
+    names = ["time"] + ["x", "y", "z"][:dims]
+    path = tmp_path_factory.mktemp("rt") / "trial.txt"
+    with open(path, "w") as handle:
+        if header:
+            handle.write(sep.join(names) + "\n")
+        for row in rows:
+            handle.write(sep.join(repr(float(v)) for v in row) + "\n")
+    (rec,) = rp.read_recordings(path, time_unit=time_unit, length_unit=length_unit,
+                                position_columns=None if header else list(range(1, dims + 1)))
+    np.testing.assert_allclose(rec.time, t, rtol=1e-14)
+    np.testing.assert_allclose(rec.positions, p, rtol=1e-13, atol=1e-15)
+
+
+def test_recordings_pickle_for_process_pools_and_dask():
+    import pickle
+
+    (rec,) = rp.read_recordings(TATHUM / "par1_trial_0.csv", preset="tathum")
+    back = pickle.loads(pickle.dumps(rec))
+    assert np.array_equal(back.positions, rec.positions) and back.trial == 0
+    assert dict(back.metadata) == dict(rec.metadata) and not back.positions.flags.writeable
+    kin = pickle.loads(pickle.dumps(rp.preprocess(rec)))
+    assert not kin.speed.flags.writeable and kin.rate == pytest.approx(250.0)
+    frame = rec.to_dataframe()
+    assert list(frame.columns) == ["time", "x", "y", "z"] and len(frame) == len(rec)
+
+
+def test_preset_markers_and_columns_override_each_other():
+    (rec,) = rp.read_recordings(TATHUM / "par1_trial_0.csv", preset="tathum", markers=[[2, 3], [3, 4]])
+    raw = np.loadtxt(TATHUM / "par1_trial_0.csv", delimiter=",")
+    np.testing.assert_allclose(rec.positions, (raw[:, 2:4] + raw[:, 3:5]) / 2000, rtol=1e-14)
+
+
+def test_trial_column_with_mixed_and_missing_values():
+    frame = pd.DataFrame({"trial": ["a", 2, "a", 2, "a", 2], "time": [0, 0, 1, 1, 2, 2.0],
+                          "x": [0, 5, 1, 6, 2, 7.0]})
+    recs = rp.recordings_from_dataframe(frame)
+    assert [r.trial for r in recs] == ["a", 2]
+    np.testing.assert_array_equal(recs[1].positions[:, 0], [5, 6, 7])
+    with pytest.raises(DataError, match="trial column 'trial' is empty in 1 rows"):
+        rp.recordings_from_dataframe(frame.assign(trial=["a", None, "a", 2, "a", 2]))

@@ -151,8 +151,25 @@ class Recording:
         if not isinstance(self.metadata, MappingProxyType):
             object.__setattr__(self, "metadata", MappingProxyType(dict(self.metadata)))
 
+    def __reduce__(self):
+        # picklable for process pools and Dask workers (a mappingproxy is not)
+        return (
+            _restore_recording,
+            (self.time, self.positions, self.trial, self.source, self.length_unit, dict(self.metadata)),
+        )
+
     def __len__(self) -> int:
         return int(self.time.shape[0])
+
+    def to_dataframe(self):
+        """The samples as a pandas DataFrame: ``time`` (s) and ``x``, ``y``, ``z`` (m; as many
+        as ``dims``), NaN where missing."""
+        import pandas as pd
+
+        names = ["x", "y", "z"] if self.dims <= 3 else [f"x{k}" for k in range(self.dims)]
+        frame = pd.DataFrame(np.array(self.positions), columns=names[: self.dims])
+        frame.insert(0, "time", np.array(self.time))
+        return frame
 
     @property
     def dims(self) -> int:
@@ -182,6 +199,10 @@ class Recording:
             f"duration={self.duration:.3f} s, rate={self.rate:.1f} Hz, "
             f"missing={int(self.missing.sum())}, source={self.source!r})"
         )
+
+
+def _restore_recording(time, positions, trial, source, length_unit, metadata):
+    return Recording(time, positions, trial, source, length_unit, metadata)
 
 
 # --------------------------------------------------------------------------------------------
@@ -219,7 +240,7 @@ def _checked_time(time: np.ndarray, time_unit, where: str, check_units: bool) ->
     if bad.any():
         index = int(np.flatnonzero(bad)[0])
         raise DataError(
-            f"{where}: time must be finite, got {time[index]!r} at sample {index} "
+            f"{where}: time must be finite, got {float(time[index])!r} at sample {index} "
             f"({int(bad.sum())} non-finite time stamps)",
             "time",
         )
@@ -227,8 +248,8 @@ def _checked_time(time: np.ndarray, time_unit, where: str, check_units: bool) ->
     if (steps <= 0).any():
         index = int(np.flatnonzero(steps <= 0)[0])
         raise DataError(
-            f"{where}: time stamps must be strictly increasing, got {time[index]!r} then "
-            f"{time[index + 1]!r} at samples {index} and {index + 1}",
+            f"{where}: time stamps must be strictly increasing, got {float(time[index])!r} then "
+            f"{float(time[index + 1])!r} at samples {index} and {index + 1}",
             "time",
         )
     seconds = time * scale
@@ -604,10 +625,20 @@ def _frame_recordings(
     if trial_name is None:
         groups = [(trial, np.arange(frame.shape[0]))]
     else:
-        keys = frame[trial_name].to_numpy()
-        uniques, first = np.unique(keys, return_index=True)
-        order = uniques[np.argsort(first)]  # trials in order of appearance
-        groups = [(_plain(k), np.flatnonzero(keys == k)) for k in order]
+        import pandas as pd
+
+        codes, uniques = pd.factorize(frame[trial_name])  # in order of appearance
+        if (codes < 0).any():
+            raise DataError(
+                f"{where}: trial column {trial_name!r} is empty in {int((codes < 0).sum())} rows "
+                f"(first at row {int(np.flatnonzero(codes < 0)[0])})",
+                "trial",
+            )
+        order = np.argsort(codes, kind="stable")
+        bounds = np.searchsorted(codes[order], np.arange(len(uniques) + 1))
+        groups = [
+            (_plain(key), order[bounds[k] : bounds[k + 1]]) for k, key in enumerate(uniques)
+        ]
 
     recordings = []
     for key, rows in groups:
@@ -849,9 +880,6 @@ def _trial_from_stem(stem: str):
     return int(match.group(1)) if match else stem
 
 
-_UNSET = object()
-
-
 def read_recordings(
     paths,
     *,
@@ -859,14 +887,14 @@ def read_recordings(
     preset=None,
     sep=None,
     header="auto",
-    time_column=_UNSET,
-    position_columns=_UNSET,
-    markers=_UNSET,
-    trial_column=_UNSET,
-    occlusion_columns=_UNSET,
-    time_unit=_UNSET,
-    length_unit=_UNSET,
-    missing_sentinel=_UNSET,
+    time_column=None,
+    position_columns=None,
+    markers=None,
+    trial_column=None,
+    occlusion_columns=None,
+    time_unit=None,
+    length_unit=None,
+    missing_sentinel=0.0,
     check_units: bool = True,
     skip_bad_trials: bool = False,
     errors: list | None = None,
@@ -900,17 +928,21 @@ def read_recordings(
     trial_column : str or int, optional
         Column of trial identifiers for long-format files holding several trials.
     occlusion_columns : str or list, optional
-        Columns flagging occluded samples (nonzero means occluded, masked to NaN).
+        Columns flagging occluded samples (nonzero means occluded, masked to NaN); ``[]``
+        turns a preset's flags off.
     time_unit : {"s", "ms", "us"} or float
-        Unit of the time column (default "s"); a number is seconds per unit (``1/250`` turns
-        frame numbers at 250 Hz into seconds).
+        Unit of the time column (None: the preset's, else "s"); a number is seconds per unit
+        (``1/250`` turns frame numbers at 250 Hz into seconds).
     length_unit : {"m", "cm", "mm"} or float
-        Unit of the coordinates (default "m"; for C3D default from POINT:UNITS); the
+        Unit of the coordinates (None: the preset's, else "m"; for C3D from POINT:UNITS); the
         recordings are in metres.
     missing_sentinel : float or None
         Coordinate value coding a missing sample when all coordinates of a marker (with at
         least two coordinates) equal it; default 0.0 (``0, 0, 0`` is the Optotrak and Vicon
         occlusion code). A single coordinate equal to it is a legitimate value. None disables.
+
+    Column and unit options left at None take the preset's value (or the default), so callers
+    may pass None for everything they do not set.
     check_units : bool
         Raise on implausible time or length units (median time step > 1 s or < 10 us,
         coordinates spanning > 10 m); default True.
@@ -947,8 +979,9 @@ def read_recordings(
         if preset not in PRESETS:
             raise DataError(f"preset must be one of {sorted(PRESETS)}, got {preset!r}", "preset")
         chosen = dict(PRESETS[preset])
-        format = chosen.pop("format") if format is None else format
-        sep = chosen.pop("sep") if sep is None else sep
+        chosen_format, chosen_sep = chosen.pop("format"), chosen.pop("sep")
+        format = chosen_format if format is None else format
+        sep = chosen_sep if sep is None else sep
         chosen_header = chosen.pop("header")
         header = chosen_header if header == "auto" else header
         options.update(chosen)
@@ -962,11 +995,21 @@ def read_recordings(
         "length_unit": length_unit,
         "missing_sentinel": missing_sentinel,
     }
+    # None means "not given" (the preset's or the default value), so that callers such as a
+    # CLI can pass None for every option they did not set; missing_sentinel=None, however,
+    # turns the sentinel off, and occlusion_columns=[] turns a preset's flags off.
     for key, value in given.items():
-        if value is not _UNSET:
-            options[key] = value
-    if options["markers"] is not None and given["position_columns"] is not _UNSET and given["markers"] is _UNSET:
+        if value is None and key != "missing_sentinel":
+            continue
+        options[key] = value
+    explicit_columns = given["position_columns"] is not None
+    explicit_markers = given["markers"] is not None
+    if explicit_columns and not explicit_markers:
         options["markers"] = None  # explicit position_columns override a preset's markers
+    if explicit_markers and not explicit_columns:
+        options["position_columns"] = None  # and explicit markers a preset's position_columns
+    if options["occlusion_columns"] is not None and len(options["occlusion_columns"]) == 0:
+        options["occlusion_columns"] = None
 
     files = _expand(paths)
     recordings: list[Recording] = []
@@ -979,7 +1022,9 @@ def read_recordings(
                         path,
                         markers=options["markers"],
                         position_columns=options["position_columns"],
-                        length_unit=None if length_unit is _UNSET else options["length_unit"],
+                        length_unit=(
+                            None if length_unit is None else options["length_unit"]
+                        ),
                         check_units=check_units,
                         trial=path.stem,
                     )
