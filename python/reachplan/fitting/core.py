@@ -36,7 +36,6 @@ from .. import _validation
 from ..exceptions import DataError, InvalidArgumentError, ReachplanError
 from .models import SpeedModel, get_model, parameter_names
 from .result import FitResult, _TrajectorySpec
-from scipy.integrate import trapezoid as _trapezoid
 
 __all__ = ["fit", "fit_segment"]
 
@@ -429,7 +428,11 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     # -------- starting values from the data
     inside = (time >= segment.onset) & (time <= segment.offset)
     span = float(segment.offset - segment.onset)
-    distance = float(_trapezoid(speed[inside], time[inside])) if inside.sum() > 1 else 0.0
+    if inside.sum() > 1:
+        v_in, t_in = speed[inside], time[inside]
+        distance = float(np.dot(0.5 * (v_in[1:] + v_in[:-1]), np.diff(t_in)))
+    else:
+        distance = 0.0
     if not distance > 0:
         distance = peak_speed_data * span / 1.875
     peak_fraction = (float(segment.peak_time) - float(segment.onset)) / span if span > 0 else 0.5
@@ -591,7 +594,10 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     position_correlation = _correlation(operator, True) if covariance == "noise" else None
     if regress:
         sub = design[:, regress]
-        solved, *_ = np.linalg.lstsq(sub, target, rcond=None)
+        try:  # at most 2 unknowns per axis: the normal equations are fine and fast
+            solved = np.linalg.solve(sub.T @ sub, sub.T @ target)
+        except np.linalg.LinAlgError:
+            solved, *_ = np.linalg.lstsq(sub, target, rcond=None)
         coef[regress] = solved
         pos_residual = target - sub @ solved
         if covariance == "noise":
