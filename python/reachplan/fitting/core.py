@@ -481,6 +481,7 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
         if name in names:
             start_values[name] = float(value)
 
+    speed_function = adapter.speed_function(grid, filter_)
     best = None
     for choice in discrete_choices:
         values = dict(start_values)
@@ -496,9 +497,8 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
                     values["duration"] = values["end_time"] - values["start_time"]
                 shape = {n: values[n] for n in adapter.shape_names}
                 try:
-                    model_speed, jac = adapter.speed(grid, values["start_time"],
-                                                     values["duration"], values["amplitude"],
-                                                     shape, filter_)
+                    model_speed, jac = speed_function(values["start_time"], values["duration"],
+                                                      values["amplitude"], shape)
                 except ReachplanError:
                     if not cache.get("soft"):
                         raise

@@ -72,6 +72,13 @@ class SpeedModel:
         """The model speed and Jacobian without preprocessing."""
         raise NotImplementedError
 
+    def speed_function(self, t, operator=None):
+        """``f(start_time, duration, amplitude, shape) -> (speed, jacobian)`` at the fixed
+        times ``t`` (the fit's inner loop)."""
+        def evaluate(start_time, duration, amplitude, shape):
+            return self.speed(t, start_time, duration, amplitude, shape, operator)
+        return evaluate
+
     def profile(self, s: np.ndarray, shape: Dict[str, float]) -> np.ndarray:
         """Normalised position profile p(s), s in [0, 1] (clamped outside)."""
         unit = self.trajectory(0.0, 1.0, 1.0, 0.0, shape)
@@ -110,6 +117,22 @@ class _BetaFamily(SpeedModel):
                                         operator.pad)
 
 
+def _beta_function(t, operator, shape_to_ab, columns):
+    """Fast inner-loop evaluation of a Beta-family model (one Rust call)."""
+    t = np.ascontiguousarray(t, dtype=np.float64)
+    kernel = _core.beta_speed_profile
+    if operator is None:
+        extra = ()
+    else:
+        extra = (operator.sos, operator.central, operator.pad)
+
+    def evaluate(start_time, duration, amplitude, shape):
+        a, b = shape_to_ab(shape)
+        value, jac = kernel(t, start_time, duration, amplitude, a, b, *extra)
+        return value, columns(jac)
+    return evaluate
+
+
 class MinimumJerk(_BetaFamily):
     """``reachplan.minimum_jerk`` rest to rest: p = I_s(3, 3), no shape parameter."""
 
@@ -121,6 +144,9 @@ class MinimumJerk(_BetaFamily):
     def speed(self, t, start_time, duration, amplitude, shape, operator=None):
         value, jac = self._beta(t, start_time, duration, amplitude, 3.0, 3.0, operator)
         return value, jac[:, :3]
+
+    def speed_function(self, t, operator=None):
+        return _beta_function(t, operator, lambda shape: (3.0, 3.0), lambda jac: jac[:, :3])
 
     def profile(self, s, shape):
         s = np.clip(s, 0.0, 1.0)
@@ -151,6 +177,14 @@ class MinimumEffort(_BetaFamily):
         n = shape["order"]
         value, jac = self._beta(t, start_time, duration, amplitude, n, n, operator)
         return value, np.column_stack([jac[:, :3], jac[:, 3] + jac[:, 4]])
+
+    def speed_function(self, t, operator=None):
+        def columns(jac):
+            out = jac[:, :4].copy()
+            out[:, 3] += jac[:, 4]
+            return out
+        return _beta_function(t, operator, lambda shape: (shape["order"], shape["order"]),
+                              columns)
 
     def profile(self, s, shape):
         n = float(shape["order"])
@@ -187,6 +221,10 @@ class Beta(_BetaFamily):
 
     def speed(self, t, start_time, duration, amplitude, shape, operator=None):
         return self._beta(t, start_time, duration, amplitude, shape["a"], shape["b"], operator)
+
+    def speed_function(self, t, operator=None):
+        return _beta_function(t, operator, lambda shape: (shape["a"], shape["b"]),
+                              lambda jac: jac)
 
     def profile(self, s, shape):
         return _core.beta_position_profile(np.ascontiguousarray(s, dtype=np.float64),
