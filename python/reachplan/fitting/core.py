@@ -1,22 +1,25 @@
 """Fitting one model to one movement: ``fit`` (raw recording) and ``fit_segment``.
 
-Method (the decisions the issue left open):
+Method (the decisions the issue left open; docs/tutorial-fitting.md, section 7):
 
 1. The recording is preprocessed (:func:`reachplan.preprocess`: resampling, zero-phase
    Butterworth low-pass, differentiation) and segmented (:func:`reachplan.segment_movements`).
 2. Timing and shape come from a nonlinear least-squares fit of the **speed profile**
    ``v(t) = (L/T) p'(s)`` to the observed speed over a window around the segment (the
-   segment widened by ``margin`` times its duration on each side, so the fitted onset can
-   precede the threshold crossing and the rest samples pin it down): parameters
-   ``start_time``, ``duration``, ``amplitude`` L and the shape. scipy's
-   ``least_squares`` (trust-region reflective, bounds) with the analytic Jacobian.
+   segment widened by ``margin`` times its duration on each side, clipped half-way to
+   neighbouring segments): parameters ``start_time``, ``end_time`` (hence ``duration``),
+   ``amplitude`` L and the shape, with ``start_time < peak < end_time`` inside the window.
+   The model is passed through the same preprocessing as the data (central difference and
+   zero-phase filter, ``filter_model=True``), which removes the filter's bias. scipy's
+   MINPACK Levenberg-Marquardt with the analytic Jacobian runs first; if its optimum leaves
+   the bounds, ``least_squares`` (trust-region reflective) with the bounds takes over.
 3. The positions ``start`` and ``end`` then follow from the **positions** by linear least
    squares, ``x(t) = start + (end - start) p(s)`` per axis (exact, no iteration).
-4. Standard errors from the Jacobian J at the solution. The residuals of filtered,
-   differentiated data are autocorrelated over about ``rate / cutoff`` samples, which makes
-   the textbook ``s^2 (J^T J)^-1`` too small by a factor of ~2-4; by default
-   (``covariance="hac"``) the Newey-West sandwich ``(J^T J)^-1 S (J^T J)^-1`` with Bartlett
-   weights over that many lags is used. ``covariance="classic"`` gives ``s^2 (J^T J)^-1``.
+4. Standard errors from the Jacobian J at the solution. Residuals of filtered, differentiated
+   data are correlated, so the textbook ``s^2 (J^T J)^-1`` is too small; the default
+   (``covariance="noise"``) is the sandwich ``s^2 (J^T J)^-1 J^T R J (J^T J)^-1`` with R the
+   exact correlation of white position noise after the preprocessing. ``"hac"`` (Newey-West,
+   Bartlett weights over ``rate/cutoff`` lags, robust to misfit) and ``"classic"`` are options.
    A singular J gives NaN and a diagnostic.
 5. AIC = n ln(RSS/n) + 2k and BIC = n ln(RSS/n) + k ln n over the n speed samples of the
    window, with k the number of free speed-model parameters (timing, amplitude, shape; for
@@ -130,9 +133,10 @@ def fit(t, positions, *, model: str = "minimum_jerk", segment="largest",
         Starting values overriding the automatic ones.
     margin : float
         Fit window: the segment widened by ``margin`` times its duration on each side.
-    covariance : {"hac", "classic"}
-        Standard errors from the autocorrelation-robust sandwich (default) or
-        ``s^2 (J^T J)^-1``.
+    covariance : {"noise", "hac", "classic"}
+        Standard errors: the sandwich with the exact correlation of white position noise after
+        the preprocessing (default), the Newey-West sandwich (robust to model misfit) or the
+        textbook ``s^2 (J^T J)^-1`` (too small for filtered data).
     filter_model : bool
         Pass the model's speed through the same low-pass filter as the data before comparing
         (default True; removes the filter's bias on duration and shape).

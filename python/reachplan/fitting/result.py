@@ -71,6 +71,10 @@ class FitResult:
     covariance : numpy.ndarray
         Covariance of ``free`` (speed-model parameters), ``(k, k)``.
     free : tuple of str
+        The parameters the optimizer varied, in ``covariance`` order. Unless the duration was
+        fixed or bounded this has ``end_time`` instead of ``duration`` (the fit keeps
+        ``start_time < peak < end_time`` inside the window; ``stderr["duration"]`` follows
+        by the delta method).
     message : str
         The optimizer's message.
     warnings : tuple of str
