@@ -111,7 +111,29 @@ fn beta_position_profile<'py>(
     Ok(out.into_pyarray(py))
 }
 
+/// The zero-phase filter alone (no difference, no |.|) on the columns of a C-contiguous (n, m)
+/// array (for the noise covariance: the filter is its own adjoint).
+#[pyfunction]
+fn apply_filter<'py>(
+    py: Python<'py>,
+    values: PyReadonlyArray2<'py, f64>,
+    sos: PyReadonlyArray2<'py, f64>,
+    pad: usize,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let (n, m) = (values.shape()[0], values.shape()[1]);
+    let mut data = values.as_array().iter().copied().collect::<Vec<f64>>();
+    let op = operator(Some(sos), false, pad)?;
+    guarded(py, || {
+        if let Some(op) = &op {
+            op.apply(&mut data, n, m);
+        }
+        Ok(())
+    })?;
+    Ok(data.into_pyarray(py).reshape([n, m])?)
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(apply_filter, m)?)?;
     m.add_function(wrap_pyfunction!(beta_position_profile, m)?)?;
     m.add_function(wrap_pyfunction!(beta_speed_profile, m)?)?;
     m.add_function(wrap_pyfunction!(apply_speed_operator, m)?)?;

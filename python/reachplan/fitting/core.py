@@ -35,7 +35,7 @@ from typing import Any, Dict, Mapping, Optional, Tuple
 
 import numpy as np
 
-from .. import _validation
+from .. import _core, _validation
 from ..exceptions import DataError, InvalidArgumentError, ReachplanError
 from .models import SpeedModel, get_model, parameter_names
 from .result import FitResult, _TrajectorySpec
@@ -249,6 +249,26 @@ class _ModelFilter:
             # backward pass starts: the IIR forward-backward pass then equals the convolution
             self.pad = _filter_response(self.rate, cutoff, self.order).size // 2 + 1
 
+    def noise_adjoint(self, matrix, positions_only=False):
+        """M^T applied to the columns of ``matrix`` (zero-padded, so that nothing spills),
+        with M the map from white position noise to the processed speeds (filter after the
+        central difference) or positions (filter only). Then J^T M M^T J = G^T G."""
+        n, m = matrix.shape
+        margin = self.pad + 2
+        padded = np.zeros((n + 2 * margin, m))
+        padded[margin:margin + n] = matrix
+        out = padded if self.sos is None else _core.apply_filter(padded, self.sos, self.pad)
+        if self.central and not positions_only:
+            difference = np.zeros_like(out)
+            difference[1:-1] = 0.5 * (out[2:] - out[:-2])
+            out = difference
+        return out
+
+    def noise_scale(self, positions_only=False):
+        """(M M^T)_ii, the variance of processed white noise of unit variance."""
+        return _noise_scale(self.rate, self.cutoff, self.order,
+                            self.central and not positions_only)
+
 
 def _bounds_for(adapter: SpeedModel, names, segment, time, rate, user_bounds, use_end):
     span = float(segment.offset - segment.onset)
@@ -291,6 +311,14 @@ def _check_names(kind, mapping, allowed):
 
 
 @functools.lru_cache(maxsize=64)
+def _noise_scale(rate: float, cutoff, order: int, central: bool) -> float:
+    response = _filter_response(rate, cutoff, order)
+    if central:
+        response = np.convolve(response, np.array([0.5, 0.0, -0.5]))
+    return float(response @ response)
+
+
+@functools.lru_cache(maxsize=64)
 def _noise_correlation(rate: float, cutoff, order: int, central: bool) -> np.ndarray:
     """Autocorrelation (lags 0, 1, ...) of white position noise after the preprocessing: the
     low-pass filter, for speeds (``central``) after the central difference
@@ -302,6 +330,15 @@ def _noise_correlation(rate: float, cutoff, order: int, central: bool) -> np.nda
     full = full / full[0]
     cut = np.nonzero(np.abs(full) > 1e-5)[0]
     return full[:cut[-1] + 1] if cut.size else full[:1]
+
+
+def _noise_model(operator, positions_only=False):
+    """What _hac_covariance needs for covariance="noise": (adjoint, scale) of the
+    preprocessing operator, or the trivial correlation [1] without preprocessing."""
+    if operator is None:
+        return np.ones(1)
+    return (lambda matrix: operator.noise_adjoint(matrix, positions_only),
+            operator.noise_scale(positions_only))
 
 
 def _correlation(operator, positions_only=False) -> np.ndarray:
@@ -337,8 +374,13 @@ def _hac_covariance(jacobian, residuals, lags, method, warnings_list, names, cor
         return inverse * float(residuals @ residuals) / dof
     # sum over lags l of w_l (G[l:]^T G[:-l] + transpose) = G^T W G, W Toeplitz with w_|l|
     if method == "noise":
-        rho = correlation if correlation is not None else np.ones(1)
-        meat = _toeplitz_quadratic(jacobian, rho)
+        if isinstance(correlation, tuple):  # (adjoint, scale): J^T R J = (M^T J)^T (M^T J) / scale
+            adjoint, scale = correlation
+            g = adjoint(jacobian)
+            meat = (g.T @ g) / scale
+        else:
+            rho = correlation if correlation is not None else np.ones(1)
+            meat = _toeplitz_quadratic(jacobian, rho)
         variance = float(residuals @ residuals) / dof
         return inverse @ meat @ inverse * variance
     g = jacobian * residuals[:, None]
@@ -567,7 +609,7 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     # -------- standard errors of the speed-model parameters
     lags = int(math.ceil(rate / cutoff)) if cutoff else int(math.ceil(4 * (time.size / 100) ** (2 / 9)))
     cov = _hac_covariance(jac, residual, lags, covariance, notes, free,
-                          _correlation(operator) if covariance == "noise" else None)
+                          _noise_model(operator, False) if covariance == "noise" else None)
     stderr = {n: 0.0 for n in names}
     for i, name in enumerate(free):
         stderr[name] = float(math.sqrt(cov[i, i])) if cov[i, i] >= 0 else math.nan
@@ -595,7 +637,7 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
         if k in known:
             coef[i] = known[k]
             target -= design[:, [i]] * known[k][None, :]
-    position_correlation = _correlation(operator, True) if covariance == "noise" else None
+    position_correlation = _noise_model(operator, True) if covariance == "noise" else None
     if regress:
         sub = design[:, regress]
         try:  # at most 2 unknowns per axis: the normal equations are fine and fast
