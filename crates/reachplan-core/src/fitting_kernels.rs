@@ -107,8 +107,8 @@ pub fn beta_position_profile(s: &[f64], a: f64, b: f64, out: &mut [f64]) -> Resu
 /// uniform time grid: optionally the central difference (as Simpson's rule on velocities,
 /// (v[i-1] + 4 v[i] + v[i+1]) / 6, exact to O(h^4)), then a zero-phase forward-backward pass of a
 /// cascade of second-order sections (the Butterworth low-pass, coefficients from scipy) with
-/// zero initial state and `pad` zeros on both ends: for a model at rest at the window's ends
-/// this equals the convolution with the filter's impulse response.
+/// zero initial state and `pad` zeros after the end: for a signal that is zero before the
+/// window this equals the convolution with the filter's impulse response.
 #[derive(Clone, Debug)]
 pub struct SpeedOperator {
     pub central: bool,
@@ -156,11 +156,13 @@ impl SpeedOperator {
         if n == 0 || m == 0 {
             return;
         }
-        let total = n + 2 * self.pad;
+        // Zeros after the data only: leading zeros with a zero initial state change nothing
+        // (the forward pass stays zero there, the backward pass reaches them last).
+        let total = n + self.pad;
         let mut buffer = vec![0.0; total * m];
-        buffer[self.pad * m..(self.pad + n) * m].copy_from_slice(&values[..n * m]);
+        buffer[..n * m].copy_from_slice(&values[..n * m]);
         if self.central && n >= 3 {
-            let start = self.pad * m;
+            let start = 0;
             let original = values[..n * m].to_vec();
             for i in 1..n - 1 {
                 for c in 0..m {
@@ -175,7 +177,7 @@ impl SpeedOperator {
             self.filter_pass(&mut buffer, m, false);
             self.filter_pass(&mut buffer, m, true);
         }
-        values[..n * m].copy_from_slice(&buffer[self.pad * m..(self.pad + n) * m]);
+        values[..n * m].copy_from_slice(&buffer[..n * m]);
     }
 
     /// Apply to a speed column 0 and its Jacobian columns 1..m, then take |speed| (flipping

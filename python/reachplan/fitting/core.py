@@ -270,6 +270,11 @@ class _ModelFilter:
                             self.central and not positions_only)
 
 
+@functools.lru_cache(maxsize=32)
+def _model_filter(rate: float, cutoff, order: int, central: bool) -> _ModelFilter:
+    return _ModelFilter(rate, cutoff, order, central)
+
+
 def _bounds_for(adapter: SpeedModel, names, segment, time, rate, user_bounds, use_end):
     span = float(segment.offset - segment.onset)
     dt = 1.0 / rate
@@ -448,7 +453,8 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     central = getattr(kinematics, "differentiation", "central") == "central"
     if filter_order is None:
         filter_order = getattr(kinematics, "filter_order", 2)
-    operator = _ModelFilter(rate, cutoff, filter_order, central) if (cutoff or central) else None
+    operator = _model_filter(rate, cutoff, int(filter_order), central) \
+        if (cutoff or central) else None
     filter_ = operator if filter_model else None
     all_usable = bool(usable.all())
     if not all_usable:
@@ -472,10 +478,13 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     box = _bounds_for(adapter, inames, segment, grid, rate, bounds, use_end)
 
     # -------- starting values from the data
-    inside = (time >= segment.onset) & (time <= segment.offset)
+    # samples of the segment: a contiguous run (time is increasing)
+    first = int(np.searchsorted(time, segment.onset, side="left"))
+    last = int(np.searchsorted(time, segment.offset, side="right")) - 1
+    has_inside = last >= first
     span = float(segment.offset - segment.onset)
-    if inside.sum() > 1:
-        v_in, t_in = speed[inside], time[inside]
+    if last > first:
+        v_in, t_in = speed[first:last + 1], time[first:last + 1]
         distance = float(np.dot(0.5 * (v_in[1:] + v_in[:-1]), np.diff(t_in)))
     else:
         distance = 0.0
@@ -537,8 +546,8 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
         def evaluate(x, values=values, cache=cache):
             key = x.tobytes()
             if cache.get("key") != key:
-                for name, v in zip(free, x):
-                    values[name] = float(v)
+                for name, v in zip(free, x.tolist()):
+                    values[name] = v
                 if use_end:
                     values["duration"] = values["end_time"] - values["start_time"]
                 shape = {n: values[n] for n in adapter.shape_names}
@@ -555,7 +564,20 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
                 if not all_usable:
                     model_speed, jac = model_speed[usable], jac[usable]
                 cache["key"], cache["value"], cache["jac"] = key, model_speed, jac
+                cache["residual"] = cache["free_jac"] = None
             return cache["value"], cache["jac"]
+
+        def residual(x, cache=cache):
+            evaluate(x)
+            if cache["residual"] is None:
+                cache["residual"] = cache["value"] - speed
+            return cache["residual"]
+
+        def free_jacobian(x, cache=cache):
+            evaluate(x)
+            if cache["free_jac"] is None:
+                cache["free_jac"] = cache["jac"] @ transform
+            return cache["free_jac"]
 
         x0 = np.array([values[n] for n in free], dtype=float)
         lower = np.array([box[n][0] for n in free], dtype=float)
@@ -572,8 +594,7 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
                         # scipy's MINPACK wrapper (the engine of least_squares(method="lm"),
                         # with less per-call overhead); column scaling as x_scale="jac"
                         x_lm, _, _, text, ier = leastsq(
-                            lambda x: evaluate(x)[0] - speed, x0,
-                            Dfun=lambda x: evaluate(x)[1] @ transform, full_output=True,
+                            residual, x0, Dfun=free_jacobian, full_output=True,
                             ftol=1e-8, xtol=1e-8, maxfev=100 * (len(free) + 1))
                         cache["soft"] = False
                         if 1 <= ier <= 4 and np.all(x_lm > lower) and np.all(x_lm < upper) \
@@ -582,8 +603,7 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
                                                       active_mask=np.zeros(len(free), int))
                     if solution is None:
                         solution = least_squares(
-                            lambda x: evaluate(x)[0] - speed,
-                            x0, jac=lambda x: evaluate(x)[1] @ transform,
+                            residual, x0, jac=free_jacobian,
                             bounds=(lower, upper), method="trf", x_scale="jac")
             except ReachplanError as error:
                 raise DataError(f"model {adapter.name!r} cannot be fitted to this segment: "
@@ -646,14 +666,18 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
             solved, *_ = np.linalg.lstsq(sub, target, rcond=None)
         coef[regress] = solved
         pos_residual = target - sub @ solved
-        if covariance == "noise":
+        if covariance == "noise" and isinstance(position_correlation, tuple):
             # same design and noise correlation on every axis: one sandwich, scaled per axis
-            c = _hac_covariance(sub, np.ones(sub.shape[0]), lags, covariance, [], (),
-                                position_correlation)
-            scale = np.sum(pos_residual ** 2, axis=0) / max(sub.shape[0] - sub.shape[1], 1)
-            scale = scale / (sub.shape[0] / max(sub.shape[0] - sub.shape[1], 1))
+            adjoint, noise_scale = position_correlation
+            try:
+                inverse = np.linalg.inv(sub.T @ sub)
+            except np.linalg.LinAlgError:
+                inverse = np.full((sub.shape[1], sub.shape[1]), np.nan)
+            g = adjoint(sub)
+            c = inverse @ (g.T @ g) @ inverse / noise_scale
+            variance = np.sum(pos_residual ** 2, axis=0) / max(sub.shape[0] - sub.shape[1], 1)
             pos_err[regress] = np.sqrt(np.clip(np.diag(c), 0, None))[:, None] * \
-                np.sqrt(scale)[None, :]
+                np.sqrt(variance)[None, :]
         else:
             for d in range(dims):
                 c = _hac_covariance(sub, pos_residual[:, d], lags, covariance, [], (),
@@ -721,9 +745,10 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     for name in adapter.shape_names:
         params[name] = int(values[name]) if name in adapter.discrete else float(values[name])
         errors[name] = stderr[name]
-    data_distance = float(np.linalg.norm(positions[inside][-1] - positions[inside][0])) \
-        if inside.any() else math.nan
-    peak_index = int(np.argmax(np.where(inside, speed, -np.inf)))
+    data_distance = float(np.linalg.norm(positions[last] - positions[first])) \
+        if has_inside else math.nan
+    peak_index = first + int(np.argmax(speed[first:last + 1])) if has_inside else \
+        int(np.argmax(speed))
     segment_summary = {
         "duration": span,
         "distance": data_distance,
