@@ -595,7 +595,7 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
                         # with less per-call overhead); column scaling as x_scale="jac"
                         x_lm, _, _, text, ier = leastsq(
                             residual, x0, Dfun=free_jacobian, full_output=True,
-                            ftol=1e-8, xtol=1e-8, maxfev=100 * (len(free) + 1))
+                            ftol=1e-6, xtol=1e-6, maxfev=100 * (len(free) + 1))
                         cache["soft"] = False
                         if 1 <= ier <= 4 and np.all(x_lm > lower) and np.all(x_lm < upper) \
                                 and np.all(np.isfinite(evaluate(x_lm)[0])):

@@ -15,7 +15,12 @@ _MAPPINGS = ("params", "stderr", "bounds", "segment_summary", "initial")
 
 
 def _readonly(array) -> np.ndarray:
-    array = np.array(array, dtype=float, copy=True)
+    """A read-only float array that nobody else can change: arrays that own their data and
+    are still writeable are frozen in place (fit_segment made them), anything else is
+    copied."""
+    if not (isinstance(array, np.ndarray) and array.dtype == np.float64 and array.flags.owndata
+            and array.flags.writeable):
+        array = np.array(array, dtype=float, copy=True)
     array.setflags(write=False)
     return array
 
