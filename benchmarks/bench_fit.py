@@ -125,6 +125,28 @@ def main(argv=None):
     print(f"fit_batch of {len(raw)} raw recordings: 1 worker {batch[1]:.2f} s, 2 workers "
           f"{batch[2]:.2f} s, speed-up {batch[1] / batch[2]:.2f}x (os.cpu_count() = "
           f"{os.cpu_count()})")
+    # Control: what 2 processes give for a trivially parallel pure-Python loop right now (the
+    # ceiling for any batch speed-up on this machine at this load).
+    from concurrent.futures import ProcessPoolExecutor
+
+    n = 3_000_000
+    start = time.perf_counter()
+    _spin(n), _spin(n)
+    serial = time.perf_counter() - start
+    with ProcessPoolExecutor(2) as pool:
+        list(pool.map(_spin, [1, 1]))  # start the workers
+        start = time.perf_counter()
+        list(pool.map(_spin, [n, n]))
+        parallel = time.perf_counter() - start
+    print(f"control, two pure-Python loops: serial {serial:.2f} s, 2 processes {parallel:.2f} s, "
+          f"speed-up {serial / parallel:.2f}x (the machine's free parallelism now)")
+
+
+def _spin(count):
+    total = 0
+    for i in range(count):
+        total += i * i
+    return total
 
 
 if __name__ == "__main__":
