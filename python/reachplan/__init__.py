@@ -45,6 +45,7 @@ from .segmentation import Segment, find_movements, primary_movement, segment_mov
 from .minimum_time import MinimumTimeTrajectory, minimum_time
 from .bounded_effort import bounded_effort
 from .trajectory import Trajectory
+from .fitting import FitFailure, FitResult, compare, fit, fit_batch, fit_segment, summarize
 
 __version__ = "0.1.0"
 
@@ -54,6 +55,23 @@ __all__ = [
     "minimum_jerk",
     "beta_profile",
     "MAX_ORDER",
+    "fit",
+    "fit_segment",
+    "compare",
+    "summarize",
+    "fit_batch",
+    "FitResult",
+    "FitFailure",
+    "Recording",
+    "read_recordings",
+    "recordings_from_dataframe",
+    "recording_from_arrays",
+    "Kinematics",
+    "preprocess",
+    "Segment",
+    "segment_movements",
+    "find_movements",
+    "primary_movement",
     "natural",
     "weighted",
     "weighted_state",
@@ -65,16 +83,6 @@ __all__ = [
     "plan_batch",
     "BoundaryBatch",
     "MAX_BOUNDARY_STATE_ORDER",
-    "Recording",
-    "read_recordings",
-    "recordings_from_dataframe",
-    "recording_from_arrays",
-    "Kinematics",
-    "preprocess",
-    "Segment",
-    "segment_movements",
-    "find_movements",
-    "primary_movement",
     "minimum_time",
     "MinimumTimeTrajectory",
     "bounded_effort",

@@ -455,9 +455,16 @@ def _run_figures(args) -> int:
 
 
 # ------------------------------------------------------------------------------ main
+def _add_fit_parser(commands):
+    from .cli_fit import add_fit_command
+
+    return add_fit_command(commands)
+
+
 SUBCOMMANDS: Dict[str, Callable] = {
     "plan": _add_plan_parser,
     "figures": _add_figures_parser,
+    "fit": _add_fit_parser,
 }
 """Subcommand name -> function(subparsers) adding its parser (with ``run`` set to the
 function running it, ``run(args) -> exit status``) and returning it."""

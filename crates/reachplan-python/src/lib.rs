@@ -5,6 +5,7 @@
 
 mod boundary;
 mod errors;
+mod fitting;
 mod minimum_effort;
 mod minimum_time;
 mod trajectory;
@@ -17,6 +18,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     minimum_effort::register(m)?;
     minimum_time::register(m)?;
     boundary::register(m)?;
+    fitting::register(m)?;
     m.add("MAX_ORDER", reachplan_core::minimum_effort::MAX_ORDER)?;
     m.add("MAX_BOUNDARY_STATE_ORDER", reachplan_core::minimum_effort::MAX_BOUNDARY_STATE_ORDER)?;
     Ok(())
