@@ -76,7 +76,7 @@ fn beta_profile(
 }
 
 /// A plain finite real number given as an exact Python float or int, else None.
-fn plain_number(value: &Bound<'_, PyAny>) -> Option<f64> {
+pub fn plain_number(value: &Bound<'_, PyAny>) -> Option<f64> {
     let number = if value.is_exact_instance_of::<PyFloat>() {
         value.downcast::<PyFloat>().ok()?.value()
     } else if value.is_exact_instance_of::<PyInt>() {

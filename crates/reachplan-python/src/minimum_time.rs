@@ -1,12 +1,12 @@
 //! Bindings of the minimum-time model and piecewise-constant-control profiles (Section IV).
 
 use crate::errors::guarded;
-use crate::minimum_effort::Given;
+use crate::minimum_effort::{plain_number, Given};
 use crate::trajectory::PyTrajectory;
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::sync::GILOnceCell;
-use pyo3::types::{PyDict, PyFloat, PyInt, PyType};
+use pyo3::types::{PyDict, PyInt, PyType};
 use reachplan_core::minimum_time::{self, AxisControl, Limit};
 
 /// Plan a minimum-time movement: (trajectory, switch fractions tau_0..tau_n, bound per axis,
@@ -122,18 +122,6 @@ fn _set_minimum_time_class(py: Python<'_>, class: Bound<'_, PyType>) -> PyResult
     }
     let _ = MINIMUM_TIME_CLASS.set(py, class.unbind());
     Ok(())
-}
-
-/// A plain finite real number given as an exact Python float or int, else None.
-fn plain_number(value: &Bound<'_, PyAny>) -> Option<f64> {
-    let number = if value.is_exact_instance_of::<PyFloat>() {
-        value.downcast::<PyFloat>().ok()?.value()
-    } else if value.is_exact_instance_of::<PyInt>() {
-        value.extract::<i64>().ok()? as f64
-    } else {
-        return None;
-    };
-    number.is_finite().then_some(number)
 }
 
 /// Plan the rest-to-rest minimum-time movement with ``|d^n x / dt^n| <= max_control``.

@@ -133,18 +133,7 @@ impl PyTrajectory {
     /// A new instance of the registered `reachplan.Trajectory` (or of this class before
     /// registration).
     pub fn into_instance(self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        match TRAJECTORY_CLASS.get(py) {
-            Some(class) => {
-                // SAFETY: `_set_trajectory_class` checked that the class is a subclass of
-                // CoreTrajectory, which is what `into_new_object` requires.
-                unsafe {
-                    let object = PyClassInitializer::from(self)
-                        .into_new_object(py, class.as_ptr().cast::<pyo3::ffi::PyTypeObject>())?;
-                    Ok(Py::from_owned_ptr(py, object))
-                }
-            }
-            None => Ok(Py::new(py, self)?.into_any()),
-        }
+        self.into_instance_of(py, TRAJECTORY_CLASS.get(py))
     }
 }
 
