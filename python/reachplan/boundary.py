@@ -524,6 +524,12 @@ class BoundaryTrajectory(Trajectory):
         return self._condition
 
 
+# The compiled fast path of minimum_effort (crates/reachplan-python/src/boundary.rs) plans 1-D
+# calls whose entries are plain numbers, natural and scalar Weighted objects itself, exactly as
+# plan() below does, and instantiates this class.
+_core._set_boundary_classes(natural, Weighted, BoundaryTrajectory)
+
+
 def _entry_name(side: int, i: int) -> str:
     if i == 0:
         return "start" if side == 0 else "end"

@@ -108,10 +108,19 @@ impl Bernstein {
         let mut current = exact.clone();
         for nu in 0..=degree {
             let m = degree - nu;
-            let binomials = binomial_row_dd(m);
-            scaled.push(current.iter().zip(&binomials).map(|(b, c)| f64::from(*b * *c)).collect());
+            let row = |binomials: &[TwoFloat]| -> Vec<f64> {
+                current[..=m].iter().zip(binomials).map(|(b, c)| f64::from(*b * *c)).collect()
+            };
+            scaled.push(match cached_binomial_row_dd(m) {
+                Some(binomials) => row(binomials),
+                None => row(&binomial_row_dd(m)),
+            });
             if m > 0 {
-                current = difference(&current);
+                // In place: the same differences as `difference`, without a new vector.
+                let factor = m as f64;
+                for j in 0..m {
+                    current[j] = (current[j + 1] - current[j]) * factor;
+                }
             }
         }
         let coefficients = exact.iter().map(|b| f64::from(*b)).collect();
@@ -247,6 +256,20 @@ fn binomial_row_dd(m: usize) -> Vec<TwoFloat> {
         row.push(value);
     }
     row
+}
+
+/// Rows up to this `m` of [`binomial_row_dd`] are computed once and shared.
+const CACHED_BINOMIAL_ROWS: usize = 128;
+
+/// The row C(m, 0..=m) of [`binomial_row_dd`] from a table built once (None beyond
+/// [`CACHED_BINOMIAL_ROWS`]): the per-polynomial work is then only the differences.
+fn cached_binomial_row_dd(m: usize) -> Option<&'static [TwoFloat]> {
+    static ROWS: std::sync::OnceLock<Vec<Vec<TwoFloat>>> = std::sync::OnceLock::new();
+    if m > CACHED_BINOMIAL_ROWS {
+        return None;
+    }
+    let rows = ROWS.get_or_init(|| (0..=CACHED_BINOMIAL_ROWS).map(binomial_row_dd).collect());
+    Some(rows[m].as_slice())
 }
 
 /// C(n, k) in double-double: exact while it fits in i128 (C(n, k) < 2^106 is then exactly

@@ -1253,7 +1253,12 @@ pub fn plan_scalar(order: usize, start_time: f64, duration: f64, kinds: &[Kind],
                 if kinds[z] == Kind::Fixed {
                     key.push(0);
                 } else {
-                    let w = require_weight(&format!("{}.weight", side.entry_name(i)), weights[z])?;
+                    // (The entry's name is formatted only for the error.)
+                    let w = if weights[z] >= 0.0 {
+                        weights[z]
+                    } else {
+                        require_weight(&format!("{}.weight", side.entry_name(i)), weights[z])?
+                    };
                     let wbar = normalized_weight(w, n, i, duration);
                     key.push(if wbar == 0.0 { 1 } else if wbar.is_infinite() { 0 } else { 2 });
                 }
@@ -1284,8 +1289,13 @@ pub fn plan_scalar(order: usize, start_time: f64, duration: f64, kinds: &[Kind],
             }
         };
         if let Some(lean) = lean {
-            let value_slices: Vec<&[f64]> = values.chunks(1).collect();
-            let weight_slices: Vec<&[f64]> = weights.chunks(1).collect();
+            // One-plan "batch" views on stack arrays (no allocation per call).
+            let mut value_slices: [&[f64]; LEAN_SIZE] = [&[]; LEAN_SIZE];
+            let mut weight_slices: [&[f64]; LEAN_SIZE] = [&[]; LEAN_SIZE];
+            for z in 0..size {
+                value_slices[z] = std::slice::from_ref(&values[z]);
+                weight_slices[z] = std::slice::from_ref(&weights[z]);
+            }
             let input = BatchInput {
                 order: n,
                 kinds: [&kinds[..n], &kinds[n..]],
@@ -1294,7 +1304,7 @@ pub fn plan_scalar(order: usize, start_time: f64, duration: f64, kinds: &[Kind],
                 weights: [&weight_slices[..n], &weight_slices[n..]],
             };
             let mut out = vec![0.0; size];
-            let mut tri = vec![0.0; size * size];
+            let mut tri = [0.0; LEAN_SIZE * LEAN_SIZE];
             if let Some((cost, estimate)) = lean.solve(&input, 0, &mut out, &mut tri, GOOD_CONDITION) {
                 let profile = Bernstein::new(out);
                 let coefficients = vec![profile.coefficients().to_vec()];

@@ -5,8 +5,12 @@
 use crate::errors::guarded;
 use crate::trajectory::PyTrajectory;
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
+use pyo3::sync::GILOnceCell;
+use pyo3::types::{PyDict, PyFloat, PyInt, PyList, PyString, PyTuple, PyType};
+use pyo3::intern;
+use reachplan_core::minimum_effort::MAX_ORDER;
 use reachplan_core::boundary::{
     self, Condition, EndConditions, EndData, Kind, MatrixWeight, BatchInput,
 };
@@ -171,7 +175,282 @@ fn boundary_evaluate_batch<'py>(
     Ok(PyArray2::from_owned_array(py, array))
 }
 
+
+// ------------------------------------------------------------------------------ fast path
+
+/// The Python objects the compiled fast path recognises, registered by
+/// `reachplan.boundary` (`_set_boundary_classes`).
+struct BoundaryClasses {
+    natural: Py<PyAny>,
+    weighted: Py<PyType>,
+    trajectory: Py<PyType>,
+}
+
+static BOUNDARY_CLASSES: GILOnceCell<BoundaryClasses> = GILOnceCell::new();
+
+/// Register `reachplan.natural`, `reachplan.Weighted` and `reachplan.BoundaryTrajectory`
+/// (a subclass of CoreTrajectory with the slots `_boundary_weights`, `_formulation`,
+/// `_condition`) for the compiled fast path of `minimum_effort`.
+#[pyfunction]
+fn _set_boundary_classes(
+    py: Python<'_>,
+    natural: Bound<'_, PyAny>,
+    weighted: Bound<'_, PyType>,
+    trajectory: Bound<'_, PyType>,
+) -> PyResult<()> {
+    if !trajectory.is_subclass_of::<PyTrajectory>()? {
+        return Err(PyTypeError::new_err("the boundary trajectory class must subclass CoreTrajectory"));
+    }
+    let _ = BOUNDARY_CLASSES.set(
+        py,
+        BoundaryClasses { natural: natural.unbind(), weighted: weighted.unbind(), trajectory: trajectory.unbind() },
+    );
+    Ok(())
+}
+
+/// A plain number as `reachplan.boundary` reads it: an exact Python float or int, finite
+/// (None for anything else, including ints beyond the float range).
+fn plain_number(value: &Bound<'_, PyAny>) -> Option<f64> {
+    let number = if value.is_exact_instance_of::<PyFloat>() {
+        value.downcast::<PyFloat>().ok()?.value()
+    } else if value.is_exact_instance_of::<PyInt>() {
+        match value.extract::<i64>() {
+            Ok(integer) => integer as f64,
+            Err(_) => value.extract::<f64>().ok()?,
+        }
+    } else {
+        return None;
+    };
+    number.is_finite().then_some(number)
+}
+
+/// An exact Python float's value (the `type(x) is float` tests of `reachplan.boundary`).
+fn exact_float(value: &Bound<'_, PyAny>) -> Option<f64> {
+    if value.is_exact_instance_of::<PyFloat>() {
+        value.downcast::<PyFloat>().ok().map(|v| v.value())
+    } else {
+        None
+    }
+}
+
+/// `x ** y` as Python's float power computes it (C `pow`), or None where Python raises
+/// (overflow to infinity).
+fn python_power(x: f64, y: f64) -> Option<f64> {
+    let value = x.powf(y);
+    value.is_finite().then_some(value)
+}
+
+/// Entry names per order: "start"/"end" for the positions, "initial[k]"/"final[k]" for
+/// derivative k + 1 (interned once).
+fn entry_name(py: Python<'_>, side: usize, i: usize) -> Py<PyString> {
+    static NAMES: GILOnceCell<Vec<[Py<PyString>; 2]>> = GILOnceCell::new();
+    let names = NAMES.get_or_init(py, || {
+        (0..MAX_ORDER)
+            .map(|i| {
+                let name = |side: usize| {
+                    let text = match (side, i) {
+                        (0, 0) => "start".to_string(),
+                        (1, 0) => "end".to_string(),
+                        (0, _) => format!("initial[{}]", i - 1),
+                        _ => format!("final[{}]", i - 1),
+                    };
+                    PyString::intern(py, &text).unbind()
+                };
+                [name(0), name(1)]
+            })
+            .collect()
+    });
+    names[i][side].clone_ref(py)
+}
+
+/// The criterion text of `reachplan.boundary._criterion(n)` (created once per order).
+fn criterion_text(py: Python<'_>, n: usize) -> Py<PyAny> {
+    static TEXTS: GILOnceCell<Vec<Py<PyAny>>> = GILOnceCell::new();
+    let texts = TEXTS.get_or_init(py, || {
+        (0..=MAX_ORDER)
+            .map(|n| {
+                PyString::new(
+                    py,
+                    &format!(
+                        "1/2 int_0^T (d^{n} x / dt^{n})^2 dt + 1/2 sum of the boundary penalties \
+                         w_i (x^(i) - target_i)^2 (eq. 26)"
+                    ),
+                )
+                .into_any()
+                .unbind()
+            })
+            .collect()
+    });
+    texts[n].clone_ref(py)
+}
+
+/// Set a slot of a fresh instance, bypassing the class's immutability `__setattr__` (what
+/// `object.__setattr__` does in `BoundaryTrajectory.__init__`).
+fn set_slot(object: &Bound<'_, PyAny>, name: &Bound<'_, PyString>, value: &Bound<'_, PyAny>) -> PyResult<()> {
+    // SAFETY: three valid object pointers, the GIL held.
+    let status = unsafe { pyo3::ffi::PyObject_GenericSetAttr(object.as_ptr(), name.as_ptr(), value.as_ptr()) };
+    if status < 0 {
+        return Err(PyErr::fetch(object.py()));
+    }
+    Ok(())
+}
+
+/// The compiled fast path of `minimum_effort` with natural / weighted boundary conditions:
+/// a 1-D problem whose entries (start, end and the `initial` / `final` lists or tuples) are
+/// plain numbers, `reachplan.natural` or `reachplan.Weighted` objects with scalar float
+/// targets and weights, at least one of them natural or weighted. It computes exactly what
+/// `reachplan.boundary.plan` computes for such a call (the same weight conversions, the same
+/// core call, the same BoundaryTrajectory with the same parameters, criterion and
+/// boundary_weights); None for anything else, which the validating Python path handles.
+#[allow(clippy::too_many_arguments)]
+pub fn fast_plan(
+    py: Python<'_>,
+    start: &Bound<'_, PyAny>,
+    end: &Bound<'_, PyAny>,
+    duration: &Bound<'_, PyAny>,
+    order: Option<&Bound<'_, PyAny>>,
+    initial: Option<&Bound<'_, PyAny>>,
+    final_: Option<&Bound<'_, PyAny>>,
+    start_time: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Option<Py<PyAny>>> {
+    let Some(classes) = BOUNDARY_CLASSES.get(py) else { return Ok(None) };
+    let Some(t) = plain_number(duration) else { return Ok(None) };
+    if !(t > 0.0) {
+        return Ok(None);
+    }
+    let t0 = match start_time {
+        None => 0.0,
+        Some(value) => match plain_number(value) {
+            Some(v) => v,
+            None => return Ok(None),
+        },
+    };
+    let n = match order {
+        None => 3,
+        Some(value) if value.is_exact_instance_of::<PyInt>() => match value.extract::<usize>() {
+            Ok(n) if (1..=MAX_ORDER).contains(&n) => n,
+            _ => return Ok(None),
+        },
+        Some(_) => return Ok(None),
+    };
+    // The derivative lists (exact list or tuple, at most n - 1 entries; None = at rest).
+    let mut states: [Option<Bound<'_, PyAny>>; 2] = [None, None];
+    for (slot, state) in states.iter_mut().zip([initial, final_]) {
+        match state {
+            None => {}
+            Some(value) if value.is_none() => {}
+            Some(value) if value.is_exact_instance_of::<PyList>() || value.is_exact_instance_of::<PyTuple>() => {
+                if value.len()? > n - 1 {
+                    return Ok(None);
+                }
+                *slot = Some(value.clone());
+            }
+            Some(_) => return Ok(None),
+        }
+    }
+    let size = 2 * n;
+    let mut kinds = Vec::with_capacity(size);
+    let mut weights = Vec::with_capacity(size);
+    let mut values = Vec::with_capacity(size);
+    let normalized = PyDict::new(py);
+    let mut soft_or_free = false;
+    let natural = classes.natural.bind(py);
+    let weighted_class = classes.weighted.bind(py);
+    for (side, position) in [start, end].into_iter().enumerate() {
+        let entries = states[side].as_ref();
+        let count = match entries {
+            Some(list) => list.len()?,
+            None => 0,
+        };
+        for i in 0..n {
+            let item;
+            let value = if i == 0 {
+                position
+            } else if i <= count {
+                item = entries.unwrap().get_item(i - 1)?;
+                &item
+            } else {
+                kinds.push(Kind::Fixed);
+                weights.push(0.0);
+                values.push(0.0);
+                continue;
+            };
+            if let Some(number) = plain_number(value) {
+                kinds.push(Kind::Fixed);
+                weights.push(0.0);
+                values.push(number);
+            } else if value.is(natural) {
+                kinds.push(Kind::Natural);
+                weights.push(0.0);
+                values.push(0.0);
+                soft_or_free = true;
+            } else if value.get_type().is(weighted_class) {
+                let Some(target) = exact_float(&value.getattr(intern!(py, "_target"))?) else { return Ok(None) };
+                if !target.is_finite() {
+                    return Ok(None);
+                }
+                let exponent = (2 * n - 1 - 2 * i) as f64;
+                let (weight, wbar) = if let Some(weight) = exact_float(&value.getattr(intern!(py, "_weight"))?) {
+                    let wbar = if weight == 0.0 || weight == f64::INFINITY {
+                        weight
+                    } else {
+                        let Some(power) = python_power(t, exponent) else { return Ok(None) };
+                        weight * power
+                    };
+                    (weight, wbar)
+                } else if let Some(wbar) = exact_float(&value.getattr(intern!(py, "_normalized_weight"))?) {
+                    let weight = if wbar == 0.0 || wbar == f64::INFINITY {
+                        wbar
+                    } else {
+                        let Some(power) = python_power(t, -exponent) else { return Ok(None) };
+                        wbar * power
+                    };
+                    (weight, wbar)
+                } else {
+                    return Ok(None);
+                };
+                kinds.push(Kind::Weighted);
+                weights.push(weight);
+                values.push(target);
+                normalized.set_item(entry_name(py, side, i), wbar)?;
+                soft_or_free = true;
+            } else {
+                return Ok(None);
+            }
+        }
+    }
+    if !soft_or_free {
+        // Plain numbers only: the boundary-states path of minimum_effort.
+        return Ok(None);
+    }
+    let plan = guarded(py, || boundary::plan_scalar(n, t0, t, &kinds, &weights, &values))?;
+    let parameters = PyDict::new(py);
+    parameters.set_item(intern!(py, "start"), start)?;
+    parameters.set_item(intern!(py, "end"), end)?;
+    parameters.set_item(intern!(py, "duration"), duration)?;
+    match order {
+        Some(value) => parameters.set_item(intern!(py, "order"), value)?,
+        None => parameters.set_item(intern!(py, "order"), 3)?,
+    }
+    parameters.set_item(intern!(py, "initial"), initial.map_or_else(|| py.None(), |v| v.clone().unbind()))?;
+    parameters.set_item(intern!(py, "final"), final_.map_or_else(|| py.None(), |v| v.clone().unbind()))?;
+    match start_time {
+        Some(value) => parameters.set_item(intern!(py, "start_time"), value)?,
+        None => parameters.set_item(intern!(py, "start_time"), 0.0)?,
+    }
+    let model = intern!(py, "minimum_effort").clone().into_any().unbind();
+    let trajectory = PyTrajectory::described(plan.trajectory, true, model, parameters.unbind(), criterion_text(py, n));
+    // SAFETY: `_set_boundary_classes` checked that the class subclasses CoreTrajectory.
+    let object = unsafe { trajectory.into_instance_of(py, classes.trajectory.bind(py))? };
+    let bound = object.bind(py);
+    set_slot(bound, intern!(py, "_boundary_weights"), normalized.as_any())?;
+    set_slot(bound, intern!(py, "_formulation"), PyString::intern(py, plan.formulation.name()).as_any())?;
+    set_slot(bound, intern!(py, "_condition"), PyFloat::new(py, plan.condition).as_any())?;
+    Ok(Some(object))
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(_set_boundary_classes, m)?)?;
     m.add_function(wrap_pyfunction!(boundary_plan, m)?)?;
     m.add_function(wrap_pyfunction!(boundary_plan_scalar, m)?)?;
     m.add_function(wrap_pyfunction!(boundary_plan_batch, m)?)?;

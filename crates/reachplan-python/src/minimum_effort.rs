@@ -248,6 +248,11 @@ fn minimum_effort_entry<'py>(
             return Ok(planned);
         }
     }
+    if let Some(planned) = crate::boundary::fast_plan(
+        py, start, end, duration, order.value(), initial.value(), r#final.value(), start_time.value(),
+    )? {
+        return Ok(planned);
+    }
     general_path(py, &GENERAL_MINIMUM_EFFORT, "_minimum_effort", start, end, duration,
                  &[("order", &order), ("initial", &initial), ("final", &r#final),
                    ("start_time", &start_time)])
@@ -288,6 +293,11 @@ fn minimum_jerk<'py>(
         if let Some(planned) = fast_rest_to_rest(py, start, end, duration, start_time.value(), None)? {
             return Ok(planned);
         }
+    }
+    if let Some(planned) = crate::boundary::fast_plan(
+        py, start, end, duration, None, initial.value(), r#final.value(), start_time.value(),
+    )? {
+        return Ok(planned);
     }
     general_path(py, &GENERAL_MINIMUM_JERK, "_minimum_jerk", start, end, duration,
                  &[("initial", &initial), ("final", &r#final), ("start_time", &start_time)])

@@ -101,6 +101,43 @@ impl PyTrajectory {
     }
 }
 
+/// Construction for other planners' compiled fast paths (the boundary-condition planner of
+/// crates/reachplan-python/src/boundary.rs): metadata given as Python objects, and instances
+/// of any registered subclass.
+impl PyTrajectory {
+    /// A trajectory with its metadata, as `CoreTrajectory(core, scalar=..., model=...,
+    /// parameters=..., criterion=...)` builds it (`parameters` is kept, not copied: pass a
+    /// new dict). `scalar` needs a one-axis trajectory (checked by the caller).
+    pub fn described(
+        inner: Trajectory,
+        scalar: bool,
+        model: Py<PyAny>,
+        parameters: Py<PyDict>,
+        criterion: Py<PyAny>,
+    ) -> Self {
+        PyTrajectory {
+            inner,
+            scalar,
+            model: Some(model),
+            parameters: Some(Parameters::Given(parameters)),
+            criterion: Some(Criterion::Given(criterion)),
+            cache: OnceLock::new(),
+        }
+    }
+
+    /// A new instance of `class`, a Python subclass of CoreTrajectory (its `__new__` and
+    /// `__init__` are not run).
+    ///
+    /// # Safety
+    /// `class` must be a subclass of CoreTrajectory (check it once with
+    /// `is_subclass_of::<PyTrajectory>()` when registering the class).
+    pub unsafe fn into_instance_of(self, py: Python<'_>, class: &Bound<'_, PyType>) -> PyResult<Py<PyAny>> {
+        let object = PyClassInitializer::from(self)
+            .into_new_object(py, class.as_ptr().cast::<pyo3::ffi::PyTypeObject>())?;
+        Ok(Py::from_owned_ptr(py, object))
+    }
+}
+
 /// The interned model name "minimum_effort" (created once).
 fn minimum_effort_name(py: Python<'_>) -> Py<PyAny> {
     static NAME: GILOnceCell<Py<PyAny>> = GILOnceCell::new();
