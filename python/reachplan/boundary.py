@@ -551,7 +551,7 @@ def _entry(name: str, value, dims: int, order: int, derivative: int, duration: f
     """(kind, physical weight, values per axis, normalised weight or None)."""
     kind = type(value)
     if kind is float or kind is int:
-        number = float(value)
+        number = _validation.real(name, value)  # an int beyond the float range is inf
         if not math.isfinite(number):
             raise InvalidArgumentError(f"{name} must be finite, got {number!r}", name)
         return _FIXED, 0.0, [number] * dims, None
@@ -599,6 +599,9 @@ def _entry_names(n: int):
     return names
 
 
+_FLOAT_INT_LIMIT = 2**1023  # ints of smaller magnitude convert to float without overflow
+
+
 def _scalar_lane(start, end, initial, final, n, duration):
     """Flat (kinds, weights, values, normalised weights) for a 1-D problem whose entries are
     plain numbers, natural or scalar weighted entries; None otherwise (general path)."""
@@ -616,6 +619,8 @@ def _scalar_lane(start, end, initial, final, n, duration):
             value = position if i == 0 else (entries[i - 1] if i <= len(entries) else 0.0)
             kind = type(value)
             if kind is float or kind is int:
+                if kind is int and not -_FLOAT_INT_LIMIT < value < _FLOAT_INT_LIMIT:
+                    return None  # beyond the float range: _entry reports it
                 kinds.append(_FIXED)
                 weights.append(0.0)
                 values.append(float(value))
