@@ -367,7 +367,11 @@ pub fn fast_plan(
             let value = if i == 0 {
                 position
             } else if i <= count {
-                item = entries.unwrap().get_item(i - 1)?;
+                let list = entries.unwrap();
+                item = match list.downcast::<PyList>() {
+                    Ok(list) => list.get_item(i - 1)?,
+                    Err(_) => list.get_item(i - 1)?,
+                };
                 &item
             } else {
                 kinds.push(Kind::Fixed);
@@ -424,22 +428,18 @@ pub fn fast_plan(
         return Ok(None);
     }
     let plan = guarded(py, || boundary::plan_scalar(n, t0, t, &kinds, &weights, &values))?;
-    let parameters = PyDict::new(py);
-    parameters.set_item(intern!(py, "start"), start)?;
-    parameters.set_item(intern!(py, "end"), end)?;
-    parameters.set_item(intern!(py, "duration"), duration)?;
-    match order {
-        Some(value) => parameters.set_item(intern!(py, "order"), value)?,
-        None => parameters.set_item(intern!(py, "order"), 3)?,
-    }
-    parameters.set_item(intern!(py, "initial"), initial.map_or_else(|| py.None(), |v| v.clone().unbind()))?;
-    parameters.set_item(intern!(py, "final"), final_.map_or_else(|| py.None(), |v| v.clone().unbind()))?;
-    match start_time {
-        Some(value) => parameters.set_item(intern!(py, "start_time"), value)?,
-        None => parameters.set_item(intern!(py, "start_time"), 0.0)?,
-    }
+    let given = |value: Option<&Bound<'_, PyAny>>, default: Py<PyAny>| value.map_or(default, |v| v.clone().unbind());
+    let parameters = vec![
+        ("start", start.clone().unbind()),
+        ("end", end.clone().unbind()),
+        ("duration", duration.clone().unbind()),
+        ("order", given(order, 3i64.into_pyobject(py)?.into_any().unbind())),
+        ("initial", given(initial, py.None())),
+        ("final", given(final_, py.None())),
+        ("start_time", given(start_time, PyFloat::new(py, 0.0).into_any().unbind())),
+    ];
     let model = intern!(py, "minimum_effort").clone().into_any().unbind();
-    let trajectory = PyTrajectory::described(plan.trajectory, true, model, parameters.unbind(), criterion_text(py, n));
+    let trajectory = PyTrajectory::described(plan.trajectory, true, model, parameters, criterion_text(py, n));
     // SAFETY: `_set_boundary_classes` checked that the class subclasses CoreTrajectory.
     let object = unsafe { trajectory.into_instance_of(py, classes.trajectory.bind(py))? };
     let bound = object.bind(py);

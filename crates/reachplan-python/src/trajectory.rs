@@ -25,6 +25,8 @@ use std::sync::OnceLock;
 enum Parameters {
     Given(Py<PyDict>),
     RestToRest { start: Py<PyAny>, end: Py<PyAny>, duration: f64, order: usize, start_time: f64 },
+    /// Keyword arguments as given, in call order (a fast path's), made a dict on access.
+    Keywords(Vec<(&'static str, Py<PyAny>)>),
 }
 
 /// What `cost()` evaluates: a given text, or the effort criterion of an integer order.
@@ -106,20 +108,20 @@ impl PyTrajectory {
 /// of any registered subclass.
 impl PyTrajectory {
     /// A trajectory with its metadata, as `CoreTrajectory(core, scalar=..., model=...,
-    /// parameters=..., criterion=...)` builds it (`parameters` is kept, not copied: pass a
-    /// new dict). `scalar` needs a one-axis trajectory (checked by the caller).
+    /// parameters=..., criterion=...)` builds it, the parameters given as (keyword, value)
+    /// pairs in call order. `scalar` needs a one-axis trajectory (checked by the caller).
     pub fn described(
         inner: Trajectory,
         scalar: bool,
         model: Py<PyAny>,
-        parameters: Py<PyDict>,
+        parameters: Vec<(&'static str, Py<PyAny>)>,
         criterion: Py<PyAny>,
     ) -> Self {
         PyTrajectory {
             inner,
             scalar,
             model: Some(model),
-            parameters: Some(Parameters::Given(parameters)),
+            parameters: Some(Parameters::Keywords(parameters)),
             criterion: Some(Criterion::Given(criterion)),
             cache: OnceLock::new(),
         }
@@ -311,6 +313,13 @@ impl PyTrajectory {
                 dict.set_item("duration", *duration)?;
                 dict.set_item("order", *order)?;
                 dict.set_item("start_time", *start_time)?;
+                dict
+            }
+            Some(Parameters::Keywords(pairs)) => {
+                let dict = PyDict::new(py);
+                for (key, value) in pairs {
+                    dict.set_item(PyString::intern(py, key), value)?;
+                }
                 dict
             }
             None => PyDict::new(py),
