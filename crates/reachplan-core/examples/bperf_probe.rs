@@ -8,7 +8,7 @@ fn main() {
     let weights = [0.0, 0.0, w, 0.0, 0.0, w];
     let values = [0.0, 0.0, 0.0, 0.3, 0.0, 0.0];
     let n = 400000;
-    for _ in 0..1 {
+    for _ in 0..3 {
         let start = Instant::now();
         let mut acc = 0.0;
         for k in 0..n {

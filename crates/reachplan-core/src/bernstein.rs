@@ -42,9 +42,16 @@ pub struct Bernstein {
     coefficients: Vec<f64>,
     /// The coefficients in double-double (exact for data given in float64 up to ~1e-32).
     exact: Vec<TwoFloat>,
-    /// `scaled[nu][j] = C(N - nu, j) * b^(nu)_j`, the coefficients of the nu-th derivative
-    /// (degree N - nu) multiplied by the binomials, for nu = 0..=N.
-    scaled: Vec<Vec<f64>>,
+    /// `scaled[offset(nu) + j] = C(N - nu, j) * b^(nu)_j`, the coefficients of the nu-th
+    /// derivative (degree N - nu) multiplied by the binomials, for nu = 0..=N, row after row
+    /// in one allocation (row nu starts at [`row_offset`]`(N, nu)`).
+    scaled: Vec<f64>,
+}
+
+/// Start of row `nu` (N - nu + 1 entries) in the flat derivative table of degree `degree`.
+#[inline]
+fn row_offset(degree: usize, nu: usize) -> usize {
+    nu * (degree + 1) - nu * nu.saturating_sub(1) / 2
 }
 
 impl Bernstein {
@@ -63,18 +70,18 @@ impl Bernstein {
     /// The derivative table in plain float64 when that is exact: integer coefficients whose
     /// differences, factors and binomial products all stay integers below 2^53 (e.g. the
     /// rest-to-rest profiles of moderate order). `None` otherwise.
-    fn integer_table(coefficients: &[f64]) -> Option<Vec<Vec<f64>>> {
+    fn integer_table(coefficients: &[f64]) -> Option<Vec<f64>> {
         const LIMIT: f64 = 9007199254740992.0; // 2^53
         let exact = |v: f64| v.fract() == 0.0 && v.abs() < LIMIT;
         if !coefficients.iter().all(|v| exact(*v)) {
             return None;
         }
         let degree = coefficients.len() - 1;
-        let mut scaled = Vec::with_capacity(degree + 1);
+        let mut scaled = Vec::with_capacity(row_offset(degree, degree + 1));
         let mut current = coefficients.to_vec();
         for nu in 0..=degree {
             let m = degree - nu;
-            let mut row = Vec::with_capacity(m + 1);
+            let row = &mut scaled;
             let mut binomial = 1.0f64;
             for (j, b) in current.iter().enumerate() {
                 if j > 0 {
@@ -86,7 +93,6 @@ impl Bernstein {
                 }
                 row.push(value);
             }
-            scaled.push(row);
             if m > 0 {
                 current = current.windows(2).map(|w| m as f64 * (w[1] - w[0])).collect();
                 if !current.iter().all(|v| exact(*v)) {
@@ -104,17 +110,17 @@ impl Bernstein {
     fn from_exact(exact: Vec<TwoFloat>) -> Self {
         assert!(!exact.is_empty(), "a Bernstein polynomial needs a coefficient");
         let degree = exact.len() - 1;
-        let mut scaled = Vec::with_capacity(degree + 1);
+        let mut scaled = Vec::with_capacity(row_offset(degree, degree + 1));
         let mut current = exact.clone();
         for nu in 0..=degree {
             let m = degree - nu;
-            let row = |binomials: &[TwoFloat]| -> Vec<f64> {
-                current[..=m].iter().zip(binomials).map(|(b, c)| f64::from(*b * *c)).collect()
+            let mut row = |binomials: &[TwoFloat]| {
+                scaled.extend(current[..=m].iter().zip(binomials).map(|(b, c)| f64::from(*b * *c)))
             };
-            scaled.push(match cached_binomial_row_dd(m) {
+            match cached_binomial_row_dd(m) {
                 Some(binomials) => row(binomials),
                 None => row(&binomial_row_dd(m)),
-            });
+            }
             if m > 0 {
                 // In place: the same differences as `difference`, without a new vector.
                 let factor = m as f64;
@@ -172,7 +178,7 @@ impl Bernstein {
 
     /// Bernstein coefficients of the nu-th derivative (degree N - nu; `[0.0]` beyond N).
     pub fn derivative_coefficients(&self, nu: usize) -> Vec<f64> {
-        match self.scaled.get(nu) {
+        match self.scaled_derivative(nu) {
             Some(scaled) => {
                 let m = scaled.len() - 1;
                 scaled.iter().enumerate().map(|(j, c)| c / binomial(m, j)).collect()
@@ -183,12 +189,13 @@ impl Bernstein {
 
     /// The scaled coefficients of the nu-th derivative, or `None` when it is identically zero.
     pub fn scaled_derivative(&self, nu: usize) -> Option<&[f64]> {
-        self.scaled.get(nu).map(|v| v.as_slice())
+        let degree = self.degree();
+        (nu <= degree).then(|| &self.scaled[row_offset(degree, nu)..row_offset(degree, nu + 1)])
     }
 
     /// The nu-th derivative at s (any real s; the polynomial is extended outside [0, 1]).
     pub fn evaluate(&self, s: f64, nu: usize) -> f64 {
-        match self.scaled.get(nu) {
+        match self.scaled_derivative(nu) {
             Some(c) => scaled_horner(c, s),
             None => 0.0 * s,
         }
@@ -507,6 +514,38 @@ pub fn scaled_horner_slice(c: &[f64], s: &[f64], out: &mut [f64]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The derivative table as first written (a new vector per difference and per binomial
+    /// row, rows in separate vectors): the flat, cached implementation must equal it bit for
+    /// bit, within and beyond the cached binomial rows.
+    #[test]
+    fn flat_derivative_table_equals_the_row_by_row_recipe() {
+        for degree in [0usize, 1, 5, 11, 23, 130] {
+            let coefficients: Vec<f64> =
+                (0..=degree).map(|j| ((j as f64 + 0.37) * 1.618).sin() * 3.0 + 0.1 * j as f64).collect();
+            let p = Bernstein::new(coefficients.clone());
+            let mut current: Vec<TwoFloat> = coefficients.iter().map(|b| TwoFloat::from(*b)).collect();
+            for nu in 0..=degree {
+                let m = degree - nu;
+                let row: Vec<f64> =
+                    current.iter().zip(binomial_row_dd(m)).map(|(b, c)| f64::from(*b * c)).collect();
+                let got = p.scaled_derivative(nu).unwrap();
+                assert_eq!(got.len(), m + 1);
+                for (a, b) in got.iter().zip(&row) {
+                    assert_eq!(a.to_bits(), b.to_bits(), "degree {degree}, nu {nu}");
+                }
+                if m > 0 {
+                    current = difference(&current);
+                }
+            }
+            assert!(p.scaled_derivative(degree + 1).is_none());
+            assert_eq!(p.evaluate(0.3, degree + 1), 0.0);
+        }
+        // The exact integer table (rest-to-rest profiles) keeps its rows too.
+        let p = Bernstein::new(vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0]);
+        assert_eq!(p.scaled_derivative(0).unwrap(), &[0.0, 0.0, 0.0, 10.0, 5.0, 1.0]);
+        assert_eq!(p.scaled_derivative(5).unwrap().len(), 1);
+    }
 
     #[test]
     fn binomials_are_exact_integers() {

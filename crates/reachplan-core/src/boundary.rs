@@ -1240,18 +1240,26 @@ pub fn plan_scalar(order: usize, start_time: f64, duration: f64, kinds: &[Kind],
         return Err(CoreError::invalid("initial", &format!("2 x {n} boundary entries"), kinds.len()));
     }
     let side_of = |z: usize| if z < n { (Side::Start, z) } else { (Side::End, z - n) };
-    let mut key = Vec::with_capacity(size);
+    // The structure key (0 fixed, 1 natural, 2 soft per entry) on the stack for the cache
+    // lookup (allocated only when a new structure is cached); orders beyond the lean kernel
+    // only validate their entries here and use the general solver below.
+    let mut key_buffer = [0u8; LEAN_SIZE];
+    let mut push = |z: usize, code: u8| {
+        if z < LEAN_SIZE {
+            key_buffer[z] = code;
+        }
+    };
     for z in 0..size {
         let (side, i) = side_of(z);
         match kinds[z] {
-            Kind::Natural => key.push(1),
+            Kind::Natural => push(z, 1),
             Kind::Fixed | Kind::Weighted => {
                 if !values[z].is_finite() {
                     let what = if kinds[z] == Kind::Fixed { "a finite value" } else { "a finite target" };
                     return Err(CoreError::invalid(&side.entry_name(i), what, values[z]));
                 }
                 if kinds[z] == Kind::Fixed {
-                    key.push(0);
+                    push(z, 0);
                 } else {
                     // (The entry's name is formatted only for the error.)
                     let w = if weights[z] >= 0.0 {
@@ -1260,13 +1268,14 @@ pub fn plan_scalar(order: usize, start_time: f64, duration: f64, kinds: &[Kind],
                         require_weight(&format!("{}.weight", side.entry_name(i)), weights[z])?
                     };
                     let wbar = normalized_weight(w, n, i, duration);
-                    key.push(if wbar == 0.0 { 1 } else if wbar.is_infinite() { 0 } else { 2 });
+                    push(z, if wbar == 0.0 { 1 } else if wbar.is_infinite() { 0 } else { 2 });
                 }
             }
         }
     }
     if size <= LEAN_SIZE {
-        let cached = lean_cache().lock().unwrap().get(&key).cloned();
+        let key = &key_buffer[..size];
+        let cached = lean_cache().lock().unwrap().get(key).cloned();
         let lean = match cached {
             Some(lean) => lean,
             None => {
@@ -1284,7 +1293,7 @@ pub fn plan_scalar(order: usize, start_time: f64, duration: f64, kinds: &[Kind],
                 let fixed: Vec<usize> = key.iter().enumerate().filter(|(_, c)| **c == 0).map(|(i, _)| i).collect();
                 let weighted: Vec<usize> = key.iter().enumerate().filter(|(_, c)| **c == 2).map(|(i, _)| i).collect();
                 let lean = BatchGroup::new(n, Formulation::Control, fixed, weighted).and_then(|g| Lean::new(&g)).map(Arc::new);
-                lean_cache().lock().unwrap().insert(key.clone(), lean.clone());
+                lean_cache().lock().unwrap().insert(key.to_vec(), lean.clone());
                 lean
             }
         };
