@@ -5,13 +5,16 @@ Run:  python benchmarks/bench_boundary.py [--plans 100000]
 1. One plan of the weighted-acceleration family (eq. 30, order 3) from Python:
    reachplan.minimum_effort vs CasADi + IPOPT (multiple shooting, N = 100 intervals, exact
    discretisation of the triple integrator with piecewise-constant jerk; the NLP is built once
-   and re-solved with new parameters L, T, w). Errors are max |x - x_eq30| / L on the nodes.
+   and re-solved with new parameters L, T, w). reachplan plans 200 movements with new L, T
+   per call, reusing one rp.weighted(0.0, normalized_weight=12) entry (also timed: a new
+   entry in every call). Errors are max |x - x_eq30| / L on the nodes.
 2. Many plans: reachplan.plan_batch vs a NumPy-vectorised solve of the same 6 x 6 linear
    systems (monomial coefficients: the four fixed conditions and the two corrected natural
    conditions -x'''(0) + wbar x''(0) = 0, x'''(1) + wbar x''(1) = 0), built in NumPy,
    np.linalg.solve on the stacked matrices, and the same outputs as plan_batch (Bernstein
    coefficients and the criterion).
-Ratios are printed; timings are the best of several repetitions.
+Ratios are printed; timings are the best of several repetitions (for the single plans, of
+interleaved rounds of both tools, so that both see the same machine load).
 """
 
 from __future__ import annotations
@@ -111,19 +114,39 @@ def main():
     distance, duration, wbar = 0.3, 0.5, 12.0
     weight = wbar / duration
 
+    # The weighted entry is built once and reused; every call has new data (L, T), like the
+    # CasADi re-solves below (with wbar fixed, the physical weight w = wbar / T changes too).
+    entry = rp.weighted(0.0, normalized_weight=wbar)
+    moves = [(0.2 + 0.3 * rng.random(), 0.3 + 0.5 * rng.random()) for _ in range(200)]
+    plan = rp.minimum_effort
+
+    def ours_new_data():
+        for L, T in moves:
+            plan(0.0, L, T, order=3, initial=[0.0, entry], final=[0.0, entry])
+
+    def ours_new_entries():
+        for L, T in moves:
+            w = rp.weighted(0.0, wbar / T)
+            plan(0.0, L, T, order=3, initial=[0.0, w], final=[0.0, w])
+
     def ours():
-        entry = rp.weighted(0.0, weight)
         return rp.minimum_effort(0.0, distance, duration, order=3, initial=[0.0, entry],
                                  final=[0.0, entry])
 
-    t_ours = best_time(ours, repeat=7, number=200)
     solve, intervals = casadi_solver()
     solve(0.25, 0.6, 30.0)  # warm up
     cases = [(0.2 + 0.3 * rng.random(), 0.3 + 0.5 * rng.random(), 100 * rng.random()) for _ in range(10)]
-    start = time.perf_counter()
-    for case in cases:
-        solve(*case)
-    t_casadi = (time.perf_counter() - start) / len(cases)
+
+    def casadi_new_data():
+        for case in cases:
+            solve(*case)
+
+    # Interleaved rounds (the machine's load changes over seconds): best round of each.
+    t_ours = t_ours_entries = t_casadi = np.inf
+    for _ in range(5):
+        t_ours = min(t_ours, best_time(ours_new_data, repeat=3, number=2) / len(moves))
+        t_ours_entries = min(t_ours_entries, best_time(ours_new_entries, repeat=3, number=2) / len(moves))
+        t_casadi = min(t_casadi, best_time(casadi_new_data, repeat=1) / len(cases))
     nodes = np.linspace(0.0, 1.0, intervals + 1)
     states = solve(distance, duration, weight)
     exact = exact_eq30(nodes, wbar)
@@ -132,6 +155,7 @@ def main():
     error_ours = np.max(np.abs(reach(nodes * duration) / distance - exact))
     print("1. One weighted-boundary plan (order 3, eq. 30, wbar = 12) from Python")
     print(f"   reachplan.minimum_effort : {t_ours * 1e6:10.2f} us   max error / L = {error_ours:.1e}")
+    print(f"     (a new rp.weighted(...) built in every call: {t_ours_entries * 1e6:.2f} us)")
     print(f"   CasADi + IPOPT (N = 100) : {t_casadi * 1e6:10.2f} us   max error / L = {error_casadi:.1e}")
     print(f"   ratio (CasADi / reachplan): {t_casadi / t_ours:,.0f}x faster")
 

@@ -181,3 +181,15 @@ def test_bad_input_raises_the_documented_errors(arguments, kwargs, error, argume
         assert fast[0] is error
         if argument is not None:
             assert fast[2] == argument
+
+
+def test_weighted_scalar_checks_keep_their_errors():
+    assert rp.weighted(3, 2.0) == rp.weighted(3.0, 2.0)
+    for target, weight, argument in ((math.inf, 1.0, "target"), (10**400, 1.0, "target"),
+                                     (0.0, -1.0, "weight"), (0.0, math.nan, "weight")):
+        with pytest.raises(InvalidArgumentError) as info:
+            rp.weighted(target, weight)
+        assert info.value.argument == argument
+    with pytest.raises(InvalidArgumentError) as info:
+        rp.weighted(0.0, normalized_weight=-2.0)
+    assert info.value.argument == "normalized_weight"

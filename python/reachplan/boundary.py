@@ -104,6 +104,11 @@ def _order_and_derivative(order, derivative) -> tuple[int, int]:
 
 def _weight_value(name: str, value):
     """A weight >= 0 (inf allowed): float, or a read-only float array."""
+    if type(value) is float:
+        if not value >= 0.0:
+            raise InvalidArgumentError(
+                f"{name} must be >= 0 (0 = natural, inf = fixed), got {value!r}", name)
+        return value
     if isinstance(value, (np.ndarray, list, tuple)):
         array = np.array(value, dtype=float)
         if array.ndim == 0:
@@ -175,6 +180,12 @@ def _durations(duration):
 
 
 def _target_value(name: str, value):
+    kind = type(value)
+    if kind is float or kind is int:  # (before the attribute look-up, which fails slowly)
+        number = _validation.real(name, value)  # an int beyond the float range is inf
+        if not math.isfinite(number):
+            raise InvalidArgumentError(f"{name} must be finite, got {number!r}", name)
+        return number
     if getattr(value, "_reachplan_boundary_entry", False):
         raise InvalidArgumentError(
             f"{name} must be a number or an array of numbers, got {value!r}", name)
