@@ -315,7 +315,7 @@ pub fn fast_plan(
 ) -> PyResult<Option<Py<PyAny>>> {
     let Some(classes) = BOUNDARY_CLASSES.get(py) else { return Ok(None) };
     let Some(t) = plain_number(duration) else { return Ok(None) };
-    if !(t > 0.0) {
+    if t <= 0.0 {
         return Ok(None);
     }
     let t0 = match start_time {

@@ -223,8 +223,10 @@ static GENERAL_MINIMUM_JERK: GILOnceCell<Py<PyAny>> = GILOnceCell::new();
 ///
 /// Notes
 /// -----
-/// A 1-D rest-to-rest movement of integer order given by plain numbers is planned in compiled
-/// code (reachplan._core); every other call runs the validating Python implementation
+/// A 1-D rest-to-rest movement of integer order given by plain numbers, and a 1-D movement
+/// whose boundary entries are plain numbers, ``reachplan.natural`` and ``reachplan.weighted``
+/// objects with float target and weight, are planned in compiled code (reachplan._core);
+/// every other call runs the validating Python implementation
 /// ``reachplan.minimum_effort._minimum_effort``. Both give the same Trajectory.
 #[pyfunction(name = "minimum_effort")]
 #[pyo3(signature = (start, end, duration, *, order = Given::Missing, initial = Given::Missing,
