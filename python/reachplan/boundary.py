@@ -104,6 +104,11 @@ def _order_and_derivative(order, derivative) -> tuple[int, int]:
 
 def _weight_value(name: str, value):
     """A weight >= 0 (inf allowed): float, or a read-only float array."""
+    if type(value) is float:
+        if not value >= 0.0:
+            raise InvalidArgumentError(
+                f"{name} must be >= 0 (0 = natural, inf = fixed), got {value!r}", name)
+        return value
     if isinstance(value, (np.ndarray, list, tuple)):
         array = np.array(value, dtype=float)
         if array.ndim == 0:
@@ -175,6 +180,12 @@ def _durations(duration):
 
 
 def _target_value(name: str, value):
+    kind = type(value)
+    if kind is float or kind is int:  # (before the attribute look-up, which fails slowly)
+        number = _validation.real(name, value)  # an int beyond the float range is inf
+        if not math.isfinite(number):
+            raise InvalidArgumentError(f"{name} must be finite, got {number!r}", name)
+        return number
     if getattr(value, "_reachplan_boundary_entry", False):
         raise InvalidArgumentError(
             f"{name} must be a number or an array of numbers, got {value!r}", name)
@@ -524,6 +535,12 @@ class BoundaryTrajectory(Trajectory):
         return self._condition
 
 
+# The compiled fast path of minimum_effort (crates/reachplan-python/src/boundary.rs) plans 1-D
+# calls whose entries are plain numbers, natural and scalar Weighted objects itself, exactly as
+# plan() below does, and instantiates this class.
+_core._set_boundary_classes(natural, Weighted, BoundaryTrajectory)
+
+
 def _entry_name(side: int, i: int) -> str:
     if i == 0:
         return "start" if side == 0 else "end"
@@ -545,7 +562,7 @@ def _entry(name: str, value, dims: int, order: int, derivative: int, duration: f
     """(kind, physical weight, values per axis, normalised weight or None)."""
     kind = type(value)
     if kind is float or kind is int:
-        number = float(value)
+        number = _validation.real(name, value)  # an int beyond the float range is inf
         if not math.isfinite(number):
             raise InvalidArgumentError(f"{name} must be finite, got {number!r}", name)
         return _FIXED, 0.0, [number] * dims, None
@@ -593,6 +610,9 @@ def _entry_names(n: int):
     return names
 
 
+_FLOAT_INT_LIMIT = 2**1023  # ints of smaller magnitude convert to float without overflow
+
+
 def _scalar_lane(start, end, initial, final, n, duration):
     """Flat (kinds, weights, values, normalised weights) for a 1-D problem whose entries are
     plain numbers, natural or scalar weighted entries; None otherwise (general path)."""
@@ -610,6 +630,8 @@ def _scalar_lane(start, end, initial, final, n, duration):
             value = position if i == 0 else (entries[i - 1] if i <= len(entries) else 0.0)
             kind = type(value)
             if kind is float or kind is int:
+                if kind is int and not -_FLOAT_INT_LIMIT < value < _FLOAT_INT_LIMIT:
+                    return None  # beyond the float range: _entry reports it
                 kinds.append(_FIXED)
                 weights.append(0.0)
                 values.append(float(value))

@@ -223,8 +223,10 @@ static GENERAL_MINIMUM_JERK: GILOnceCell<Py<PyAny>> = GILOnceCell::new();
 ///
 /// Notes
 /// -----
-/// A 1-D rest-to-rest movement of integer order given by plain numbers is planned in compiled
-/// code (reachplan._core); every other call runs the validating Python implementation
+/// A 1-D rest-to-rest movement of integer order given by plain numbers, and a 1-D movement
+/// whose boundary entries are plain numbers, ``reachplan.natural`` and ``reachplan.weighted``
+/// objects with float target and weight, are planned in compiled code (reachplan._core);
+/// every other call runs the validating Python implementation
 /// ``reachplan.minimum_effort._minimum_effort``. Both give the same Trajectory.
 #[pyfunction(name = "minimum_effort")]
 #[pyo3(signature = (start, end, duration, *, order = Given::Missing, initial = Given::Missing,
@@ -247,6 +249,11 @@ fn minimum_effort_entry<'py>(
         if let Some(planned) = planned {
             return Ok(planned);
         }
+    }
+    if let Some(planned) = crate::boundary::fast_plan(
+        py, start, end, duration, order.value(), initial.value(), r#final.value(), start_time.value(),
+    )? {
+        return Ok(planned);
     }
     general_path(py, &GENERAL_MINIMUM_EFFORT, "_minimum_effort", start, end, duration,
                  &[("order", &order), ("initial", &initial), ("final", &r#final),
@@ -288,6 +295,11 @@ fn minimum_jerk<'py>(
         if let Some(planned) = fast_rest_to_rest(py, start, end, duration, start_time.value(), None)? {
             return Ok(planned);
         }
+    }
+    if let Some(planned) = crate::boundary::fast_plan(
+        py, start, end, duration, None, initial.value(), r#final.value(), start_time.value(),
+    )? {
+        return Ok(planned);
     }
     general_path(py, &GENERAL_MINIMUM_JERK, "_minimum_jerk", start, end, duration,
                  &[("initial", &initial), ("final", &r#final), ("start_time", &start_time)])

@@ -28,6 +28,8 @@ enum Parameters {
     /// `reachplan.minimum_time(start, end, order=..., max_control=..., start_time=...)` of a
     /// 1-D movement (duration None).
     MinimumTime { start: Py<PyAny>, end: Py<PyAny>, order: usize, max_control: Py<PyAny>, start_time: f64 },
+    /// Keyword arguments as given, in call order (a fast path's), made a dict on access.
+    Keywords(Vec<(&'static str, Py<PyAny>)>),
 }
 
 /// What `cost()` evaluates: a given text, or the effort criterion of an integer order.
@@ -134,6 +136,31 @@ impl PyTrajectory {
     /// registration).
     pub fn into_instance(self, py: Python<'_>) -> PyResult<Py<PyAny>> {
         self.into_instance_of(py, TRAJECTORY_CLASS.get(py))
+    }
+}
+
+/// Construction for other planners' compiled fast paths (the boundary-condition planner of
+/// crates/reachplan-python/src/boundary.rs): metadata given as Python objects, and instances
+/// of any registered subclass.
+impl PyTrajectory {
+    /// A trajectory with its metadata, as `CoreTrajectory(core, scalar=..., model=...,
+    /// parameters=..., criterion=...)` builds it, the parameters given as (keyword, value)
+    /// pairs in call order. `scalar` needs a one-axis trajectory (checked by the caller).
+    pub fn described(
+        inner: Trajectory,
+        scalar: bool,
+        model: Py<PyAny>,
+        parameters: Vec<(&'static str, Py<PyAny>)>,
+        criterion: Py<PyAny>,
+    ) -> Self {
+        PyTrajectory {
+            inner,
+            scalar,
+            model: Some(model),
+            parameters: Some(Parameters::Keywords(parameters)),
+            criterion: Some(Criterion::Given(criterion)),
+            cache: OnceLock::new(),
+        }
     }
 }
 
@@ -323,6 +350,13 @@ impl PyTrajectory {
                 dict.set_item("max_control", max_control)?;
                 dict.set_item("duration", py.None())?;
                 dict.set_item("start_time", *start_time)?;
+                dict
+            }
+            Some(Parameters::Keywords(pairs)) => {
+                let dict = PyDict::new(py);
+                for (key, value) in pairs {
+                    dict.set_item(PyString::intern(py, key), value)?;
+                }
                 dict
             }
             None => PyDict::new(py),
