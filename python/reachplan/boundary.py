@@ -881,6 +881,19 @@ def _batch_array(name, value, count):
     return np.ascontiguousarray(np.broadcast_to(array, (count,)), dtype=float)
 
 
+def _batch_values(name, value, count):
+    """Like :func:`_batch_array`, but a scalar stays one value (the core broadcasts it to every
+    plan), so that no array of ``count`` copies is made."""
+    array = np.asarray(value, dtype=float)
+    if array.ndim == 0:
+        return array.reshape(1)
+    return _batch_array(name, array, count)
+
+
+_ZERO = np.zeros(1)
+_ZERO.setflags(write=False)
+
+
 def plan_batch(start, end, duration, *, order=3, initial=None, final=None, start_time=0.0):
     """Plan many 1-D movements of one boundary-condition structure at once (Rust core).
 
@@ -956,13 +969,13 @@ def plan_batch(start, end, duration, *, order=3, initial=None, final=None, start
             name = _entry_name(side, i)
             if value is natural:
                 side_kinds.append(_NATURAL)
-                side_values.append(np.zeros(count))
-                side_weights.append(np.zeros(count))
+                side_values.append(_ZERO)
+                side_weights.append(_ZERO)
             elif isinstance(value, Weighted):
                 side_kinds.append(_WEIGHTED)
-                side_values.append(_batch_array(f"{name}.target", value.target, count))
+                side_values.append(_batch_values(f"{name}.target", value.target, count))
                 w = value.physical(n, i, durations)
-                side_weights.append(_batch_array(f"{name}.weight", w, count))
+                side_weights.append(_batch_values(f"{name}.weight", w, count))
                 normalized[name] = _readonly(np.broadcast_to(value.normalized(n, i, durations), (count,)))
             elif isinstance(value, WeightedState):
                 raise InvalidArgumentError(f"{name} must be a number, natural or weighted, got {value!r}",
@@ -971,7 +984,7 @@ def plan_batch(start, end, duration, *, order=3, initial=None, final=None, start
                 if getattr(value, "_reachplan_boundary_entry", False):
                     raise InvalidArgumentError(f"{name} must be a number, got {value!r}", name)
                 try:
-                    array = _batch_array(name, value, count)
+                    array = _batch_values(name, value, count)
                 except (TypeError, ValueError) as error:
                     if isinstance(error, InvalidArgumentError):
                         raise
@@ -981,7 +994,7 @@ def plan_batch(start, end, duration, *, order=3, initial=None, final=None, start
                     raise InvalidArgumentError(f"{name} must be finite, got {value!r}", name)
                 side_kinds.append(_FIXED)
                 side_values.append(array)
-                side_weights.append(np.zeros(count))
+                side_weights.append(_ZERO)
         kinds.append(side_kinds)
         values.append(side_values)
         weights.append(side_weights)

@@ -1405,8 +1405,20 @@ pub struct BatchInput<'a> {
     pub order: usize,
     pub kinds: [&'a [Kind]; 2],
     pub durations: &'a [f64],
+    /// Per end and derivative order: one value per plan, or a single value for every plan.
     pub values: [&'a [&'a [f64]]; 2],
+    /// Like `values`: one weight per plan, or a single weight for every plan.
     pub weights: [&'a [&'a [f64]]; 2],
+}
+
+/// Entry k of a per-plan array that may hold a single value broadcast to every plan.
+#[inline(always)]
+fn per_plan(values: &[f64], k: usize) -> f64 {
+    if values.len() == 1 {
+        values[0]
+    } else {
+        values[k]
+    }
 }
 
 /// Results of a batch: row-major `(plans, 2n)` normalised Bernstein coefficients of the
@@ -1665,26 +1677,26 @@ impl Lean {
             power[i] = power[i - 1] * duration;
         }
         for &(s, i) in &self.natural_entries {
-            if input.kinds[s][i] == Kind::Weighted && input.weights[s][i][k] != 0.0 {
+            if input.kinds[s][i] == Kind::Weighted && per_plan(input.weights[s][i], k) != 0.0 {
                 return None;
             }
         }
         for (c, &(s, i)) in self.fixed_entries.iter().enumerate() {
-            if input.kinds[s][i] == Kind::Weighted && input.weights[s][i][k] != f64::INFINITY {
+            if input.kinds[s][i] == Kind::Weighted && per_plan(input.weights[s][i], k) != f64::INFINITY {
                 return None;
             }
-            f[c] = input.values[s][i][k] * power[i];
+            f[c] = per_plan(input.values[s][i], k) * power[i];
             if !f[c].is_finite() {
                 return None;
             }
         }
         for (j, &(s, i)) in self.weighted_entries.iter().enumerate() {
-            let w = input.weights[s][i][k];
+            let w = per_plan(input.weights[s][i], k);
             if !(w > 0.0 && w.is_finite()) {
                 return None;
             }
             wbar[j] = w * power[2 * n - 1 - 2 * i];
-            t[j] = input.values[s][i][k] * power[i];
+            t[j] = per_plan(input.values[s][i], k) * power[i];
             if !(wbar[j] > 0.0 && wbar[j].is_finite() && t[j].is_finite()) {
                 return None;
             }
@@ -1857,12 +1869,12 @@ fn batch_plan_data(input: &BatchInput, n: usize, k: usize) -> Result<(Vec<EndDat
         let mut conditions = Vec::with_capacity(n);
         let mut values = Vec::with_capacity(n);
         for i in 0..n {
-            let v = input.values[s][i][k];
+            let v = per_plan(input.values[s][i], k);
             let c = match input.kinds[s][i] {
                 Kind::Fixed => Condition::Fixed,
                 Kind::Natural => Condition::Natural,
                 Kind::Weighted => {
-                    let w = require_weight(&format!("{}.weight", side.entry_name(i)), input.weights[s][i][k])?;
+                    let w = require_weight(&format!("{}.weight", side.entry_name(i)), per_plan(input.weights[s][i], k))?;
                     Condition::Weighted(normalized_weight(w, n, i, duration))
                 }
             };
@@ -1966,10 +1978,11 @@ pub fn plan_batch(input: &BatchInput) -> Result<BatchOutput> {
             return Err(CoreError::invalid(side.state_name(), &format!("one entry per derivative order 0..{}", n - 1), input.kinds[s].len()));
         }
         for i in 0..n {
-            if input.values[s][i].len() != count || input.weights[s][i].len() != count {
+            let fits = |len: usize| len == count || len == 1;
+            if !fits(input.values[s][i].len()) || !fits(input.weights[s][i].len()) {
                 return Err(CoreError::invalid(
                     &side.entry_name(i),
-                    &format!("an array of one value per plan ({count})"),
+                    &format!("an array of one value per plan ({count}) or a single value"),
                     format!("{} values", input.values[s][i].len().min(input.weights[s][i].len())),
                 ));
             }
