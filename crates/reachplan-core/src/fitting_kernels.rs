@@ -22,6 +22,61 @@ use statrs::function::gamma::digamma;
 /// Number of Jacobian columns: (start_time, duration, amplitude, a, b).
 pub const BETA_SPEED_PARAMETERS: usize = 5;
 
+/// Check the parameters of the Beta speed model (the errors of [`beta_speed_profile`]).
+fn check_beta_speed(start_time: f64, duration: f64, amplitude: f64, a: f64, b: f64) -> Result<()> {
+    if !start_time.is_finite() {
+        return Err(CoreError::invalid("start_time", "finite", start_time));
+    }
+    if !(duration.is_finite() && duration > 0.0) {
+        return Err(CoreError::invalid("duration", "positive and finite", duration));
+    }
+    if !amplitude.is_finite() {
+        return Err(CoreError::invalid("amplitude", "finite", amplitude));
+    }
+    require_shape("a", a)?;
+    require_shape("b", b)?;
+    Ok(())
+}
+
+/// The Beta speed model into rows of `out` (row-major, `stride` >= 6 columns per row, row i
+/// for `time[i]`): column 0 the speed, columns 1..6 the Jacobian (start_time, duration,
+/// amplitude, a, b). Parameters must have passed `check_beta_speed`.
+fn beta_speed_rows(
+    time: &[f64],
+    start_time: f64,
+    duration: f64,
+    amplitude: f64,
+    a: f64,
+    b: f64,
+    out: &mut [f64],
+    stride: usize,
+) {
+    let log_beta = ln_beta(a, b);
+    let psi_ab = digamma(a + b);
+    let psi_a = digamma(a) - psi_ab;
+    let psi_b = digamma(b) - psi_ab;
+    let scale = amplitude / duration;
+    let scale2 = amplitude / (duration * duration);
+    for (&t, row) in time.iter().zip(out.chunks_exact_mut(stride)) {
+        let s = (t - start_time) / duration;
+        if !(s > 0.0 && s < 1.0) {
+            row[0] = if t.is_nan() { f64::NAN } else { 0.0 };
+            row[1..1 + BETA_SPEED_PARAMETERS].iter_mut().for_each(|x| *x = 0.0);
+            continue;
+        }
+        let ln_s = s.ln();
+        let ln_r = (-s).ln_1p();
+        let f = ((a - 1.0) * ln_s + (b - 1.0) * ln_r - log_beta).exp();
+        let fs = f * ((a - 1.0) / s - (b - 1.0) / (1.0 - s));
+        row[0] = scale * f;
+        row[1] = -scale2 * fs;
+        row[2] = -scale2 * (f + s * fs);
+        row[3] = f / duration;
+        row[4] = scale * f * (ln_s - psi_a);
+        row[5] = scale * f * (ln_r - psi_b);
+    }
+}
+
 /// Evaluate the Beta speed model at `time` into `value` (length N) and its Jacobian into
 /// `jacobian` (row-major N x 5: start_time, duration, amplitude, a, b).
 pub fn beta_speed_profile(
@@ -34,17 +89,7 @@ pub fn beta_speed_profile(
     value: &mut [f64],
     jacobian: &mut [f64],
 ) -> Result<()> {
-    if !start_time.is_finite() {
-        return Err(CoreError::invalid("start_time", "finite", start_time));
-    }
-    if !(duration.is_finite() && duration > 0.0) {
-        return Err(CoreError::invalid("duration", "positive and finite", duration));
-    }
-    if !amplitude.is_finite() {
-        return Err(CoreError::invalid("amplitude", "finite", amplitude));
-    }
-    require_shape("a", a)?;
-    require_shape("b", b)?;
+    check_beta_speed(start_time, duration, amplitude, a, b)?;
     let n = time.len();
     if value.len() != n || jacobian.len() != n * BETA_SPEED_PARAMETERS {
         return Err(CoreError::invalid(
@@ -53,32 +98,52 @@ pub fn beta_speed_profile(
             value.len() as f64,
         ));
     }
-    let log_beta = ln_beta(a, b);
-    let psi_ab = digamma(a + b);
-    let psi_a = digamma(a) - psi_ab;
-    let psi_b = digamma(b) - psi_ab;
-    let scale = amplitude / duration;
-    let scale2 = amplitude / (duration * duration);
-    for (i, &t) in time.iter().enumerate() {
-        let row = &mut jacobian[i * BETA_SPEED_PARAMETERS..(i + 1) * BETA_SPEED_PARAMETERS];
-        let s = (t - start_time) / duration;
-        if !(s > 0.0 && s < 1.0) {
-            value[i] = if t.is_nan() { f64::NAN } else { 0.0 };
-            row.iter_mut().for_each(|x| *x = 0.0);
-            continue;
-        }
-        let ln_s = s.ln();
-        let ln_r = (-s).ln_1p();
-        let f = ((a - 1.0) * ln_s + (b - 1.0) * ln_r - log_beta).exp();
-        let fs = f * ((a - 1.0) / s - (b - 1.0) / (1.0 - s));
-        value[i] = scale * f;
-        row[0] = -scale2 * fs;
-        row[1] = -scale2 * (f + s * fs);
-        row[2] = f / duration;
-        row[3] = scale * f * (ln_s - psi_a);
-        row[4] = scale * f * (ln_r - psi_b);
+    let mut rows = vec![0.0; n * BETA_SPEED_ROW];
+    beta_speed_rows(time, start_time, duration, amplitude, a, b, &mut rows, BETA_SPEED_ROW);
+    split_rows(&rows, value, jacobian);
+    Ok(())
+}
+
+/// Columns of one row of [`beta_speed_processed`]: speed and the 5 Jacobian columns.
+pub const BETA_SPEED_ROW: usize = BETA_SPEED_PARAMETERS + 1;
+
+/// Speed and Jacobian rows (N x 6, row-major) of the Beta speed model at `time`, passed
+/// through the preprocessing `operator` if given (uniform times), in the first N rows of
+/// `buffer` (resized; it keeps the operator's padding rows after them). Same values as
+/// [`beta_speed_profile`] followed by [`SpeedOperator::apply_to_speed`].
+pub fn beta_speed_processed(
+    time: &[f64],
+    start_time: f64,
+    duration: f64,
+    amplitude: f64,
+    a: f64,
+    b: f64,
+    operator: Option<&SpeedOperator>,
+    buffer: &mut Vec<f64>,
+) -> Result<()> {
+    check_beta_speed(start_time, duration, amplitude, a, b)?;
+    let n = time.len();
+    let pad = operator.map_or(0, |op| op.pad);
+    buffer.clear();
+    buffer.resize((n + pad) * BETA_SPEED_ROW, 0.0);
+    beta_speed_rows(time, start_time, duration, amplitude, a, b, buffer, BETA_SPEED_ROW);
+    if let Some(op) = operator {
+        op.apply_padded(buffer, n, BETA_SPEED_ROW);
+        op.flip_negative_speed(buffer, n, BETA_SPEED_ROW);
     }
     Ok(())
+}
+
+/// Split rows [value, jacobian...] into the value column and the row-major Jacobian.
+pub fn split_rows(rows: &[f64], value: &mut [f64], jacobian: &mut [f64]) {
+    for ((row, v), j) in rows
+        .chunks_exact(BETA_SPEED_ROW)
+        .zip(value.iter_mut())
+        .zip(jacobian.chunks_exact_mut(BETA_SPEED_PARAMETERS))
+    {
+        *v = row[0];
+        j.copy_from_slice(&row[1..]);
+    }
 }
 
 /// The position profile I_s(a, b) (regularized incomplete Beta function, statrs) at every s,
@@ -130,25 +195,23 @@ impl SpeedOperator {
     /// One causal pass of every section over a row-major (len, m) buffer, the m columns
     /// side by side (independent recursions interleaved: the loop is latency bound).
     fn filter_pass(&self, buffer: &mut [f64], m: usize, reverse: bool) {
-        let rows = buffer.len() / m;
-        let mut z1 = vec![0.0; m];
-        let mut z2 = vec![0.0; m];
-        for s in &self.sections {
-            let (b0, b1, b2, a1, a2) = (s[0], s[1], s[2], s[4], s[5]);
-            z1.iter_mut().for_each(|z| *z = 0.0);
-            z2.iter_mut().for_each(|z| *z = 0.0);
-            for step in 0..rows {
-                let row = if reverse { rows - 1 - step } else { step };
-                let values = &mut buffer[row * m..(row + 1) * m];
-                for c in 0..m {
-                    let input = values[c];
-                    let y = b0 * input + z1[c];
-                    z1[c] = b1 * input - a1 * y + z2[c];
-                    z2[c] = b2 * input - a2 * y;
-                    values[c] = y;
+        macro_rules! fixed {
+            ($($width:literal)*) => {
+                match m {
+                    $($width => {
+                        for s in &self.sections {
+                            section_pass::<$width>(s, buffer, reverse);
+                        }
+                    })*
+                    _ => {
+                        for s in &self.sections {
+                            section_pass_any(s, buffer, m, reverse);
+                        }
+                    }
                 }
-            }
+            };
         }
+        fixed!(1 2 3 4 5 6 7 8)
     }
 
     /// Apply to every column of a row-major (n, m) array in place.
@@ -161,35 +224,119 @@ impl SpeedOperator {
         let total = n + self.pad;
         let mut buffer = vec![0.0; total * m];
         buffer[..n * m].copy_from_slice(&values[..n * m]);
+        self.apply_padded(&mut buffer, n, m);
+        values[..n * m].copy_from_slice(&buffer[..n * m]);
+    }
+
+    /// [`SpeedOperator::apply`] on a buffer of (n + pad, m) rows whose last `pad` rows are
+    /// zero: the result is in its first n rows.
+    pub fn apply_padded(&self, buffer: &mut [f64], n: usize, m: usize) {
+        if n == 0 || m == 0 {
+            return;
+        }
+        debug_assert_eq!(buffer.len(), (n + self.pad) * m);
         if self.central && n >= 3 {
-            let start = 0;
-            let original = values[..n * m].to_vec();
+            // Simpson's (1, 4, 1) / 6 in place, keeping the original previous row
+            let mut previous = buffer[..m].to_vec();
+            let mut current = vec![0.0; m];
             for i in 1..n - 1 {
+                current.copy_from_slice(&buffer[i * m..(i + 1) * m]);
                 for c in 0..m {
-                    buffer[start + i * m + c] = (original[(i - 1) * m + c]
-                        + 4.0 * original[i * m + c]
-                        + original[(i + 1) * m + c])
-                        / 6.0;
+                    buffer[i * m + c] =
+                        (previous[c] + 4.0 * current[c] + buffer[(i + 1) * m + c]) / 6.0;
                 }
+                std::mem::swap(&mut previous, &mut current);
             }
         }
         if !self.sections.is_empty() {
-            self.filter_pass(&mut buffer, m, false);
-            self.filter_pass(&mut buffer, m, true);
+            self.filter_pass(buffer, m, false);
+            self.filter_pass(buffer, m, true);
         }
-        values[..n * m].copy_from_slice(&buffer[..n * m]);
+    }
+
+    /// |speed| in column 0 of the first n rows, flipping the Jacobian row's sign where the
+    /// processed model velocity is negative.
+    pub fn flip_negative_speed(&self, values: &mut [f64], n: usize, m: usize) {
+        for row in values[..n * m].chunks_exact_mut(m) {
+            if row[0] < 0.0 {
+                row.iter_mut().for_each(|x| *x = -*x);
+            }
+        }
     }
 
     /// Apply to a speed column 0 and its Jacobian columns 1..m, then take |speed| (flipping
     /// the Jacobian row's sign where the processed model velocity is negative).
     pub fn apply_to_speed(&self, values: &mut [f64], n: usize, m: usize) {
         self.apply(values, n, m);
-        for i in 0..n {
-            if values[i * m] < 0.0 {
-                for c in 0..m {
-                    values[i * m + c] = -values[i * m + c];
-                }
+        self.flip_negative_speed(values, n, m);
+    }
+
+    /// The adjoint M^T of the map from white position noise to processed speeds (`central`)
+    /// or positions, applied to the columns of a row-major (n, m) matrix zero-padded by
+    /// `pad + 2` rows on each side (so that nothing spills): the zero-phase filter (its own
+    /// adjoint) then, for speeds, the central difference 0.5 (x[i+1] - x[i-1]) (zero in the
+    /// first and last rows). Returns the (n + 2 pad + 4, m) result, row-major.
+    pub fn noise_adjoint(&self, matrix: &[f64], n: usize, m: usize, central: bool) -> Vec<f64> {
+        let margin = self.pad + 2;
+        let rows = n + 2 * margin;
+        let filtered = !self.sections.is_empty();
+        let mut buffer = vec![0.0; (rows + if filtered { self.pad } else { 0 }) * m];
+        buffer[margin * m..(margin + n) * m].copy_from_slice(&matrix[..n * m]);
+        if filtered && m > 0 {
+            self.filter_pass(&mut buffer, m, false);
+            self.filter_pass(&mut buffer, m, true);
+        }
+        buffer.truncate(rows * m);
+        if !central || rows < 2 {
+            return buffer;
+        }
+        let mut out = vec![0.0; rows * m];
+        for i in 1..rows - 1 {
+            for c in 0..m {
+                out[i * m + c] = 0.5 * (buffer[(i + 1) * m + c] - buffer[(i - 1) * m + c]);
             }
+        }
+        out
+    }
+}
+
+/// One causal pass of one section over M interleaved columns (state in registers).
+fn section_pass<const M: usize>(s: &[f64; 6], buffer: &mut [f64], reverse: bool) {
+    let (b0, b1, b2, a1, a2) = (s[0], s[1], s[2], s[4], s[5]);
+    let mut z1 = [0.0; M];
+    let mut z2 = [0.0; M];
+    let mut step = |values: &mut [f64]| {
+        let values: &mut [f64; M] = values.try_into().expect("row of M values");
+        for c in 0..M {
+            let input = values[c];
+            let y = b0 * input + z1[c];
+            z1[c] = b1 * input - a1 * y + z2[c];
+            z2[c] = b2 * input - a2 * y;
+            values[c] = y;
+        }
+    };
+    if reverse {
+        buffer.chunks_exact_mut(M).rev().for_each(&mut step);
+    } else {
+        buffer.chunks_exact_mut(M).for_each(&mut step);
+    }
+}
+
+/// [`section_pass`] for any number of columns.
+fn section_pass_any(s: &[f64; 6], buffer: &mut [f64], m: usize, reverse: bool) {
+    let (b0, b1, b2, a1, a2) = (s[0], s[1], s[2], s[4], s[5]);
+    let rows = buffer.len() / m;
+    let mut z1 = vec![0.0; m];
+    let mut z2 = vec![0.0; m];
+    for step in 0..rows {
+        let row = if reverse { rows - 1 - step } else { step };
+        let values = &mut buffer[row * m..(row + 1) * m];
+        for c in 0..m {
+            let input = values[c];
+            let y = b0 * input + z1[c];
+            z1[c] = b1 * input - a1 * y + z2[c];
+            z2[c] = b2 * input - a2 * y;
+            values[c] = y;
         }
     }
 }

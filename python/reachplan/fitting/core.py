@@ -253,16 +253,8 @@ class _ModelFilter:
         """M^T applied to the columns of ``matrix`` (zero-padded, so that nothing spills),
         with M the map from white position noise to the processed speeds (filter after the
         central difference) or positions (filter only). Then J^T M M^T J = G^T G."""
-        n, m = matrix.shape
-        margin = self.pad + 2
-        padded = np.zeros((n + 2 * margin, m))
-        padded[margin:margin + n] = matrix
-        out = padded if self.sos is None else _core.apply_filter(padded, self.sos, self.pad)
-        if self.central and not positions_only:
-            difference = np.zeros_like(out)
-            difference[1:-1] = 0.5 * (out[2:] - out[:-2])
-            out = difference
-        return out
+        return _core.noise_adjoint(np.ascontiguousarray(matrix, dtype=np.float64), self.sos,
+                                   self.pad, bool(self.central and not positions_only))
 
     def noise_scale(self, positions_only=False):
         """(M M^T)_ii, the variance of processed white noise of unit variance."""
@@ -421,6 +413,57 @@ def _toeplitz_spectrum(size, weights_bytes):
     return spectrum * multiplicity
 
 
+def _python_problem(speed_function, values, free, use_end, adapter, grid, peak_speed_data,
+                    jac_names, all_usable, usable, speed, transform):
+    """Callbacks (residual, free Jacobian, (speed, free Jacobian), set_soft) of the fit of a
+    model evaluated in Python, caching the last evaluation."""
+    cache = {}
+
+    def evaluate(x):
+        key = x.tobytes()
+        if cache.get("key") != key:
+            for name, v in zip(free, x.tolist()):
+                values[name] = v
+            if use_end:
+                values["duration"] = values["end_time"] - values["start_time"]
+            shape = {n: values[n] for n in adapter.shape_names}
+            try:
+                model_speed, jac = speed_function(values["start_time"], values["duration"],
+                                                  values["amplitude"], shape)
+            except ReachplanError:
+                if not cache.get("soft"):
+                    raise
+                # outside the model's domain (a < 1, duration < 0, ...) during the
+                # unbounded first attempt: a large residual makes the step shrink
+                model_speed = np.full(grid.size, 1e3 * peak_speed_data)
+                jac = np.zeros((grid.size, len(jac_names)))
+            if not all_usable:
+                model_speed, jac = model_speed[usable], jac[usable]
+            cache["key"], cache["value"], cache["jac"] = key, model_speed, jac
+            cache["residual"] = cache["free_jac"] = None
+        return cache["value"], cache["jac"]
+
+    def residual(x):
+        evaluate(x)
+        if cache["residual"] is None:
+            cache["residual"] = cache["value"] - speed
+        return cache["residual"]
+
+    def free_jacobian(x):
+        evaluate(x)
+        if cache["free_jac"] is None:
+            cache["free_jac"] = cache["jac"] @ transform
+        return cache["free_jac"]
+
+    def evaluate_free(x):
+        return evaluate(x)[0], free_jacobian(x)
+
+    def set_soft(flag):
+        cache["soft"] = flag
+
+    return residual, free_jacobian, evaluate_free, set_soft
+
+
 def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds=None,
                 initial=None, margin=0.5, covariance="noise", filter_model=True,
                 filter_order=None, scalar=None, movement=None, neighbours=None,
@@ -536,48 +579,34 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
         if name in names:
             start_values[name] = float(value)
 
-    speed_function = adapter.speed_function(grid, filter_)
+    kernel_shape = getattr(adapter, "kernel_shape", None)
+    if kernel_shape is None:
+        speed_function = adapter.speed_function(grid, filter_)
     best = None
     for choice in discrete_choices:
         values = dict(start_values)
         values.update(choice)
-        cache = {}
+        if kernel_shape is not None and not adapter.discrete:
+            # Beta family: the whole least-squares problem lives in the core; its methods
+            # are the optimizer's callbacks (same values as the Python closures below)
+            problem = _core.BetaSpeedProblem(
+                np.ascontiguousarray(grid, dtype=np.float64),
+                np.ascontiguousarray(speed, dtype=np.float64),
+                None if all_usable else np.ascontiguousarray(usable),
+                None if filter_ is None else filter_.sos,
+                False if filter_ is None else bool(filter_.central),
+                0 if filter_ is None else int(filter_.pad),
+                [float(values[n]) for n in jac_inames], [jac_inames.index(n) for n in free],
+                int(kernel_shape), bool(use_end), 1e3 * peak_speed_data)
+            residual, free_jacobian = problem.residual, problem.jacobian
+            evaluate_free = problem.evaluate
 
-        def evaluate(x, values=values, cache=cache):
-            key = x.tobytes()
-            if cache.get("key") != key:
-                for name, v in zip(free, x.tolist()):
-                    values[name] = v
-                if use_end:
-                    values["duration"] = values["end_time"] - values["start_time"]
-                shape = {n: values[n] for n in adapter.shape_names}
-                try:
-                    model_speed, jac = speed_function(values["start_time"], values["duration"],
-                                                      values["amplitude"], shape)
-                except ReachplanError:
-                    if not cache.get("soft"):
-                        raise
-                    # outside the model's domain (a < 1, duration < 0, ...) during the
-                    # unbounded first attempt: a large residual makes the step shrink
-                    model_speed = np.full(grid.size, 1e3 * peak_speed_data)
-                    jac = np.zeros((grid.size, len(jac_names)))
-                if not all_usable:
-                    model_speed, jac = model_speed[usable], jac[usable]
-                cache["key"], cache["value"], cache["jac"] = key, model_speed, jac
-                cache["residual"] = cache["free_jac"] = None
-            return cache["value"], cache["jac"]
-
-        def residual(x, cache=cache):
-            evaluate(x)
-            if cache["residual"] is None:
-                cache["residual"] = cache["value"] - speed
-            return cache["residual"]
-
-        def free_jacobian(x, cache=cache):
-            evaluate(x)
-            if cache["free_jac"] is None:
-                cache["free_jac"] = cache["jac"] @ transform
-            return cache["free_jac"]
+            def set_soft(flag, problem=problem):
+                problem.soft = flag
+        else:
+            residual, free_jacobian, evaluate_free, set_soft = _python_problem(
+                speed_function, values, free, use_end, adapter, grid, peak_speed_data,
+                jac_names, all_usable, usable, speed, transform)
 
         x0 = np.array([values[n] for n in free], dtype=float)
         lower = np.array([box[n][0] for n in free], dtype=float)
@@ -590,15 +619,15 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
                     # with the bounds from the same start.
                     solution = None
                     if len(free) <= speed.size and not force_bounded:
-                        cache["soft"] = True
+                        set_soft(True)
                         # scipy's MINPACK wrapper (the engine of least_squares(method="lm"),
                         # with less per-call overhead); column scaling as x_scale="jac"
                         x_lm, _, _, text, ier = leastsq(
                             residual, x0, Dfun=free_jacobian, full_output=True,
                             ftol=1e-6, xtol=1e-6, maxfev=100 * (len(free) + 1))
-                        cache["soft"] = False
+                        set_soft(False)
                         if 1 <= ier <= 4 and np.all(x_lm > lower) and np.all(x_lm < upper) \
-                                and np.all(np.isfinite(evaluate(x_lm)[0])):
+                                and np.all(np.isfinite(evaluate_free(x_lm)[0])):
                             solution = OptimizeResult(x=x_lm, status=ier, message=str(text),
                                                       active_mask=np.zeros(len(free), int))
                     if solution is None:
@@ -612,14 +641,18 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
             active = solution.active_mask
         else:
             x, status, message, active = x0, 1, "all parameters fixed", np.zeros(0)
-        model_speed, jac = evaluate(x)
+        model_speed, jac = evaluate_free(x)
+        # the parameters of the solution (as the callbacks saw them last)
+        for name, v in zip(free, x.tolist()):
+            values[name] = v
+        if use_end:
+            values["duration"] = values["end_time"] - values["start_time"]
         residual = model_speed - speed
         rss = float(residual @ residual)
         if not math.isfinite(rss):
             continue
         if best is None or rss < best[0]:
-            best = (rss, dict(values), x, status, message, active, residual, model_speed,
-                    jac @ transform)
+            best = (rss, dict(values), x, status, message, active, residual, model_speed, jac)
     if best is None:
         raise DataError(f"model {adapter.name!r}: the fit produced no finite result for this "
                         "segment", "positions")

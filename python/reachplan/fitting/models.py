@@ -105,7 +105,12 @@ def _from_normalized(t, start_time, duration, amplitude, velocity, acceleration,
 
 
 class _BetaFamily(SpeedModel):
-    """Models whose speed is a Beta density: evaluated with its Jacobian in the Rust core."""
+    """Models whose speed is a Beta density: evaluated with its Jacobian in the Rust core.
+
+    ``kernel_shape`` tells the core's fit problem (``_core.BetaSpeedProblem``) how the shape
+    parameters give (a, b): 0 minimum jerk (3, 3), 1 (order, order), 2 (a, b)."""
+
+    kernel_shape = None
 
     def _beta(self, t, start_time, duration, amplitude, a, b, operator):
         t = np.ascontiguousarray(t, dtype=np.float64)
@@ -137,6 +142,7 @@ class MinimumJerk(_BetaFamily):
     """``reachplan.minimum_jerk`` rest to rest: p = I_s(3, 3), no shape parameter."""
 
     name = "minimum_jerk"
+    kernel_shape = 0
 
     def peak(self, shape):
         return 0.5, 1.875
@@ -163,6 +169,7 @@ class MinimumEffort(_BetaFamily):
     p = I_s(n, n)."""
 
     name = "minimum_effort"
+    kernel_shape = 1
     shape_names = ("order",)
     shape_bounds = {"order": (1.0, 20.0)}
 
@@ -201,6 +208,7 @@ class Beta(_BetaFamily):
     """``reachplan.beta_profile``, the asymmetric profile I_s(a, b) of eq. 17."""
 
     name = "beta"
+    kernel_shape = 2
     shape_names = ("a", "b")
     shape_bounds = {"a": (1.0, 50.0), "b": (1.0, 50.0)}
 
