@@ -405,6 +405,47 @@ mod tests {
     }
 
     #[test]
+    fn fused_rows_equal_kernel_then_operator_and_widths_agree() {
+        let t: Vec<f64> = (0..80).map(|i| i as f64 / 100.0).collect();
+        let sections = vec![[0.02, 0.04, 0.02, 1.0, -1.56, 0.64], [1.0, 2.0, 1.0, 1.0, -1.4, 0.5]];
+        let op = SpeedOperator::new(true, sections, 40).unwrap();
+        let (n, m) = (t.len(), BETA_SPEED_ROW);
+        let mut value = vec![0.0; n];
+        let mut jac = vec![0.0; n * 5];
+        beta_speed_profile(&t, 0.1, 0.5, 0.3, 2.5, 3.5, &mut value, &mut jac).unwrap();
+        let mut both = vec![0.0; n * m];
+        for i in 0..n {
+            both[i * m] = value[i];
+            both[i * m + 1..(i + 1) * m].copy_from_slice(&jac[i * 5..(i + 1) * 5]);
+        }
+        let mut by_columns = both.clone();
+        op.apply_to_speed(&mut both, n, m);
+        let mut rows = Vec::new();
+        beta_speed_processed(&t, 0.1, 0.5, 0.3, 2.5, 3.5, Some(&op), &mut rows).unwrap();
+        assert_eq!(&rows[..n * m], &both[..]);
+        // one column at a time (width 1) and all twelve side by side (the general loop)
+        let mut wide = vec![0.0; n * 2 * m];
+        for i in 0..n {
+            for c in 0..m {
+                wide[i * 2 * m + c] = by_columns[i * m + c];
+                wide[i * 2 * m + m + c] = by_columns[i * m + c];
+            }
+        }
+        op.apply(&mut wide, n, 2 * m);
+        for c in 0..m {
+            let mut column: Vec<f64> = (0..n).map(|i| by_columns[i * m + c]).collect();
+            op.apply(&mut column, n, 1);
+            for i in 0..n {
+                assert_eq!(column[i], wide[i * 2 * m + c]);
+                assert_eq!(column[i], wide[i * 2 * m + m + c]);
+                by_columns[i * m + c] = column[i];
+            }
+        }
+        op.flip_negative_speed(&mut by_columns, n, m);
+        assert_eq!(by_columns, both);
+    }
+
+    #[test]
     fn rejects_bad_arguments() {
         let mut v = vec![0.0; 1];
         let mut j = vec![0.0; 5];

@@ -197,7 +197,11 @@ def _window(kinematics, segment, margin, neighbours):
     if positions.ndim == 1:
         positions = positions[:, None]
     positions = positions[i0:i1]
-    usable = np.isfinite(speed) & np.all(np.isfinite(positions), axis=1)
+    if math.isfinite(float(speed.sum()) + float(positions.sum())):
+        # no NaN or infinity anywhere (either would make a sum non-finite)
+        usable = np.ones(speed.size, dtype=bool)
+    else:
+        usable = np.isfinite(speed) & np.all(np.isfinite(positions), axis=1)
     return time[i0:i1], usable, speed, positions
 
 
@@ -413,6 +417,58 @@ def _toeplitz_spectrum(size, weights_bytes):
     return spectrum * multiplicity
 
 
+def _levenberg_marquardt(residual, jacobian, x0, ftol, xtol, maxfev):
+    """MINPACK's lmder (analytic Jacobian, no bounds): (x, ier, message), as
+    ``scipy.optimize.leastsq(residual, x0, Dfun=jacobian, full_output=True, ftol=ftol,
+    xtol=xtol, maxfev=maxfev)`` returns them. The fit only needs these three, so the MINPACK
+    engine that leastsq wraps is called directly when scipy has it (skipping leastsq's input
+    checks, which re-evaluate the model, and its full_output covariance); otherwise, or for
+    a message other than the convergence ones, through leastsq itself."""
+    if _LMDER is not None:
+        try:
+            # a copy: MINPACK works on x in place (leastsq flattens a copy too)
+            x, ier = _LMDER(residual, jacobian, np.array(x0, dtype=float), (), 0, 0, ftol, xtol, 0.0, maxfev, 100,
+                            None)
+        except TypeError:  # another signature in this scipy version
+            pass
+        else:
+            if ier in (1, 2, 3):
+                return x, ier, _LM_MESSAGES[ier].format(ftol=ftol, xtol=xtol)
+    from scipy.optimize import leastsq
+
+    x, _, _, text, ier = leastsq(residual, x0, Dfun=jacobian, full_output=True, ftol=ftol,
+                                 xtol=xtol, maxfev=maxfev)
+    return x, ier, text
+
+
+try:  # the engine of scipy.optimize.leastsq and least_squares(method="lm")
+    from scipy.optimize._minpack import _lmder as _LMDER
+except ImportError:  # pragma: no cover - other scipy layouts use leastsq
+    _LMDER = None
+
+# scipy.optimize.leastsq's messages for the convergence codes (gtol = 0 excludes 4)
+_LM_MESSAGES = {
+    1: "Both actual and predicted relative reductions in the sum of squares\n  are at most "
+       "{ftol:f}",
+    2: "The relative error between two consecutive iterates is at most {xtol:f}",
+    3: "Both actual and predicted relative reductions in the sum of squares\n  are at most "
+       "{ftol:f} and the relative error between two consecutive iterates is at \n  most "
+       "{xtol:f}",
+}
+
+
+@functools.lru_cache(maxsize=64)
+def _jacobian_transform(jac_names, jac_inames, free, use_end):
+    """(model Jacobian columns) @ transform = Jacobian of the free internal parameters."""
+    transform = np.eye(len(jac_names))
+    if use_end:
+        i0, i1 = jac_names.index("start_time"), jac_names.index("duration")
+        transform[i1, i0] = -1.0  # d/d start_time at fixed end_time = d/dt0 - d/dT
+    transform = transform[:, [jac_inames.index(n) for n in free]]
+    transform.setflags(write=False)
+    return transform
+
+
 def _python_problem(speed_function, values, free, use_end, adapter, grid, peak_speed_data,
                     jac_names, all_usable, usable, speed, transform):
     """Callbacks (residual, free Jacobian, (speed, free Jacobian), set_soft) of the fit of a
@@ -475,7 +531,7 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     are those of :func:`fit` (``scalar``: return float positions, default: 1-D data;
     ``filter_order``: of the preprocessing filter, default ``kinematics.filter_order`` or 2).
     """
-    from scipy.optimize import OptimizeResult, least_squares, leastsq
+    from scipy.optimize import OptimizeResult, least_squares
 
     adapter = get_model(model)
     if covariance not in ("noise", "hac", "classic"):
@@ -511,7 +567,7 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
         raise DataError(f"the fit window of the segment {segment.onset:.4g}-{segment.offset:.4g} s "
                         f"holds {time.size} usable samples, fewer than the "
                         f"{len(names) + 3} needed for model {adapter.name!r}", "positions")
-    peak_speed_data = float(np.max(speed))
+    peak_speed_data = float(speed.max())
     if not peak_speed_data > 0:
         raise DataError("the speed is zero throughout the segment: no movement", "positions")
     # The movement must lie inside the window: unless the duration is fixed or bounded, the
@@ -563,11 +619,8 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     # Jacobian of the internal parameters from the model's (start_time, duration, ...)
     jac_names = tuple(n for n in names if n not in adapter.discrete)
     jac_inames = tuple(n for n in inames if n not in adapter.discrete)
-    transform = np.eye(len(jac_names))
-    if use_end:
-        i0, i1 = jac_names.index("start_time"), jac_names.index("duration")
-        transform[i1, i0] = -1.0  # d/d start_time at fixed end_time = d/dt0 - d/dT
-    transform = transform[:, [jac_inames.index(n) for n in free]]
+    transform = _jacobian_transform(jac_names, jac_inames, free, use_end) \
+        if getattr(adapter, "kernel_shape", None) is None else None  # (the core does it)
     for name in free:
         lo, hi = box[name]
         value = float(start_values[name])
@@ -622,12 +675,11 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
                         set_soft(True)
                         # scipy's MINPACK wrapper (the engine of least_squares(method="lm"),
                         # with less per-call overhead); column scaling as x_scale="jac"
-                        x_lm, _, _, text, ier = leastsq(
-                            residual, x0, Dfun=free_jacobian, full_output=True,
-                            ftol=1e-6, xtol=1e-6, maxfev=100 * (len(free) + 1))
+                        x_lm, ier, text = _levenberg_marquardt(
+                            residual, free_jacobian, x0, 1e-6, 1e-6, 100 * (len(free) + 1))
                         set_soft(False)
-                        if 1 <= ier <= 4 and np.all(x_lm > lower) and np.all(x_lm < upper) \
-                                and np.all(np.isfinite(evaluate_free(x_lm)[0])):
+                        if 1 <= ier <= 4 and (x_lm > lower).all() and (x_lm < upper).all() \
+                                and np.isfinite(evaluate_free(x_lm)[0]).all():
                             solution = OptimizeResult(x=x_lm, status=ier, message=str(text),
                                                       active_mask=np.zeros(len(free), int))
                     if solution is None:
@@ -751,7 +803,7 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     if math.isfinite(r_squared) and r_squared < 0.9:
         notes.append(f"poor fit: R^2 = {r_squared:.3f} < 0.9 (several submovements? wrong "
                      "segment? try another model or threshold)")
-    distance_fit = float(np.linalg.norm(end - start))
+    distance_fit = _norm(end - start)
     if values["amplitude"] > 0 and abs(distance_fit - values["amplitude"]) > 0.15 * values["amplitude"]:
         notes.append(f"the path length from the speed ({values['amplitude']:.4g}) differs from "
                      f"the straight-line distance start-end ({distance_fit:.4g}) by more than "
@@ -778,7 +830,7 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     for name in adapter.shape_names:
         params[name] = int(values[name]) if name in adapter.discrete else float(values[name])
         errors[name] = stderr[name]
-    data_distance = float(np.linalg.norm(positions[last] - positions[first])) \
+    data_distance = _norm(positions[last] - positions[first]) \
         if has_inside else math.nan
     peak_index = first + int(np.argmax(speed[first:last + 1])) if has_inside else \
         int(np.argmax(speed))
@@ -803,6 +855,11 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
         bounds={k_: tuple(v) for k_, v in box.items()},
         initial={k_: float(v) for k_, v in start_values.items()}, message=message,
         warnings=tuple(notes), covariance_method=covariance, movement=movement)
+
+
+def _norm(vector) -> float:
+    """Euclidean norm of a 1-D float array, as numpy.linalg.norm computes it."""
+    return math.sqrt(float(vector @ vector))
 
 
 def _readonly_vector(values) -> np.ndarray:
