@@ -237,8 +237,9 @@ impl BetaSpeedProblem {
         Ok(())
     }
 
-    fn evaluate_at(&mut self, py: Python<'_>, x: &PyReadonlyArray1<'_, f64>) -> PyResult<()> {
-        let x: Vec<f64> = x.as_array().iter().copied().collect();
+    fn evaluate_at(&mut self, py: Python<'_>, x: &Bound<'_, PyArray1<f64>>) -> PyResult<()> {
+        // a copy of x (the optimizer's array; no borrow bookkeeping needed for a copy)
+        let x: Vec<f64> = x.to_vec().unwrap_or_else(|_| x.to_owned_array().to_vec());
         guarded(py, || self.update(&x))
     }
 }
@@ -288,14 +289,14 @@ impl BetaSpeedProblem {
     }
 
     /// Model speed minus observed speed at the usable samples, shape (n,).
-    fn residual<'py>(&mut self, py: Python<'py>, x: PyReadonlyArray1<'py, f64>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn residual<'py>(&mut self, py: Python<'py>, x: Bound<'py, PyArray1<f64>>) -> PyResult<Bound<'py, PyArray1<f64>>> {
         self.evaluate_at(py, &x)?;
         let out: Vec<f64> = self.speed.iter().zip(&self.observed).map(|(m, o)| m - o).collect();
         Ok(out.into_pyarray(py))
     }
 
     /// Jacobian of the residual in the free parameters, shape (n, len(free)).
-    fn jacobian<'py>(&mut self, py: Python<'py>, x: PyReadonlyArray1<'py, f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    fn jacobian<'py>(&mut self, py: Python<'py>, x: Bound<'py, PyArray1<f64>>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         self.evaluate_at(py, &x)?;
         let k = self.free.len();
         Ok(self.jacobian.clone().into_pyarray(py).reshape([self.observed.len(), k])?)
@@ -303,7 +304,7 @@ impl BetaSpeedProblem {
 
     /// (model speed (n,), Jacobian (n, len(free))) at x.
     #[allow(clippy::type_complexity)]
-    fn evaluate<'py>(&mut self, py: Python<'py>, x: PyReadonlyArray1<'py, f64>)
+    fn evaluate<'py>(&mut self, py: Python<'py>, x: Bound<'py, PyArray1<f64>>)
         -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>)> {
         self.evaluate_at(py, &x)?;
         let k = self.free.len();

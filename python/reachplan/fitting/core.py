@@ -190,7 +190,7 @@ def _window(kinematics, segment, margin, neighbours):
             lo = max(lo, 0.5 * (other.offset + onset))
         elif other.onset > offset:
             hi = min(hi, 0.5 * (other.onset + offset))
-    i0, i1 = np.searchsorted(time, [lo, hi], side="left")
+    i0, i1 = int(time.searchsorted(lo, side="left")), int(time.searchsorted(hi, side="left"))
     i1 = min(max(i1, i0 + 1), time.size)
     speed = np.asarray(kinematics.speed, dtype=float)[i0:i1]
     positions = np.asarray(kinematics.positions, dtype=float)
@@ -356,11 +356,11 @@ def _hac_covariance(jacobian, residuals, lags, method, warnings_list, names, cor
     normal = jacobian.T @ jacobian
     # singular values of J are the square roots of the eigenvalues of J^T J; scale the columns
     # first so that the test is about identifiability, not units
-    norms = np.sqrt(np.diag(normal))
+    norms = np.sqrt(normal.diagonal())
     with np.errstate(all="ignore"):
-        scaled = normal / np.outer(norms, norms)
-        eigen = np.linalg.eigvalsh(scaled) if np.all(np.isfinite(scaled)) else np.full(k, np.nan)
-    if not np.all(np.isfinite(eigen)) or not np.all(norms > 0) or eigen[0] <= 1e-13 * eigen[-1]:
+        scaled = normal / (norms[:, None] * norms[None, :])
+        eigen = np.linalg.eigvalsh(scaled) if np.isfinite(scaled).all() else np.full(k, np.nan)
+    if not np.isfinite(eigen).all() or not (norms > 0).all() or eigen[0] <= 1e-13 * eigen[-1]:
         warnings_list.append(
             "the Jacobian is singular at the solution: no error bars (some of "
             f"{', '.join(names)} are not determined by the data; fix one or narrow the window)")
@@ -584,7 +584,7 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     span = float(segment.offset - segment.onset)
     if last > first:
         v_in, t_in = speed[first:last + 1], time[first:last + 1]
-        distance = float(np.dot(0.5 * (v_in[1:] + v_in[:-1]), np.diff(t_in)))
+        distance = float(np.dot(0.5 * (v_in[1:] + v_in[:-1]), t_in[1:] - t_in[:-1]))
     else:
         distance = 0.0
     if not distance > 0:
@@ -731,7 +731,9 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     shape = {n: values[n] for n in adapter.shape_names}
     s = (time - values["start_time"]) / values["duration"]
     p = adapter.profile(s, shape)
-    design = np.column_stack([1.0 - p, p])
+    design = np.empty((p.size, 2))
+    design[:, 0] = 1.0 - p
+    design[:, 1] = p
     coef = np.empty((2, dims))
     pos_err = np.zeros((2, dims))
     known = {k: np.broadcast_to(np.asarray(fixed[k], dtype=float), (dims,))
@@ -745,8 +747,9 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     position_correlation = _noise_model(operator, True) if covariance == "noise" else None
     if regress:
         sub = design[:, regress]
+        normal = sub.T @ sub
         try:  # at most 2 unknowns per axis: the normal equations are fine and fast
-            solved = np.linalg.solve(sub.T @ sub, sub.T @ target)
+            solved = np.linalg.solve(normal, sub.T @ target)
         except np.linalg.LinAlgError:
             solved, *_ = np.linalg.lstsq(sub, target, rcond=None)
         coef[regress] = solved
@@ -755,12 +758,12 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
             # same design and noise correlation on every axis: one sandwich, scaled per axis
             adjoint, noise_scale = position_correlation
             try:
-                inverse = np.linalg.inv(sub.T @ sub)
+                inverse = np.linalg.inv(normal)
             except np.linalg.LinAlgError:
                 inverse = np.full((sub.shape[1], sub.shape[1]), np.nan)
             g = adjoint(sub)
             c = inverse @ (g.T @ g) @ inverse / noise_scale
-            variance = np.sum(pos_residual ** 2, axis=0) / max(sub.shape[0] - sub.shape[1], 1)
+            variance = (pos_residual * pos_residual).sum(axis=0) / max(sub.shape[0] - sub.shape[1], 1)
             pos_err[regress] = np.sqrt(np.clip(np.diag(c), 0, None))[:, None] * \
                 np.sqrt(variance)[None, :]
         else:
@@ -775,13 +778,14 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     # -------- goodness of fit and information criteria
     n = time.size
     k = len(free) + sum(1 for d in adapter.discrete if d not in fixed)
-    tss = float(np.sum((speed - speed.mean()) ** 2))
+    deviation = speed - speed.mean()
+    tss = float((deviation * deviation).sum())
     r_squared = 1.0 - rss / tss if tss > 0 else math.nan
     log_term = n * math.log(max(rss, 1e-300) / n)
     aic = log_term + 2 * k
     bic = log_term + k * math.log(n)
     rmse_speed = math.sqrt(rss / n)
-    rmse_position = float(math.sqrt(np.mean(np.sum(position_residual ** 2, axis=1))))
+    rmse_position = math.sqrt(float((position_residual * position_residual).sum(axis=1).mean()))
 
     def _on_bound(name, flag):
         lo, hi = box[name]
@@ -790,7 +794,8 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
                          abs(hi) if math.isfinite(hi) else 0.0, 1e-3)
         return flag != 0 or value - lo <= tol or hi - value <= tol
 
-    at_bounds = tuple(name for name, a in zip(free, active) if _on_bound(name, a))
+    at_bounds = tuple(name for name, a in zip(free, np.asarray(active).tolist())
+                      if _on_bound(name, a))
     for name in at_bounds:
         notes.append(f"{name} = {values[name]:.4g} is at its bound {box[name]}: the optimum "
                      "lies beyond it (widen the bound or question the model)")
@@ -832,8 +837,8 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
         errors[name] = stderr[name]
     data_distance = _norm(positions[last] - positions[first]) \
         if has_inside else math.nan
-    peak_index = first + int(np.argmax(speed[first:last + 1])) if has_inside else \
-        int(np.argmax(speed))
+    peak_index = first + int(speed[first:last + 1].argmax()) if has_inside else \
+        int(speed.argmax())
     segment_summary = {
         "duration": span,
         "distance": data_distance,
