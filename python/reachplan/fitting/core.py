@@ -180,7 +180,8 @@ def fit(t, positions, *, model: str = "minimum_jerk", segment="largest",
 # ------------------------------------------------------------------------------ one segment
 def _window(kinematics, segment, margin, neighbours):
     """Contiguous window of the uniform kinematics grid around the segment: (grid times,
-    mask of usable samples, speed, positions) of the window."""
+    mask of usable samples, speed, positions, whether every sample is usable) of the
+    window."""
     time = np.asarray(kinematics.time, dtype=float)
     onset, offset = float(segment.onset), float(segment.offset)
     span = offset - onset
@@ -199,10 +200,9 @@ def _window(kinematics, segment, margin, neighbours):
     positions = positions[i0:i1]
     if math.isfinite(float(speed.sum()) + float(positions.sum())):
         # no NaN or infinity anywhere (either would make a sum non-finite)
-        usable = np.ones(speed.size, dtype=bool)
-    else:
-        usable = np.isfinite(speed) & np.all(np.isfinite(positions), axis=1)
-    return time[i0:i1], usable, speed, positions
+        return time[i0:i1], np.ones(speed.size, dtype=bool), speed, positions, True
+    usable = np.isfinite(speed) & np.all(np.isfinite(positions), axis=1)
+    return time[i0:i1], usable, speed, positions, bool(usable.all())
 
 
 @functools.lru_cache(maxsize=32)
@@ -547,7 +547,8 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     initial = _check_names("initial", initial, allowed)
     _check_names("bounds", bounds, allowed + ("end_time",))
     rate = float(kinematics.rate)
-    grid, usable, speed, positions = _window(kinematics, segment, margin, neighbours)
+    grid, usable, speed, positions, all_usable = _window(kinematics, segment, margin,
+                                                         neighbours)
     cutoff = getattr(kinematics, "cutoff", None)
     central = getattr(kinematics, "differentiation", "central") == "central"
     if filter_order is None:
@@ -555,7 +556,6 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     operator = _model_filter(rate, cutoff, int(filter_order), central) \
         if (cutoff or central) else None
     filter_ = operator if filter_model else None
-    all_usable = bool(usable.all())
     if not all_usable:
         time, speed, positions = grid[usable], speed[usable], positions[usable]
     else:
@@ -764,13 +764,13 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
             g = adjoint(sub)
             c = inverse @ (g.T @ g) @ inverse / noise_scale
             variance = (pos_residual * pos_residual).sum(axis=0) / max(sub.shape[0] - sub.shape[1], 1)
-            pos_err[regress] = np.sqrt(np.clip(np.diag(c), 0, None))[:, None] * \
+            pos_err[regress] = np.sqrt(np.maximum(c.diagonal(), 0))[:, None] * \
                 np.sqrt(variance)[None, :]
         else:
             for d in range(dims):
                 c = _hac_covariance(sub, pos_residual[:, d], lags, covariance, [], (),
                                     position_correlation)
-                pos_err[regress, d] = np.sqrt(np.clip(np.diag(c), 0, None))
+                pos_err[regress, d] = np.sqrt(np.maximum(c.diagonal(), 0))
     fitted_positions = design @ coef
     position_residual = fitted_positions - positions
     start, end = coef[0], coef[1]
@@ -778,14 +778,15 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     # -------- goodness of fit and information criteria
     n = time.size
     k = len(free) + sum(1 for d in adapter.discrete if d not in fixed)
-    deviation = speed - speed.mean()
+    deviation = speed - speed.sum() / speed.size  # = speed.mean()
     tss = float((deviation * deviation).sum())
     r_squared = 1.0 - rss / tss if tss > 0 else math.nan
     log_term = n * math.log(max(rss, 1e-300) / n)
     aic = log_term + 2 * k
     bic = log_term + k * math.log(n)
     rmse_speed = math.sqrt(rss / n)
-    rmse_position = math.sqrt(float((position_residual * position_residual).sum(axis=1).mean()))
+    squared = (position_residual * position_residual).sum(axis=1)
+    rmse_position = math.sqrt(float(squared.sum() / squared.size))  # mean
 
     def _on_bound(name, flag):
         lo, hi = box[name]
