@@ -101,6 +101,25 @@ def test_core_problem_with_missing_samples_equals_python_callbacks():
     _same(fast, reference)
 
 
+def test_subclass_with_its_own_speed_model_keeps_the_python_path():
+    from reachplan.fitting.models import core_kernel_shape
+
+    class Scaled(Beta):
+        def speed_function(self, t, operator=None):
+            inner = super().speed_function(t, operator)
+            return lambda *args: tuple(2.0 * v for v in inner(*args))
+
+    assert core_kernel_shape(Beta()) == 2 and core_kernel_shape(MinimumJerk()) == 0
+    assert core_kernel_shape(Scaled()) is None and core_kernel_shape(_PythonBeta()) is None
+    t, x = _recording(7)
+    kinematics, segments = rp.find_movements(t, x)
+    segment = max((s for s in segments if s.accepted), key=lambda s: s.peak_speed)
+    plain = rp.fit_segment(kinematics, segment, model="beta")
+    scaled = rp.fit_segment(kinematics, segment, model=Scaled())
+    assert abs(scaled.params["amplitude"] - 0.5 * plain.params["amplitude"]) < \
+        1e-3 * plain.params["amplitude"]
+
+
 def test_core_problem_soft_domain_and_errors():
     t = np.linspace(0.0, 1.0, 50)
     observed = np.zeros(50)

@@ -37,7 +37,7 @@ import numpy as np
 
 from .. import _core, _validation
 from ..exceptions import DataError, InvalidArgumentError, ReachplanError
-from .models import SpeedModel, get_model, parameter_names
+from .models import SpeedModel, core_kernel_shape, get_model, parameter_names
 from .result import FitResult, _TrajectorySpec
 
 __all__ = ["fit", "fit_segment"]
@@ -424,11 +424,12 @@ def _levenberg_marquardt(residual, jacobian, x0, ftol, xtol, maxfev):
     engine that leastsq wraps is called directly when scipy has it (skipping leastsq's input
     checks, which re-evaluate the model, and its full_output covariance); otherwise, or for
     a message other than the convergence ones, through leastsq itself."""
-    if _LMDER is not None:
+    lmder = _scipy_optimize()[2]
+    if lmder is not None:
         try:
             # a copy: MINPACK works on x in place (leastsq flattens a copy too)
-            x, ier = _LMDER(residual, jacobian, np.array(x0, dtype=float), (), 0, 0, ftol, xtol, 0.0, maxfev, 100,
-                            None)
+            x, ier = lmder(residual, jacobian, np.array(x0, dtype=float), (), 0, 0, ftol,
+                           xtol, 0.0, maxfev, 100, None)
         except TypeError:  # another signature in this scipy version
             pass
         else:
@@ -441,10 +442,17 @@ def _levenberg_marquardt(residual, jacobian, x0, ftol, xtol, maxfev):
     return x, ier, text
 
 
-try:  # the engine of scipy.optimize.leastsq and least_squares(method="lm")
-    from scipy.optimize._minpack import _lmder as _LMDER
-except ImportError:  # pragma: no cover - other scipy layouts use leastsq
-    _LMDER = None
+@functools.lru_cache(maxsize=None)
+def _scipy_optimize():
+    """(OptimizeResult, least_squares, lmder or None), imported on first use (importing
+    scipy.optimize takes a while; ``import reachplan`` does not need it)."""
+    from scipy.optimize import OptimizeResult, least_squares
+
+    try:  # the engine of scipy.optimize.leastsq and least_squares(method="lm")
+        from scipy.optimize._minpack import _lmder
+    except ImportError:  # pragma: no cover - other scipy layouts go through leastsq
+        _lmder = None
+    return OptimizeResult, least_squares, _lmder
 
 # scipy.optimize.leastsq's messages for the convergence codes (gtol = 0 excludes 4)
 _LM_MESSAGES = {
@@ -531,8 +539,7 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     are those of :func:`fit` (``scalar``: return float positions, default: 1-D data;
     ``filter_order``: of the preprocessing filter, default ``kinematics.filter_order`` or 2).
     """
-    from scipy.optimize import OptimizeResult, least_squares
-
+    OptimizeResult, least_squares, _ = _scipy_optimize()
     adapter = get_model(model)
     if covariance not in ("noise", "hac", "classic"):
         raise InvalidArgumentError(
@@ -619,8 +626,9 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     # Jacobian of the internal parameters from the model's (start_time, duration, ...)
     jac_names = tuple(n for n in names if n not in adapter.discrete)
     jac_inames = tuple(n for n in inames if n not in adapter.discrete)
+    kernel_shape = core_kernel_shape(adapter)
     transform = _jacobian_transform(jac_names, jac_inames, free, use_end) \
-        if getattr(adapter, "kernel_shape", None) is None else None  # (the core does it)
+        if kernel_shape is None else None  # (the core's problem does it)
     for name in free:
         lo, hi = box[name]
         value = float(start_values[name])
@@ -632,14 +640,13 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
         if name in names:
             start_values[name] = float(value)
 
-    kernel_shape = getattr(adapter, "kernel_shape", None)
     if kernel_shape is None:
         speed_function = adapter.speed_function(grid, filter_)
     best = None
     for choice in discrete_choices:
         values = dict(start_values)
         values.update(choice)
-        if kernel_shape is not None and not adapter.discrete:
+        if kernel_shape is not None:
             # Beta family: the whole least-squares problem lives in the core; its methods
             # are the optimizer's callbacks (same values as the Python closures below)
             problem = _core.BetaSpeedProblem(

@@ -373,6 +373,18 @@ def get_model(model) -> SpeedModel:
     return adapter
 
 
+def core_kernel_shape(model: SpeedModel):
+    """``kernel_shape`` of a Beta-family adapter whose fit can run in the core
+    (``_core.BetaSpeedProblem``), or None: other models, and subclasses that change the speed
+    model (``speed_function``), use the Python callbacks."""
+    shape = getattr(model, "kernel_shape", None)
+    base = {0: MinimumJerk, 1: MinimumEffort, 2: Beta}.get(shape)
+    if base is None or type(model).speed_function is not base.speed_function \
+            or model.discrete:
+        return None
+    return shape
+
+
 def parameter_names(model: SpeedModel) -> Tuple[str, ...]:
     """Names of the speed-fit parameters, in Jacobian column order."""
     return _TIMING + model.shape_names
