@@ -37,7 +37,7 @@ import numpy as np
 
 from .. import _core, _validation
 from ..exceptions import DataError, InvalidArgumentError, ReachplanError
-from .models import SpeedModel, get_model, parameter_names
+from .models import SpeedModel, core_kernel_shape, get_model, parameter_names
 from .result import FitResult, _TrajectorySpec
 
 __all__ = ["fit", "fit_segment"]
@@ -180,7 +180,8 @@ def fit(t, positions, *, model: str = "minimum_jerk", segment="largest",
 # ------------------------------------------------------------------------------ one segment
 def _window(kinematics, segment, margin, neighbours):
     """Contiguous window of the uniform kinematics grid around the segment: (grid times,
-    mask of usable samples, speed, positions) of the window."""
+    mask of usable samples, speed, positions, whether every sample is usable) of the
+    window."""
     time = np.asarray(kinematics.time, dtype=float)
     onset, offset = float(segment.onset), float(segment.offset)
     span = offset - onset
@@ -190,15 +191,18 @@ def _window(kinematics, segment, margin, neighbours):
             lo = max(lo, 0.5 * (other.offset + onset))
         elif other.onset > offset:
             hi = min(hi, 0.5 * (other.onset + offset))
-    i0, i1 = np.searchsorted(time, [lo, hi], side="left")
+    i0, i1 = int(time.searchsorted(lo, side="left")), int(time.searchsorted(hi, side="left"))
     i1 = min(max(i1, i0 + 1), time.size)
     speed = np.asarray(kinematics.speed, dtype=float)[i0:i1]
     positions = np.asarray(kinematics.positions, dtype=float)
     if positions.ndim == 1:
         positions = positions[:, None]
     positions = positions[i0:i1]
+    if math.isfinite(float(speed.sum()) + float(positions.sum())):
+        # no NaN or infinity anywhere (either would make a sum non-finite)
+        return time[i0:i1], np.ones(speed.size, dtype=bool), speed, positions, True
     usable = np.isfinite(speed) & np.all(np.isfinite(positions), axis=1)
-    return time[i0:i1], usable, speed, positions
+    return time[i0:i1], usable, speed, positions, bool(usable.all())
 
 
 @functools.lru_cache(maxsize=32)
@@ -253,16 +257,8 @@ class _ModelFilter:
         """M^T applied to the columns of ``matrix`` (zero-padded, so that nothing spills),
         with M the map from white position noise to the processed speeds (filter after the
         central difference) or positions (filter only). Then J^T M M^T J = G^T G."""
-        n, m = matrix.shape
-        margin = self.pad + 2
-        padded = np.zeros((n + 2 * margin, m))
-        padded[margin:margin + n] = matrix
-        out = padded if self.sos is None else _core.apply_filter(padded, self.sos, self.pad)
-        if self.central and not positions_only:
-            difference = np.zeros_like(out)
-            difference[1:-1] = 0.5 * (out[2:] - out[:-2])
-            out = difference
-        return out
+        return _core.noise_adjoint(np.ascontiguousarray(matrix, dtype=np.float64), self.sos,
+                                   self.pad, bool(self.central and not positions_only))
 
     def noise_scale(self, positions_only=False):
         """(M M^T)_ii, the variance of processed white noise of unit variance."""
@@ -360,11 +356,11 @@ def _hac_covariance(jacobian, residuals, lags, method, warnings_list, names, cor
     normal = jacobian.T @ jacobian
     # singular values of J are the square roots of the eigenvalues of J^T J; scale the columns
     # first so that the test is about identifiability, not units
-    norms = np.sqrt(np.diag(normal))
+    norms = np.sqrt(normal.diagonal())
     with np.errstate(all="ignore"):
-        scaled = normal / np.outer(norms, norms)
-        eigen = np.linalg.eigvalsh(scaled) if np.all(np.isfinite(scaled)) else np.full(k, np.nan)
-    if not np.all(np.isfinite(eigen)) or not np.all(norms > 0) or eigen[0] <= 1e-13 * eigen[-1]:
+        scaled = normal / (norms[:, None] * norms[None, :])
+        eigen = np.linalg.eigvalsh(scaled) if np.isfinite(scaled).all() else np.full(k, np.nan)
+    if not np.isfinite(eigen).all() or not (norms > 0).all() or eigen[0] <= 1e-13 * eigen[-1]:
         warnings_list.append(
             "the Jacobian is singular at the solution: no error bars (some of "
             f"{', '.join(names)} are not determined by the data; fix one or narrow the window)")
@@ -421,6 +417,117 @@ def _toeplitz_spectrum(size, weights_bytes):
     return spectrum * multiplicity
 
 
+def _levenberg_marquardt(residual, jacobian, x0, ftol, xtol, maxfev):
+    """MINPACK's lmder (analytic Jacobian, no bounds): (x, ier, message), as
+    ``scipy.optimize.leastsq(residual, x0, Dfun=jacobian, full_output=True, ftol=ftol,
+    xtol=xtol, maxfev=maxfev)`` returns them. The fit only needs these three, so the MINPACK
+    engine that leastsq wraps is called directly when scipy has it (skipping leastsq's input
+    checks, which re-evaluate the model, and its full_output covariance); otherwise, or for
+    a message other than the convergence ones, through leastsq itself."""
+    lmder = _scipy_optimize()[2]
+    if lmder is not None:
+        try:
+            # a copy: MINPACK works on x in place (leastsq flattens a copy too)
+            x, ier = lmder(residual, jacobian, np.array(x0, dtype=float), (), 0, 0, ftol,
+                           xtol, 0.0, maxfev, 100, None)
+        except TypeError:  # another signature in this scipy version
+            pass
+        else:
+            if ier in (1, 2, 3):
+                return x, ier, _LM_MESSAGES[ier].format(ftol=ftol, xtol=xtol)
+    from scipy.optimize import leastsq
+
+    x, _, _, text, ier = leastsq(residual, x0, Dfun=jacobian, full_output=True, ftol=ftol,
+                                 xtol=xtol, maxfev=maxfev)
+    return x, ier, text
+
+
+@functools.lru_cache(maxsize=None)
+def _scipy_optimize():
+    """(OptimizeResult, least_squares, lmder or None), imported on first use (importing
+    scipy.optimize takes a while; ``import reachplan`` does not need it)."""
+    from scipy.optimize import OptimizeResult, least_squares
+
+    try:  # the engine of scipy.optimize.leastsq and least_squares(method="lm")
+        from scipy.optimize._minpack import _lmder
+    except ImportError:  # pragma: no cover - other scipy layouts go through leastsq
+        _lmder = None
+    return OptimizeResult, least_squares, _lmder
+
+# scipy.optimize.leastsq's messages for the convergence codes (gtol = 0 excludes 4)
+_LM_MESSAGES = {
+    1: "Both actual and predicted relative reductions in the sum of squares\n  are at most "
+       "{ftol:f}",
+    2: "The relative error between two consecutive iterates is at most {xtol:f}",
+    3: "Both actual and predicted relative reductions in the sum of squares\n  are at most "
+       "{ftol:f} and the relative error between two consecutive iterates is at \n  most "
+       "{xtol:f}",
+}
+
+
+@functools.lru_cache(maxsize=64)
+def _jacobian_transform(jac_names, jac_inames, free, use_end):
+    """(model Jacobian columns) @ transform = Jacobian of the free internal parameters."""
+    transform = np.eye(len(jac_names))
+    if use_end:
+        i0, i1 = jac_names.index("start_time"), jac_names.index("duration")
+        transform[i1, i0] = -1.0  # d/d start_time at fixed end_time = d/dt0 - d/dT
+    transform = transform[:, [jac_inames.index(n) for n in free]]
+    transform.setflags(write=False)
+    return transform
+
+
+def _python_problem(speed_function, values, free, use_end, adapter, grid, peak_speed_data,
+                    jac_names, all_usable, usable, speed, transform):
+    """Callbacks (residual, free Jacobian, (speed, free Jacobian), set_soft) of the fit of a
+    model evaluated in Python, caching the last evaluation."""
+    cache = {}
+
+    def evaluate(x):
+        key = x.tobytes()
+        if cache.get("key") != key:
+            for name, v in zip(free, x.tolist()):
+                values[name] = v
+            if use_end:
+                values["duration"] = values["end_time"] - values["start_time"]
+            shape = {n: values[n] for n in adapter.shape_names}
+            try:
+                model_speed, jac = speed_function(values["start_time"], values["duration"],
+                                                  values["amplitude"], shape)
+            except ReachplanError:
+                if not cache.get("soft"):
+                    raise
+                # outside the model's domain (a < 1, duration < 0, ...) during the
+                # unbounded first attempt: a large residual makes the step shrink
+                model_speed = np.full(grid.size, 1e3 * peak_speed_data)
+                jac = np.zeros((grid.size, len(jac_names)))
+            if not all_usable:
+                model_speed, jac = model_speed[usable], jac[usable]
+            cache["key"], cache["value"], cache["jac"] = key, model_speed, jac
+            cache["residual"] = cache["free_jac"] = None
+        return cache["value"], cache["jac"]
+
+    def residual(x):
+        evaluate(x)
+        if cache["residual"] is None:
+            cache["residual"] = cache["value"] - speed
+        return cache["residual"]
+
+    def free_jacobian(x):
+        evaluate(x)
+        if cache["free_jac"] is None:
+            cache["free_jac"] = cache["jac"] @ transform
+        return cache["free_jac"]
+
+    def evaluate_free(x):
+        return evaluate(x)[0], free_jacobian(x)
+
+    def set_soft(flag):
+        cache["soft"] = flag
+
+    return residual, free_jacobian, evaluate_free, set_soft
+
+
 def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds=None,
                 initial=None, margin=0.5, covariance="noise", filter_model=True,
                 filter_order=None, scalar=None, movement=None, neighbours=None,
@@ -432,8 +539,7 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     are those of :func:`fit` (``scalar``: return float positions, default: 1-D data;
     ``filter_order``: of the preprocessing filter, default ``kinematics.filter_order`` or 2).
     """
-    from scipy.optimize import OptimizeResult, least_squares, leastsq
-
+    OptimizeResult, least_squares, _ = _scipy_optimize()
     adapter = get_model(model)
     if covariance not in ("noise", "hac", "classic"):
         raise InvalidArgumentError(
@@ -448,7 +554,8 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     initial = _check_names("initial", initial, allowed)
     _check_names("bounds", bounds, allowed + ("end_time",))
     rate = float(kinematics.rate)
-    grid, usable, speed, positions = _window(kinematics, segment, margin, neighbours)
+    grid, usable, speed, positions, all_usable = _window(kinematics, segment, margin,
+                                                         neighbours)
     cutoff = getattr(kinematics, "cutoff", None)
     central = getattr(kinematics, "differentiation", "central") == "central"
     if filter_order is None:
@@ -456,7 +563,6 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     operator = _model_filter(rate, cutoff, int(filter_order), central) \
         if (cutoff or central) else None
     filter_ = operator if filter_model else None
-    all_usable = bool(usable.all())
     if not all_usable:
         time, speed, positions = grid[usable], speed[usable], positions[usable]
     else:
@@ -468,7 +574,7 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
         raise DataError(f"the fit window of the segment {segment.onset:.4g}-{segment.offset:.4g} s "
                         f"holds {time.size} usable samples, fewer than the "
                         f"{len(names) + 3} needed for model {adapter.name!r}", "positions")
-    peak_speed_data = float(np.max(speed))
+    peak_speed_data = float(speed.max())
     if not peak_speed_data > 0:
         raise DataError("the speed is zero throughout the segment: no movement", "positions")
     # The movement must lie inside the window: unless the duration is fixed or bounded, the
@@ -485,7 +591,7 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     span = float(segment.offset - segment.onset)
     if last > first:
         v_in, t_in = speed[first:last + 1], time[first:last + 1]
-        distance = float(np.dot(0.5 * (v_in[1:] + v_in[:-1]), np.diff(t_in)))
+        distance = float(np.dot(0.5 * (v_in[1:] + v_in[:-1]), t_in[1:] - t_in[:-1]))
     else:
         distance = 0.0
     if not distance > 0:
@@ -520,11 +626,9 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     # Jacobian of the internal parameters from the model's (start_time, duration, ...)
     jac_names = tuple(n for n in names if n not in adapter.discrete)
     jac_inames = tuple(n for n in inames if n not in adapter.discrete)
-    transform = np.eye(len(jac_names))
-    if use_end:
-        i0, i1 = jac_names.index("start_time"), jac_names.index("duration")
-        transform[i1, i0] = -1.0  # d/d start_time at fixed end_time = d/dt0 - d/dT
-    transform = transform[:, [jac_inames.index(n) for n in free]]
+    kernel_shape = core_kernel_shape(adapter)
+    transform = _jacobian_transform(jac_names, jac_inames, free, use_end) \
+        if kernel_shape is None else None  # (the core's problem does it)
     for name in free:
         lo, hi = box[name]
         value = float(start_values[name])
@@ -536,48 +640,33 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
         if name in names:
             start_values[name] = float(value)
 
-    speed_function = adapter.speed_function(grid, filter_)
+    if kernel_shape is None:
+        speed_function = adapter.speed_function(grid, filter_)
     best = None
     for choice in discrete_choices:
         values = dict(start_values)
         values.update(choice)
-        cache = {}
+        if kernel_shape is not None:
+            # Beta family: the whole least-squares problem lives in the core; its methods
+            # are the optimizer's callbacks (same values as the Python closures below)
+            problem = _core.BetaSpeedProblem(
+                np.ascontiguousarray(grid, dtype=np.float64),
+                np.ascontiguousarray(speed, dtype=np.float64),
+                None if all_usable else np.ascontiguousarray(usable),
+                None if filter_ is None else filter_.sos,
+                False if filter_ is None else bool(filter_.central),
+                0 if filter_ is None else int(filter_.pad),
+                [float(values[n]) for n in jac_inames], [jac_inames.index(n) for n in free],
+                int(kernel_shape), bool(use_end), 1e3 * peak_speed_data)
+            residual, free_jacobian = problem.residual, problem.jacobian
+            evaluate_free = problem.evaluate
 
-        def evaluate(x, values=values, cache=cache):
-            key = x.tobytes()
-            if cache.get("key") != key:
-                for name, v in zip(free, x.tolist()):
-                    values[name] = v
-                if use_end:
-                    values["duration"] = values["end_time"] - values["start_time"]
-                shape = {n: values[n] for n in adapter.shape_names}
-                try:
-                    model_speed, jac = speed_function(values["start_time"], values["duration"],
-                                                      values["amplitude"], shape)
-                except ReachplanError:
-                    if not cache.get("soft"):
-                        raise
-                    # outside the model's domain (a < 1, duration < 0, ...) during the
-                    # unbounded first attempt: a large residual makes the step shrink
-                    model_speed = np.full(grid.size, 1e3 * peak_speed_data)
-                    jac = np.zeros((grid.size, len(jac_names)))
-                if not all_usable:
-                    model_speed, jac = model_speed[usable], jac[usable]
-                cache["key"], cache["value"], cache["jac"] = key, model_speed, jac
-                cache["residual"] = cache["free_jac"] = None
-            return cache["value"], cache["jac"]
-
-        def residual(x, cache=cache):
-            evaluate(x)
-            if cache["residual"] is None:
-                cache["residual"] = cache["value"] - speed
-            return cache["residual"]
-
-        def free_jacobian(x, cache=cache):
-            evaluate(x)
-            if cache["free_jac"] is None:
-                cache["free_jac"] = cache["jac"] @ transform
-            return cache["free_jac"]
+            def set_soft(flag, problem=problem):
+                problem.soft = flag
+        else:
+            residual, free_jacobian, evaluate_free, set_soft = _python_problem(
+                speed_function, values, free, use_end, adapter, grid, peak_speed_data,
+                jac_names, all_usable, usable, speed, transform)
 
         x0 = np.array([values[n] for n in free], dtype=float)
         lower = np.array([box[n][0] for n in free], dtype=float)
@@ -590,15 +679,14 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
                     # with the bounds from the same start.
                     solution = None
                     if len(free) <= speed.size and not force_bounded:
-                        cache["soft"] = True
+                        set_soft(True)
                         # scipy's MINPACK wrapper (the engine of least_squares(method="lm"),
                         # with less per-call overhead); column scaling as x_scale="jac"
-                        x_lm, _, _, text, ier = leastsq(
-                            residual, x0, Dfun=free_jacobian, full_output=True,
-                            ftol=1e-6, xtol=1e-6, maxfev=100 * (len(free) + 1))
-                        cache["soft"] = False
-                        if 1 <= ier <= 4 and np.all(x_lm > lower) and np.all(x_lm < upper) \
-                                and np.all(np.isfinite(evaluate(x_lm)[0])):
+                        x_lm, ier, text = _levenberg_marquardt(
+                            residual, free_jacobian, x0, 1e-6, 1e-6, 100 * (len(free) + 1))
+                        set_soft(False)
+                        if 1 <= ier <= 4 and (x_lm > lower).all() and (x_lm < upper).all() \
+                                and np.isfinite(evaluate_free(x_lm)[0]).all():
                             solution = OptimizeResult(x=x_lm, status=ier, message=str(text),
                                                       active_mask=np.zeros(len(free), int))
                     if solution is None:
@@ -612,14 +700,18 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
             active = solution.active_mask
         else:
             x, status, message, active = x0, 1, "all parameters fixed", np.zeros(0)
-        model_speed, jac = evaluate(x)
+        model_speed, jac = evaluate_free(x)
+        # the parameters of the solution (as the callbacks saw them last)
+        for name, v in zip(free, x.tolist()):
+            values[name] = v
+        if use_end:
+            values["duration"] = values["end_time"] - values["start_time"]
         residual = model_speed - speed
         rss = float(residual @ residual)
         if not math.isfinite(rss):
             continue
         if best is None or rss < best[0]:
-            best = (rss, dict(values), x, status, message, active, residual, model_speed,
-                    jac @ transform)
+            best = (rss, dict(values), x, status, message, active, residual, model_speed, jac)
     if best is None:
         raise DataError(f"model {adapter.name!r}: the fit produced no finite result for this "
                         "segment", "positions")
@@ -646,7 +738,9 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     shape = {n: values[n] for n in adapter.shape_names}
     s = (time - values["start_time"]) / values["duration"]
     p = adapter.profile(s, shape)
-    design = np.column_stack([1.0 - p, p])
+    design = np.empty((p.size, 2))
+    design[:, 0] = 1.0 - p
+    design[:, 1] = p
     coef = np.empty((2, dims))
     pos_err = np.zeros((2, dims))
     known = {k: np.broadcast_to(np.asarray(fixed[k], dtype=float), (dims,))
@@ -660,8 +754,9 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     position_correlation = _noise_model(operator, True) if covariance == "noise" else None
     if regress:
         sub = design[:, regress]
+        normal = sub.T @ sub
         try:  # at most 2 unknowns per axis: the normal equations are fine and fast
-            solved = np.linalg.solve(sub.T @ sub, sub.T @ target)
+            solved = np.linalg.solve(normal, sub.T @ target)
         except np.linalg.LinAlgError:
             solved, *_ = np.linalg.lstsq(sub, target, rcond=None)
         coef[regress] = solved
@@ -670,19 +765,19 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
             # same design and noise correlation on every axis: one sandwich, scaled per axis
             adjoint, noise_scale = position_correlation
             try:
-                inverse = np.linalg.inv(sub.T @ sub)
+                inverse = np.linalg.inv(normal)
             except np.linalg.LinAlgError:
                 inverse = np.full((sub.shape[1], sub.shape[1]), np.nan)
             g = adjoint(sub)
             c = inverse @ (g.T @ g) @ inverse / noise_scale
-            variance = np.sum(pos_residual ** 2, axis=0) / max(sub.shape[0] - sub.shape[1], 1)
-            pos_err[regress] = np.sqrt(np.clip(np.diag(c), 0, None))[:, None] * \
+            variance = (pos_residual * pos_residual).sum(axis=0) / max(sub.shape[0] - sub.shape[1], 1)
+            pos_err[regress] = np.sqrt(np.maximum(c.diagonal(), 0))[:, None] * \
                 np.sqrt(variance)[None, :]
         else:
             for d in range(dims):
                 c = _hac_covariance(sub, pos_residual[:, d], lags, covariance, [], (),
                                     position_correlation)
-                pos_err[regress, d] = np.sqrt(np.clip(np.diag(c), 0, None))
+                pos_err[regress, d] = np.sqrt(np.maximum(c.diagonal(), 0))
     fitted_positions = design @ coef
     position_residual = fitted_positions - positions
     start, end = coef[0], coef[1]
@@ -690,13 +785,15 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     # -------- goodness of fit and information criteria
     n = time.size
     k = len(free) + sum(1 for d in adapter.discrete if d not in fixed)
-    tss = float(np.sum((speed - speed.mean()) ** 2))
+    deviation = speed - speed.sum() / speed.size  # = speed.mean()
+    tss = float((deviation * deviation).sum())
     r_squared = 1.0 - rss / tss if tss > 0 else math.nan
     log_term = n * math.log(max(rss, 1e-300) / n)
     aic = log_term + 2 * k
     bic = log_term + k * math.log(n)
     rmse_speed = math.sqrt(rss / n)
-    rmse_position = float(math.sqrt(np.mean(np.sum(position_residual ** 2, axis=1))))
+    squared = (position_residual * position_residual).sum(axis=1)
+    rmse_position = math.sqrt(float(squared.sum() / squared.size))  # mean
 
     def _on_bound(name, flag):
         lo, hi = box[name]
@@ -705,7 +802,8 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
                          abs(hi) if math.isfinite(hi) else 0.0, 1e-3)
         return flag != 0 or value - lo <= tol or hi - value <= tol
 
-    at_bounds = tuple(name for name, a in zip(free, active) if _on_bound(name, a))
+    at_bounds = tuple(name for name, a in zip(free, np.asarray(active).tolist())
+                      if _on_bound(name, a))
     for name in at_bounds:
         notes.append(f"{name} = {values[name]:.4g} is at its bound {box[name]}: the optimum "
                      "lies beyond it (widen the bound or question the model)")
@@ -718,7 +816,7 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     if math.isfinite(r_squared) and r_squared < 0.9:
         notes.append(f"poor fit: R^2 = {r_squared:.3f} < 0.9 (several submovements? wrong "
                      "segment? try another model or threshold)")
-    distance_fit = float(np.linalg.norm(end - start))
+    distance_fit = _norm(end - start)
     if values["amplitude"] > 0 and abs(distance_fit - values["amplitude"]) > 0.15 * values["amplitude"]:
         notes.append(f"the path length from the speed ({values['amplitude']:.4g}) differs from "
                      f"the straight-line distance start-end ({distance_fit:.4g}) by more than "
@@ -745,10 +843,10 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     for name in adapter.shape_names:
         params[name] = int(values[name]) if name in adapter.discrete else float(values[name])
         errors[name] = stderr[name]
-    data_distance = float(np.linalg.norm(positions[last] - positions[first])) \
+    data_distance = _norm(positions[last] - positions[first]) \
         if has_inside else math.nan
-    peak_index = first + int(np.argmax(speed[first:last + 1])) if has_inside else \
-        int(np.argmax(speed))
+    peak_index = first + int(speed[first:last + 1].argmax()) if has_inside else \
+        int(speed.argmax())
     segment_summary = {
         "duration": span,
         "distance": data_distance,
@@ -770,6 +868,11 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
         bounds={k_: tuple(v) for k_, v in box.items()},
         initial={k_: float(v) for k_, v in start_values.items()}, message=message,
         warnings=tuple(notes), covariance_method=covariance, movement=movement)
+
+
+def _norm(vector) -> float:
+    """Euclidean norm of a 1-D float array, as numpy.linalg.norm computes it."""
+    return math.sqrt(float(vector @ vector))
 
 
 def _readonly_vector(values) -> np.ndarray:
