@@ -323,6 +323,8 @@ const LANES: usize = 8;
 pub struct TimeMap {
     pub start: f64,
     pub end: f64,
+    /// 1 / duration, rounded up (see [`end_exact_inverse`]) so that the end time maps to
+    /// s = 1 exactly.
     pub inverse_duration: f64,
     pub scale: f64,
     pub offset: f64,
@@ -330,6 +332,24 @@ pub struct TimeMap {
     /// Write the output with non-temporal (streaming) stores: for outputs much larger than
     /// the caches, which then are not read for ownership nor evicted into (AVX2 path only).
     pub stream: bool,
+}
+
+/// `1 / (end - start)`, raised by the few ulps needed for `(end - start) * inverse >= 1`:
+/// with the plain reciprocal of the duration the end time can map to s = 1 - eps (or
+/// further from 1 when |start| >> duration) and miss the final boundary state. Every other
+/// s moves by at most that rounding of the time itself.
+pub fn end_exact_inverse(start: f64, end: f64, duration: f64) -> f64 {
+    // The interval as the floats represent it: end - start differs from duration by the
+    // rounding of start + duration when |start| >> duration.
+    let span = end - start;
+    let mut inverse = 1.0 / if span > 0.0 { span } else { duration };
+    for _ in 0..4 {
+        if !((end - start) * inverse < 1.0) {
+            break;
+        }
+        inverse = inverse.next_up();
+    }
+    inverse
 }
 
 impl TimeMap {
@@ -383,13 +403,11 @@ fn lanes<const FMA: bool>(
     let mut acc = [0.0; LANES];
     let mut power = [1.0; LANES];
     for l in 0..LANES {
-        // Clamp to [0, 1]; NaN fails every comparison and stays NaN. A time at or after the
-        // end maps to s = 1 exactly ((end - start) * inverse can round to 1 - eps, which
-        // would miss the final boundary state).
+        // Clamp to [0, 1]; NaN fails both comparisons and stays NaN. (A time at or after the
+        // end maps to s = 1 exactly: see TimeMap::inverse_duration.)
         let x = (t[l] - start) * inverse;
         let x = if x < 0.0 { 0.0 } else { x };
-        let x = if x > 1.0 { 1.0 } else { x };
-        s[l] = if t[l] >= end { 1.0 } else { x };
+        s[l] = if x > 1.0 { 1.0 } else { x };
         r[l] = 1.0 - s[l];
         // Exactly 1 for every s in [0, 1], NaN for a NaN time: a constant (the top
         // derivative) must still give NaN at a NaN time.

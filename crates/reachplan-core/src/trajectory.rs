@@ -9,7 +9,7 @@
 //! at its value at the nearest end and every derivative (nu >= 1) is zero. A NaN time gives
 //! NaN in every output.
 
-use crate::bernstein::TimeMap;
+use crate::bernstein::{end_exact_inverse, TimeMap};
 use crate::error::{require_finite, require_positive, CoreError, Result};
 use crate::profile::NormalizedProfile;
 use rayon::prelude::*;
@@ -139,7 +139,7 @@ impl Trajectory {
         scale.is_finite().then(|| TimeMap {
             start: self.start_time,
             end: self.end_time(),
-            inverse_duration: 1.0 / self.duration,
+            inverse_duration: end_exact_inverse(self.start_time, self.end_time(), self.duration),
             scale,
             offset: if nu == 0 { axis.offset } else { 0.0 },
             zero_outside: nu > 0,

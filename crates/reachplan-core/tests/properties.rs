@@ -214,3 +214,30 @@ fn boundary_states_above_the_contract_are_ill_conditioned() {
     assert_eq!(error.kind, reachplan_core::ErrorKind::IllConditioned);
     assert_eq!(error.argument, "order");
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 512, rng_algorithm: proptest::test_runner::RngAlgorithm::ChaCha, ..ProptestConfig::default() })]
+
+    /// The end time maps to s = 1 exactly in the fused kernel (the reciprocal of the duration
+    /// alone can give s = 1 - eps): the end position is the end, every derivative is 0.
+    #[test]
+    fn end_time_reaches_the_end_state_exactly(
+        start_time in -1.0e3f64..1.0e3,
+        duration in 1.0e-3f64..1.0e3,
+        end in -1.0e3f64..1.0e3,
+        order in 1usize..=12,
+    ) {
+        let movement = reachplan_core::minimum_effort::Movement {
+            start: &[0.0], end: &[end], start_time, duration,
+        };
+        let trajectory = reachplan_core::minimum_effort::rest_to_rest(movement, order).unwrap();
+        let t = [trajectory.end_time()];
+        let mut out = [f64::NAN];
+        trajectory.evaluate(&t, 0, &mut out);
+        prop_assert_eq!(out[0], end);
+        for nu in 1..order {
+            trajectory.evaluate(&t, nu, &mut out);
+            prop_assert_eq!(out[0], 0.0);
+        }
+    }
+}
