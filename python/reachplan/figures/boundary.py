@@ -33,6 +33,7 @@ def figure4(output: Path, image_format: str) -> List[Path]:
         labels.append("w̄ = ∞" if math.isinf(wbar) else f"w̄ = {wbar:g}")
     figure = plot_trajectories(trajectories, derivatives=(1, 2), normalized=True, labels=labels)
     figure.suptitle("Fig. 4: weighted accelerations (eq. 30), velocity and acceleration")
+    figure.tight_layout()
     path = output / f"figure4.{image_format}"
     figure.savefig(path, dpi=120)
     return [path]
