@@ -4,6 +4,7 @@
 
 use crate::errors::guarded;
 use crate::trajectory::PyTrajectory;
+use crate::minimum_effort::plain_number;
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -208,21 +209,6 @@ fn _set_boundary_classes(
     Ok(())
 }
 
-/// A plain number as `reachplan.boundary` reads it: an exact Python float or int, finite
-/// (None for anything else, including ints beyond the float range).
-fn plain_number(value: &Bound<'_, PyAny>) -> Option<f64> {
-    let number = if value.is_exact_instance_of::<PyFloat>() {
-        value.downcast::<PyFloat>().ok()?.value()
-    } else if value.is_exact_instance_of::<PyInt>() {
-        match value.extract::<i64>() {
-            Ok(integer) => integer as f64,
-            Err(_) => value.extract::<f64>().ok()?,
-        }
-    } else {
-        return None;
-    };
-    number.is_finite().then_some(number)
-}
 
 /// An exact Python float's value (the `type(x) is float` tests of `reachplan.boundary`).
 fn exact_float(value: &Bound<'_, PyAny>) -> Option<f64> {

@@ -75,7 +75,8 @@ fn beta_profile(
         .map(PyTrajectory::wrap)
 }
 
-/// A plain finite real number given as an exact Python float or int, else None.
+/// A plain finite real number given as an exact Python float or int, else None (also for
+/// ints beyond the float range). Shared by the compiled fast paths.
 pub fn plain_number(value: &Bound<'_, PyAny>) -> Option<f64> {
     let number = if value.is_exact_instance_of::<PyFloat>() {
         value.downcast::<PyFloat>().ok()?.value()
