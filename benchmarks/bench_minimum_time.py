@@ -132,20 +132,12 @@ def cvxpy_problem(order, cost_order, bound, breakpoints):
         rhs = rhs + cp.multiply(h ** (n - i - 1) / fact[n - i], jump)
         constraints.append(Z[1:, i] == rhs)
     constraints += [jump <= bound * h, -jump <= bound * h]
-    # Cost 1/2 sum_k w_k' Q_k w_k, w_k = (z_k[m..n-1], u_k): as one sparse quadratic form.
+    # Cost 1/2 sum_k w_k' H_k w_k (exact per piece; the same blocks as reachplan's QP, so
+    # the two solve the same problem): as one sparse quadratic form.
+    from reachplan.bounded_effort import _cost_blocks
+
+    H, local = _cost_blocks(n, m, h)
     size = n - m + 1
-    exponent = np.add.outer(np.arange(size), np.arange(size)) + 1
-    factorials = np.array(fact[:size], dtype=float)
-    Q = h[:, None, None] ** exponent[None] / (exponent * np.outer(factorials, factorials))[None]
-    G = np.zeros((K, size, size))
-    for p in range(n - m):
-        G[:, p, p] = 1.0
-    G[:, n - m, n - m - 1] = -1.0 / h
-    G[:, n - m, n - m] = 1.0 / h
-    H = np.einsum("kpa,kpq,kqb->kab", G, Q, G)
-    ks = np.arange(K)
-    local = np.concatenate([np.stack([n * ks + m + p for p in range(n - m)], 1),
-                            (n * (ks + 1) + n - 1)[:, None]], 1)
     rows = np.repeat(local[:, :, None], size, 2).ravel()
     cols = np.repeat(local[:, None, :], size, 1).ravel()
     P = sparse.csc_matrix((H.ravel(), (rows, cols)), shape=(n * (K + 1),) * 2)

@@ -12,7 +12,7 @@ import numbers
 
 import numpy as np
 
-from .exceptions import ArgumentTypeError, InvalidArgumentError
+from .exceptions import ArgumentTypeError, DataError, InvalidArgumentError
 
 _REAL_TYPES = (int, float)
 
@@ -164,3 +164,26 @@ def times(name: str, value) -> np.ndarray:
     if not array.flags.c_contiguous:
         array = np.ascontiguousarray(array)
     return array
+
+
+def increasing_times(time: np.ndarray, *, where: str = "") -> np.ndarray:
+    """Check that recorded time stamps are finite and strictly increasing (DataError naming
+    the first offending sample, prefixed by ``where``); returns ``np.diff(time)``."""
+    prefix = f"{where}: " if where else ""
+    bad = ~np.isfinite(time)
+    if bad.any():
+        index = int(np.flatnonzero(bad)[0])
+        raise DataError(
+            f"{prefix}time must be finite, got {float(time[index])!r} at sample {index} "
+            f"({int(bad.sum())} non-finite time stamps)",
+            "time",
+        )
+    steps = np.diff(time)
+    if (steps <= 0).any():
+        index = int(np.flatnonzero(steps <= 0)[0])
+        raise DataError(
+            f"{prefix}time stamps must be strictly increasing, got {float(time[index])!r} then "
+            f"{float(time[index + 1])!r} at samples {index} and {index + 1}",
+            "time",
+        )
+    return steps

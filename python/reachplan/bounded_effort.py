@@ -70,6 +70,33 @@ def _grid(intervals: int, special: np.ndarray) -> np.ndarray:
     return grid
 
 
+def _cost_blocks(order: int, cost_order: int, h: np.ndarray):
+    """The exact cost 1/2 int (x^(m))^2 dt over each piece as dense blocks.
+
+    With the states z_k = (x, ..., x^(n-1)) at the breakpoints stacked as z_k[i] at index
+    n k + i, piece k's cost is 1/2 w_k' H_k w_k over its local variables
+    w_k = (z_k[m..n-1], z_(k+1)[n-1]) (the last gives u_k = (z_(k+1)[n-1] - z_k[n-1]) / h_k),
+    with the exact moments Q_k[p, q] = h^(p+q+1) / ((p+q+1) p! q!). Returns ``H`` of shape
+    (K, n-m+1, n-m+1) and the global indices ``local`` of shape (K, n-m+1).
+    """
+    n, m = order, cost_order
+    K = h.size
+    size = n - m + 1
+    fact = np.array([math.factorial(k) for k in range(size)], dtype=float)
+    exponent = np.add.outer(np.arange(size), np.arange(size)) + 1
+    Q = h[:, None, None] ** exponent[None] / (exponent * np.outer(fact, fact))[None]
+    G = np.zeros((K, size, size))
+    for p in range(n - m):
+        G[:, p, p] = 1.0
+    G[:, n - m, n - m - 1] = -1.0 / h
+    G[:, n - m, n - m] = 1.0 / h
+    H = np.einsum("kpa,kpq,kqb->kab", G, Q, G)
+    ks = np.arange(K)
+    local = np.concatenate([np.stack([n * ks + m + p for p in range(n - m)], 1),
+                            (n * (ks + 1) + n - 1)[:, None]], 1)
+    return H, local
+
+
 def _solve_axis(order: int, cost_order: int, bound: float, breakpoints: np.ndarray):
     """Normalised QP (T = 1, L = 1, |u| <= bound) on the pieces of ``breakpoints``; returns
     the control on each piece.
@@ -95,18 +122,8 @@ def _solve_axis(order: int, cost_order: int, bound: float, breakpoints: np.ndarr
     def index(k, i):
         return n * k + i
 
-    # Cost blocks over the local variables (z_k[m..n-1], z_(k+1)[n-1]).
+    H, local = _cost_blocks(n, m, h)
     size = n - m + 1
-    exponent = np.add.outer(np.arange(size), np.arange(size)) + 1
-    Q = h[:, None, None] ** exponent[None] / (exponent * np.outer(fact[:size], fact[:size]))[None]
-    G = np.zeros((K, size, size))
-    for p in range(n - m):
-        G[:, p, p] = 1.0
-    G[:, n - m, n - m - 1] = -1.0 / h
-    G[:, n - m, n - m] = 1.0 / h
-    H = np.einsum("kpa,kpq,kqb->kab", G, Q, G)
-    local = np.concatenate([np.stack([index(ks, m + p) for p in range(n - m)], 1),
-                            index(ks + 1, n - 1)[:, None]], 1)
     rows = np.repeat(local[:, :, None], size, 2)
     cols = np.repeat(local[:, None, :], size, 1)
     upper = rows <= cols

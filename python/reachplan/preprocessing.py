@@ -43,6 +43,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import _validation
 from .exceptions import ArgumentTypeError, DataError, InvalidArgumentError
 
 __all__ = ["Kinematics", "Gap", "preprocess", "DEFAULTS"]
@@ -215,17 +216,7 @@ def _inputs(time, positions) -> tuple[np.ndarray, np.ndarray, bool]:
         )
     if x.shape[1] == 0:
         raise DataError("positions must have at least one coordinate, got shape " f"{x.shape}", "positions")
-    if not np.isfinite(t).all():
-        index = int(np.flatnonzero(~np.isfinite(t))[0])
-        raise DataError(f"time must be finite, got {float(t[index])!r} at sample {index}", "time")
-    steps = np.diff(t)
-    if (steps <= 0).any():
-        index = int(np.flatnonzero(steps <= 0)[0])
-        raise DataError(
-            f"time stamps must be strictly increasing, got {float(t[index])!r} then {float(t[index + 1])!r} "
-            f"at samples {index} and {index + 1}",
-            "time",
-        )
+    steps = _validation.increasing_times(t)
     if np.isinf(x).any():
         index = int(np.flatnonzero(np.isinf(x).any(axis=1))[0])
         raise DataError(f"positions must be finite or NaN, got inf at sample {index}", "positions")

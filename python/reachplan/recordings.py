@@ -32,6 +32,7 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
+from . import _validation
 from .exceptions import ArgumentTypeError, DataError
 
 __all__ = [
@@ -236,22 +237,7 @@ def _checked_time(time: np.ndarray, time_unit, where: str, check_units: bool) ->
     scale = _scale("time_unit", time_unit, TIME_UNITS)
     if time.size == 0:
         raise DataError(f"{where}: no samples (empty recording)", "time")
-    bad = ~np.isfinite(time)
-    if bad.any():
-        index = int(np.flatnonzero(bad)[0])
-        raise DataError(
-            f"{where}: time must be finite, got {float(time[index])!r} at sample {index} "
-            f"({int(bad.sum())} non-finite time stamps)",
-            "time",
-        )
-    steps = np.diff(time)
-    if (steps <= 0).any():
-        index = int(np.flatnonzero(steps <= 0)[0])
-        raise DataError(
-            f"{where}: time stamps must be strictly increasing, got {float(time[index])!r} then "
-            f"{float(time[index + 1])!r} at samples {index} and {index + 1}",
-            "time",
-        )
+    steps = _validation.increasing_times(time, where=where)
     seconds = time * scale
     if check_units and steps.size:
         median = float(np.median(steps)) * scale

@@ -386,18 +386,7 @@ fn is_unique(n: usize, mask: [&[bool]; 2], matrices: [Option<&MatrixWeight>; 2])
             return a + b >= n;
         }
     }
-    let mut rows = Vec::new();
-    for (s, side) in [Side::Start, Side::End].into_iter().enumerate() {
-        for (i, c) in mask[s].iter().enumerate() {
-            if *c {
-                rows.push(derivative_row(side, i, n));
-            }
-        }
-        if let Some(m) = matrices[s] {
-            rows.extend(matrix_rows(side, m, n));
-        }
-    }
-    rational_rank(rows, n) == n
+    rank_of(n, mask, matrices) == n
 }
 
 /// The ill-posed error: which entries to constrain (greedy, lowest orders first).
