@@ -5,8 +5,9 @@ Run: python benchmarks/bench_minimum_time.py [--quick]
 1. Planning one 1-DoF rest-to-rest minimum-time movement (order 3, jerk bound) from Python:
    reachplan.minimum_time vs ruckig.Ruckig.calculate for the same problem (velocity and
    acceleration limits infinite), checking that the durations are identical (1e-12).
-   Ruckig is timed two ways: calculate alone on reused input/output objects, and with the
-   new problem written into the input first (what planning a new movement needs).
+   Ruckig is timed three ways: calculate alone on reused input/output objects, with the
+   new problem written into the input first (what planning a new movement needs), and
+   with new objects. The calls are timed inline (timeit), in interleaved rounds.
 2. Sampling it at 10^6 times from one array (position, velocity, acceleration) vs ruckig's
    Trajectory.at_time in a Python loop (per sample).
 3. Bounded-effort planning (n = 3, m = 2, T = 1.2 T_min) at 1000 intervals vs the same QP
@@ -17,8 +18,10 @@ from __future__ import annotations
 
 import argparse
 import math
+import statistics
 import sys
 import time
+import timeit
 
 import numpy as np
 
@@ -37,6 +40,18 @@ def best(function, repeat: int, number: int) -> float:
     return min(times)
 
 
+def interleaved(statements: dict, namespace: dict, rounds: int, number: int) -> dict:
+    """Per-call times, s, of each statement over `rounds` rounds, the statements taking
+    turns within every round (so that all of them see the same machine load). Each is
+    compiled inline in timeit's loop: no Python function call of the harness is timed."""
+    timers = {name: timeit.Timer(statement, globals=namespace) for name, statement in statements.items()}
+    times = {name: [] for name in statements}
+    for _ in range(rounds):
+        for name, timer in timers.items():
+            times[name].append(timer.timeit(number) / number)
+    return times
+
+
 def planning(quick: bool):
     import ruckig
 
@@ -49,35 +64,35 @@ def planning(quick: bool):
     ours = minimum_time(0.0, length, order=3, max_control=bound)
     assert abs(ours.duration - out.duration) <= 1e-12 * out.duration, (ours.duration, out.duration)
 
-    def ruckig_calculate():
-        otg.calculate(inp, out)
-
-    def ruckig_new_problem():
-        inp.target_position = [length]
-        inp.max_jerk = [bound]
-        otg.calculate(inp, out)
-
-    def ruckig_new_objects():
+    namespace = dict(ruckig=ruckig, math=math, minimum_time=minimum_time, otg=otg, inp=inp,
+                     out=out, length=length, bound=bound)
+    statements = {
+        "reachplan.minimum_time": "minimum_time(0.0, length, order=3, max_control=bound)",
+        "ruckig calculate (reused objects)": "otg.calculate(inp, out)",
+        # What planning a new movement needs: the problem written into the input first.
+        "ruckig set input + calculate":
+            "inp.target_position = [length]; inp.max_jerk = [bound]; otg.calculate(inp, out)",
         # A new problem and a new trajectory object (reachplan returns a new immutable one).
-        new_input = ruckig.InputParameter(1)
-        new_input.current_position, new_input.target_position = [0.0], [length]
-        new_input.max_velocity, new_input.max_acceleration = [math.inf], [math.inf]
-        new_input.max_jerk = [bound]
-        otg.calculate(new_input, ruckig.Trajectory(1))
-
-    def reachplan_plan():
-        minimum_time(0.0, length, order=3, max_control=bound)
-
-    number = 2000 if quick else 20000
-    t_ours = best(reachplan_plan, 5, number)
-    t_calc = best(ruckig_calculate, 5, number)
-    t_new = best(ruckig_new_problem, 5, number)
-    t_objects = best(ruckig_new_objects, 5, number)
-    print(f"planning (order 3, duration {ours.duration:.12g} s = ruckig's)")
-    print(f"  reachplan.minimum_time            {t_ours * 1e6:8.3f} us")
-    print(f"  ruckig calculate (reused objects) {t_calc * 1e6:8.3f} us   ratio ruckig/reachplan = {t_calc / t_ours:.2f}")
-    print(f"  ruckig set input + calculate      {t_new * 1e6:8.3f} us   ratio ruckig/reachplan = {t_new / t_ours:.2f}")
-    print(f"  ruckig new objects + calculate    {t_objects * 1e6:8.3f} us   ratio ruckig/reachplan = {t_objects / t_ours:.2f}")
+        "ruckig new objects + calculate": """
+new_input = ruckig.InputParameter(1)
+new_input.current_position, new_input.target_position = [0.0], [length]
+new_input.max_velocity, new_input.max_acceleration = [math.inf], [math.inf]
+new_input.max_jerk = [bound]
+otg.calculate(new_input, ruckig.Trajectory(1))""",
+    }
+    rounds, number = (5, 2000) if quick else (15, 20000)
+    times = interleaved(statements, namespace, rounds, number)
+    ours_best = min(times["reachplan.minimum_time"])
+    ours_median = statistics.median(times["reachplan.minimum_time"])
+    print(f"planning (order 3, duration {ours.duration:.12g} s = ruckig's); {rounds} interleaved "
+          f"rounds of {number} calls, best and median per call")
+    for name, values in times.items():
+        best_time, median_time = min(values), statistics.median(values)
+        line = f"  {name:34s} {best_time * 1e6:7.3f} / {median_time * 1e6:7.3f} us"
+        if name != "reachplan.minimum_time":
+            line += (f"   ratio ruckig/reachplan = {best_time / ours_best:.2f} (best), "
+                     f"{median_time / ours_median:.2f} (median)")
+        print(line)
     return ours, out
 
 

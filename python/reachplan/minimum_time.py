@@ -116,7 +116,10 @@ class MinimumTimeTrajectory(Trajectory):
     Build it with :func:`minimum_time`.
     """
 
-    __slots__ = ("_info",)
+    # No slots of its own: the bang-bang data of a movement planned in Python is kept by the
+    # compiled base class (``_extra``), so that instances stay outside the cyclic garbage
+    # collector (cheaper to create and free on the planning hot path).
+    __slots__ = ()
 
     def __init__(self, *args, **kwargs):
         # Instances come from CoreTrajectory.__new__ in _trajectory below, or from the
@@ -125,15 +128,15 @@ class MinimumTimeTrajectory(Trajectory):
 
     def _bang_bang(self) -> tuple:
         """(order, bound per axis, |x^(n)| per axis, direction per axis)."""
-        try:
-            return self._info
-        except AttributeError:
+        info = self._extra
+        if info is None:
             # Planned by the compiled fast path: a 1-D movement with a given bound, which is
             # then the limiting axis (|x^(n)| equals the bound).
             parameters = self.parameters
             bound = (float(parameters["max_control"]),)
             direction = 1.0 if parameters["end"] > parameters["start"] else -1.0
             return (parameters["order"], bound, bound, (direction,))
+        return info
 
     def _peak(self) -> tuple[float, float]:
         """(time, speed) of the largest speed: at T/2 exactly (the velocity of the symmetric
@@ -196,58 +199,23 @@ class MinimumTimeTrajectory(Trajectory):
                 f"{self.model}({', '.join(f'{k}={v!r}' for k, v in self.parameters.items())})>")
 
 
-# Planning one movement is a hot path: the object is made by the compiled base class's
-# constructor and the bang-bang data is stored through the slot descriptor (Trajectory
-# forbids attribute assignment).
+# The object is made by the compiled base class's constructor, which keeps the bang-bang
+# data (Trajectory forbids attribute assignment).
 _new = _core.CoreTrajectory.__new__
-_set_info = MinimumTimeTrajectory._info.__set__
 
 
 def _trajectory(core, scalar, parameters, info) -> MinimumTimeTrajectory:
-    trajectory = _new(MinimumTimeTrajectory, core, scalar=scalar, model="minimum_time",
-                      parameters=dict(zip(_PARAMETER_NAMES, parameters)), criterion=_CRITERION)
-    _set_info(trajectory, info)
-    return trajectory
+    return _new(MinimumTimeTrajectory, core, scalar=scalar, model="minimum_time",
+                parameters=dict(zip(_PARAMETER_NAMES, parameters)), criterion=_CRITERION,
+                extra=info)
 
 
 
 
 def _minimum_time(start, end, *, order=3, max_control=None, duration=None, start_time=0.0):
-    """Plan the rest-to-rest minimum-time movement with ``|d^n x / dt^n| <= max_control``
-    (the validating implementation behind :func:`minimum_time`).
-
-    Parameters
-    ----------
-    start, end : float or array_like of shape (dims,)
-        Positions at the start and at the end (any length unit, m below); they must differ.
-        Vectors give a straight line synchronised to the slowest axis: every axis follows the
-        same normalised profile, the bound is met on the limiting axis and respected on the
-        others.
-    order : int, optional
-        Order n of the integrator (1 velocity, 2 acceleration, 3 jerk (default), 4 snap, ...),
-        1..:data:`MAX_ORDER`.
-    max_control : float or array_like of shape (dims,), optional
-        Bound U on ``|x^(n)|``, m/s**n: a scalar (every axis) or one per axis.
-    duration : float, optional
-        Movement time T, s, instead of ``max_control``: gives the smallest bound achieving it
-        (per axis, ``2^(2(n-1)) (n-1)! |L_d| / T^n``). Exactly one of the two is required.
-    start_time : float, optional
-        Time of the start, s.
-
-    Returns
-    -------
-    MinimumTimeTrajectory
-        ``cost()`` is the duration (criterion (31)); ``switch_times``, ``control_signs``,
-        ``max_control`` and ``control_magnitude`` describe the bang-bang control.
-
-    Raises
-    ------
-    InvalidArgumentError
-        Bad bound or duration, both or neither given, order < 1 or not an integer,
-        start == end (a zero-length movement takes no time: there is no trajectory).
-    IllConditionedError
-        ``order`` above :data:`MAX_ORDER`.
-    """
+    """The validating implementation behind :func:`minimum_time` (same parameters, result
+    and errors; its docstring lives with the compiled entry point,
+    crates/reachplan-python/src/minimum_time.rs)."""
     parameters = (start, end, order, max_control, duration, start_time)
     start_values, end_values, scalar = _validation.start_and_end(start, end)
     start_time = _validation.finite("start_time", start_time)

@@ -109,7 +109,8 @@ fn cached_rest_to_rest(order: usize) -> Result<&'static (Arc<Bernstein>, f64)> {
 pub fn rest_to_rest(movement: Movement, order: usize) -> Result<Trajectory> {
     movement.check()?;
     let (shared, normalized_cost) = cached_rest_to_rest(order)?;
-    let profile = shared.clone();
+    // The cached profile lives as long as the program: referenced without a count.
+    let profile: &'static dyn NormalizedProfile = shared.as_ref();
     let cost = 0.5 * movement.squared_distance() * normalized_cost
         * movement.duration.powi(1 - 2 * order as i32);
     Trajectory::straight_line(

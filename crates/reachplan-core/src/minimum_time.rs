@@ -698,22 +698,26 @@ static PROFILES: [OnceLock<Arc<PiecewiseControl>>; MAX_ORDER + 1] = [const { Onc
 
 /// The shared normalised minimum-time profile of order n (computed on first use).
 pub fn minimum_time_profile(order: usize) -> Result<Arc<PiecewiseControl>> {
+    Ok(cached_profile(order)?.clone())
+}
+
+/// The cached profile of order n, which lives as long as the program.
+fn cached_profile(order: usize) -> Result<&'static Arc<PiecewiseControl>> {
     let n = require_minimum_time_order(order)?;
     if let Some(p) = PROFILES[n].get() {
-        return Ok(p.clone());
+        return Ok(p);
     }
     let profile = Arc::new(PiecewiseControl::minimum_time(n)?);
-    Ok(PROFILES[n].get_or_init(|| profile).clone())
+    Ok(PROFILES[n].get_or_init(|| profile))
 }
 
 /// The 1-D rest-to-rest minimum-time movement with the bound `max_control` (the fast path
-/// of [`plan`], same checks).
+/// of [`plan`], same checks). The trajectory refers to the cached profile of its order.
 pub fn plan_scalar(start: f64, end: f64, start_time: f64, order: usize, max_control: f64) -> Result<Trajectory> {
     require_finite("start", start)?;
     require_finite("end", end)?;
     require_finite("start_time", start_time)?;
     require_positive("max_control", max_control)?;
-    let n = require_minimum_time_order(order)?;
     let distance = (end - start).abs();
     if distance == 0.0 {
         return Err(CoreError::invalid(
@@ -722,7 +726,8 @@ pub fn plan_scalar(start: f64, end: f64, start_time: f64, order: usize, max_cont
             format!("{end} == start"),
         ));
     }
-    let duration = minimum_duration(n, distance, max_control);
+    let profile: &'static PiecewiseControl = cached_profile(order)?;
+    let duration = minimum_duration(order, distance, max_control);
     if !(duration.is_finite() && duration > 0.0) {
         return Err(CoreError::invalid(
             "max_control",
@@ -730,8 +735,7 @@ pub fn plan_scalar(start: f64, end: f64, start_time: f64, order: usize, max_cont
             format!("{max_control} (duration {duration})"),
         ));
     }
-    let profile: Arc<dyn NormalizedProfile> = minimum_time_profile(n)?;
-    Trajectory::straight_line(&[start], &[end], start_time, duration, profile, duration)
+    Ok(Trajectory::one_axis(start, end, start_time, duration, profile, duration))
 }
 
 // ------------------------------------------------------------------------------ planning

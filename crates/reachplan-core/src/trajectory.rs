@@ -16,8 +16,47 @@ use rayon::prelude::*;
 use smallvec::{smallvec, SmallVec};
 use std::sync::Arc;
 
+/// A trajectory's reference to a normalised profile: shared (reference counted), or one of
+/// the models' cached profiles, which live as long as the program. Planning from a cached
+/// profile then updates no reference count (two atomic operations, a planning call's
+/// largest cost after the arithmetic).
+#[derive(Clone, Debug)]
+pub enum ProfileRef {
+    Shared(Arc<dyn NormalizedProfile>),
+    Static(&'static dyn NormalizedProfile),
+}
+
+impl std::ops::Deref for ProfileRef {
+    type Target = dyn NormalizedProfile;
+
+    fn deref(&self) -> &Self::Target {
+        match self {
+            ProfileRef::Shared(profile) => profile.as_ref(),
+            ProfileRef::Static(profile) => *profile,
+        }
+    }
+}
+
+impl<P: NormalizedProfile + 'static> From<Arc<P>> for ProfileRef {
+    fn from(profile: Arc<P>) -> Self {
+        ProfileRef::Shared(profile)
+    }
+}
+
+impl From<&'static dyn NormalizedProfile> for ProfileRef {
+    fn from(profile: &'static dyn NormalizedProfile) -> Self {
+        ProfileRef::Static(profile)
+    }
+}
+
+impl From<Arc<dyn NormalizedProfile>> for ProfileRef {
+    fn from(profile: Arc<dyn NormalizedProfile>) -> Self {
+        ProfileRef::Shared(profile)
+    }
+}
+
 /// Profiles of a trajectory: inline for the common case of one shared profile.
-type Profiles = SmallVec<[Arc<dyn NormalizedProfile>; 1]>;
+type Profiles = SmallVec<[ProfileRef; 1]>;
 /// Axes of a trajectory: inline for a 1-D movement.
 type Axes = SmallVec<[Axis; 1]>;
 
@@ -57,7 +96,8 @@ impl Trajectory {
         axes: Vec<Axis>,
         cost: f64,
     ) -> Result<Self> {
-        Trajectory::from_parts(start_time, duration, Profiles::from_vec(profiles),
+        Trajectory::from_parts(start_time, duration,
+                               profiles.into_iter().map(ProfileRef::Shared).collect(),
                                Axes::from_vec(axes), cost)
     }
 
@@ -88,7 +128,7 @@ impl Trajectory {
         end: &[f64],
         start_time: f64,
         duration: f64,
-        profile: Arc<dyn NormalizedProfile>,
+        profile: impl Into<ProfileRef>,
         cost: f64,
     ) -> Result<Self> {
         let axes = start
@@ -96,7 +136,28 @@ impl Trajectory {
             .zip(end)
             .map(|(a, b)| Axis { profile: 0, offset: *a, scale: b - a })
             .collect();
-        Trajectory::from_parts(start_time, duration, smallvec![profile], axes, cost)
+        Trajectory::from_parts(start_time, duration, smallvec![profile.into()], axes, cost)
+    }
+
+    /// A 1-D movement from `start` to `end` along a cached profile, for planners that have
+    /// checked their arguments: `start_time`, `start` and `end` finite, `duration` positive
+    /// and finite (the fast planning paths).
+    pub fn one_axis(
+        start: f64,
+        end: f64,
+        start_time: f64,
+        duration: f64,
+        profile: &'static dyn NormalizedProfile,
+        cost: f64,
+    ) -> Self {
+        debug_assert!(start_time.is_finite() && duration.is_finite() && duration > 0.0);
+        Trajectory {
+            start_time,
+            duration,
+            profiles: smallvec![ProfileRef::Static(profile)],
+            axes: smallvec![Axis { profile: 0, offset: start, scale: end - start }],
+            cost,
+        }
     }
 
     pub fn start_time(&self) -> f64 {
@@ -119,7 +180,7 @@ impl Trajectory {
         &self.axes
     }
 
-    pub fn profiles(&self) -> &[Arc<dyn NormalizedProfile>] {
+    pub fn profiles(&self) -> &[ProfileRef] {
         &self.profiles
     }
 
@@ -283,6 +344,7 @@ fn scale_derivative(value: f64, time_scale: f64) -> f64 {
 mod tests {
     use super::*;
     use crate::beta_profile::integer_beta_bernstein;
+    use crate::bernstein::Bernstein;
 
     fn minimum_jerk() -> Trajectory {
         let profile = Arc::new(integer_beta_bernstein(3, 3));
@@ -301,6 +363,25 @@ mod tests {
         assert!(out[4].is_nan());
         // Peak velocity of minimum jerk: 15/8 L / T at the midpoint.
         assert!((out[6] - 15.0 / 8.0 * 2.0 / 2.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn a_static_profile_reference_is_the_shared_one() {
+        // one_axis (a cached profile, no reference count) and straight_line (shared) are the
+        // same trajectory.
+        let profile: &'static Bernstein = Box::leak(Box::new(integer_beta_bernstein(4, 4)));
+        let fast = Trajectory::one_axis(0.5, -1.0, 0.25, 2.0, profile, 3.0);
+        let shared = Trajectory::straight_line(&[0.5], &[-1.0], 0.25, 2.0, Arc::new(profile.clone()), 3.0)
+            .unwrap();
+        assert_eq!((fast.start_time(), fast.duration(), fast.cost(), fast.axes()),
+                   (shared.start_time(), shared.duration(), shared.cost(), shared.axes()));
+        let t: Vec<f64> = (0..101).map(|i| -0.1 + 2.5 * i as f64 / 100.0).collect();
+        for nu in 0..6 {
+            let (mut a, mut b) = (vec![0.0; t.len()], vec![0.0; t.len()]);
+            fast.evaluate(&t, nu, &mut a);
+            shared.evaluate(&t, nu, &mut b);
+            assert_eq!(a, b, "nu={nu}");
+        }
     }
 
     #[test]

@@ -5,6 +5,7 @@
 
 mod boundary;
 mod errors;
+mod fastcall;
 mod fitting;
 mod minimum_effort;
 mod minimum_time;

@@ -1,7 +1,7 @@
 //! Bindings of the minimum-effort family (paper Section II).
 
 use crate::errors::guarded;
-use crate::trajectory::PyTrajectory;
+use crate::trajectory::{Number, PyTrajectory};
 use pyo3::prelude::*;
 use pyo3::sync::GILOnceCell;
 use pyo3::types::{PyDict, PyFloat, PyInt};
@@ -123,7 +123,7 @@ fn fast_rest_to_rest(
         Some(_) => return Ok(None),
     };
     let inner = guarded(py, || core_effort::rest_to_rest(movement(&[a], &[b], t0, t), n))?;
-    PyTrajectory::rest_to_rest(py, inner, start.clone().unbind(), end.clone().unbind(), n)
+    PyTrajectory::rest_to_rest(inner, Number::read(start, a), Number::read(end, b), n)
         .into_instance(py)
         .map(Some)
 }

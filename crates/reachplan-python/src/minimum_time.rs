@@ -1,10 +1,13 @@
 //! Bindings of the minimum-time model and piecewise-constant-control profiles (Section IV).
 
 use crate::errors::guarded;
-use crate::minimum_effort::{plain_number, Given};
-use crate::trajectory::PyTrajectory;
+use crate::fastcall::Signature;
+use crate::minimum_effort::plain_number;
+use crate::trajectory::{Number, PyTrajectory};
 use pyo3::exceptions::PyTypeError;
+use pyo3::ffi;
 use pyo3::prelude::*;
+use pyo3::Borrowed;
 use pyo3::sync::GILOnceCell;
 use pyo3::types::{PyDict, PyInt, PyType};
 use reachplan_core::minimum_time::{self, AxisControl, Limit};
@@ -124,128 +127,164 @@ fn _set_minimum_time_class(py: Python<'_>, class: Bound<'_, PyType>) -> PyResult
     Ok(())
 }
 
-/// Plan the rest-to-rest minimum-time movement with ``|d^n x / dt^n| <= max_control``.
+/// The docstring of `reachplan.minimum_time`, with its signature in the form CPython reads
+/// into `__text_signature__` (`inspect.signature`).
+const MINIMUM_TIME_DOC: &std::ffi::CStr = c"minimum_time(start, end, *, order=3, max_control=None, duration=None, start_time=0.0)
+--
+
+Plan the rest-to-rest minimum-time movement with ``|d^n x / dt^n| <= max_control``.
+
+Parameters
+----------
+start, end : float or array_like of shape (dims,)
+    Positions at the start and at the end (any length unit, m below); they must differ.
+    Vectors give a straight line synchronised to the slowest axis: every axis follows the
+    same normalised profile, the bound is met on the limiting axis and respected on the
+    others.
+order : int, optional
+    Order n of the integrator (1 velocity, 2 acceleration, 3 jerk (default), 4 snap, ...),
+    1..``MAX_ORDER`` (30).
+max_control : float or array_like of shape (dims,), optional
+    Bound U on ``|x^(n)|``, m/s**n: a scalar (every axis) or one per axis.
+duration : float, optional
+    Movement time T, s, instead of ``max_control``: gives the smallest bound achieving it
+    (per axis, ``2^(2(n-1)) (n-1)! |L_d| / T^n``). Exactly one of the two is required.
+start_time : float, optional
+    Time of the start, s (default 0).
+
+Returns
+-------
+MinimumTimeTrajectory
+    ``cost()`` is the duration (criterion (31)); ``switch_times``, ``control_signs``,
+    ``max_control`` and ``control_magnitude`` describe the bang-bang control.
+
+Raises
+------
+InvalidArgumentError
+    Bad bound or duration, both or neither given, order < 1 or not an integer,
+    start == end (a zero-length movement takes no time: there is no trajectory).
+IllConditionedError
+    ``order`` above ``MAX_ORDER``.
+
+Notes
+-----
+A 1-D movement given by plain numbers with a bound is planned in compiled code; every other
+call runs the validating Python implementation ``reachplan.minimum_time._minimum_time``.
+Both give the same trajectory.";
+
+/// The parameters of `reachplan.minimum_time`.
+static MINIMUM_TIME_SIGNATURE: Signature<6> = Signature::new(
+    "minimum_time",
+    ["start", "end", "order", "max_control", "duration", "start_time"],
+    2,
+    2,
+);
+
+/// `reachplan.minimum_time`, called by CPython's vectorcall protocol.
+unsafe extern "C" fn minimum_time_vectorcall(
+    slf: *mut ffi::PyObject,
+    args: *const *mut ffi::PyObject,
+    nargs: ffi::Py_ssize_t,
+    kwnames: *mut ffi::PyObject,
+) -> *mut ffi::PyObject {
+    // SAFETY: CPython calls this with the GIL held and its vectorcall arguments; PyO3's
+    // trampoline turns an error or a panic into a raised exception.
+    unsafe { pyo3::impl_::trampoline::fastcall_with_keywords(slf, args, nargs, kwnames, minimum_time_call) }
+}
+
+/// The body of `reachplan.minimum_time`: the compiled fast path, else the validating Python
+/// implementation with the arguments that were given.
 ///
-/// Parameters
-/// ----------
-/// start, end : float or array_like of shape (dims,)
-///     Positions at the start and at the end (any length unit, m below); they must differ.
-///     Vectors give a straight line synchronised to the slowest axis: every axis follows the
-///     same normalised profile, the bound is met on the limiting axis and respected on the
-///     others.
-/// order : int, optional
-///     Order n of the integrator (1 velocity, 2 acceleration, 3 jerk (default), 4 snap, ...),
-///     1..``MAX_ORDER`` (30).
-/// max_control : float or array_like of shape (dims,), optional
-///     Bound U on ``|x^(n)|``, m/s**n: a scalar (every axis) or one per axis.
-/// duration : float, optional
-///     Movement time T, s, instead of ``max_control``: gives the smallest bound achieving it
-///     (per axis, ``2^(2(n-1)) (n-1)! |L_d| / T^n``). Exactly one of the two is required.
-/// start_time : float, optional
-///     Time of the start, s (default 0).
-///
-/// Returns
-/// -------
-/// MinimumTimeTrajectory
-///     ``cost()`` is the duration (criterion (31)); ``switch_times``, ``control_signs``,
-///     ``max_control`` and ``control_magnitude`` describe the bang-bang control.
-///
-/// Raises
-/// ------
-/// InvalidArgumentError
-///     Bad bound or duration, both or neither given, order < 1 or not an integer,
-///     start == end (a zero-length movement takes no time: there is no trajectory).
-/// IllConditionedError
-///     ``order`` above ``MAX_ORDER``.
-///
-/// Notes
-/// -----
-/// A 1-D movement given by plain numbers with a bound is planned in compiled code; every other
-/// call runs the validating Python implementation ``reachplan.minimum_time._minimum_time``.
-/// Both give the same trajectory.
-#[pyfunction(name = "minimum_time")]
-#[pyo3(signature = (start, end, *, order = Given::Missing, max_control = Given::Missing,
-                    duration = Given::Missing, start_time = Given::Missing),
-       text_signature = "(start, end, *, order=3, max_control=None, duration=None, start_time=0.0)")]
-fn minimum_time_entry<'py>(
-    py: Python<'py>,
-    start: &Bound<'py, PyAny>,
-    end: &Bound<'py, PyAny>,
-    order: Given<'py>,
-    max_control: Given<'py>,
-    duration: Given<'py>,
-    start_time: Given<'py>,
-) -> PyResult<Py<PyAny>> {
-    if let Some(planned) = fast_minimum_time(py, start, end, &order, &max_control, &duration, &start_time)? {
-        return Ok(planned);
+/// # Safety
+/// The vectorcall arguments of [`minimum_time_vectorcall`].
+unsafe fn minimum_time_call(
+    py: Python<'_>,
+    _slf: *mut ffi::PyObject,
+    args: *const *mut ffi::PyObject,
+    nargs: ffi::Py_ssize_t,
+    kwnames: *mut ffi::PyObject,
+) -> PyResult<*mut ffi::PyObject> {
+    // SAFETY: forwarded from CPython (see above).
+    let given = unsafe { MINIMUM_TIME_SIGNATURE.parse(py, args, nargs, kwnames)? };
+    let [Some(start), Some(end), order, max_control, duration, start_time] = given else {
+        return Err(PyTypeError::new_err("minimum_time() needs start and end"));
+    };
+    if let Some(planned) = fast_minimum_time(py, &start, &end, order, max_control, duration, start_time)? {
+        return Ok(planned.into_ptr());
     }
     let function = GENERAL_MINIMUM_TIME.get_or_try_init(py, || -> PyResult<Py<PyAny>> {
         Ok(py.import("reachplan.minimum_time")?.getattr("_minimum_time")?.unbind())
     })?;
     let kwargs = PyDict::new(py);
-    for (key, value) in [("order", &order), ("max_control", &max_control), ("duration", &duration),
-                         ("start_time", &start_time)] {
-        if let Given::Value(value) = value {
-            kwargs.set_item(key, value)?;
+    for (key, value) in MINIMUM_TIME_SIGNATURE.parameters[2..].iter().zip(&given[2..]) {
+        if let Some(value) = value {
+            kwargs.set_item(*key, value)?;
         }
     }
-    function.call(py, (start, end), Some(&kwargs))
+    Ok(function.call(py, (start, end), Some(&kwargs))?.into_ptr())
 }
 
 /// The 1-D fast path: plain numbers, an int order, a bound and no duration; None otherwise
 /// (including every invalid value, which the validating path reports).
-fn fast_minimum_time(
-    py: Python<'_>,
-    start: &Bound<'_, PyAny>,
-    end: &Bound<'_, PyAny>,
-    order: &Given<'_>,
-    max_control: &Given<'_>,
-    duration: &Given<'_>,
-    start_time: &Given<'_>,
-) -> PyResult<Option<Py<PyAny>>> {
+fn fast_minimum_time<'py>(
+    py: Python<'py>,
+    start: &Bound<'py, PyAny>,
+    end: &Bound<'py, PyAny>,
+    order: Option<Borrowed<'_, 'py, PyAny>>,
+    max_control: Option<Borrowed<'_, 'py, PyAny>>,
+    duration: Option<Borrowed<'_, 'py, PyAny>>,
+    start_time: Option<Borrowed<'_, 'py, PyAny>>,
+) -> PyResult<Option<Bound<'py, PyAny>>> {
     let Some(class) = MINIMUM_TIME_CLASS.get(py) else { return Ok(None) };
-    match duration {
-        Given::Missing => {}
-        Given::Value(value) if value.is_none() => {}
-        Given::Value(_) => return Ok(None),
+    if duration.is_some_and(|value| !value.is_none()) {
+        return Ok(None);
     }
-    let Given::Value(bound_object) = max_control else { return Ok(None) };
+    let Some(bound_object) = max_control else { return Ok(None) };
     let t0 = match start_time {
-        Given::Missing => Some(0.0),
-        Given::Value(value) => plain_number(value),
+        None => Some(0.0),
+        Some(value) => plain_number(&value),
     };
     let (Some(a), Some(b), Some(bound), Some(t0)) =
-        (plain_number(start), plain_number(end), plain_number(bound_object), t0)
+        (plain_number(start), plain_number(end), plain_number(&bound_object), t0)
     else {
         return Ok(None);
     };
     let n = match order {
-        Given::Missing => 3,
-        Given::Value(value) if value.is_exact_instance_of::<PyInt>() => match value.extract::<usize>() {
+        None => 3,
+        Some(value) if value.is_exact_instance_of::<PyInt>() => match value.extract::<usize>() {
             Ok(n) if (1..=minimum_time::MAX_ORDER).contains(&n) => n,
             _ => return Ok(None),
         },
-        Given::Value(_) => return Ok(None),
+        Some(_) => return Ok(None),
     };
     if !(bound > 0.0) || a == b {
         return Ok(None);
     }
     let Ok(inner) = minimum_time::plan_scalar(a, b, t0, n, bound) else { return Ok(None) };
-    PyTrajectory::minimum_time_scalar(
-        py,
-        inner,
-        start.clone().unbind(),
-        end.clone().unbind(),
-        n,
-        bound_object.clone().unbind(),
-        t0,
-    )
-    .into_instance_of(py, Some(class))
-    .map(Some)
+    let (start, end, bound) = (Number::read(start, a), Number::read(end, b), Number::read(&bound_object, bound));
+    PyTrajectory::minimum_time_scalar(inner, start, end, n, bound, t0)
+        .into_instance_of(py, Some(class))
+        .map(|object| Some(object.into_bound(py)))
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(minimum_time_entry, m)?)?;
+    // `minimum_time` is a vectorcall function defined directly (see crate::fastcall); the
+    // method definition lives as long as the module (leaked once, at import).
+    let definition = Box::leak(Box::new(ffi::PyMethodDef {
+        ml_name: c"minimum_time".as_ptr(),
+        ml_meth: ffi::PyMethodDefPointer { PyCFunctionFastWithKeywords: minimum_time_vectorcall },
+        ml_flags: ffi::METH_FASTCALL | ffi::METH_KEYWORDS,
+        ml_doc: MINIMUM_TIME_DOC.as_ptr(),
+    }));
+    let module_name = m.name()?;
+    // SAFETY: a valid method definition that outlives the function, and a module name.
+    let function = unsafe {
+        Bound::from_owned_ptr_or_err(
+            m.py(),
+            ffi::PyCFunction_NewEx(definition, std::ptr::null_mut(), module_name.as_ptr()),
+        )?
+    };
+    m.add("minimum_time", function)?;
     m.add_function(wrap_pyfunction!(_set_minimum_time_class, m)?)?;
     m.add_function(wrap_pyfunction!(minimum_time_plan, m)?)?;
     m.add_function(wrap_pyfunction!(minimum_time_scalar, m)?)?;

@@ -13,6 +13,7 @@ use crate::minimum_effort::Given;
 use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyReadwriteArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::impl_::pyclass_init::PyObjectInit;
+use pyo3::intern;
 use pyo3::prelude::*;
 use pyo3::pyclass_init::PyClassInitializer;
 use pyo3::sync::GILOnceCell;
@@ -20,22 +21,60 @@ use pyo3::types::{PyDict, PyFloat, PyInt, PyString, PyType};
 use reachplan_core::Trajectory;
 use std::sync::OnceLock;
 
+/// A parameter value of a fast planning path: an exact Python float is kept as its value
+/// (no reference to hold and release), anything else (an int, ...) as the object given.
+pub enum Number {
+    Float(f64),
+    Object(Py<PyAny>),
+}
+
+impl Number {
+    /// The number `object` holds, already read as `value` (plain_number): kept as the value
+    /// for an exact float.
+    pub fn read(object: &Bound<'_, PyAny>, value: f64) -> Number {
+        if object.is_exact_instance_of::<PyFloat>() {
+            Number::Float(value)
+        } else {
+            Number::Object(object.clone().unbind())
+        }
+    }
+
+    /// The Python object: an equal float, or the object given.
+    fn to_object<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        match self {
+            Number::Float(value) => PyFloat::new(py, *value).into_any(),
+            Number::Object(object) => object.bind(py).clone(),
+        }
+    }
+}
+
 /// The model parameters, as given (a dict) or, for the fast planning path, as numbers from
 /// which the dict is built on access.
 enum Parameters {
     Given(Py<PyDict>),
-    RestToRest { start: Py<PyAny>, end: Py<PyAny>, duration: f64, order: usize, start_time: f64 },
+    RestToRest { start: Number, end: Number, duration: f64, order: usize, start_time: f64 },
     /// `reachplan.minimum_time(start, end, order=..., max_control=..., start_time=...)` of a
     /// 1-D movement (duration None).
-    MinimumTime { start: Py<PyAny>, end: Py<PyAny>, order: usize, max_control: Py<PyAny>, start_time: f64 },
+    MinimumTime { start: Number, end: Number, order: usize, max_control: Number, start_time: f64 },
     /// Keyword arguments as given, in call order (a fast path's), made a dict on access.
     Keywords(Vec<(&'static str, Py<PyAny>)>),
 }
 
-/// What `cost()` evaluates: a given text, or the effort criterion of an integer order.
+/// The model's name: given, or one of the compiled fast paths' (an interned string on
+/// access, so that these objects hold no reference).
+enum Model {
+    None,
+    Given(Py<PyAny>),
+    MinimumEffort,
+    MinimumTime,
+}
+
+/// What `cost()` evaluates: a given text, the effort criterion of an integer order, or the
+/// movement time.
 enum Criterion {
     Given(Py<PyAny>),
     Effort(usize),
+    MinimumTime,
 }
 
 /// An immutable compiled trajectory (internal; use `reachplan.Trajectory`).
@@ -43,9 +82,12 @@ enum Criterion {
 pub struct PyTrajectory {
     pub inner: Trajectory,
     scalar: bool,
-    model: Option<Py<PyAny>>,
+    model: Model,
     parameters: Option<Parameters>,
     criterion: Option<Criterion>,
+    /// Model-specific data a Python subclass keeps (the bang-bang data of a minimum-time
+    /// movement planned in Python), or None.
+    extra: Option<Py<PyAny>>,
     cache: OnceLock<Py<PyDict>>,
 }
 
@@ -61,29 +103,25 @@ impl PyTrajectory {
         PyTrajectory {
             inner,
             scalar: false,
-            model: None,
+            model: Model::None,
             parameters: None,
             criterion: None,
+            extra: None,
             cache: OnceLock::new(),
         }
     }
 
     /// A 1-D rest-to-rest minimum-effort trajectory with its metadata, as
     /// `reachplan.minimum_effort` would describe it.
-    pub fn rest_to_rest(
-        py: Python<'_>,
-        inner: Trajectory,
-        start: Py<PyAny>,
-        end: Py<PyAny>,
-        order: usize,
-    ) -> Self {
+    pub fn rest_to_rest(inner: Trajectory, start: Number, end: Number, order: usize) -> Self {
         let (duration, start_time) = (inner.duration(), inner.start_time());
         PyTrajectory {
             inner,
             scalar: true,
-            model: Some(minimum_effort_name(py)),
+            model: Model::MinimumEffort,
             parameters: Some(Parameters::RestToRest { start, end, duration, order, start_time }),
             criterion: Some(Criterion::Effort(order)),
+            extra: None,
             cache: OnceLock::new(),
         }
     }
@@ -91,26 +129,20 @@ impl PyTrajectory {
     /// A 1-D minimum-time trajectory with its metadata, as `reachplan.minimum_time` would
     /// describe it (given a bound, no duration).
     pub fn minimum_time_scalar(
-        py: Python<'_>,
         inner: Trajectory,
-        start: Py<PyAny>,
-        end: Py<PyAny>,
+        start: Number,
+        end: Number,
         order: usize,
-        max_control: Py<PyAny>,
+        max_control: Number,
         start_time: f64,
     ) -> Self {
-        static NAME: GILOnceCell<Py<PyAny>> = GILOnceCell::new();
-        static CRITERION: GILOnceCell<Py<PyAny>> = GILOnceCell::new();
-        let model = NAME.get_or_init(py, || PyString::intern(py, "minimum_time").into_any().unbind());
-        let criterion = CRITERION.get_or_init(py, || {
-            PyString::intern(py, MINIMUM_TIME_CRITERION).into_any().unbind()
-        });
         PyTrajectory {
             inner,
             scalar: true,
-            model: Some(model.clone_ref(py)),
+            model: Model::MinimumTime,
             parameters: Some(Parameters::MinimumTime { start, end, order, max_control, start_time }),
-            criterion: Some(Criterion::Given(criterion.clone_ref(py))),
+            criterion: Some(Criterion::MinimumTime),
+            extra: None,
             cache: OnceLock::new(),
         }
     }
@@ -156,18 +188,13 @@ impl PyTrajectory {
         PyTrajectory {
             inner,
             scalar,
-            model: Some(model),
+            model: Model::Given(model),
             parameters: Some(Parameters::Keywords(parameters)),
             criterion: Some(Criterion::Given(criterion)),
+            extra: None,
             cache: OnceLock::new(),
         }
     }
-}
-
-/// The interned model name "minimum_effort" (created once).
-fn minimum_effort_name(py: Python<'_>) -> Py<PyAny> {
-    static NAME: GILOnceCell<Py<PyAny>> = GILOnceCell::new();
-    NAME.get_or_init(py, || PyString::intern(py, "minimum_effort").into_any().unbind()).clone_ref(py)
 }
 
 /// What `cost()` of a minimum-time trajectory is (as `reachplan.minimum_time` writes it).
@@ -188,16 +215,18 @@ fn mapping_proxy<'py>(py: Python<'py>, dict: Bound<'py, PyDict>) -> PyResult<Bou
 
 #[pymethods]
 impl PyTrajectory {
-    /// `CoreTrajectory(core, *, scalar, model, parameters, criterion)`: the same compiled
-    /// trajectory as `core` with the given metadata (what `reachplan.Trajectory(...)` calls).
+    /// `CoreTrajectory(core, *, scalar, model, parameters, criterion, extra=None)`: the same
+    /// compiled trajectory as `core` with the given metadata (what `reachplan.Trajectory(...)`
+    /// calls); `extra` is model-specific data a subclass reads back as `_extra`.
     #[new]
-    #[pyo3(signature = (core, *, scalar, model, parameters, criterion))]
+    #[pyo3(signature = (core, *, scalar, model, parameters, criterion, extra = None))]
     fn py_new(
         core: PyRef<'_, PyTrajectory>,
         scalar: bool,
         model: Py<PyAny>,
         parameters: &Bound<'_, PyAny>,
         criterion: Py<PyAny>,
+        extra: Option<Py<PyAny>>,
     ) -> PyResult<Self> {
         let py = parameters.py();
         let dict = PyDict::new(py);
@@ -208,9 +237,10 @@ impl PyTrajectory {
         Ok(PyTrajectory {
             inner: core.inner.clone(),
             scalar,
-            model: Some(model),
+            model: Model::Given(model),
             parameters: Some(Parameters::Given(dict.unbind())),
             criterion: Some(Criterion::Given(criterion)),
+            extra,
             cache: OnceLock::new(),
         })
     }
@@ -322,10 +352,21 @@ impl PyTrajectory {
     }
 
     #[getter]
-    fn model(&self, py: Python<'_>) -> Py<PyAny> {
+    fn model<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
         match &self.model {
-            Some(model) => model.clone_ref(py),
-            None => PyString::intern(py, "").into_any().unbind(),
+            Model::Given(model) => model.bind(py).clone(),
+            Model::MinimumEffort => intern!(py, "minimum_effort").clone().into_any(),
+            Model::MinimumTime => intern!(py, "minimum_time").clone().into_any(),
+            Model::None => intern!(py, "").clone().into_any(),
+        }
+    }
+
+    /// Model-specific data given to the constructor (`extra`), or None.
+    #[getter]
+    fn _extra<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        match &self.extra {
+            Some(extra) => extra.bind(py).clone(),
+            None => py.None().into_bound(py),
         }
     }
 
@@ -335,8 +376,8 @@ impl PyTrajectory {
             Some(Parameters::Given(dict)) => dict.bind(py).copy()?,
             Some(Parameters::RestToRest { start, end, duration, order, start_time }) => {
                 let dict = PyDict::new(py);
-                dict.set_item("start", start)?;
-                dict.set_item("end", end)?;
+                dict.set_item("start", start.to_object(py))?;
+                dict.set_item("end", end.to_object(py))?;
                 dict.set_item("duration", *duration)?;
                 dict.set_item("order", *order)?;
                 dict.set_item("start_time", *start_time)?;
@@ -344,10 +385,10 @@ impl PyTrajectory {
             }
             Some(Parameters::MinimumTime { start, end, order, max_control, start_time }) => {
                 let dict = PyDict::new(py);
-                dict.set_item("start", start)?;
-                dict.set_item("end", end)?;
+                dict.set_item("start", start.to_object(py))?;
+                dict.set_item("end", end.to_object(py))?;
                 dict.set_item("order", *order)?;
-                dict.set_item("max_control", max_control)?;
+                dict.set_item("max_control", max_control.to_object(py))?;
                 dict.set_item("duration", py.None())?;
                 dict.set_item("start_time", *start_time)?;
                 dict
@@ -371,6 +412,7 @@ impl PyTrajectory {
             Some(Criterion::Effort(order)) => {
                 PyString::new(py, &effort_criterion(*order)).into_any().unbind()
             }
+            Some(Criterion::MinimumTime) => intern!(py, MINIMUM_TIME_CRITERION).clone().into_any().unbind(),
             None => PyString::new(py, "").into_any().unbind(),
         })
     }
