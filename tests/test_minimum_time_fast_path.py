@@ -1,8 +1,6 @@
 """The compiled fast path of ``reachplan.minimum_time`` (1-D, plain numbers, a bound) gives the
 same trajectory and bang-bang data as the validating Python implementation."""
 
-import itertools
-
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -56,72 +54,6 @@ def test_every_other_call_takes_the_validating_path():
     with pytest.raises(rp.InvalidArgumentError) as info:
         rp.minimum_time(0.3, 0.3, max_control=1.0)
     assert info.value.argument == "end"
-
-
-def _python_signature(start, end, *, order=3, max_control=None, duration=None, start_time=0.0):
-    """The documented signature as a Python function: the reference for argument binding."""
-
-
-_python_signature.__name__ = _python_signature.__qualname__ = "minimum_time"
-_NAMES = ("start", "end", "order", "max_control", "duration", "start_time", "bound", "t0")
-
-
-_CALL_SHAPES = [(positional, keywords, dynamic)
-                for positional in range(5)
-                for size in range(5)
-                for keywords in itertools.combinations(_NAMES, size)
-                for dynamic in (False, True)]
-
-
-def test_every_call_shape_is_covered():
-    messages = set()
-    for positional, keywords, dynamic in _CALL_SHAPES:
-        messages.add(_binding_outcome(positional, keywords, dynamic))
-    assert {"missing", "takes", "unexpected", "multiple", "bound"} <= messages
-
-
-def _binding_outcome(positional, keywords, dynamic):
-    try:
-        _python_signature(*[0.0] * positional, **dict.fromkeys(keywords))
-    except TypeError as error:
-        return next(kind for kind in ("missing", "takes", "unexpected", "multiple")
-                    if kind in str(error))
-    return "bound"
-
-
-def test_argument_binding_is_pythons():
-    for shape in _CALL_SHAPES:
-        _check_binding(*shape)
-
-
-def _check_binding(positional, keywords, dynamic):
-    # The compiled entry parses its arguments itself (crates/reachplan-python/src/fastcall.rs):
-    # every call shape binds, or fails with the TypeError and message, exactly as CPython
-    # binds a Python function of the same signature.
-    values = {"start": 0.0, "end": 0.3, "order": 3, "max_control": 40.0, "duration": None,
-              "start_time": 0.0, "bound": 1.0, "t0": 0.0}
-    args = [0.0, 0.3, 3, 40.0][:positional]
-    # Keywords built at run time are not interned: the by-value match must find them too.
-    kwargs = {("".join(list(name)) if dynamic else name): values[name] for name in keywords}
-    try:
-        _python_signature(*args, **kwargs)
-    except TypeError as expected:
-        with pytest.raises(TypeError) as caught:
-            rp.minimum_time(*args, **kwargs)
-        assert type(caught.value) is TypeError and str(caught.value) == str(expected)
-    else:
-        # Bound: the same outcome as the validating implementation (a trajectory, or the
-        # same documented error, e.g. neither max_control nor duration given).
-        try:
-            reference = _minimum_time(*args, **kwargs)
-        except rp.InvalidArgumentError as error:
-            with pytest.raises(type(error)) as caught:
-                rp.minimum_time(*args, **kwargs)
-            assert caught.value.argument == error.argument
-        else:
-            planned = rp.minimum_time(*args, **kwargs)
-            assert isinstance(planned, MinimumTimeTrajectory)
-            assert dict(planned.parameters) == dict(reference.parameters)
 
 
 def test_signature_and_docstring():

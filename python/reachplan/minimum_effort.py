@@ -68,43 +68,9 @@ def _states(name: str, value, order: int, dims: int) -> list[list[float]]:
 
 
 def _minimum_effort(start, end, duration, *, order=3, initial=None, final=None, start_time=0.0):
-    """Plan the movement minimising the integral of the squared ``order``-th derivative
-    (the validating implementation behind :func:`minimum_effort`).
-
-    Parameters
-    ----------
-    start, end : float, array_like of shape (dims,), natural or weighted
-        Positions at ``start_time`` and ``start_time + duration`` (any length unit, m below).
-        Scalars give a 1-D movement; vectors a straight line with the same normalised profile
-        on every axis (unless boundary states say otherwise). :data:`reachplan.natural` or
-        :func:`reachplan.weighted` make the position free or soft (Section III).
-    duration : float
-        Movement time T > 0, s.
-    order : int or float, optional
-        Order n of the criterion: 1 constant velocity, 2 minimum acceleration, 3 minimum jerk
-        (default), 4 minimum snap, ... up to :data:`MAX_ORDER`. A non-integer order >= 1 gives
-        the fractional profile ``I_s(n, n)`` (rest to rest only).
-    initial, final : sequence, optional
-        Time derivatives 1..order-1 at the start and at the end: ``[velocity, acceleration,
-        ...]`` in m/s, m/s**2, ...; each entry a scalar (every axis) or one value per axis.
-        Omitted trailing entries are zero; ``None`` means at rest. Non-rest boundary states
-        need an integer order up to :data:`MAX_BOUNDARY_STATE_ORDER` (20); above it float64
-        cannot meet the accuracy contract and :class:`~reachplan.IllConditionedError` is
-        raised. Any entry may be :data:`reachplan.natural` (free) or
-        :func:`reachplan.weighted` ``(target, weight)`` (soft, criterion 26); a :func:`reachplan.weighted_state` replaces the whole list with
-        a matrix weight. Then the result is a :class:`reachplan.BoundaryTrajectory` whose
-        ``cost()`` is the full criterion (26) and whose ``boundary_weights`` are the
-        normalised weights ``wbar_i = w_i T^(2n-1-2i)`` (see docs/boundary-conditions.md).
-    start_time : float, optional
-        Time of the start, s.
-
-    Returns
-    -------
-    Trajectory
-        ``cost()`` is ``1/2 int (x^(n))^2 dt`` summed over axes (integer order), or the
-        weighted-velocity criterion ``1/2 int xdot^2 / (s (1-s))^(n-1) dt`` that a fractional
-        profile minimises.
-    """
+    """The validating implementation behind :func:`minimum_effort` (same parameters, result
+    and errors; its docstring lives with the compiled entry point,
+    crates/reachplan-python/src/minimum_effort.rs)."""
     if _boundary.uses_boundary_conditions(start, end, initial, final):
         parameters = {"start": start, "end": end, "duration": duration, "order": order,
                       "initial": initial, "final": final, "start_time": start_time}

@@ -14,6 +14,7 @@ use pyo3::prelude::*;
 use pyo3::sync::GILOnceCell;
 use pyo3::types::{PyString, PyTuple};
 use pyo3::Borrowed;
+use std::ffi::CStr;
 
 /// A Python signature `function(p_0, ..., p_{positional-1}, *, ...)`: the first `positional`
 /// parameters may be given by position, every one by keyword, and the first `required` must
@@ -144,4 +145,63 @@ impl<const N: usize> Signature<N> {
         }
         Ok(given)
     }
+}
+
+/// Define `$name`, the C function CPython calls for a vectorcall entry point: the arguments
+/// are parsed with `$signature` (a `static Signature<N>`) and handed to
+/// `$body: fn(Python<'py>, Arguments<'_, 'py, N>) -> PyResult<Py<PyAny>>`. PyO3's trampoline
+/// holds the GIL count and turns an error or a panic into a raised exception.
+macro_rules! vectorcall {
+    ($name:ident, $signature:path => $body:path) => {
+        unsafe extern "C" fn $name(
+            slf: *mut pyo3::ffi::PyObject,
+            args: *const *mut pyo3::ffi::PyObject,
+            nargs: pyo3::ffi::Py_ssize_t,
+            kwnames: *mut pyo3::ffi::PyObject,
+        ) -> *mut pyo3::ffi::PyObject {
+            /// # Safety
+            /// CPython's vectorcall arguments.
+            unsafe fn parsed(
+                py: pyo3::Python<'_>,
+                _slf: *mut pyo3::ffi::PyObject,
+                args: *const *mut pyo3::ffi::PyObject,
+                nargs: pyo3::ffi::Py_ssize_t,
+                kwnames: *mut pyo3::ffi::PyObject,
+            ) -> pyo3::PyResult<*mut pyo3::ffi::PyObject> {
+                // SAFETY: forwarded from CPython.
+                let given = unsafe { $signature.parse(py, args, nargs, kwnames)? };
+                $body(py, given).map(|object| object.into_ptr())
+            }
+            // SAFETY: CPython calls this with the GIL held and its vectorcall arguments.
+            unsafe { pyo3::impl_::trampoline::fastcall_with_keywords(slf, args, nargs, kwnames, parsed) }
+        }
+    };
+}
+pub(crate) use vectorcall;
+
+/// Add the vectorcall function `function` to `module` as `name`, with the docstring `doc`
+/// (which starts with the signature in the form CPython reads into `__text_signature__`:
+/// `name(...)\n--\n\n`).
+pub fn add_function(
+    module: &Bound<'_, pyo3::types::PyModule>,
+    name: &'static CStr,
+    doc: &'static CStr,
+    function: ffi::PyCFunctionFastWithKeywords,
+) -> PyResult<()> {
+    // The method definition lives as long as the module: leaked once, at import.
+    let definition = Box::leak(Box::new(ffi::PyMethodDef {
+        ml_name: name.as_ptr(),
+        ml_meth: ffi::PyMethodDefPointer { PyCFunctionFastWithKeywords: function },
+        ml_flags: ffi::METH_FASTCALL | ffi::METH_KEYWORDS,
+        ml_doc: doc.as_ptr(),
+    }));
+    let module_name = module.name()?;
+    // SAFETY: a valid method definition that outlives the function, and a module name.
+    let object = unsafe {
+        Bound::from_owned_ptr_or_err(
+            module.py(),
+            ffi::PyCFunction_NewEx(definition, std::ptr::null_mut(), module_name.as_ptr()),
+        )?
+    };
+    module.add(name.to_str().map_err(|_| PyTypeError::new_err("function name is not UTF-8"))?, object)
 }

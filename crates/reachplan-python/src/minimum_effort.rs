@@ -1,7 +1,9 @@
 //! Bindings of the minimum-effort family (paper Section II).
 
 use crate::errors::guarded;
+use crate::fastcall::{add_function, vectorcall, Arguments, Signature};
 use crate::trajectory::{Number, PyTrajectory};
+use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::sync::GILOnceCell;
 use pyo3::types::{PyDict, PyFloat, PyInt};
@@ -141,169 +143,175 @@ impl<'py> FromPyObject<'py> for Given<'py> {
     }
 }
 
-impl<'py> Given<'py> {
-    fn value(&self) -> Option<&Bound<'py, PyAny>> {
-        match self {
-            Given::Value(value) => Some(value),
-            Given::Missing => None,
-        }
-    }
-
-    /// Missing or an explicit None (both mean "at rest" for boundary states).
-    fn is_none_or_missing(&self) -> bool {
-        self.value().is_none_or(|value| value.is_none())
-    }
-}
-
 /// Call the validating Python implementation `reachplan.minimum_effort.<name>` with the
-/// keywords that were given.
-fn general_path(
+/// arguments that were given: start, end and duration by position, the others by keyword.
+fn general_path<const N: usize>(
     py: Python<'_>,
     cell: &'static GILOnceCell<Py<PyAny>>,
     name: &str,
-    start: &Bound<'_, PyAny>,
-    end: &Bound<'_, PyAny>,
-    duration: &Bound<'_, PyAny>,
-    keywords: &[(&str, &Given<'_>)],
+    signature: &Signature<N>,
+    given: &Arguments<'_, '_, N>,
 ) -> PyResult<Py<PyAny>> {
     let function = cell.get_or_try_init(py, || -> PyResult<Py<PyAny>> {
         Ok(py.import("reachplan.minimum_effort")?.getattr(name)?.unbind())
     })?;
     let kwargs = PyDict::new(py);
-    for (key, value) in keywords {
-        if let Some(value) = value.value() {
+    for (key, value) in signature.parameters[3..].iter().zip(&given[3..]) {
+        if let Some(value) = value {
             kwargs.set_item(*key, value)?;
         }
     }
+    let (Some(start), Some(end), Some(duration)) = (given[0], given[1], given[2]) else {
+        return Err(PyTypeError::new_err(format!("{}() needs start, end and duration", signature.function)));
+    };
     function.call(py, (start, end, duration), Some(&kwargs))
+}
+
+/// Missing or an explicit None (both mean "at rest" for boundary states).
+fn is_none_or_missing(value: Option<&Bound<'_, PyAny>>) -> bool {
+    value.is_none_or(|value| value.is_none())
 }
 
 static GENERAL_MINIMUM_EFFORT: GILOnceCell<Py<PyAny>> = GILOnceCell::new();
 static GENERAL_MINIMUM_JERK: GILOnceCell<Py<PyAny>> = GILOnceCell::new();
 
-/// Plan the movement minimising the integral of the squared ``order``-th derivative.
-///
-/// Parameters
-/// ----------
-/// start, end : float, array_like of shape (dims,), natural or weighted
-///     Positions at ``start_time`` and ``start_time + duration`` (any length unit, m below).
-///     Scalars give a 1-D movement; vectors a straight line with the same normalised profile
-///     on every axis (unless boundary states say otherwise). ``reachplan.natural`` or
-///     ``reachplan.weighted(target, weight)`` make the position free or soft (Section III).
-/// duration : float
-///     Movement time T > 0, s.
-/// order : int or float, optional
-///     Order n of the criterion: 1 constant velocity, 2 minimum acceleration, 3 minimum jerk
-///     (default), 4 minimum snap, ... up to ``MAX_ORDER``. A non-integer order >= 1 gives
-///     the fractional profile ``I_s(n, n)`` (rest to rest only).
-/// initial, final : sequence, optional
-///     Time derivatives 1..order-1 at the start and at the end: ``[velocity, acceleration,
-///     ...]`` in m/s, m/s**2, ...; each entry a scalar (every axis) or one value per axis.
-///     Omitted trailing entries are zero; ``None`` means at rest. Non-rest states need an
-///     integer order up to ``MAX_BOUNDARY_STATE_ORDER`` (20; above it IllConditionedError).
-///     Any entry may be ``reachplan.natural`` (free, settled by the optimisation) or
-///     ``reachplan.weighted(target, weight)`` (soft, criterion 26); a
-///     ``reachplan.weighted_state(...)`` gives a matrix weight over several orders. Then the
-///     result is a ``reachplan.BoundaryTrajectory``: ``cost()`` is the full criterion (26) and
-///     ``boundary_weights`` the normalised weights ``wbar_i = w_i T^(2n-1-2i)``
-///     (docs/boundary-conditions.md).
-/// start_time : float, optional
-///     Time of the start, s (default 0).
-///
-/// Returns
-/// -------
-/// Trajectory
-///     ``cost()`` is ``1/2 int (x^(n))^2 dt`` summed over axes (integer order), or the
-///     weighted-velocity criterion ``1/2 int xdot^2 / (s (1-s))^(n-1) dt`` that a fractional
-///     profile minimises.
-///
-/// Raises
-/// ------
-/// InvalidArgumentError, IllPosedProblemError, ArgumentTypeError
-///     For bad input, naming the argument, the requirement and the value.
-///
-/// Notes
-/// -----
-/// A 1-D rest-to-rest movement of integer order given by plain numbers, and a 1-D movement
-/// whose boundary entries are plain numbers, ``reachplan.natural`` and ``reachplan.weighted``
-/// objects with float target and weight, are planned in compiled code (reachplan._core);
-/// every other call runs the validating Python implementation
-/// ``reachplan.minimum_effort._minimum_effort``. Both give the same Trajectory.
-#[pyfunction(name = "minimum_effort")]
-#[pyo3(signature = (start, end, duration, *, order = Given::Missing, initial = Given::Missing,
-                    r#final = Given::Missing, start_time = Given::Missing),
-       text_signature = "(start, end, duration, *, order=3, initial=None, final=None, start_time=0.0)")]
-#[allow(clippy::too_many_arguments)]
-fn minimum_effort_entry<'py>(
-    py: Python<'py>,
-    start: &Bound<'py, PyAny>,
-    end: &Bound<'py, PyAny>,
-    duration: &Bound<'py, PyAny>,
-    order: Given<'py>,
-    initial: Given<'py>,
-    r#final: Given<'py>,
-    start_time: Given<'py>,
-) -> PyResult<Py<PyAny>> {
-    if initial.is_none_or_missing() && r#final.is_none_or_missing() {
-        let planned =
-            fast_rest_to_rest(py, start, end, duration, start_time.value(), order.value())?;
-        if let Some(planned) = planned {
+/// The docstring of `reachplan.minimum_effort`, with its signature in the form CPython reads
+/// into `__text_signature__` (`inspect.signature`).
+const MINIMUM_EFFORT_DOC: &std::ffi::CStr = c"minimum_effort(start, end, duration, *, order=3, initial=None, final=None, start_time=0.0)
+--
+
+Plan the movement minimising the integral of the squared ``order``-th derivative.
+
+Parameters
+----------
+start, end : float, array_like of shape (dims,), natural or weighted
+    Positions at ``start_time`` and ``start_time + duration`` (any length unit, m below).
+    Scalars give a 1-D movement; vectors a straight line with the same normalised profile
+    on every axis (unless boundary states say otherwise). ``reachplan.natural`` or
+    ``reachplan.weighted(target, weight)`` make the position free or soft (Section III).
+duration : float
+    Movement time T > 0, s.
+order : int or float, optional
+    Order n of the criterion: 1 constant velocity, 2 minimum acceleration, 3 minimum jerk
+    (default), 4 minimum snap, ... up to ``MAX_ORDER``. A non-integer order >= 1 gives
+    the fractional profile ``I_s(n, n)`` (rest to rest only).
+initial, final : sequence, optional
+    Time derivatives 1..order-1 at the start and at the end: ``[velocity, acceleration,
+    ...]`` in m/s, m/s**2, ...; each entry a scalar (every axis) or one value per axis.
+    Omitted trailing entries are zero; ``None`` means at rest. Non-rest states need an
+    integer order up to ``MAX_BOUNDARY_STATE_ORDER`` (20; above it IllConditionedError).
+    Any entry may be ``reachplan.natural`` (free, settled by the optimisation) or
+    ``reachplan.weighted(target, weight)`` (soft, criterion 26); a
+    ``reachplan.weighted_state(...)`` gives a matrix weight over several orders. Then the
+    result is a ``reachplan.BoundaryTrajectory``: ``cost()`` is the full criterion (26) and
+    ``boundary_weights`` the normalised weights ``wbar_i = w_i T^(2n-1-2i)``
+    (docs/boundary-conditions.md).
+start_time : float, optional
+    Time of the start, s (default 0).
+
+Returns
+-------
+Trajectory
+    ``cost()`` is ``1/2 int (x^(n))^2 dt`` summed over axes (integer order), or the
+    weighted-velocity criterion ``1/2 int xdot^2 / (s (1-s))^(n-1) dt`` that a fractional
+    profile minimises.
+
+Raises
+------
+InvalidArgumentError, IllPosedProblemError, ArgumentTypeError
+    For bad input, naming the argument, the requirement and the value.
+
+Notes
+-----
+A 1-D rest-to-rest movement of integer order given by plain numbers, and a 1-D movement
+whose boundary entries are plain numbers, ``reachplan.natural`` and ``reachplan.weighted``
+objects with float target and weight, are planned in compiled code (reachplan._core);
+every other call runs the validating Python implementation
+``reachplan.minimum_effort._minimum_effort``. Both give the same Trajectory.";
+
+/// The parameters of `reachplan.minimum_effort`.
+static MINIMUM_EFFORT_SIGNATURE: Signature<7> = Signature::new(
+    "minimum_effort",
+    ["start", "end", "duration", "order", "initial", "final", "start_time"],
+    3,
+    3,
+);
+
+// `reachplan.minimum_effort`, called by CPython's vectorcall protocol.
+vectorcall!(minimum_effort_vectorcall, MINIMUM_EFFORT_SIGNATURE => minimum_effort_call);
+
+/// The body of `reachplan.minimum_effort`: the compiled fast paths (rest to rest, then
+/// boundary states), else the validating Python implementation.
+fn minimum_effort_call<'py>(py: Python<'py>, given: Arguments<'_, 'py, 7>) -> PyResult<Py<PyAny>> {
+    let [Some(start), Some(end), Some(duration), order, initial, final_, start_time] = given else {
+        return Err(PyTypeError::new_err("minimum_effort() needs start, end and duration"));
+    };
+    let (order, initial, final_, start_time) =
+        (order.as_deref(), initial.as_deref(), final_.as_deref(), start_time.as_deref());
+    if is_none_or_missing(initial) && is_none_or_missing(final_) {
+        if let Some(planned) = fast_rest_to_rest(py, &start, &end, &duration, start_time, order)? {
             return Ok(planned);
         }
     }
-    if let Some(planned) = crate::boundary::fast_plan(
-        py, start, end, duration, order.value(), initial.value(), r#final.value(), start_time.value(),
-    )? {
+    if let Some(planned) =
+        crate::boundary::fast_plan(py, &start, &end, &duration, order, initial, final_, start_time)?
+    {
         return Ok(planned);
     }
-    general_path(py, &GENERAL_MINIMUM_EFFORT, "_minimum_effort", start, end, duration,
-                 &[("order", &order), ("initial", &initial), ("final", &r#final),
-                   ("start_time", &start_time)])
+    general_path(py, &GENERAL_MINIMUM_EFFORT, "_minimum_effort", &MINIMUM_EFFORT_SIGNATURE, &given)
 }
 
-/// The minimum-jerk movement (Flash and Hogan): ``minimum_effort`` with order 3.
-///
-/// Parameters
-/// ----------
-/// start, end : float or array_like of shape (dims,)
-///     Positions at ``start_time`` and ``start_time + duration``.
-/// duration : float
-///     Movement time T > 0, s.
-/// initial, final : sequence, optional
-///     ``[velocity, acceleration]`` at the two ends (m/s, m/s**2; default: at rest); each
-///     entry a scalar or one value per axis.
-/// start_time : float, optional
-///     Time of the start, s (default 0).
-///
-/// Returns
-/// -------
-/// Trajectory
-///     ``cost()`` is ``1/2 int (d^3 x / dt^3)^2 dt``.
-#[pyfunction]
-#[pyo3(signature = (start, end, duration, *, initial = Given::Missing, r#final = Given::Missing,
-                    start_time = Given::Missing),
-       text_signature = "(start, end, duration, *, initial=None, final=None, start_time=0.0)")]
-fn minimum_jerk<'py>(
-    py: Python<'py>,
-    start: &Bound<'py, PyAny>,
-    end: &Bound<'py, PyAny>,
-    duration: &Bound<'py, PyAny>,
-    initial: Given<'py>,
-    r#final: Given<'py>,
-    start_time: Given<'py>,
-) -> PyResult<Py<PyAny>> {
-    if initial.is_none_or_missing() && r#final.is_none_or_missing() {
-        if let Some(planned) = fast_rest_to_rest(py, start, end, duration, start_time.value(), None)? {
+/// The docstring of `reachplan.minimum_jerk` (see [`MINIMUM_EFFORT_DOC`]).
+const MINIMUM_JERK_DOC: &std::ffi::CStr = c"minimum_jerk(start, end, duration, *, initial=None, final=None, start_time=0.0)
+--
+
+The minimum-jerk movement (Flash and Hogan): ``minimum_effort`` with order 3.
+
+Parameters
+----------
+start, end : float or array_like of shape (dims,)
+    Positions at ``start_time`` and ``start_time + duration``.
+duration : float
+    Movement time T > 0, s.
+initial, final : sequence, optional
+    ``[velocity, acceleration]`` at the two ends (m/s, m/s**2; default: at rest); each
+    entry a scalar or one value per axis.
+start_time : float, optional
+    Time of the start, s (default 0).
+
+Returns
+-------
+Trajectory
+    ``cost()`` is ``1/2 int (d^3 x / dt^3)^2 dt``.";
+
+/// The parameters of `reachplan.minimum_jerk`.
+static MINIMUM_JERK_SIGNATURE: Signature<6> = Signature::new(
+    "minimum_jerk",
+    ["start", "end", "duration", "initial", "final", "start_time"],
+    3,
+    3,
+);
+
+// `reachplan.minimum_jerk`, called by CPython's vectorcall protocol.
+vectorcall!(minimum_jerk_vectorcall, MINIMUM_JERK_SIGNATURE => minimum_jerk_call);
+
+/// The body of `reachplan.minimum_jerk` (`minimum_effort` of order 3).
+fn minimum_jerk_call<'py>(py: Python<'py>, given: Arguments<'_, 'py, 6>) -> PyResult<Py<PyAny>> {
+    let [Some(start), Some(end), Some(duration), initial, final_, start_time] = given else {
+        return Err(PyTypeError::new_err("minimum_jerk() needs start, end and duration"));
+    };
+    let (initial, final_, start_time) = (initial.as_deref(), final_.as_deref(), start_time.as_deref());
+    if is_none_or_missing(initial) && is_none_or_missing(final_) {
+        if let Some(planned) = fast_rest_to_rest(py, &start, &end, &duration, start_time, None)? {
             return Ok(planned);
         }
     }
-    if let Some(planned) = crate::boundary::fast_plan(
-        py, start, end, duration, None, initial.value(), r#final.value(), start_time.value(),
-    )? {
+    if let Some(planned) =
+        crate::boundary::fast_plan(py, &start, &end, &duration, None, initial, final_, start_time)?
+    {
         return Ok(planned);
     }
-    general_path(py, &GENERAL_MINIMUM_JERK, "_minimum_jerk", start, end, duration,
-                 &[("initial", &initial), ("final", &r#final), ("start_time", &start_time)])
+    general_path(py, &GENERAL_MINIMUM_JERK, "_minimum_jerk", &MINIMUM_JERK_SIGNATURE, &given)
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -311,7 +319,8 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(minimum_effort_boundary_states, m)?)?;
     m.add_function(wrap_pyfunction!(minimum_effort_fractional, m)?)?;
     m.add_function(wrap_pyfunction!(beta_profile, m)?)?;
-    m.add_function(wrap_pyfunction!(minimum_effort_entry, m)?)?;
-    m.add_function(wrap_pyfunction!(minimum_jerk, m)?)?;
+    // Vectorcall functions defined directly (see crate::fastcall).
+    add_function(m, c"minimum_effort", MINIMUM_EFFORT_DOC, minimum_effort_vectorcall)?;
+    add_function(m, c"minimum_jerk", MINIMUM_JERK_DOC, minimum_jerk_vectorcall)?;
     Ok(())
 }

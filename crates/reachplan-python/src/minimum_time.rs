@@ -1,11 +1,10 @@
 //! Bindings of the minimum-time model and piecewise-constant-control profiles (Section IV).
 
 use crate::errors::guarded;
-use crate::fastcall::Signature;
+use crate::fastcall::{add_function, vectorcall, Arguments, Signature};
 use crate::minimum_effort::plain_number;
 use crate::trajectory::{Number, PyTrajectory};
 use pyo3::exceptions::PyTypeError;
-use pyo3::ffi;
 use pyo3::prelude::*;
 use pyo3::Borrowed;
 use pyo3::sync::GILOnceCell;
@@ -180,37 +179,17 @@ static MINIMUM_TIME_SIGNATURE: Signature<6> = Signature::new(
     2,
 );
 
-/// `reachplan.minimum_time`, called by CPython's vectorcall protocol.
-unsafe extern "C" fn minimum_time_vectorcall(
-    slf: *mut ffi::PyObject,
-    args: *const *mut ffi::PyObject,
-    nargs: ffi::Py_ssize_t,
-    kwnames: *mut ffi::PyObject,
-) -> *mut ffi::PyObject {
-    // SAFETY: CPython calls this with the GIL held and its vectorcall arguments; PyO3's
-    // trampoline turns an error or a panic into a raised exception.
-    unsafe { pyo3::impl_::trampoline::fastcall_with_keywords(slf, args, nargs, kwnames, minimum_time_call) }
-}
+// `reachplan.minimum_time`, called by CPython's vectorcall protocol.
+vectorcall!(minimum_time_vectorcall, MINIMUM_TIME_SIGNATURE => minimum_time_call);
 
 /// The body of `reachplan.minimum_time`: the compiled fast path, else the validating Python
 /// implementation with the arguments that were given.
-///
-/// # Safety
-/// The vectorcall arguments of [`minimum_time_vectorcall`].
-unsafe fn minimum_time_call(
-    py: Python<'_>,
-    _slf: *mut ffi::PyObject,
-    args: *const *mut ffi::PyObject,
-    nargs: ffi::Py_ssize_t,
-    kwnames: *mut ffi::PyObject,
-) -> PyResult<*mut ffi::PyObject> {
-    // SAFETY: forwarded from CPython (see above).
-    let given = unsafe { MINIMUM_TIME_SIGNATURE.parse(py, args, nargs, kwnames)? };
+fn minimum_time_call<'py>(py: Python<'py>, given: Arguments<'_, 'py, 6>) -> PyResult<Py<PyAny>> {
     let [Some(start), Some(end), order, max_control, duration, start_time] = given else {
         return Err(PyTypeError::new_err("minimum_time() needs start and end"));
     };
     if let Some(planned) = fast_minimum_time(py, &start, &end, order, max_control, duration, start_time)? {
-        return Ok(planned.into_ptr());
+        return Ok(planned.unbind());
     }
     let function = GENERAL_MINIMUM_TIME.get_or_try_init(py, || -> PyResult<Py<PyAny>> {
         Ok(py.import("reachplan.minimum_time")?.getattr("_minimum_time")?.unbind())
@@ -221,7 +200,7 @@ unsafe fn minimum_time_call(
             kwargs.set_item(*key, value)?;
         }
     }
-    Ok(function.call(py, (start, end), Some(&kwargs))?.into_ptr())
+    function.call(py, (start, end), Some(&kwargs))
 }
 
 /// The 1-D fast path: plain numbers, an int order, a bound and no duration; None otherwise
@@ -268,23 +247,8 @@ fn fast_minimum_time<'py>(
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    // `minimum_time` is a vectorcall function defined directly (see crate::fastcall); the
-    // method definition lives as long as the module (leaked once, at import).
-    let definition = Box::leak(Box::new(ffi::PyMethodDef {
-        ml_name: c"minimum_time".as_ptr(),
-        ml_meth: ffi::PyMethodDefPointer { PyCFunctionFastWithKeywords: minimum_time_vectorcall },
-        ml_flags: ffi::METH_FASTCALL | ffi::METH_KEYWORDS,
-        ml_doc: MINIMUM_TIME_DOC.as_ptr(),
-    }));
-    let module_name = m.name()?;
-    // SAFETY: a valid method definition that outlives the function, and a module name.
-    let function = unsafe {
-        Bound::from_owned_ptr_or_err(
-            m.py(),
-            ffi::PyCFunction_NewEx(definition, std::ptr::null_mut(), module_name.as_ptr()),
-        )?
-    };
-    m.add("minimum_time", function)?;
+    // A vectorcall function defined directly (see crate::fastcall).
+    add_function(m, c"minimum_time", MINIMUM_TIME_DOC, minimum_time_vectorcall)?;
     m.add_function(wrap_pyfunction!(_set_minimum_time_class, m)?)?;
     m.add_function(wrap_pyfunction!(minimum_time_plan, m)?)?;
     m.add_function(wrap_pyfunction!(minimum_time_scalar, m)?)?;
