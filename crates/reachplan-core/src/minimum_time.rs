@@ -32,6 +32,7 @@
 //! piecewise-constant control on given breakpoints (the zero-order-hold solutions of the
 //! bounded-control minimum-effort problem), integrating the chain in double-double.
 
+use crate::bernstein::TimeMap;
 use crate::error::{require_finite, require_positive, CoreError, ErrorKind, Result};
 use crate::profile::NormalizedProfile;
 use crate::trajectory::{Axis, Trajectory};
@@ -330,16 +331,23 @@ impl SegmentTable {
         SegmentTable { boundaries, padded, centres, coefficients }
     }
 
+    /// The segment of s, trying the last one (`k`) and the next first (sorted times).
+    #[inline(always)]
+    fn locate(&self, s: f64, k: usize) -> usize {
+        let padded = &self.padded;
+        if padded[k] <= s && s < padded[k + 1] {
+            k
+        } else if k + 2 < padded.len() && padded[k + 1] <= s && s < padded[k + 2] {
+            k + 1
+        } else {
+            self.boundaries.partition_point(|b| *b <= s).min(self.centres.len() - 1)
+        }
+    }
+
     #[inline(always)]
     fn evaluate(&self, coefficients: &[f64], degree: usize, s: f64) -> f64 {
         let k = self.boundaries.partition_point(|b| *b <= s);
-        let y = s - self.centres[k];
-        let c = &coefficients[k * (degree + 1)..(k + 1) * (degree + 1)];
-        let mut acc = c[degree];
-        for p in (0..degree).rev() {
-            acc = acc * y + c[p];
-        }
-        acc
+        horner(&coefficients[k * (degree + 1)..(k + 1) * (degree + 1)], degree, s - self.centres[k])
     }
 }
 
@@ -618,6 +626,22 @@ impl NormalizedProfile for PiecewiseControl {
         }
         evaluate_slice_generic(&self.table, self.order - nu, nu, s, out)
     }
+
+    fn evaluate_mapped(&self, t: &[f64], nu: usize, map: &TimeMap, out: &mut [f64]) -> bool {
+        if nu > self.order {
+            return false;
+        }
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+                // SAFETY: the features were detected at run time.
+                unsafe { evaluate_mapped_avx2(&self.table, self.order - nu, nu, t, map, out) };
+                return true;
+            }
+        }
+        evaluate_mapped_generic(&self.table, self.order - nu, nu, t, map, out);
+        true
+    }
 }
 
 const LANES: usize = 8;
@@ -630,17 +654,8 @@ fn evaluate_slice_generic(table: &SegmentTable, degree: usize, nu: usize, s: &[f
     let coefficients = &table.coefficients[nu];
     let width = degree + 1;
     let padded = &table.padded;
-    let segments = table.centres.len();
     let mut k = 0usize;
-    let locate = |v: f64, k: usize| -> usize {
-        if padded[k] <= v && v < padded[k + 1] {
-            k
-        } else if k + 2 < padded.len() && padded[k + 1] <= v && v < padded[k + 2] {
-            k + 1
-        } else {
-            table.boundaries.partition_point(|b| *b <= v).min(segments - 1)
-        }
-    };
+    let locate = |v: f64, k: usize| table.locate(v, k);
     let mut s_chunks = s.chunks_exact(LANES);
     let mut out_chunks = out.chunks_exact_mut(LANES);
     for (sc, oc) in (&mut s_chunks).zip(&mut out_chunks) {
@@ -654,9 +669,10 @@ fn evaluate_slice_generic(table: &SegmentTable, degree: usize, nu: usize, s: &[f
             let centre = table.centres[k];
             let c = &coefficients[k * width..(k + 1) * width];
             let mut y = [0.0; LANES];
-            let mut acc = [c[degree]; LANES];
+            let mut acc = [0.0; LANES];
             for l in 0..LANES {
                 y[l] = sc[l] - centre;
+                acc[l] = c[degree] + 0.0 * y[l];
             }
             for p in (0..degree).rev() {
                 let cp = c[p];
@@ -678,9 +694,94 @@ fn evaluate_slice_generic(table: &SegmentTable, degree: usize, nu: usize, s: &[f
     }
 }
 
+/// The fused kernel from times (see [`TimeMap`]): per block of LANES samples the normalised
+/// times (clamped to [0, 1], NaN kept), one segment lookup when the block lies in one
+/// segment (the common case for sorted times), the Horner sum and the affine map, all
+/// lane-parallel; blocks across a segment boundary, and the remainder, sample by sample
+/// with the same arithmetic (so one sample and the same sample inside an array give the
+/// same bits). No fused multiply-add: the result does not depend on the processor.
+#[inline(always)]
+fn evaluate_mapped_generic(table: &SegmentTable, degree: usize, nu: usize, t: &[f64], map: &TimeMap, out: &mut [f64]) {
+    let coefficients = &table.coefficients[nu];
+    let width = degree + 1;
+    let mut k = 0usize;
+    let mut t_chunks = t.chunks_exact(LANES);
+    let mut out_chunks = out.chunks_exact_mut(LANES);
+    for (tc, oc) in (&mut t_chunks).zip(&mut out_chunks) {
+        let tc: &[f64; LANES] = tc.try_into().expect("chunks_exact gives LANES elements");
+        let oc: &mut [f64; LANES] = oc.try_into().expect("chunks_exact gives LANES elements");
+        let mut s = [0.0; LANES];
+        for l in 0..LANES {
+            s[l] = normalized(tc[l], map);
+        }
+        k = table.locate(s[0], k);
+        let (lo, hi) = (table.padded[k], table.padded[k + 1]);
+        let mut inside = true;
+        for &v in &s {
+            inside &= (lo <= v) & (v < hi);
+        }
+        let mut acc = [0.0; LANES];
+        if inside {
+            let centre = table.centres[k];
+            let c = &coefficients[k * width..(k + 1) * width];
+            let mut y = [0.0; LANES];
+            for l in 0..LANES {
+                y[l] = s[l] - centre;
+                // + 0 y: a constant (the top derivative) still gives NaN at a NaN time.
+                acc[l] = c[degree] + 0.0 * y[l];
+            }
+            for p in (0..degree).rev() {
+                let cp = c[p];
+                for l in 0..LANES {
+                    acc[l] = acc[l] * y[l] + cp;
+                }
+            }
+        } else {
+            for l in 0..LANES {
+                k = table.locate(s[l], k);
+                acc[l] = horner(&coefficients[k * width..(k + 1) * width], degree, s[l] - table.centres[k]);
+            }
+        }
+        if map.zero_outside {
+            for l in 0..LANES {
+                let value = map.scale * acc[l] + map.offset;
+                let outside = (tc[l] < map.start) | (tc[l] > map.end);
+                oc[l] = if outside { 0.0 } else { value };
+            }
+        } else {
+            for l in 0..LANES {
+                oc[l] = map.scale * acc[l] + map.offset;
+            }
+        }
+    }
+    for (x, o) in t_chunks.remainder().iter().zip(out_chunks.into_remainder()) {
+        let s = normalized(*x, map);
+        k = table.locate(s, k);
+        let value = map.scale * horner(&coefficients[k * width..(k + 1) * width], degree, s - table.centres[k]) + map.offset;
+        let outside = (*x < map.start) | (*x > map.end);
+        *o = if map.zero_outside & outside { 0.0 } else { value };
+    }
+}
+
+/// The normalised time of `t`, clamped to [0, 1]; NaN fails both comparisons and stays NaN.
+/// A time at or after the end maps to s = 1 exactly (TimeMap::inverse_duration).
+#[inline(always)]
+fn normalized(t: f64, map: &TimeMap) -> f64 {
+    let s = (t - map.start) * map.inverse_duration;
+    let s = if s < 0.0 { 0.0 } else { s };
+    if s > 1.0 { 1.0 } else { s }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn evaluate_mapped_avx2(table: &SegmentTable, degree: usize, nu: usize, t: &[f64], map: &TimeMap, out: &mut [f64]) {
+    evaluate_mapped_generic(table, degree, nu, t, map, out)
+}
+
 #[inline(always)]
 fn horner(c: &[f64], degree: usize, y: f64) -> f64 {
-    let mut acc = c[degree];
+    // + 0 y: a constant (the top derivative) still gives NaN at a NaN time.
+    let mut acc = c[degree] + 0.0 * y;
     for p in (0..degree).rev() {
         acc = acc * y + c[p];
     }

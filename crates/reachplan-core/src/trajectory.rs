@@ -278,7 +278,9 @@ impl Trajectory {
         } else if t < self.start_time || t > self.end_time() {
             0.0
         } else {
-            axis.scale * scale_derivative(value, self.duration.powf(-(nu as f64)))
+            // 0 + ...: the same bits as the array path (offset + scale v, offset 0), which
+            // turns a -0 into +0.
+            0.0 + axis.scale * scale_derivative(value, self.duration.powf(-(nu as f64)))
         }
     }
 

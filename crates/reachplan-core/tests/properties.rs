@@ -241,3 +241,59 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(config())]
+
+    /// Minimum-time trajectories (piecewise polynomials): the fused kernel over arrays and
+    /// the point path give the same bits; both agree with the profile evaluated at the
+    /// normalised time (the stepwise recipe); outside the movement the boundary state is
+    /// held; the end time reaches the end state exactly.
+    #[test]
+    fn minimum_time_paths_agree(
+        order in 1usize..=12,
+        t in prop::collection::vec(-0.2f64..1.2, 1..300),
+        nu in 0usize..6,
+        start_time in -10.0f64..10.0,
+        end in prop_oneof![-5.0f64..-0.01, 0.01f64..5.0],
+        bound in 0.1f64..100.0,
+    ) {
+        use reachplan_core::minimum_time::{minimum_time_profile, plan_scalar};
+        let traj = plan_scalar(0.0, end, start_time, order, bound).unwrap();
+        let (t0, t1, duration) = (traj.start_time(), traj.end_time(), traj.duration());
+        let mut times: Vec<f64> = t.iter().map(|x| t0 + x * duration).collect();
+        times.sort_by(f64::total_cmp);
+        times.extend([f64::NAN, t0, t1]);
+        let mut out = vec![0.0; times.len()];
+        traj.evaluate(&times, nu, &mut out);
+        let profile = minimum_time_profile(order).unwrap();
+        let time_scale = duration.powi(-(nu as i32));
+        let mut one = [0.0];
+        for (x, value) in times.iter().zip(&out) {
+            traj.evaluate_at(*x, nu, &mut one);
+            if x.is_nan() {
+                prop_assert!(value.is_nan() && one[0].is_nan());
+                continue;
+            }
+            prop_assert_eq!(value.to_bits(), one[0].to_bits(), "t = {}", x);
+            if *x < t0 || *x > t1 {
+                let held = if nu > 0 { 0.0 } else if *x < t0 { 0.0 } else { end };
+                prop_assert!((value - held).abs() <= 8.0 * EPS * end.abs(), "{} {}", value, held);
+                continue;
+            }
+            let s = ((x - t0) / duration).clamp(0.0, 1.0);
+            let expected = if nu == 0 { end * profile.evaluate(s, 0) } else { end * profile.evaluate(s, nu) * time_scale };
+            // The profile's derivatives grow like Ubar = 4^(n-1) (n-1)!; s itself moves by
+            // an ulp between the two recipes.
+            let size = end.abs() * time_scale * profile.evaluate(0.5, nu).abs().max(1.0) * 4f64.powi(order as i32);
+            prop_assert!((value - expected).abs() <= 64.0 * EPS * size, "t = {} {} {}", x, value, expected);
+        }
+        let mut last = [0.0];
+        traj.evaluate(&[t1], 0, &mut last);
+        prop_assert_eq!(last[0], end);
+        for k in 1..order {
+            traj.evaluate(&[t1], k, &mut last);
+            prop_assert_eq!(last[0], 0.0);
+        }
+    }
+}
