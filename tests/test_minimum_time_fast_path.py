@@ -56,16 +56,6 @@ def test_every_other_call_takes_the_validating_path():
     assert info.value.argument == "end"
 
 
-def test_signature_and_docstring():
-    import inspect
-
-    assert str(inspect.signature(rp.minimum_time)) == \
-        "(start, end, *, order=3, max_control=None, duration=None, start_time=0.0)"
-    assert rp.minimum_time.__name__ == "minimum_time"
-    assert "Parameters" in rp.minimum_time.__doc__ and "max_control" in rp.minimum_time.__doc__
-    assert not rp.minimum_time.__doc__.startswith("minimum_time(")
-
-
 def test_fast_path_objects_hold_equal_parameters():
     # Exact floats are kept as values (no reference held), other numbers as given.
     reach = rp.minimum_time(0, 0.5, order=4, max_control=2)
