@@ -12,7 +12,7 @@ use pyo3::exceptions::PyTypeError;
 use pyo3::ffi;
 use pyo3::prelude::*;
 use pyo3::sync::GILOnceCell;
-use pyo3::types::{PyString, PyTuple};
+use pyo3::types::{PyDict, PyString, PyTuple};
 use pyo3::Borrowed;
 use std::ffi::CStr;
 
@@ -42,6 +42,25 @@ impl<const N: usize> Signature<N> {
 
     fn error(&self, what: String) -> PyErr {
         PyTypeError::new_err(format!("{}() {what}", self.function))
+    }
+
+    /// Call `function`, a Python implementation with this signature, with the arguments that
+    /// were given: the required ones by position, the others (those given) by keyword.
+    pub fn forward(&self, py: Python<'_>, function: &Py<PyAny>, given: &Arguments<'_, '_, N>) -> PyResult<Py<PyAny>> {
+        let mut args = Vec::with_capacity(self.required);
+        for (name, value) in self.parameters.iter().zip(&given[..self.required]) {
+            match value {
+                Some(value) => args.push(value.to_owned()),
+                None => return Err(self.error(format!("missing required argument '{name}'"))),
+            }
+        }
+        let kwargs = PyDict::new(py);
+        for (name, value) in self.parameters[self.required..].iter().zip(&given[self.required..]) {
+            if let Some(value) = value {
+                kwargs.set_item(*name, value)?;
+            }
+        }
+        function.call(py, PyTuple::new(py, args)?, Some(&kwargs))
     }
 
     /// CPython's message for more positional arguments than the signature takes (all of its

@@ -6,7 +6,7 @@ use crate::trajectory::{Number, PyTrajectory};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::sync::GILOnceCell;
-use pyo3::types::{PyDict, PyFloat, PyInt};
+use pyo3::types::{PyFloat, PyInt};
 use reachplan_core::minimum_effort::{self as core_effort, Movement};
 
 fn movement<'a>(start: &'a [f64], end: &'a [f64], start_time: f64, duration: f64) -> Movement<'a> {
@@ -130,21 +130,8 @@ fn fast_rest_to_rest(
         .map(Some)
 }
 
-/// A keyword argument as given, or missing (so that an explicit None, which the validating
-/// path rejects for `order`, is told apart from the default).
-pub enum Given<'py> {
-    Value(Bound<'py, PyAny>),
-    Missing,
-}
-
-impl<'py> FromPyObject<'py> for Given<'py> {
-    fn extract_bound(object: &Bound<'py, PyAny>) -> PyResult<Self> {
-        Ok(Given::Value(object.clone()))
-    }
-}
-
 /// Call the validating Python implementation `reachplan.minimum_effort.<name>` with the
-/// arguments that were given: start, end and duration by position, the others by keyword.
+/// arguments that were given.
 fn general_path<const N: usize>(
     py: Python<'_>,
     cell: &'static GILOnceCell<Py<PyAny>>,
@@ -155,16 +142,7 @@ fn general_path<const N: usize>(
     let function = cell.get_or_try_init(py, || -> PyResult<Py<PyAny>> {
         Ok(py.import("reachplan.minimum_effort")?.getattr(name)?.unbind())
     })?;
-    let kwargs = PyDict::new(py);
-    for (key, value) in signature.parameters[3..].iter().zip(&given[3..]) {
-        if let Some(value) = value {
-            kwargs.set_item(*key, value)?;
-        }
-    }
-    let (Some(start), Some(end), Some(duration)) = (given[0], given[1], given[2]) else {
-        return Err(PyTypeError::new_err(format!("{}() needs start, end and duration", signature.function)));
-    };
-    function.call(py, (start, end, duration), Some(&kwargs))
+    signature.forward(py, function, given)
 }
 
 /// Missing or an explicit None (both mean "at rest" for boundary states).

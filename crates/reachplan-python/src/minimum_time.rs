@@ -8,7 +8,7 @@ use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::Borrowed;
 use pyo3::sync::GILOnceCell;
-use pyo3::types::{PyDict, PyInt, PyType};
+use pyo3::types::{PyInt, PyType};
 use reachplan_core::minimum_time::{self, AxisControl, Limit};
 
 /// Plan a minimum-time movement: (trajectory, switch fractions tau_0..tau_n, bound per axis,
@@ -194,13 +194,7 @@ fn minimum_time_call<'py>(py: Python<'py>, given: Arguments<'_, 'py, 6>) -> PyRe
     let function = GENERAL_MINIMUM_TIME.get_or_try_init(py, || -> PyResult<Py<PyAny>> {
         Ok(py.import("reachplan.minimum_time")?.getattr("_minimum_time")?.unbind())
     })?;
-    let kwargs = PyDict::new(py);
-    for (key, value) in MINIMUM_TIME_SIGNATURE.parameters[2..].iter().zip(&given[2..]) {
-        if let Some(value) = value {
-            kwargs.set_item(*key, value)?;
-        }
-    }
-    function.call(py, (start, end), Some(&kwargs))
+    MINIMUM_TIME_SIGNATURE.forward(py, function, &given)
 }
 
 /// The 1-D fast path: plain numbers, an int order, a bound and no duration; None otherwise

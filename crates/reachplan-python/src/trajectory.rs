@@ -9,7 +9,6 @@
 //! Python implementation, which validates it.
 
 use crate::errors::guarded;
-use crate::minimum_effort::Given;
 use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyReadwriteArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::impl_::pyclass_init::PyObjectInit;
@@ -89,6 +88,19 @@ pub struct PyTrajectory {
     /// movement planned in Python), or None.
     extra: Option<Py<PyAny>>,
     cache: OnceLock<Py<PyDict>>,
+}
+
+/// A keyword argument as given, or missing (so that an explicit None, which the validating
+/// path rejects for `nu`, is told apart from the default).
+enum Given<'py> {
+    Value(Bound<'py, PyAny>),
+    Missing,
+}
+
+impl<'py> FromPyObject<'py> for Given<'py> {
+    fn extract_bound(object: &Bound<'py, PyAny>) -> PyResult<Self> {
+        Ok(Given::Value(object.clone()))
+    }
 }
 
 /// The Python subclass `reachplan.Trajectory`, once registered.
