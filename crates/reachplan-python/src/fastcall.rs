@@ -17,13 +17,12 @@ use pyo3::Borrowed;
 use std::ffi::CStr;
 
 /// A Python signature `function(p_0, ..., p_{positional-1}, *, ...)`: the first `positional`
-/// parameters may be given by position, every one by keyword, and the first `required` must
-/// be given (`required == positional`: positional parameters have no default).
+/// parameters are required and may be given by position or by keyword, the others are
+/// keyword-only and optional.
 pub struct Signature<const N: usize> {
     pub function: &'static str,
     pub parameters: [&'static str; N],
     pub positional: usize,
-    pub required: usize,
     names: GILOnceCell<[Py<PyString>; N]>,
 }
 
@@ -31,13 +30,8 @@ pub struct Signature<const N: usize> {
 pub type Arguments<'a, 'py, const N: usize> = [Option<Borrowed<'a, 'py, PyAny>>; N];
 
 impl<const N: usize> Signature<N> {
-    pub const fn new(
-        function: &'static str,
-        parameters: [&'static str; N],
-        positional: usize,
-        required: usize,
-    ) -> Self {
-        Signature { function, parameters, positional, required, names: GILOnceCell::new() }
+    pub const fn new(function: &'static str, parameters: [&'static str; N], positional: usize) -> Self {
+        Signature { function, parameters, positional, names: GILOnceCell::new() }
     }
 
     fn error(&self, what: String) -> PyErr {
@@ -47,15 +41,15 @@ impl<const N: usize> Signature<N> {
     /// Call `function`, a Python implementation with this signature, with the arguments that
     /// were given: the required ones by position, the others (those given) by keyword.
     pub fn forward(&self, py: Python<'_>, function: &Py<PyAny>, given: &Arguments<'_, '_, N>) -> PyResult<Py<PyAny>> {
-        let mut args = Vec::with_capacity(self.required);
-        for (name, value) in self.parameters.iter().zip(&given[..self.required]) {
+        let mut args = Vec::with_capacity(self.positional);
+        for (name, value) in self.parameters.iter().zip(&given[..self.positional]) {
             match value {
                 Some(value) => args.push(value.to_owned()),
                 None => return Err(self.error(format!("missing required argument '{name}'"))),
             }
         }
         let kwargs = PyDict::new(py);
-        for (name, value) in self.parameters[self.required..].iter().zip(&given[self.required..]) {
+        for (name, value) in self.parameters[self.positional..].iter().zip(&given[self.positional..]) {
             if let Some(value) = value {
                 kwargs.set_item(*name, value)?;
             }
@@ -63,8 +57,8 @@ impl<const N: usize> Signature<N> {
         function.call(py, PyTuple::new(py, args)?, Some(&kwargs))
     }
 
-    /// CPython's message for more positional arguments than the signature takes (all of its
-    /// positional parameters are required here, so no "from m to n" range).
+    /// CPython's message for more positional arguments than the signature takes (its
+    /// positional parameters are all required, so no "from m to n" range).
     fn too_many_positional(&self, given: usize, keyword_only_given: usize) -> PyErr {
         let plural = |count: usize| if count == 1 { "" } else { "s" };
         let keyword_only = if keyword_only_given > 0 {
@@ -144,12 +138,11 @@ impl<const N: usize> Signature<N> {
         if nargs > self.positional {
             return Err(self.too_many_positional(nargs, keyword_only_given));
         }
-        let missing: Vec<String> = (0..self.required)
+        let missing: Vec<String> = (0..self.positional)
             .filter(|&index| given[index].is_none())
             .map(|index| format!("'{}'", self.parameters[index]))
             .collect();
         if !missing.is_empty() {
-            let kind = if self.required <= self.positional { "positional " } else { "" };
             let plural = if missing.len() == 1 { "" } else { "s" };
             let last = missing.len() - 1;
             let list = match last {
@@ -158,7 +151,7 @@ impl<const N: usize> Signature<N> {
                 _ => format!("{}, and {}", missing[..last].join(", "), missing[last]),
             };
             return Err(self.error(format!(
-                "missing {} required {kind}argument{plural}: {list}",
+                "missing {} required positional argument{plural}: {list}",
                 missing.len()
             )));
         }

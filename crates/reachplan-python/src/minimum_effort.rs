@@ -212,7 +212,6 @@ static MINIMUM_EFFORT_SIGNATURE: Signature<7> = Signature::new(
     "minimum_effort",
     ["start", "end", "duration", "order", "initial", "final", "start_time"],
     3,
-    3,
 );
 
 // `reachplan.minimum_effort`, called by CPython's vectorcall protocol.
@@ -266,7 +265,6 @@ Trajectory
 static MINIMUM_JERK_SIGNATURE: Signature<6> = Signature::new(
     "minimum_jerk",
     ["start", "end", "duration", "initial", "final", "start_time"],
-    3,
     3,
 );
 

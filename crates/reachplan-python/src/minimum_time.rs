@@ -176,7 +176,6 @@ static MINIMUM_TIME_SIGNATURE: Signature<6> = Signature::new(
     "minimum_time",
     ["start", "end", "order", "max_control", "duration", "start_time"],
     2,
-    2,
 );
 
 // `reachplan.minimum_time`, called by CPython's vectorcall protocol.
