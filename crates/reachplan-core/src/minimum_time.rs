@@ -610,21 +610,12 @@ impl NormalizedProfile for PiecewiseControl {
     }
 
     fn evaluate_slice(&self, s: &[f64], nu: usize, out: &mut [f64]) {
-        if nu > self.order {
+        // The fused kernel with the identity map (s in [0, 1] is left as it is).
+        if !self.evaluate_mapped(s, nu, &TimeMap::NORMALIZED, out) {
             for (x, o) in s.iter().zip(out.iter_mut()) {
                 *o = 0.0 * x;
             }
-            return;
         }
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
-                // SAFETY: the features were detected at run time.
-                unsafe { evaluate_slice_avx2(&self.table, self.order - nu, nu, s, out) };
-                return;
-            }
-        }
-        evaluate_slice_generic(&self.table, self.order - nu, nu, s, out)
     }
 
     fn evaluate_mapped(&self, t: &[f64], nu: usize, map: &TimeMap, out: &mut [f64]) -> bool {
@@ -645,54 +636,6 @@ impl NormalizedProfile for PiecewiseControl {
 }
 
 const LANES: usize = 8;
-
-/// The segment kernel: chunks of LANES samples that lie in one segment (the common case for
-/// sorted times) are evaluated lane-parallel with one coefficient vector; other samples one
-/// by one, remembering the last segment.
-#[inline(always)]
-fn evaluate_slice_generic(table: &SegmentTable, degree: usize, nu: usize, s: &[f64], out: &mut [f64]) {
-    let coefficients = &table.coefficients[nu];
-    let width = degree + 1;
-    let padded = &table.padded;
-    let mut k = 0usize;
-    let locate = |v: f64, k: usize| table.locate(v, k);
-    let mut s_chunks = s.chunks_exact(LANES);
-    let mut out_chunks = out.chunks_exact_mut(LANES);
-    for (sc, oc) in (&mut s_chunks).zip(&mut out_chunks) {
-        k = locate(sc[0], k);
-        let (lo, hi) = (padded[k], padded[k + 1]);
-        let mut inside = true;
-        for &v in sc {
-            inside &= lo <= v && v < hi;
-        }
-        if inside {
-            let centre = table.centres[k];
-            let c = &coefficients[k * width..(k + 1) * width];
-            let mut y = [0.0; LANES];
-            let mut acc = [0.0; LANES];
-            for l in 0..LANES {
-                y[l] = sc[l] - centre;
-                acc[l] = c[degree] + 0.0 * y[l];
-            }
-            for p in (0..degree).rev() {
-                let cp = c[p];
-                for l in 0..LANES {
-                    acc[l] = acc[l] * y[l] + cp;
-                }
-            }
-            oc.copy_from_slice(&acc);
-        } else {
-            for (x, o) in sc.iter().zip(oc.iter_mut()) {
-                k = locate(*x, k);
-                *o = horner(&coefficients[k * width..(k + 1) * width], degree, *x - table.centres[k]);
-            }
-        }
-    }
-    for (x, o) in s_chunks.remainder().iter().zip(out_chunks.into_remainder()) {
-        k = locate(*x, k);
-        *o = horner(&coefficients[k * width..(k + 1) * width], degree, *x - table.centres[k]);
-    }
-}
 
 /// The fused kernel from times (see [`TimeMap`]): per block of LANES samples the normalised
 /// times (clamped to [0, 1], NaN kept), one segment lookup when the block lies in one
@@ -788,11 +731,6 @@ fn horner(c: &[f64], degree: usize, y: f64) -> f64 {
     acc
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn evaluate_slice_avx2(table: &SegmentTable, degree: usize, nu: usize, s: &[f64], out: &mut [f64]) {
-    evaluate_slice_generic(table, degree, nu, s, out)
-}
 
 /// The normalised minimum-time profile of each order, computed once.
 static PROFILES: [OnceLock<Arc<PiecewiseControl>>; MAX_ORDER + 1] = [const { OnceLock::new() }; MAX_ORDER + 1];
