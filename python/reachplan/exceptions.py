@@ -8,6 +8,7 @@ subclasses the matching built-in, so ``except ValueError`` keeps working::
     │   ├── IllPosedProblemError        the boundary conditions leave the optimum non-unique
     │   ├── IllConditionedError         float64 cannot meet the accuracy contract here
     │   ├── InfeasibleError             no trajectory satisfies the constraints
+    │   ├── TooLargeError               the request exceeds a documented size limit
     │   └── DataError                   a recording cannot be read or used
     ├── ArgumentTypeError               (TypeError) an argument has the wrong type
     └── InternalError                   (RuntimeError) a bug in reachplan: please report it
@@ -21,6 +22,7 @@ __all__ = [
     "IllPosedProblemError",
     "IllConditionedError",
     "InfeasibleError",
+    "TooLargeError",
     "DataError",
     "ArgumentTypeError",
     "InternalError",
@@ -55,6 +57,10 @@ class IllConditionedError(InvalidArgumentError):
 
 class InfeasibleError(InvalidArgumentError):
     """No trajectory satisfies the constraints (e.g. a duration below the minimum time)."""
+
+
+class TooLargeError(InvalidArgumentError):
+    """The request would exceed a documented size limit (samples, plans, memory)."""
 
 
 class DataError(InvalidArgumentError):

@@ -441,14 +441,16 @@ fn ill_posed_error(n: usize, mask: [&[bool]; 2], matrices: [Option<&MatrixWeight
     CoreError::new(
         ErrorKind::IllPosed,
         &argument,
-        format!(
-            "the boundary conditions do not determine a unique optimum of order {n}: {have}, a \
-             nonzero polynomial of degree < {n} meets every constrained entry and costs nothing. \
-             Fix or weight (weight > 0) also the {} (with orders 0..k0 constrained at the start \
-             and 0..kT at the end, k0 + kT + 2 >= order is needed)",
-            advice.join(" and the ")
-        ),
+        format!("constrained (fixed, or weighted with weight > 0) for a unique optimum of order {n}"),
+        "a free entry",
     )
+    .with_detail(format!(
+        "the boundary conditions do not determine a unique optimum: {have}, a nonzero polynomial \
+         of degree < {n} meets every constrained entry and costs nothing. Fix or weight (weight > 0) \
+         also the {} (with orders 0..k0 constrained at the start and 0..kT at the end, \
+         k0 + kT + 2 >= order is needed)",
+        advice.join(" and the ")
+    ))
 }
 
 fn rank_of(n: usize, mask: [&[bool]; 2], matrices: [Option<&MatrixWeight>; 2]) -> usize {
@@ -830,17 +832,16 @@ fn describe(start: &EndConditions, end: &EndConditions) -> String {
 }
 
 fn ill_conditioned(n: usize, description: &str, estimate: f64) -> CoreError {
-    CoreError::new(
-        ErrorKind::IllConditioned,
+    CoreError::ill_conditioned(
         "order",
-        format!(
-            "float64 cannot meet the accuracy contract for order {n} with these boundary \
-             conditions ({description}): the error estimate (condition x cancellation) of the \
-             Bernstein and control formulations is {estimate:.2e} > {CONDITION_LIMIT:.0e}. Use \
-             a lower order, fix more boundary entries, or normalised weights \
-             wbar_i = w_i T^(2n-1-2i) closer to 1"
-        ),
+        format!("an order float64 can solve with these boundary conditions ({description}) to the accuracy contract"),
+        n,
     )
+    .with_detail(format!(
+        "the error estimate (condition x cancellation) of the Bernstein and control formulations \
+         is {estimate:.2e} > {CONDITION_LIMIT:.0e}. Use a lower order, fix more boundary entries, \
+         or normalised weights wbar_i = w_i T^(2n-1-2i) closer to 1"
+    ))
 }
 
 impl Solver {
@@ -867,15 +868,12 @@ impl Solver {
         for (s, (side, m)) in [(Side::Start, &start.matrix), (Side::End, &end.matrix)].into_iter().enumerate() {
             if let Some(m) = m {
                 if m.weight.iter().any(|v| !v.is_finite()) {
-                    return Err(CoreError::new(
-                        ErrorKind::IllConditioned,
+                    return Err(CoreError::ill_conditioned(
                         &format!("{}.weight_matrix", side.state_name()),
-                        format!(
-                            "the normalised weight matrix {} (W_ij T^(2n-1-i-j)) overflows float64: \
-                             use a duration or weights of moderate size",
-                            side.words()
-                        ),
-                    ));
+                        "a matrix whose normalised form W_ij T^(2n-1-i-j) is finite in float64",
+                        "a matrix that overflows",
+                    )
+                    .with_detail("use a duration or weights of moderate size"));
                 }
                 matrices.push((m.orders.iter().map(|o| s * n + o).collect(), m.weight.clone()));
             }
@@ -1910,7 +1908,7 @@ fn plan_batch_lean(input: &BatchInput, n: usize) -> Result<Option<BatchOutput>> 
     if count == 0 || 2 * n > LEAN_SIZE {
         return Ok(None);
     }
-    let prefix = |k: usize| move |e: CoreError| CoreError::new(e.kind, &e.argument, format!("plan {k}: {}", e.message));
+    let prefix = |k: usize| move |e: CoreError| e.with_plan(k);
     let (ends, _) = batch_plan_data(input, n, 0).map_err(prefix(0))?;
     let solver = Solver::new(n, &ends[0].conditions, &ends[1].conditions).map_err(prefix(0))?;
     let key = structure_key(&ends);
@@ -1977,7 +1975,7 @@ pub fn plan_batch(input: &BatchInput) -> Result<BatchOutput> {
             }
         }
     }
-    let prefix = |k: usize| move |e: CoreError| CoreError::new(e.kind, &e.argument, format!("plan {k}: {}", e.message));
+    let prefix = |k: usize| move |e: CoreError| e.with_plan(k);
     if let Some(out) = plan_batch_lean(input, n)? {
         return Ok(out);
     }
@@ -2118,7 +2116,7 @@ mod tests {
         let stop = end(vec![Condition::Fixed, Condition::Natural, Condition::Natural], vec![1.0, 0.0, 0.0]);
         let error = plan(3, 0.0, 1.0, &start, &stop).unwrap_err();
         assert_eq!(error.kind, ErrorKind::IllPosed);
-        assert!(error.message.contains("velocity"), "{}", error.message);
+        assert!(error.message().contains("velocity"), "{}", error.message());
         // Degenerate but unique (2(k+1) = n): minimum snap with position and velocity fixed.
         let start = end(vec![Condition::Fixed, Condition::Fixed, Condition::Natural, Condition::Natural], vec![0.0; 4]);
         let stop = end(vec![Condition::Fixed, Condition::Fixed, Condition::Natural, Condition::Natural], vec![1.0, 0.0, 0.0, 0.0]);

@@ -8,7 +8,7 @@
 
 use crate::beta_profile::{integer_beta_bernstein, BetaProfile};
 use crate::bernstein::Bernstein;
-use crate::error::{require_finite, require_positive, CoreError, ErrorKind, Result};
+use crate::error::{require_finite, require_positive, CoreError, Result};
 use crate::profile::NormalizedProfile;
 use crate::trajectory::{Axis, Trajectory};
 use std::sync::{Arc, OnceLock};
@@ -162,15 +162,12 @@ pub fn with_boundary_states(
         return rest_to_rest(movement, order);
     }
     if order > MAX_BOUNDARY_STATE_ORDER {
-        return Err(CoreError::new(
-            ErrorKind::IllConditioned,
+        return Err(CoreError::ill_conditioned(
             "order",
-            format!(
-                "order must be at most {MAX_BOUNDARY_STATE_ORDER} for movements that do not \
-                 start and end at rest (float64 cannot meet the accuracy contract beyond, see \
-                 docs/accuracy.md), got {order}"
-            ),
-        ));
+            format!("at most {MAX_BOUNDARY_STATE_ORDER} for movements that do not start and end at rest"),
+            order,
+        )
+        .with_detail("float64 cannot meet the accuracy contract beyond (docs/accuracy.md)"));
     }
     let duration = movement.duration;
     let mut profiles = Vec::with_capacity(dims);

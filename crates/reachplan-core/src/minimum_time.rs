@@ -33,7 +33,7 @@
 //! bounded-control minimum-effort problem), integrating the chain in double-double.
 
 use crate::bernstein::TimeMap;
-use crate::error::{require_finite, require_positive, CoreError, ErrorKind, Result};
+use crate::error::{require_finite, require_positive, CoreError, Result};
 use crate::profile::NormalizedProfile;
 use crate::trajectory::{Axis, Trajectory};
 use std::sync::{Arc, OnceLock};
@@ -210,15 +210,14 @@ pub fn require_minimum_time_order(order: usize) -> Result<usize> {
         return Err(CoreError::invalid("order", "an integer >= 1", order));
     }
     if order > MAX_ORDER {
-        return Err(CoreError::new(
-            ErrorKind::IllConditioned,
+        return Err(CoreError::ill_conditioned(
             "order",
-            format!(
-                "order must be at most {MAX_ORDER} for the minimum-time model (the accuracy \
-                 contract, 1e-13 of each derivative's largest magnitude, is verified up to \
-                 {MAX_ORDER}), got {order}"
-            ),
-        ));
+            format!("at most {MAX_ORDER} for the minimum-time model"),
+            order,
+        )
+        .with_detail(format!(
+            "the accuracy contract, 1e-13 of each derivative's largest magnitude, is verified up to {MAX_ORDER}"
+        )));
     }
     Ok(order)
 }

@@ -11,6 +11,7 @@ fn exception_name(kind: ErrorKind) -> &'static str {
         ErrorKind::IllPosed => "IllPosedProblemError",
         ErrorKind::IllConditioned => "IllConditionedError",
         ErrorKind::Infeasible => "InfeasibleError",
+        ErrorKind::TooLarge => "TooLargeError",
     }
 }
 
@@ -19,7 +20,7 @@ pub fn to_py_err(py: Python<'_>, error: CoreError) -> PyErr {
     let build = || -> PyResult<PyErr> {
         let module = py.import("reachplan.exceptions")?;
         let class = module.getattr(exception_name(error.kind))?;
-        let instance = class.call1((error.message.clone(), error.argument.clone()))?;
+        let instance = class.call1((error.message(), error.argument.clone()))?;
         Ok(PyErr::from_value(instance))
     };
     build().unwrap_or_else(|e| e)

@@ -24,7 +24,7 @@ fn operator(sos: Option<PyReadonlyArray2<'_, f64>>, central: bool, pad: usize) -
         return Ok(None);
     }
     Ok(Some(SpeedOperator::new(central, sections, pad).map_err(|e| {
-        pyo3::exceptions::PyValueError::new_err(e.message)
+        pyo3::exceptions::PyValueError::new_err(e.message())
     })?))
 }
 
