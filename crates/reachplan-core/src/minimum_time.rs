@@ -1056,7 +1056,7 @@ mod tests {
         assert!(plan(&[0.0], &[0.0], 0.0, 3, Limit::MaxControl(&[2.0])).is_err());
         assert!(plan(&[0.0], &[1.0], 0.0, 0, Limit::MaxControl(&[2.0])).is_err());
         let e = plan(&[0.0], &[1.0], 0.0, MAX_ORDER + 1, Limit::MaxControl(&[2.0])).unwrap_err();
-        assert_eq!(e.kind, ErrorKind::IllConditioned);
+        assert_eq!(e.kind, crate::ErrorKind::IllConditioned);
         assert!(plan(&[0.0], &[1.0], 0.0, 3, Limit::MaxControl(&[-2.0])).is_err());
         assert!(plan(&[0.0], &[1.0], 0.0, 3, Limit::Duration(f64::NAN)).is_err());
         assert!(plan(&[0.0, 0.0], &[1.0, 1.0], 0.0, 3, Limit::MaxControl(&[1.0, 2.0, 3.0])).is_err());
