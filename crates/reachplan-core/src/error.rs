@@ -102,6 +102,19 @@ impl std::error::Error for CoreError {}
 /// The result of every fallible core function.
 pub type Result<T> = std::result::Result<T, CoreError>;
 
+/// Largest number of samples one call evaluates or generates (2^28, 2 GiB of float64): a
+/// larger request fails with [`ErrorKind::TooLarge`] instead of exhausting memory.
+pub const MAX_SAMPLES: usize = 1 << 28;
+
+/// Check that `count` samples are within [`MAX_SAMPLES`].
+pub fn require_sample_count(argument: &str, count: f64) -> Result<usize> {
+    if count.is_finite() && count >= 0.0 && count <= MAX_SAMPLES as f64 {
+        Ok(count as usize)
+    } else {
+        Err(CoreError::new(ErrorKind::TooLarge, argument, format!("a request of at most {MAX_SAMPLES} samples"), format!("{count:.0} samples")))
+    }
+}
+
 /// Check that `value` is finite.
 pub fn require_finite(argument: &str, value: f64) -> Result<f64> {
     if value.is_finite() {

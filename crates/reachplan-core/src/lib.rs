@@ -16,6 +16,8 @@ pub mod fitting_kernels;
 pub mod minimum_effort;
 pub mod minimum_time;
 pub mod profile;
+pub mod request;
+pub mod sampling;
 pub mod trajectory;
 
 pub use error::{CoreError, ErrorKind, Result};

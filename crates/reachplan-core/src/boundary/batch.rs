@@ -392,3 +392,182 @@ pub fn evaluate_batch(coefficients: &[f64], degree: usize, durations: &[f64], s:
         });
     Ok(out)
 }
+
+/// One boundary entry of a batch: every array holds one value per plan or a single value for
+/// every plan.
+#[derive(Clone, Copy, Debug)]
+pub enum BatchEntry<'a> {
+    /// Fixed values.
+    Value(&'a [f64]),
+    /// Free.
+    Natural,
+    /// Soft: targets and weights (physical, or normalised `wbar` when `normalized`).
+    Weighted { target: &'a [f64], weight: &'a [f64], normalized: bool },
+}
+
+/// `plan_batch(start, end, duration, order, initial, final, start_time)` as plain values.
+/// `entries[side]` lists the position and then derivatives 1, 2, ...; missing trailing
+/// derivatives are fixed at 0.
+#[derive(Clone, Debug)]
+pub struct BatchRequest<'a> {
+    pub order: usize,
+    pub durations: &'a [f64],
+    pub start_times: &'a [f64],
+    pub entries: [Vec<BatchEntry<'a>>; 2],
+}
+
+/// A planned batch: the solutions, the per-plan durations and start times (broadcast), and the
+/// normalised weights per soft entry name (one per plan).
+pub struct BatchPlan {
+    pub order: usize,
+    pub output: BatchOutput,
+    pub durations: Vec<f64>,
+    pub start_times: Vec<f64>,
+    pub weights: Vec<(String, Vec<f64>)>,
+}
+
+/// Plan a batch: every check, the normalised weights, the solves.
+pub fn plan_batch_request(request: &BatchRequest) -> Result<BatchPlan> {
+    let n = require_order(request.order)?;
+    let mut count = 1usize;
+    let mut lengths: Vec<(String, usize)> = vec![("duration".into(), request.durations.len()), ("start_time".into(), request.start_times.len())];
+    for (s, side) in [Side::Start, Side::End].into_iter().enumerate() {
+        if request.entries[s].len() > n {
+            return Err(CoreError::invalid(
+                side.state_name(),
+                format!("at most order - 1 = {} derivatives", n - 1),
+                format!("{} entries", request.entries[s].len().saturating_sub(1)),
+            ));
+        }
+        for (i, entry) in request.entries[s].iter().enumerate() {
+            let name = side.entry_name(i);
+            match entry {
+                BatchEntry::Value(v) => lengths.push((name, v.len())),
+                BatchEntry::Natural => {}
+                BatchEntry::Weighted { target, weight, .. } => {
+                    lengths.push((format!("{name}.target"), target.len()));
+                    lengths.push((format!("{name}.weight"), weight.len()));
+                }
+            }
+        }
+    }
+    for (_, len) in &lengths {
+        if *len != 1 {
+            count = count.max(*len);
+        }
+    }
+    for (name, len) in &lengths {
+        if *len != 1 && *len != count {
+            return Err(CoreError::invalid(name, format!("a single value or one value per plan ({count})"), format!("{len} values")));
+        }
+        if *len == 0 {
+            return Err(CoreError::invalid(name, "a single value or one value per plan", "an empty array"));
+        }
+    }
+    if count > MAX_BATCH_PLANS {
+        return Err(CoreError::new(ErrorKind::TooLarge, "duration", format!("at most {MAX_BATCH_PLANS} plans"), count));
+    }
+    let broadcast = |v: &[f64]| if v.len() == 1 { vec![v[0]; count] } else { v.to_vec() };
+    let durations = broadcast(request.durations);
+    let start_times = broadcast(request.start_times);
+    for (k, d) in durations.iter().enumerate() {
+        crate::error::require_positive("duration", *d).map_err(|e| e.with_plan(k))?;
+    }
+    for (k, t) in start_times.iter().enumerate() {
+        crate::error::require_finite("start_time", *t).map_err(|e| e.with_plan(k))?;
+    }
+    let zero = [0.0];
+    let mut kinds: [Vec<Kind>; 2] = [Vec::with_capacity(n), Vec::with_capacity(n)];
+    let mut values: [Vec<Vec<f64>>; 2] = [Vec::new(), Vec::new()];
+    let mut weights: [Vec<Vec<f64>>; 2] = [Vec::new(), Vec::new()];
+    let mut reported = Vec::new();
+    for (s, side) in [Side::Start, Side::End].into_iter().enumerate() {
+        for i in 0..n {
+            let name = side.entry_name(i);
+            let entry = request.entries[s].get(i).copied().unwrap_or(BatchEntry::Value(&zero));
+            match entry {
+                BatchEntry::Value(v) => {
+                    if let Some((k, x)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+                        return Err(CoreError::invalid(&name, "a finite value", x).with_plan(k));
+                    }
+                    kinds[s].push(Kind::Fixed);
+                    values[s].push(v.to_vec());
+                    weights[s].push(vec![0.0]);
+                }
+                BatchEntry::Natural => {
+                    kinds[s].push(Kind::Natural);
+                    values[s].push(vec![0.0]);
+                    weights[s].push(vec![0.0]);
+                }
+                BatchEntry::Weighted { target, weight, normalized } => {
+                    if let Some((k, x)) = target.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+                        return Err(CoreError::invalid(&format!("{name}.target"), "a finite target", x).with_plan(k));
+                    }
+                    let weight_name = format!("{name}.weight");
+                    let mut physical = Vec::with_capacity(count);
+                    let mut wbar = Vec::with_capacity(count);
+                    for k in 0..count {
+                        let given = if weight.len() == 1 { weight[0] } else { weight[k] };
+                        let given = if normalized { crate::request::Weight::Normalized(given) } else { crate::request::Weight::Physical(given) };
+                        given.check(&weight_name).map_err(|e| e.with_plan(k))?;
+                        let (p, w) = given.both(&weight_name, n, i, durations[k]).map_err(|e| e.with_plan(k))?;
+                        physical.push(p);
+                        wbar.push(w);
+                    }
+                    kinds[s].push(Kind::Weighted);
+                    values[s].push(target.to_vec());
+                    weights[s].push(physical);
+                    reported.push((name, wbar));
+                }
+            }
+        }
+    }
+    let value_slices: [Vec<&[f64]>; 2] = [values[0].iter().map(|v| v.as_slice()).collect(), values[1].iter().map(|v| v.as_slice()).collect()];
+    let weight_slices: [Vec<&[f64]>; 2] = [weights[0].iter().map(|v| v.as_slice()).collect(), weights[1].iter().map(|v| v.as_slice()).collect()];
+    let input = BatchInput {
+        order: n,
+        kinds: [&kinds[0], &kinds[1]],
+        durations: &durations,
+        values: [&value_slices[0], &value_slices[1]],
+        weights: [&weight_slices[0], &weight_slices[1]],
+    };
+    let output = plan_batch(&input)?;
+    Ok(BatchPlan { order: n, output, durations, start_times, weights: reported })
+}
+
+/// Largest number of plans in one batch.
+pub const MAX_BATCH_PLANS: usize = 1 << 26;
+
+/// The nu-th time derivative of every plan of a batch at the times `t` (s, absolute), with the
+/// convention of every trajectory (the boundary state outside each plan's movement, NaN at NaN
+/// times): row-major `(plans, t.len())`.
+pub fn evaluate_batch_at(plan: &BatchPlan, t: &[f64], nu: usize) -> Result<Vec<f64>> {
+    let width = 2 * plan.order;
+    let count = plan.durations.len();
+    let total = count.checked_mul(t.len()).filter(|v| *v <= crate::error::MAX_SAMPLES);
+    let Some(total) = total else {
+        return Err(CoreError::new(
+            ErrorKind::TooLarge,
+            "t",
+            format!("at most {} samples in all (plans x times)", crate::error::MAX_SAMPLES),
+            format!("{count} x {}", t.len()),
+        ));
+    };
+    let mut out = vec![0.0; total];
+    let results: Vec<Result<()>> = out
+        .par_chunks_mut(t.len().max(1))
+        .zip(plan.output.coefficients.par_chunks(width))
+        .enumerate()
+        .with_min_len(16)
+        .map(|(k, (o, c))| {
+            let profile: Arc<dyn NormalizedProfile> = Arc::new(Bernstein::new(c.to_vec()));
+            let trajectory = Trajectory::new(plan.start_times[k], plan.durations[k], vec![profile], vec![Axis { profile: 0, offset: 0.0, scale: 1.0 }], plan.output.cost[k])?;
+            trajectory.evaluate(t, nu, o);
+            Ok(())
+        })
+        .collect();
+    for r in results {
+        r?;
+    }
+    Ok(out)
+}

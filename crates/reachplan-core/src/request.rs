@@ -1,0 +1,461 @@
+//! The canonical form of a minimum-effort request (paper Sections II and III) and its one
+//! entry point, [`plan_minimum_effort`].
+//!
+//! Every front-end converts its arguments to an [`EffortRequest`] (plain values, no checks) and
+//! calls [`plan_minimum_effort`], which checks everything, normalises the boundary entries once
+//! (scalars broadcast to every axis, missing derivatives at rest, weights to their normalised
+//! form `wbar_i = w_i T^(2n-1-2i)`) and dispatches to the model: rest to rest (Bernstein
+//! coefficients n zeros and n ones), arbitrary boundary states (eq. 5), the fractional profile
+//! `I_s(a, a)`, or the boundary-condition solver of criterion (26) when some entry is natural or
+//! weighted.
+
+use crate::boundary::{self, Condition, EndConditions, EndData, Formulation, MatrixWeight, Side};
+use crate::error::{require_finite, require_positive, CoreError, ErrorKind, Result};
+use crate::minimum_effort::{self, Movement, MAX_ORDER};
+use crate::trajectory::Trajectory;
+use smallvec::SmallVec;
+
+/// A position or derivative: one number for every axis (`broadcast`, a scalar as given) or one
+/// number per axis.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Values {
+    /// The numbers (one, when broadcast).
+    pub values: SmallVec<[f64; 3]>,
+    /// Whether the single number applies to every axis.
+    pub broadcast: bool,
+}
+
+impl Values {
+    /// One number for every axis.
+    pub fn scalar(value: f64) -> Values {
+        Values { values: SmallVec::from_buf_and_len([value, 0.0, 0.0], 1), broadcast: true }
+    }
+
+    /// One number per axis.
+    pub fn vector(values: &[f64]) -> Values {
+        Values { values: SmallVec::from_slice(values), broadcast: false }
+    }
+
+    /// The value on axis `d` (the single value when broadcast).
+    pub fn on_axis(&self, d: usize) -> f64 {
+        if self.broadcast {
+            self.values[0]
+        } else {
+            self.values[d]
+        }
+    }
+
+    fn check(&self, argument: &str, what: &str) -> Result<()> {
+        if self.values.is_empty() {
+            return Err(CoreError::invalid(argument, "a number or a non-empty vector of numbers", "an empty vector"));
+        }
+        if let Some(v) = self.values.iter().find(|v| !v.is_finite()) {
+            let shown = if self.broadcast { format!("{v}") } else { format!("{:?}", self.values.as_slice()) };
+            return Err(CoreError::invalid(argument, format!("a finite {what}"), shown));
+        }
+        Ok(())
+    }
+}
+
+/// How the weight of a soft entry is given.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Weight {
+    /// The physical weight w (units such that the penalty adds to the effort).
+    Physical(f64),
+    /// The dimensionless `wbar_i = w_i T^(2n-1-2i)`.
+    Normalized(f64),
+}
+
+impl Weight {
+    /// The number as given.
+    pub fn value(self) -> f64 {
+        match self {
+            Weight::Physical(w) | Weight::Normalized(w) => w,
+        }
+    }
+
+    /// Check that the weight is >= 0 (inf allowed, NaN not).
+    pub fn check(self, argument: &str) -> Result<Weight> {
+        if self.value() >= 0.0 {
+            Ok(self)
+        } else {
+            Err(CoreError::invalid(argument, "a weight >= 0 (0 = natural, inf = fixed)", self.value()))
+        }
+    }
+
+    /// The (physical, normalised) pair for derivative `derivative` of a problem of order `order`.
+    /// Fails (IllConditioned) when the conversion overflows or underflows float64.
+    pub fn both(self, argument: &str, order: usize, derivative: usize, duration: f64) -> Result<(f64, f64)> {
+        let (physical, normalized) = match self {
+            Weight::Physical(w) => (w, boundary::normalized_weight(w, order, derivative, duration)),
+            Weight::Normalized(wbar) => (boundary::physical_weight(wbar, order, derivative, duration), wbar),
+        };
+        let given = self.value();
+        let broken = |x: f64| x.is_nan() || (x.is_infinite() && given.is_finite()) || (x == 0.0 && given != 0.0);
+        if broken(physical) || broken(normalized) {
+            return Err(CoreError::ill_conditioned(
+                argument,
+                "a weight whose normalised form w T^(2n-1-2i) is a finite nonzero float64",
+                given,
+            )
+            .with_detail(format!("with order {order} and duration {duration} s it is {normalized:e} (physical {physical:e})")));
+        }
+        Ok((physical, normalized))
+    }
+}
+
+/// One boundary entry (one derivative order at one end) as given.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Entry {
+    /// A hard condition: the derivative equals this value.
+    Value(Values),
+    /// Free, settled by the optimisation.
+    Natural,
+    /// The soft penalty `1/2 weight (x^(i) - target)^2` of criterion (26).
+    Weighted { target: Values, weight: Weight },
+}
+
+/// A matrix weight over several orders at one end: penalty
+/// `1/2 (x_S - targets)^T W (x_S - targets)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WeightedState {
+    /// Distinct derivative orders of the rows (0 = position).
+    pub orders: Vec<usize>,
+    /// One target per order (a number for every axis, or one per axis).
+    pub targets: Vec<Values>,
+    /// Row-major k x k matrix, physical or normalised.
+    pub matrix: Vec<f64>,
+    /// Whether `matrix` is the normalised `Wbar_ij = W_ij T^(2n-1-i-j)`.
+    pub normalized: bool,
+}
+
+/// The derivatives 1..n-1 at one end.
+#[derive(Clone, Debug, PartialEq)]
+pub enum State {
+    /// Every derivative zero.
+    AtRest,
+    /// Derivatives 1, 2, ... in order; missing trailing ones are zero.
+    Entries(Vec<Entry>),
+    /// Every derivative natural except the penalty of the matrix weight.
+    Matrix(WeightedState),
+}
+
+/// The order of the criterion: an integer, or a real number (the fractional profile).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Order {
+    Integer(usize),
+    Real(f64),
+}
+
+impl Order {
+    /// The canonical order: an integral real becomes an integer; checked against 1..MAX_ORDER.
+    pub fn canonical(self) -> Result<Order> {
+        match self {
+            Order::Integer(n) => minimum_effort::require_order(n).map(Order::Integer),
+            Order::Real(x) => {
+                if !(x.is_finite() && (1.0..=MAX_ORDER as f64).contains(&x)) {
+                    return Err(CoreError::invalid("order", format!("a number from 1 to {MAX_ORDER}"), x));
+                }
+                if x.fract() == 0.0 {
+                    Ok(Order::Integer(x as usize))
+                } else {
+                    Ok(Order::Real(x))
+                }
+            }
+        }
+    }
+}
+
+/// `minimum_effort(start, end, duration, order, initial, final, start_time)` as plain values.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EffortRequest {
+    pub start: Entry,
+    pub end: Entry,
+    /// Movement time T, s.
+    pub duration: f64,
+    pub order: Order,
+    pub initial: State,
+    pub final_: State,
+    /// Time of the start, s.
+    pub start_time: f64,
+}
+
+/// A normalised weight reported by a plan with soft entries.
+#[derive(Clone, Debug, PartialEq)]
+pub enum NormalizedWeight {
+    /// `wbar_i` of one entry.
+    Entry(f64),
+    /// `Wbar` of a matrix weight, row-major k x k.
+    Matrix { size: usize, values: Vec<f64> },
+}
+
+/// Which model a minimum-effort plan is.
+#[derive(Clone, Debug, PartialEq)]
+pub enum EffortKind {
+    /// Rest to rest, integer order: `I_s(n, n)`.
+    RestToRest,
+    /// Arbitrary (hard) boundary states, eq. 5.
+    BoundaryStates,
+    /// The fractional profile `I_s(a, a)` of a real order.
+    Fractional,
+    /// Natural or weighted entries: criterion (26).
+    Conditions {
+        formulation: Formulation,
+        condition: f64,
+        /// Normalised weights by entry name (`"initial[1]"`, `"final.weight_matrix"`, ...).
+        weights: Vec<(String, NormalizedWeight)>,
+    },
+}
+
+/// A planned minimum-effort movement.
+#[derive(Clone, Debug)]
+pub struct EffortPlan {
+    pub trajectory: Trajectory,
+    /// Whether every position was given as a number (a 1-D movement with scalar outputs).
+    pub scalar: bool,
+    /// The canonical order.
+    pub order: Order,
+    pub kind: EffortKind,
+}
+
+fn entry_of(state: &State, i: usize) -> Option<&Entry> {
+    match state {
+        State::Entries(entries) => entries.get(i),
+        _ => None,
+    }
+}
+
+/// The number of axes implied by the entries (None when every entry is a number for every
+/// axis), checking that the vectors agree.
+fn axes_of(request: &EffortRequest) -> Result<Option<usize>> {
+    let mut dims: Option<(usize, String)> = None;
+    let mut see = |name: String, values: &Values| -> Result<()> {
+        if values.broadcast {
+            return Ok(());
+        }
+        match &dims {
+            None => dims = Some((values.values.len(), name)),
+            Some((d, first)) if *d != values.values.len() => {
+                return Err(CoreError::invalid(
+                    &name,
+                    format!("a number or one value per axis ({d} axes, as {first})"),
+                    format!("{} values", values.values.len()),
+                ))
+            }
+            _ => {}
+        }
+        Ok(())
+    };
+    for (side, position, state) in [(Side::Start, &request.start, &request.initial), (Side::End, &request.end, &request.final_)] {
+        let mut entries: Vec<(String, &Entry)> = vec![(side.entry_name(0), position)];
+        if let State::Entries(list) = state {
+            entries.extend(list.iter().enumerate().map(|(i, e)| (side.entry_name(i + 1), e)));
+        }
+        for (name, entry) in entries {
+            match entry {
+                Entry::Value(values) => see(name, values)?,
+                Entry::Weighted { target, .. } => see(format!("{name}.target"), target)?,
+                Entry::Natural => {}
+            }
+        }
+        if let State::Matrix(m) = state {
+            for target in &m.targets {
+                see(format!("{}.targets", side.state_name()), target)?;
+            }
+        }
+    }
+    Ok(dims.map(|(d, _)| d))
+}
+
+fn uses_conditions(request: &EffortRequest) -> bool {
+    let soft = |e: &Entry| !matches!(e, Entry::Value(_));
+    soft(&request.start)
+        || soft(&request.end)
+        || [&request.initial, &request.final_].into_iter().any(|s| match s {
+            State::AtRest => false,
+            State::Entries(list) => list.iter().any(soft),
+            State::Matrix(_) => true,
+        })
+}
+
+/// The hard derivatives 1..k of one end as rows of one value per axis.
+fn state_rows(name: &str, state: &State, order_limit: usize, dims: usize) -> Result<Vec<Vec<f64>>> {
+    let State::Entries(list) = state else { return Ok(Vec::new()) };
+    if list.len() > order_limit {
+        return Err(CoreError::invalid(
+            name,
+            format!("at most order - 1 = {order_limit} derivatives (1..{order_limit})"),
+            format!("{} entries", list.len()),
+        ));
+    }
+    list.iter()
+        .enumerate()
+        .map(|(i, entry)| match entry {
+            Entry::Value(values) => {
+                values.check(&format!("{name}[{i}]"), "value")?;
+                Ok((0..dims).map(|d| values.on_axis(d)).collect())
+            }
+            _ => unreachable!("soft entries take the boundary-condition path"),
+        })
+        .collect()
+}
+
+/// Plan a minimum-effort movement: every check, every canonical form, the dispatch.
+pub fn plan_minimum_effort(request: &EffortRequest) -> Result<EffortPlan> {
+    require_positive("duration", request.duration)?;
+    require_finite("start_time", request.start_time)?;
+    let order = request.order.canonical()?;
+    let axes = axes_of(request)?;
+    let scalar = axes.is_none();
+    let dims = axes.unwrap_or(1);
+    if uses_conditions(request) {
+        let Order::Integer(n) = order else {
+            return Err(CoreError::invalid(
+                "order",
+                "an integer for natural or weighted boundary conditions",
+                match request.order {
+                    Order::Real(x) => x,
+                    Order::Integer(n) => n as f64,
+                },
+            ));
+        };
+        return plan_conditions(request, n, dims, scalar);
+    }
+    let position = |entry: &Entry, name: &str| -> Result<SmallVec<[f64; 3]>> {
+        let Entry::Value(values) = entry else { unreachable!() };
+        values.check(name, "position")?;
+        Ok((0..dims).map(|d| values.on_axis(d)).collect())
+    };
+    let start = position(&request.start, "start")?;
+    let end = position(&request.end, "end")?;
+    let movement = Movement { start: &start, end: &end, start_time: request.start_time, duration: request.duration };
+    match order {
+        Order::Real(a) => {
+            let limit = a.ceil() as usize - 1;
+            for (name, state) in [("initial", &request.initial), ("final", &request.final_)] {
+                let rows = state_rows(name, state, limit, dims)?;
+                if rows.iter().flatten().any(|v| *v != 0.0) {
+                    return Err(CoreError::invalid(name, "None (at rest) for a non-integer order", "a non-rest state")
+                        .with_detail(format!("only integer orders take boundary states; order is {a}")));
+                }
+            }
+            let trajectory = minimum_effort::fractional(movement, a)?;
+            Ok(EffortPlan { trajectory, scalar, order, kind: EffortKind::Fractional })
+        }
+        Order::Integer(n) => {
+            let initial = state_rows("initial", &request.initial, n - 1, dims)?;
+            let final_ = state_rows("final", &request.final_, n - 1, dims)?;
+            if initial.iter().chain(&final_).flatten().all(|v| *v == 0.0) {
+                let trajectory = minimum_effort::rest_to_rest(movement, n)?;
+                return Ok(EffortPlan { trajectory, scalar, order, kind: EffortKind::RestToRest });
+            }
+            let trajectory = minimum_effort::with_boundary_states(movement, n, &initial, &final_)?;
+            Ok(EffortPlan { trajectory, scalar, order, kind: EffortKind::BoundaryStates })
+        }
+    }
+}
+
+/// The boundary-condition path: natural, weighted and matrix-weighted entries (criterion 26).
+fn plan_conditions(request: &EffortRequest, n: usize, dims: usize, scalar: bool) -> Result<EffortPlan> {
+    let duration = request.duration;
+    let mut weights = Vec::new();
+    let mut ends = Vec::with_capacity(2);
+    for (side, position, state) in [(Side::Start, &request.start, &request.initial), (Side::End, &request.end, &request.final_)] {
+        let state_name = side.state_name();
+        if let State::Entries(list) = state {
+            if list.len() > n - 1 {
+                return Err(CoreError::invalid(
+                    state_name,
+                    format!("at most order - 1 = {} derivatives (1..{})", n - 1, n - 1),
+                    format!("{} entries", list.len()),
+                ));
+            }
+        }
+        let mut conditions = Vec::with_capacity(n);
+        let mut values = Vec::with_capacity(n);
+        for i in 0..n {
+            let name = side.entry_name(i);
+            let rest = Entry::Value(Values::scalar(0.0));
+            let entry = if i == 0 {
+                position
+            } else if matches!(state, State::Matrix(_)) {
+                &Entry::Natural
+            } else {
+                entry_of(state, i - 1).unwrap_or(&rest)
+            };
+            match entry {
+                Entry::Value(v) => {
+                    v.check(&name, if i == 0 { "position" } else { "value" })?;
+                    conditions.push(Condition::Fixed);
+                    values.push((0..dims).map(|d| v.on_axis(d)).collect());
+                }
+                Entry::Natural => {
+                    conditions.push(Condition::Natural);
+                    values.push(vec![0.0; dims]);
+                }
+                Entry::Weighted { target, weight } => {
+                    target.check(&format!("{name}.target"), "target")?;
+                    let weight_name = format!("{name}.weight");
+                    weight.check(&weight_name)?;
+                    let (physical, normalized) = weight.both(&weight_name, n, i, duration)?;
+                    weights.push((name.clone(), NormalizedWeight::Entry(normalized)));
+                    conditions.push(Condition::Weighted(physical));
+                    values.push((0..dims).map(|d| target.on_axis(d)).collect());
+                }
+            }
+        }
+        let (matrix, matrix_targets) = match state {
+            State::Matrix(m) => {
+                let (physical, normalized) = matrix_weights(side, m, n, duration)?;
+                if m.targets.len() != m.orders.len() {
+                    return Err(CoreError::invalid(
+                        &format!("{state_name}.targets"),
+                        format!("one target per order of {:?}", m.orders),
+                        format!("{} targets", m.targets.len()),
+                    ));
+                }
+                for target in &m.targets {
+                    target.check(&format!("{state_name}.targets"), "target")?;
+                }
+                weights.push((format!("{state_name}.weight_matrix"), NormalizedWeight::Matrix { size: m.orders.len(), values: normalized }));
+                let targets = m.targets.iter().map(|t| (0..dims).map(|d| t.on_axis(d)).collect()).collect();
+                (Some(MatrixWeight { orders: m.orders.clone(), weight: physical }), targets)
+            }
+            _ => (None, Vec::new()),
+        };
+        ends.push(EndData { conditions: EndConditions { conditions, matrix }, values, matrix_targets });
+    }
+    let plan = boundary::plan(n, request.start_time, duration, &ends[0], &ends[1])?;
+    Ok(EffortPlan {
+        trajectory: plan.trajectory,
+        scalar,
+        order: Order::Integer(n),
+        kind: EffortKind::Conditions { formulation: plan.formulation, condition: plan.condition, weights },
+    })
+}
+
+/// The (physical, normalised) matrices of a matrix weight, checked (orders, shape,
+/// symmetry, semi-definiteness) and finite after the conversion.
+fn matrix_weights(side: Side, state: &WeightedState, n: usize, duration: f64) -> Result<(Vec<f64>, Vec<f64>)> {
+    let given = MatrixWeight { orders: state.orders.clone(), weight: state.matrix.clone() };
+    let checked = boundary::check_matrix_weight(side, &given, n)?;
+    let k = checked.orders.len();
+    let mut converted = checked.weight.clone();
+    for r in 0..k {
+        for c in 0..k {
+            let exponent = 2 * n as i32 - 1 - checked.orders[r] as i32 - checked.orders[c] as i32;
+            let factor = duration.powi(if state.normalized { -exponent } else { exponent });
+            converted[r * k + c] *= factor;
+        }
+    }
+    if converted.iter().any(|v| !v.is_finite()) {
+        return Err(CoreError::new(
+            ErrorKind::IllConditioned,
+            &format!("{}.weight_matrix", side.state_name()),
+            "a matrix whose normalised form W_ij T^(2n-1-i-j) is finite in float64",
+            "a matrix that overflows",
+        )
+        .with_detail("use a duration or weights of moderate size"));
+    }
+    Ok(if state.normalized { (converted, checked.weight) } else { (checked.weight, converted) })
+}
