@@ -19,16 +19,16 @@ from .exceptions import (
     InternalError,
     InvalidArgumentError,
     ReachplanError,
+    TooLargeError,
 )
+from .batch import BoundaryBatch, plan_batch
 from .boundary import (
-    BoundaryBatch,
     BoundaryTrajectory,
     Weighted,
     WeightedState,
     natural,
     normalize_weight,
     physical_weight,
-    plan_batch,
     weighted,
     weighted_state,
 )
@@ -92,6 +92,7 @@ __all__ = [
     "IllPosedProblemError",
     "IllConditionedError",
     "InfeasibleError",
+    "TooLargeError",
     "DataError",
     "ArgumentTypeError",
     "InternalError",

@@ -38,10 +38,46 @@ import numpy as np
 
 from . import _core, _validation
 from .exceptions import IllConditionedError, InfeasibleError, InvalidArgumentError
-from .minimum_time import _bounds, _order
 from .trajectory import Trajectory
 
 __all__ = ["bounded_effort", "MAX_ORDER"]
+
+
+def _order(order) -> int:
+    """An integer order >= 1 (an integral float such as 3.0 is accepted)."""
+    if type(order) is int and 1 <= order:
+        return order
+    if isinstance(order, float) and order.is_integer() and order >= 1:
+        return int(order)
+    if isinstance(order, (float, np.floating)) and not float(order).is_integer():
+        raise InvalidArgumentError(
+            f"order must be an integer >= 1 (the minimum-time model has no fractional order), "
+            f"got {order!r}", "order")
+    return _validation.integer("order", order, minimum=1)
+
+
+def _bounds(value, dims: int) -> list[float]:
+    """max_control: a positive finite scalar (every axis) or one per axis."""
+    if type(value) is float or type(value) is int:
+        number = float(value)
+        if not (math.isfinite(number) and number > 0.0):
+            raise InvalidArgumentError(
+                f"max_control must be positive and finite, got {number!r}", "max_control")
+        return [number]
+    values, scalar = _validation.position("max_control", value)
+    if not scalar and len(values) != dims:
+        raise InvalidArgumentError(
+            f"max_control must be a scalar or have one bound per axis ({dims}), got "
+            f"{len(values)} values", "max_control")
+    for v in values:
+        if not v > 0.0:
+            shown = v if scalar else values
+            raise InvalidArgumentError(
+                f"max_control must be positive and finite, got {shown!r}", "max_control")
+    return values
+
+
+
 
 MAX_ORDER: int = 5
 """Largest order of :func:`bounded_effort`: every (order, cost_order) pair up to it is tested
@@ -333,11 +369,10 @@ def bounded_effort(start, end, duration, *, order=3, cost_order=None, max_contro
         breakpoints.append(grid.tolist())
         controls.append(u.tolist())
     core = _core.piecewise_control_trajectory(start_values, end_values, start_time, duration, n,
-                                              breakpoints, controls, m)
+                                              breakpoints, controls, m, scalar)
     parameters = {"start": start, "end": end, "duration": duration, "order": order,
                   "cost_order": cost_order, "max_control": max_control,
                   "start_time": start_time, "intervals": intervals}
     criterion = (f"1/2 int_0^T (d^{m} x / dt^{m})^2 dt subject to |d^{n} x / dt^{n}| <= "
                  f"max_control")
-    return Trajectory(core, scalar=scalar, model="bounded_effort", parameters=parameters,
-                      criterion=criterion)
+    return Trajectory(core, "bounded_effort", parameters, criterion)

@@ -4,132 +4,119 @@
 integrator. Rest to rest, the normalised solution is the regularized incomplete Beta function
 ``I_s(n, n)`` (eq. 16) with ``s = (t - start_time) / duration``; with arbitrary boundary states it is
 the polynomial of degree ``2n - 1`` fixed by the ``2n`` boundary values (eq. 5). Computations use
-the Bernstein (Hermite-data) form, never monomial coefficients or the Hilbert inverse (NOTES.md).
+the Bernstein (Hermite-data) form, never monomial coefficients or the Hilbert inverse
+(docs/notation.md).
 
 A real (fractional) order ``a`` gives the profile ``I_s(a, a)`` (Fig. 2): a smooth interpolation
 of the integer family. It minimises ``int xdot^2 / (s (1 - s))^(a - 1) ds`` — not the
 Riemann-Liouville fractional analogue of (1), whose minimiser is asymmetric and cheaper — and
 its derivatives of order above ``a`` are singular at the two ends.
+
+Every argument is checked by the Rust core (``reachplan._core``); this module only names them.
 """
 
 from __future__ import annotations
 
-import math
-
-from . import _core, _validation
-from . import boundary as _boundary
-from .exceptions import InvalidArgumentError
-from .trajectory import Trajectory
+from . import _core
+from .boundary import BoundaryTrajectory
+from .trajectory import Trajectory, planned
 
 __all__ = ["minimum_effort", "minimum_jerk", "beta_profile", "MAX_ORDER",
            "MAX_BOUNDARY_STATE_ORDER"]
 
 MAX_ORDER: int = _core.MAX_ORDER
-"""Largest supported order (integer or real)."""
+"""Largest integer order of :func:`minimum_effort` (100)."""
 
 MAX_BOUNDARY_STATE_ORDER: int = _core.MAX_BOUNDARY_STATE_ORDER
 """Largest order that takes non-rest boundary states (``initial``/``final``); beyond it
 :func:`minimum_effort` raises :class:`~reachplan.exceptions.IllConditionedError` (see
 docs/accuracy.md)."""
 
-
-def _order(order) -> tuple[int | None, float]:
-    """(integer order or None, real order) after validation."""
-    if type(order) is int:
-        value = order
-    else:
-        value = _validation.real("order", order)
-        if math.isnan(value):
-            raise InvalidArgumentError(f"order must be a real number >= 1, got {value!r}", "order")
-    if not 1 <= value <= MAX_ORDER:
-        raise InvalidArgumentError(
-            f"order must be a number from 1 to {MAX_ORDER}, got {order!r}", "order"
-        )
-    if float(value).is_integer():
-        return int(value), float(value)
-    return None, float(value)
+_plan = _core.minimum_effort
+_new = object.__new__
+_set_core = Trajectory._core.__set__
+_set_description = Trajectory._description.__set__
+_EFFORT = ("start", "end", "duration", "order", "initial", "final", "start_time")
+_JERK = ("start", "end", "duration", "initial", "final", "start_time")
+_BETA = ("start", "end", "duration", "a", "b", "start_time")
 
 
-def _states(name: str, value, order: int, dims: int) -> list[list[float]]:
-    """Boundary derivatives 1..order-1 as rows of one value per axis (trailing zeros
-    omitted)."""
-    if value is None:
-        return []
-    if isinstance(value, (str, bytes)) or not hasattr(value, "__len__"):
-        value = [value]
-    entries = list(value)
-    if len(entries) > order - 1:
-        raise InvalidArgumentError(
-            f"{name} must give at most order - 1 = {order - 1} derivatives (1..{order - 1}), "
-            f"got {len(entries)}",
-            name,
-        )
-    return [_validation.boundary_vector(f"{name}[{i}]", entry, dims) for i, entry in enumerate(entries)]
+def minimum_effort(start, end, duration, *, order=3, initial=None, final=None, start_time=0.0):
+    """Plan the movement minimising the integral of the squared ``order``-th derivative.
 
+    Parameters
+    ----------
+    start, end : float, array_like of shape (dims,), natural or weighted
+        Positions at ``start_time`` and ``start_time + duration`` (any length unit, m below).
+        Scalars give a 1-D movement; vectors a straight line with the same normalised profile
+        on every axis (unless boundary states say otherwise). ``reachplan.natural`` or
+        ``reachplan.weighted(target, weight)`` make the position free or soft (Section III).
+    duration : float
+        Movement time T > 0, s.
+    order : int or float, optional
+        Order n of the criterion: 1 constant velocity, 2 minimum acceleration, 3 minimum jerk
+        (default), 4 minimum snap, ... up to ``MAX_ORDER``. A non-integer order >= 1 gives
+        the fractional profile ``I_s(n, n)`` (rest to rest only).
+    initial, final : sequence, optional
+        Time derivatives 1..order-1 at the start and at the end: ``[velocity, acceleration,
+        ...]`` in m/s, m/s**2, ...; each entry a scalar (every axis) or one value per axis.
+        Omitted trailing entries are zero; ``None`` means at rest. Non-rest states need an
+        integer order up to ``MAX_BOUNDARY_STATE_ORDER`` (20; above it IllConditionedError).
+        Any entry may be ``reachplan.natural`` (free, settled by the optimisation) or
+        ``reachplan.weighted(target, weight)`` (soft, criterion 26); a
+        ``reachplan.weighted_state(...)`` gives a matrix weight over several orders. Then the
+        result is a :class:`~reachplan.BoundaryTrajectory`: ``cost()`` is the full criterion
+        (26) and ``boundary_weights`` the normalised weights ``wbar_i = w_i T^(2n-1-2i)``
+        (docs/boundary-conditions.md).
+    start_time : float, optional
+        Time of the start, s (default 0).
 
-def _minimum_effort(start, end, duration, *, order=3, initial=None, final=None, start_time=0.0):
-    """The validating implementation behind :func:`minimum_effort` (same parameters, result
-    and errors; its docstring lives with the compiled entry point,
-    crates/reachplan-python/src/minimum_effort.rs)."""
-    if _boundary.uses_boundary_conditions(start, end, initial, final):
-        parameters = {"start": start, "end": end, "duration": duration, "order": order,
-                      "initial": initial, "final": final, "start_time": start_time}
-        return _boundary.plan(start, end, duration, order=order, initial=initial, final=final,
-                              start_time=start_time, parameters=parameters)
-    start_values, end_values, scalar = _validation.start_and_end(start, end)
-    duration = _validation.positive("duration", duration)
-    start_time = _validation.finite("start_time", start_time)
-    integer_order, real_order = _order(order)
-    dims = len(start_values)
-    parameters = {"start": start, "end": end, "duration": duration, "order": order,
-                  "start_time": start_time}
-    if integer_order is None:
-        for name, value in (("initial", initial), ("final", final)):
-            states = _states(name, value, math.ceil(real_order), dims)
-            if any(v != 0.0 for row in states for v in row):
-                raise InvalidArgumentError(
-                    f"{name} must be None (at rest) for a non-integer order, got {value!r} "
-                    f"with order={real_order!r}: only integer orders take boundary states",
-                    name,
-                )
-        core = _core.minimum_effort_fractional(start_values, end_values, start_time, duration,
-                                               real_order)
-        criterion = (f"1/2 int_0^T xdot^2 / (s (1 - s))^{real_order - 1:g} dt, s = t/T "
-                     f"(the criterion I_s({real_order:g}, {real_order:g}) minimises)")
-        return Trajectory(core, scalar=scalar, model="minimum_effort", parameters=parameters,
-                          criterion=criterion)
-    if initial is None and final is None:
-        core = _core.minimum_effort_rest_to_rest(start_values, end_values, start_time, duration,
-                                                 integer_order)
-    else:
-        parameters.update(initial=initial, final=final)
-        core = _core.minimum_effort_boundary_states(
-            start_values, end_values, start_time, duration, integer_order,
-            _states("initial", initial, integer_order, dims),
-            _states("final", final, integer_order, dims),
-        )
-    criterion = f"1/2 int_0^T (d^{integer_order} x / dt^{integer_order})^2 dt"
-    return Trajectory(core, scalar=scalar, model="minimum_effort", parameters=parameters,
-                      criterion=criterion)
+    Returns
+    -------
+    Trajectory or BoundaryTrajectory
+        ``cost()`` is ``1/2 int (x^(n))^2 dt`` summed over axes (integer order), or the
+        weighted-velocity criterion ``1/2 int xdot^2 / (s (1-s))^(n-1) dt`` that a fractional
+        profile minimises.
 
-
-def _minimum_jerk(start, end, duration, *, initial=None, final=None, start_time=0.0):
-    """The minimum-jerk movement (Flash and Hogan): :func:`minimum_effort` with order 3
-    (the validating implementation behind :func:`minimum_jerk`).
-
-    ``initial`` and ``final`` are ``[velocity, acceleration]`` at the two ends (default: at rest).
+    Raises
+    ------
+    InvalidArgumentError, IllPosedProblemError, IllConditionedError, ArgumentTypeError
+        For bad input, naming the argument, the requirement and the value.
     """
-    return _minimum_effort(start, end, duration, order=3, initial=initial, final=final,
-                           start_time=start_time)
+    core = _plan(start, end, duration, order, initial, final, start_time)
+    self = _new(BoundaryTrajectory if core.kind == "conditions" else Trajectory)
+    _set_core(self, core)
+    _set_description(self, ("minimum_effort", _EFFORT,
+                            (start, end, duration, order, initial, final, start_time)))
+    return self
 
 
-# The public planners are compiled entry points (reachplan._core): a 1-D rest-to-rest
-# movement of integer order given by plain numbers is planned there without running Python
-# code (the per-call target of issue 2: no slower than Ruckig's calculate); every other call
-# goes to _minimum_effort / _minimum_jerk above. Their docstrings live in
-# crates/reachplan-python/src/minimum_effort.rs.
-minimum_effort = _core.minimum_effort
-minimum_jerk = _core.minimum_jerk
+def minimum_jerk(start, end, duration, *, initial=None, final=None, start_time=0.0):
+    """The minimum-jerk movement (Flash and Hogan): :func:`minimum_effort` with order 3.
+
+    Parameters
+    ----------
+    start, end : float or array_like of shape (dims,)
+        Positions at ``start_time`` and ``start_time + duration``.
+    duration : float
+        Movement time T > 0, s.
+    initial, final : sequence, optional
+        ``[velocity, acceleration]`` at the two ends (m/s, m/s**2; default: at rest); each
+        entry a scalar or one value per axis (or natural / weighted entries).
+    start_time : float, optional
+        Time of the start, s (default 0).
+
+    Returns
+    -------
+    Trajectory
+        ``cost()`` is ``1/2 int (d^3 x / dt^3)^2 dt``.
+    """
+    core = _plan(start, end, duration, 3, initial, final, start_time)
+    self = _new(BoundaryTrajectory if core.kind == "conditions" else Trajectory)
+    _set_core(self, core)
+    _set_description(self, ("minimum_jerk", _JERK,
+                            (start, end, duration, initial, final, start_time)))
+    return self
 
 
 def beta_profile(start, end, duration, *, a, b, start_time=0.0):
@@ -138,23 +125,20 @@ def beta_profile(start, end, duration, *, a, b, start_time=0.0):
     ``a`` and ``b`` (real, >= 1) are the numbers of boundary conditions at the start and at
     the end: the speed peaks at ``s = (a - 1) / (a + b - 2)``, so ``a < b`` skews it early. With
     ``a = b = n`` it reproduces the rest-to-rest minimum-effort model of order n. It minimises
-    nothing of the form (1) (paper Sec. II, comment 3°); ``cost()`` is the weighted-velocity
+    nothing of the form (1) (paper Sec. II, comment 3); ``cost()`` is the weighted-velocity
     criterion ``1/2 int xdot^2 / (s^(a-1) (1-s)^(b-1)) dt = 1/2 L^2 / (T B(a, b))`` that it does
     minimise.
+
+    Parameters
+    ----------
+    start, end : float or array_like of shape (dims,)
+        Positions at the two ends (m).
+    duration : float
+        Movement time T > 0, s.
+    a, b : float
+        Shapes >= 1 (docs/accuracy.md gives the range of the accuracy contract).
+    start_time : float, optional
+        Time of the start, s.
     """
-    start_values, end_values, scalar = _validation.start_and_end(start, end)
-    duration = _validation.positive("duration", duration)
-    start_time = _validation.finite("start_time", start_time)
-    a_value = _validation.real("a", a)
-    b_value = _validation.real("b", b)
-    for name, value in (("a", a_value), ("b", b_value)):
-        if not (math.isfinite(value) and value >= 1.0):
-            raise InvalidArgumentError(f"{name} must be a finite real number >= 1, got {value!r}",
-                                       name)
-    core = _core.beta_profile(start_values, end_values, start_time, duration, a_value, b_value)
-    parameters = {"start": start, "end": end, "duration": duration, "a": a, "b": b,
-                  "start_time": start_time}
-    criterion = (f"1/2 int_0^T xdot^2 / (s^{a_value - 1:g} (1 - s)^{b_value - 1:g}) dt, s = t/T "
-                 f"(the criterion I_s({a_value:g}, {b_value:g}) minimises)")
-    return Trajectory(core, scalar=scalar, model="beta_profile", parameters=parameters,
-                      criterion=criterion)
+    core = _core.beta_profile(start, end, duration, a, b, start_time)
+    return planned(Trajectory, core, "beta_profile", _BETA, (start, end, duration, a, b, start_time))

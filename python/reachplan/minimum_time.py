@@ -21,13 +21,9 @@ the movement for n = 1..30 (:data:`MAX_ORDER`); larger orders raise
 
 from __future__ import annotations
 
-import math
-from types import MappingProxyType
-
 import numpy as np
 
-from . import _core, _validation
-from .exceptions import IllConditionedError, InvalidArgumentError
+from . import _core
 from .trajectory import Trajectory
 
 __all__ = ["minimum_time", "MinimumTimeTrajectory", "switch_fractions", "MAX_ORDER"]
@@ -38,70 +34,19 @@ MAX_ORDER: int = _core.MINIMUM_TIME_MAX_ORDER
 _CRITERION = "T = int_0^T dt (the movement time, s)"
 
 
-def _order(order) -> int:
-    """An integer order >= 1 (an integral float such as 3.0 is accepted)."""
-    if type(order) is int and 1 <= order:
-        return order
-    if isinstance(order, float) and order.is_integer() and order >= 1:
-        return int(order)
-    if isinstance(order, (float, np.floating)) and not float(order).is_integer():
-        raise InvalidArgumentError(
-            f"order must be an integer >= 1 (the minimum-time model has no fractional order), "
-            f"got {order!r}", "order")
-    return _validation.integer("order", order, minimum=1)
-
-
-def _bounds(value, dims: int) -> list[float]:
-    """max_control: a positive finite scalar (every axis) or one per axis."""
-    if type(value) is float or type(value) is int:
-        number = float(value)
-        if not (math.isfinite(number) and number > 0.0):
-            raise InvalidArgumentError(
-                f"max_control must be positive and finite, got {number!r}", "max_control")
-        return [number]
-    values, scalar = _validation.position("max_control", value)
-    if not scalar and len(values) != dims:
-        raise InvalidArgumentError(
-            f"max_control must be a scalar or have one bound per axis ({dims}), got "
-            f"{len(values)} values", "max_control")
-    for v in values:
-        if not v > 0.0:
-            shown = v if scalar else values
-            raise InvalidArgumentError(
-                f"max_control must be positive and finite, got {shown!r}", "max_control")
-    return values
-
-
-def _checked_order(order) -> int:
-    n = _order(order)
-    if n > MAX_ORDER:
-        raise IllConditionedError(
-            f"order must be at most {MAX_ORDER} for the minimum-time model (the accuracy "
-            f"contract is verified up to {MAX_ORDER}), got {n}", "order")
-    return n
-
-
-def switch_fractions(order: int) -> np.ndarray:
+def switch_fractions(order) -> np.ndarray:
     """The normalised switching times ``tau_i = sin^2(pi i / (2 order))``, i = 0..order
     (eq. 38), each correctly rounded (computed in double-double); read-only, shape (order+1,).
     """
-    values = np.array(_fractions(_checked_order(order)))
+    values = np.array(_core.minimum_time_switch_fractions(order))
     values.setflags(write=False)
     return values
 
 
-_FRACTIONS: dict = {}
-
-
-def _fractions(order: int) -> tuple:
-    """Cached switching fractions of an order."""
-    values = _FRACTIONS.get(order)
-    if values is None:
-        values = _FRACTIONS[order] = tuple(_core.minimum_time_switch_fractions(order))
-    return values
-
-
-_PARAMETER_NAMES = ("start", "end", "order", "max_control", "duration", "start_time")
+def _readonly(values) -> np.ndarray:
+    array = np.array(values, dtype=float)
+    array.setflags(write=False)
+    return array
 
 
 class MinimumTimeTrajectory(Trajectory):
@@ -116,60 +61,34 @@ class MinimumTimeTrajectory(Trajectory):
     Build it with :func:`minimum_time`.
     """
 
-    # No slots of its own: the bang-bang data of a movement planned in Python is kept by the
-    # compiled base class (``_extra``), so that instances stay outside the cyclic garbage
-    # collector (cheaper to create and free on the planning hot path).
     __slots__ = ()
-
-    def __init__(self, *args, **kwargs):
-        # Instances come from CoreTrajectory.__new__ in _trajectory below, or from the
-        # compiled fast path of minimum_time.
-        pass
-
-    def _bang_bang(self) -> tuple:
-        """(order, bound per axis, |x^(n)| per axis, direction per axis)."""
-        info = self._extra
-        if info is None:
-            # Planned by the compiled fast path: a 1-D movement with a given bound, which is
-            # then the limiting axis (|x^(n)| equals the bound).
-            parameters = self.parameters
-            bound = (float(parameters["max_control"]),)
-            direction = 1.0 if parameters["end"] > parameters["start"] else -1.0
-            return (parameters["order"], bound, bound, (direction,))
-        return info
 
     def _peak(self) -> tuple[float, float]:
         """(time, speed) of the largest speed: at T/2 exactly (the velocity of the symmetric
         bang-bang movement rises on [0, T/2]; verified for every order up to MAX_ORDER)."""
         middle = self.start_time + 0.5 * self.duration
-        velocity = self._core.evaluate_point(middle, 1)
-        return middle, float(np.linalg.norm(velocity))
+        return middle, float(np.linalg.norm(np.atleast_1d(self(middle, 1))))
 
     def _per_axis(self, values):
-        if self._scalar:
+        if self.is_scalar:
             return float(values[0])
-        array = np.array(values if len(values) == self.dims else list(values) * self.dims,
-                         dtype=float)
-        array.setflags(write=False)
-        return array
+        return _readonly(values)
 
     @property
     def order(self) -> int:
         """Order n of the integrator (number of bang-bang intervals)."""
-        return self._bang_bang()[0]
+        return self._core.order
 
     @property
     def switch_fractions(self) -> np.ndarray:
         """Normalised switching times ``tau_i = sin^2(pi i / 2n)``, read-only, shape (n+1,)."""
-        values = np.array(_fractions(self._bang_bang()[0]))
-        values.setflags(write=False)
-        return values
+        return _readonly(self._core.bang_bang[0])
 
     @property
     def switch_times(self) -> np.ndarray:
         """The n+1 switching instants ``t_0 = start_time, ..., t_n = end_time`` (eq. 43), s;
         read-only array of shape (n+1,)."""
-        times = self.start_time + self.duration * np.array(_fractions(self._bang_bang()[0]))
+        times = self.start_time + self.duration * np.array(self._core.bang_bang[0])
         times[0], times[-1] = self.start_time, self.end_time
         times.setflags(write=False)
         return times
@@ -178,72 +97,73 @@ class MinimumTimeTrajectory(Trajectory):
     def control_signs(self) -> np.ndarray:
         """Sign of ``x^(n)`` on each of the n intervals, read-only: shape (n,) for a 1-D
         movement, (n, dims) otherwise (0 on an axis that does not move)."""
-        order, _, _, signs = self._bang_bang()
+        order = self.order
+        direction = np.sign(np.atleast_1d(self.end) - np.atleast_1d(self.start))
         pattern = np.where(np.arange(order) % 2 == 0, 1.0, -1.0)
-        result = pattern * signs[0] if self._scalar else np.outer(pattern, signs)
+        result = pattern * direction[0] if self.is_scalar else np.outer(pattern, direction)
         result.setflags(write=False)
         return result
 
     @property
     def max_control(self):
         """The bound on ``|x^(n)|`` per axis, m/s**n (float for a 1-D movement)."""
-        return self._per_axis(self._bang_bang()[1])
+        return self._per_axis(self._core.bang_bang[1])
 
     @property
     def control_magnitude(self):
         """``|x^(n)|`` on every interval per axis, m/s**n (float for a 1-D movement)."""
-        return self._per_axis(self._bang_bang()[2])
+        return self._per_axis(self._core.bang_bang[2])
 
     def __repr__(self) -> str:
-        return (f"<MinimumTimeTrajectory order={self._bang_bang()[0]} duration={self.duration:.6g} s "
-                f"{self.model}({', '.join(f'{k}={v!r}' for k, v in self.parameters.items())})>")
+        return (f"<MinimumTimeTrajectory order={self.order} duration={self.duration:.6g} s "
+                f"{self.model}({', '.join(f'{k}={v!r}' for k, v in self._parameters.items())})>")
 
 
-# The object is made by the compiled base class's constructor, which keeps the bang-bang
-# data (Trajectory forbids attribute assignment).
-_new = _core.CoreTrajectory.__new__
+_plan = _core.minimum_time
+_new = object.__new__
+_set_core = Trajectory._core.__set__
+_set_description = Trajectory._description.__set__
+_NAMES = ("start", "end", "order", "max_control", "duration", "start_time")
 
 
-def _trajectory(core, scalar, parameters, info) -> MinimumTimeTrajectory:
-    return _new(MinimumTimeTrajectory, core, scalar=scalar, model="minimum_time",
-                parameters=dict(zip(_PARAMETER_NAMES, parameters)), criterion=_CRITERION,
-                extra=info)
+def minimum_time(start, end, *, order=3, max_control=None, duration=None, start_time=0.0):
+    """Plan the rest-to-rest minimum-time movement with ``|d^n x / dt^n| <= max_control``.
 
+    Parameters
+    ----------
+    start, end : float or array_like of shape (dims,)
+        Positions at the start and at the end (any length unit, m below); they must differ.
+        Vectors give a straight line synchronised to the slowest axis: every axis follows the
+        same normalised profile, the bound is met on the limiting axis and respected on the
+        others.
+    order : int, optional
+        Order n of the integrator (1 velocity, 2 acceleration, 3 jerk (default), 4 snap, ...),
+        1..``MAX_ORDER`` (30).
+    max_control : float or array_like of shape (dims,), optional
+        Bound U on ``|x^(n)|``, m/s**n: a scalar (every axis) or one per axis.
+    duration : float, optional
+        Movement time T, s, instead of ``max_control``: gives the smallest bound achieving it
+        (per axis, ``2^(2(n-1)) (n-1)! |L_d| / T^n``). Exactly one of the two is required.
+    start_time : float, optional
+        Time of the start, s (default 0).
 
+    Returns
+    -------
+    MinimumTimeTrajectory
+        ``cost()`` is the duration (criterion (31)); ``switch_times``, ``control_signs``,
+        ``max_control`` and ``control_magnitude`` describe the bang-bang control.
 
-
-def _minimum_time(start, end, *, order=3, max_control=None, duration=None, start_time=0.0):
-    """The validating implementation behind :func:`minimum_time` (same parameters, result
-    and errors; its docstring lives with the compiled entry point,
-    crates/reachplan-python/src/minimum_time.rs)."""
-    parameters = (start, end, order, max_control, duration, start_time)
-    start_values, end_values, scalar = _validation.start_and_end(start, end)
-    start_time = _validation.finite("start_time", start_time)
-    n = _checked_order(order)
-    if (max_control is None) == (duration is None):
-        given = "both" if max_control is not None else "neither"
-        raise InvalidArgumentError(
-            f"max_control or duration must be given (exactly one of them), got {given}: "
-            f"max_control={max_control!r}, duration={duration!r}", "max_control")
-    if max_control is not None:
-        bounds = _bounds(max_control, len(start_values))
-        core, _, used, magnitudes = _core.minimum_time_plan(
-            start_values, end_values, start_time, n, bounds, None)
-    else:
-        duration = _validation.real("duration", duration)
-        if not (math.isfinite(duration) and duration > 0.0):
-            raise InvalidArgumentError(f"duration must be positive and finite, got {duration!r}",
-                                       "duration")
-        core, _, used, magnitudes = _core.minimum_time_plan(
-            start_values, end_values, start_time, n, None, duration)
-    signs = tuple(1.0 if b > a else (-1.0 if b < a else 0.0)
-                  for a, b in zip(start_values, end_values))
-    return _trajectory(core, scalar, parameters, (n, tuple(used), tuple(magnitudes), signs))
-
-
-# The public entry point is compiled: a 1-D movement with a bound given by plain numbers is
-# planned without running Python code (it instantiates MinimumTimeTrajectory directly); every
-# other call goes to _minimum_time above. Its docstring lives in
-# crates/reachplan-python/src/minimum_time.rs.
-minimum_time = _core.minimum_time
-_core._set_minimum_time_class(MinimumTimeTrajectory)
+    Raises
+    ------
+    InvalidArgumentError
+        Bad bound or duration, both or neither given, order < 1 or not an integer,
+        start == end (a zero-length movement takes no time: there is no trajectory).
+    IllConditionedError
+        ``order`` above ``MAX_ORDER``.
+    """
+    core = _plan(start, end, order, max_control, duration, start_time)
+    self = _new(MinimumTimeTrajectory)
+    _set_core(self, core)
+    _set_description(self, ("minimum_time", _NAMES,
+                            (start, end, order, max_control, duration, start_time)))
+    return self

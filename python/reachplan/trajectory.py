@@ -9,27 +9,26 @@ derivative in m/s**nu.
 Outside ``[start_time, end_time]`` the trajectory holds its boundary state: the position stays
 at its value at the nearest end and every derivative (``nu >= 1``) is zero. For a movement that
 does not end at rest this makes the derivatives jump at the ends. A NaN time gives NaN.
+
+The data and the evaluation kernels live in the Rust core; a :class:`Trajectory` is a thin
+Python object over the compiled one (``reachplan._core.CoreTrajectory``), which adds what is
+about Python objects: NumPy conversion, tables, plots, pickling.
 """
 
 from __future__ import annotations
 
 import math
+import numbers
+
 import numpy as np
 
-from . import _core, _validation
-from .exceptions import InvalidArgumentError
+from . import _core
+from .exceptions import ArgumentTypeError, InvalidArgumentError
 
-__all__ = ["Trajectory"]
+__all__ = ["Trajectory", "derivative_name"]
 
 _AXIS_NAMES = ("x", "y", "z")
 _DERIVATIVE_NAMES = ("position", "velocity", "acceleration", "jerk", "snap", "crackle", "pop")
-
-
-def _rebuild(model: str, parameters: dict) -> "Trajectory":
-    """Unpickle a Trajectory: call ``reachplan.<model>(**parameters)``."""
-    import reachplan
-
-    return getattr(reachplan, model)(**parameters)
 
 
 def derivative_name(nu: int) -> str:
@@ -37,78 +36,207 @@ def derivative_name(nu: int) -> str:
     return _DERIVATIVE_NAMES[nu] if nu < len(_DERIVATIVE_NAMES) else f"derivative_{nu}"
 
 
-def _evaluate(trajectory: "Trajectory", t, nu, out):
-    """The general (validating) path of ``Trajectory.__call__``; the compiled base class
-    handles a float ``t`` with an int ``nu`` itself and hands everything else to this."""
-    if type(nu) is not int or nu < 0:
-        nu = _validation.integer("nu", nu, minimum=0)
-    scalar = trajectory._scalar
-    if out is None and type(t) is float:
-        if scalar:
-            return trajectory.evaluate_scalar(t, nu)
-        return trajectory.evaluate_point(t, nu)
-    array = _validation.times("t", t)
-    if out is None:
-        result = trajectory.evaluate(array, nu, not scalar)
-        if array.ndim == 0 and scalar:
-            return float(result)
-        return result
-    expected = array.shape if scalar else array.shape + (trajectory.dims,)
-    if not isinstance(out, np.ndarray) or out.dtype != np.float64 or out.shape != expected \
-            or not out.flags.c_contiguous or not out.flags.writeable:
-        raise InvalidArgumentError(
-            f"out must be a writeable C-contiguous float64 array of shape {expected}, got "
-            f"{type(out).__name__} {getattr(out, 'shape', '')} {getattr(out, 'dtype', '')}",
-            "out",
-        )
-    trajectory.evaluate_into(array, nu, out)
-    return out
+def _short(value) -> str:
+    text = repr(value)
+    return text if len(text) <= 80 else text[:77] + "..."
 
 
-class Trajectory(_core.CoreTrajectory):
-    """An immutable, callable trajectory (build it with a model function, not directly).
+def times_array(name: str, value) -> np.ndarray:
+    """Times as a C-contiguous float64 array (any shape): real numbers only (no bool, complex,
+    datetime, object or masked arrays); NaN is allowed."""
+    if isinstance(value, np.ma.MaskedArray):
+        raise ArgumentTypeError(
+            f"{name} must be a real number or an array of real numbers, got a masked array "
+            f"(fill or compress it first)", name)
+    if value is None or isinstance(value, (str, bytes, bool, np.bool_, complex, set, dict)):
+        raise ArgumentTypeError(
+            f"{name} must be a real number or an array of real numbers, got {_short(value)} of "
+            f"type {type(value).__name__}", name)
+    try:
+        array = np.asarray(value)
+    except (TypeError, ValueError) as error:
+        raise ArgumentTypeError(
+            f"{name} must be a real number or an array of real numbers, got {_short(value)}",
+            name) from error
+    if array.dtype.kind not in "iuf":
+        raise ArgumentTypeError(
+            f"{name} must be a real number or an array of real numbers, got {_short(value)} "
+            f"(dtype {array.dtype})", name)
+    return np.ascontiguousarray(array, dtype=np.float64)
 
-    ``Trajectory(core, *, scalar, model, parameters, criterion)`` wraps a compiled trajectory
-    ``core`` (from ``reachplan._core``) with its description; model functions do this.
 
-    Parameters are read-only attributes: :attr:`start_time`, :attr:`duration`,
-    :attr:`end_time` (s), :attr:`start`, :attr:`end` (positions at the two ends, float for 1-D
-    movements, else arrays of shape ``(dims,)``), :attr:`dims`, :attr:`model` (the function that
-    made it), :attr:`parameters` (its arguments) and :attr:`criterion` (what :meth:`cost`
+def _rebuild(model: str, parameters: dict):
+    """Unpickle a trajectory: call ``reachplan.<model>(**parameters)``."""
+    import reachplan
+
+    return getattr(reachplan, model)(**parameters)
+
+
+def _frozen(value):
+    """A hashable, comparable form of a parameter value (arrays by value)."""
+    if isinstance(value, np.ndarray):
+        return ("array", value.shape, tuple(value.ravel().tolist()))
+    if isinstance(value, (list, tuple)):
+        return tuple(_frozen(v) for v in value)
+    if isinstance(value, numbers.Real) and not isinstance(value, bool):
+        return float(value)
+    return value
+
+
+def criterion_of(core) -> str:
+    """What ``cost()`` evaluates for a planned model, from the compiled trajectory's data."""
+    kind, order = core.kind, core.order
+    if kind == "fractional":
+        return (f"1/2 int_0^T xdot^2 / (s (1 - s))^{order - 1:g} dt, s = t/T "
+                f"(the criterion I_s({order:g}, {order:g}) minimises)")
+    if kind == "conditions":
+        return (f"1/2 int_0^T (d^{order} x / dt^{order})^2 dt + 1/2 sum of the boundary "
+                f"penalties w_i (x^(i) - target_i)^2 (eq. 26)")
+    if kind == "beta_profile":
+        a, b = core.shapes
+        return (f"1/2 int_0^T xdot^2 / (s^{a - 1:g} (1 - s)^{b - 1:g}) dt, s = t/T "
+                f"(the criterion I_s({a:g}, {b:g}) minimises)")
+    if kind == "minimum_time":
+        return "T = int_0^T dt (the movement time, s)"
+    return f"1/2 int_0^T (d^{order} x / dt^{order})^2 dt"
+
+
+class Trajectory:
+    """An immutable, callable trajectory (made by a model function, not directly).
+
+    Read-only attributes: :attr:`start_time`, :attr:`duration`, :attr:`end_time` (s),
+    :attr:`start`, :attr:`end` (positions at the two ends, float for 1-D movements, else
+    arrays of shape ``(dims,)``), :attr:`dims`, :attr:`model` (the function that made it),
+    :attr:`parameters` (its arguments as given) and :attr:`criterion` (what :meth:`cost`
     evaluates).
 
     Calling it, ``traj(t, nu=0, *, out=None)``, evaluates the ``nu``-th time derivative at
-    ``t`` (s), any shape; NaN gives NaN. ``nu`` is any integer >= 0 (0 position, 1 velocity,
+    ``t`` (s), any shape; NaN gives NaN. ``nu`` is an integer >= 0 (0 position, 1 velocity,
     ...). The result is a float for a scalar ``t`` of a 1-D movement, otherwise an array of
     shape ``t.shape`` (1-D movement) or ``t.shape + (dims,)``; ``out``, a writeable
-    C-contiguous float64 array of that shape, receives it instead of a new array. The data
-    and the evaluation kernels live in the compiled base class (``reachplan._core``).
+    C-contiguous float64 array of that shape, receives it instead of a new array (``out`` may
+    share memory with ``t``: the times are then copied first).
+
+    Two trajectories are equal when they come from the same model with equal parameters;
+    they hash accordingly, and they pickle and copy by re-planning from their parameters.
     """
 
-    __slots__ = ()
+    __slots__ = ("_core", "_description", "_peak_cache")
+
+    def __init__(self, core, model: str, parameters: dict, criterion: str | None = None):
+        object.__setattr__(self, "_core", core)
+        object.__setattr__(self, "_description",
+                           (model, tuple(parameters), tuple(parameters.values()), criterion))
 
     def __setattr__(self, name, value):
-        raise AttributeError(f"Trajectory objects are immutable; cannot set {name!r}")
+        raise AttributeError(f"{type(self).__name__} objects are immutable; cannot set {name!r}")
 
     def __delattr__(self, name):
-        raise AttributeError(f"Trajectory objects are immutable; cannot delete {name!r}")
+        raise AttributeError(f"{type(self).__name__} objects are immutable; cannot delete {name!r}")
+
+    @property
+    def _model(self) -> str:
+        return self._description[0]
+
+    @property
+    def _parameters(self) -> dict:
+        description = self._description
+        return dict(zip(description[1], description[2]))
 
     def __reduce__(self):
-        # Pickle by rebuilding from the model function and its arguments (parallel fitting).
-        return (_rebuild, (self.model, dict(self.parameters)))
+        return (_rebuild, (self._model, dict(self._parameters)))
 
-    # start_time, duration, end_time, dims, model, parameters and criterion are read-only
-    # properties of the compiled base class (documented in the class docstring).
+    def __copy__(self):
+        return self
+
+    def __deepcopy__(self, memo):
+        return self
+
+    def _key(self):
+        return (type(self).__name__, self._model,
+                tuple(sorted((k, _frozen(v)) for k, v in self._parameters.items())))
+
+    def __eq__(self, other):
+        if not isinstance(other, Trajectory):
+            return NotImplemented
+        return self._key() == other._key()
+
+    def __hash__(self):
+        return hash(self._key())
+
+    # ------------------------------------------------------------------------- evaluation
+    def __call__(self, t, nu=0, *, out=None):
+        core = self._core
+        if out is None and type(t) is float:
+            return core.at(t, nu)
+        if isinstance(t, numbers.Real) and not isinstance(t, (bool, np.bool_)) and out is None \
+                and not isinstance(t, np.ndarray):
+            return core.at(float(t), nu)
+        array = times_array("t", t)
+        if out is None:
+            result = core.evaluate(array, nu)
+            if array.ndim == 0 and core.scalar:
+                return float(result)
+            return result
+        if not isinstance(out, np.ndarray):
+            raise ArgumentTypeError(f"out must be a NumPy array, got {type(out).__name__}", "out")
+        if out.dtype != np.float64 or not out.flags.c_contiguous or not out.flags.writeable:
+            raise InvalidArgumentError(
+                f"out must be a writeable C-contiguous float64 array, got dtype {out.dtype}, "
+                f"contiguous={out.flags.c_contiguous}, writeable={out.flags.writeable}", "out")
+        if np.may_share_memory(array, out):
+            array = array.copy()
+        core.evaluate(array, nu, out)
+        return out
+
+    # ------------------------------------------------------------------------- description
+    @property
+    def start_time(self) -> float:
+        """Time of the start, s."""
+        return self._core.start_time
+
+    @property
+    def duration(self) -> float:
+        """Movement time T, s."""
+        return self._core.duration
+
+    @property
+    def end_time(self) -> float:
+        """Time of the end, ``start_time + duration``, s."""
+        return self._core.end_time
+
+    @property
+    def dims(self) -> int:
+        """Number of axes."""
+        return self._core.dims
 
     @property
     def is_scalar(self) -> bool:
         """Whether this is a 1-D movement given by scalar positions (scalar outputs)."""
-        return self._scalar
+        return self._core.scalar
+
+    @property
+    def model(self) -> str:
+        """Name of the model function that made it (``"minimum_effort"``, ...)."""
+        return self._model
+
+    @property
+    def parameters(self) -> dict:
+        """The arguments of the model function, as given (a copy)."""
+        return dict(self._parameters)
+
+    @property
+    def criterion(self) -> str:
+        """What :meth:`cost` evaluates, in words and symbols."""
+        description = self._description
+        text = description[3] if len(description) > 3 else None
+        return criterion_of(self._core) if text is None else text
 
     def _position_at(self, time: float):
-        value = self.evaluate_point(float(time), 0)
-        value.setflags(write=False)
-        return float(value[0]) if self._scalar else value
+        value = self._core.at(time, 0)
+        if isinstance(value, np.ndarray):
+            value.setflags(write=False)
+        return value
 
     @property
     def start(self):
@@ -127,65 +255,63 @@ class Trajectory(_core.CoreTrajectory):
 
     def cost(self) -> float:
         """The value of the criterion the model minimises (see :attr:`criterion`), exactly
-        from the closed form or the polynomial coefficients (no quadrature), physical units.
-        """
-        return self._cost
+        from the closed form or the polynomial coefficients (no quadrature), physical units."""
+        return self._core.cost
 
-    # ----------------------------------------------------------------------------- peak speed
+    # ------------------------------------------------------------------------- peak speed
     def _peak(self) -> tuple[float, float]:
         """(time, speed) of the largest speed: the grid maximum, refined to the root of
-        d|v|^2/dt = 2 v . a (scipy's brentq), which is exact to rounding (a maximum located
-        from speed values alone is only good to sqrt(eps))."""
-        if "peak" not in self._cache:
-            from scipy.optimize import brentq
+        d|v|^2/dt = 2 v . a (scipy's brentq), exact to rounding."""
+        try:
+            return self._peak_cache
+        except AttributeError:
+            pass
+        from scipy.optimize import brentq
 
-            grid = self.start_time + self.duration * np.linspace(0.0, 1.0, 4097)
-            speed = self.speed(grid)
-            k = int(np.argmax(speed))
-            best_time, best_speed = float(grid[k]), float(speed[k])
+        grid = self.start_time + self.duration * np.linspace(0.0, 1.0, 4097)
+        speed = self.speed(grid)
+        k = int(np.argmax(speed))
+        best_time, best_speed = float(grid[k]), float(speed[k])
 
-            def slope(time: float) -> float:
-                point = np.array([time])
-                value = float(np.sum(np.atleast_1d(self(point, 1)[0] * self(point, 2)[0])))
-                # The acceleration is infinite next to a singular end (Beta shapes just above
-                # 1): keep the sign, which is all the bracketing needs.
-                return value if math.isfinite(value) or math.isnan(value) \
-                    else math.copysign(np.finfo(float).max, value)
+        def slope(time: float) -> float:
+            point = np.array([time])
+            value = float(np.sum(np.atleast_1d(self(point, 1)[0] * self(point, 2)[0])))
+            # Next to a singular end (Beta shapes just above 1) the acceleration is infinite:
+            # keep the sign, which is all the bracketing needs.
+            return value if math.isfinite(value) or math.isnan(value) \
+                else math.copysign(np.finfo(float).max, value)
 
-            def inward(i: int) -> float:
-                # The ends themselves can be singular (a Beta shape just above 1 has speed 0
-                # exactly at the end but its supremum right next to it): use points just
-                # inside (s = 2^-64 at the start, one ulp before end_time at the end).
-                time = float(grid[i])
-                if i == 0:
-                    return time + max(float(np.spacing(time)), self.duration * 2.0**-64)
-                if i == grid.size - 1:
-                    return float(np.nextafter(time, -np.inf))
-                return time
+        def inward(i: int) -> float:
+            # Just inside the ends (they can be singular for Beta shapes just above 1).
+            time = float(grid[i])
+            if i == 0:
+                return time + max(float(np.spacing(time)), self.duration * 2.0**-64)
+            if i == grid.size - 1:
+                return float(np.nextafter(time, -np.inf))
+            return time
 
-            for i in (0, grid.size - 1):
-                inside = inward(i)
-                inside_speed = float(self.speed(np.array([inside]))[0])
-                if inside_speed > best_speed:
-                    best_time, best_speed = inside, inside_speed
-
-            for lo, hi in ((k - 1, k), (k, k + 1)):
-                if lo < 0 or hi >= grid.size:
-                    continue
-                a, b = inward(lo), inward(hi)
-                if slope(a) > 0.0 > slope(b):
-                    root = brentq(slope, a, b, xtol=1e-15, rtol=4 * np.finfo(float).eps)
-                    root_speed = float(self.speed(np.array([root]))[0])
-                    if root_speed >= best_speed:
-                        best_time, best_speed = float(root), root_speed
-                    break
-            self._cache["peak"] = (best_time, best_speed)
-        return self._cache["peak"]
+        for i in (0, grid.size - 1):
+            inside = inward(i)
+            inside_speed = float(self.speed(np.array([inside]))[0])
+            if inside_speed > best_speed:
+                best_time, best_speed = inside, inside_speed
+        for lo, hi in ((k - 1, k), (k, k + 1)):
+            if lo < 0 or hi >= grid.size:
+                continue
+            a, b = inward(lo), inward(hi)
+            if slope(a) > 0.0 > slope(b):
+                root = brentq(slope, a, b, xtol=1e-15, rtol=4 * np.finfo(float).eps)
+                root_speed = float(self.speed(np.array([root]))[0])
+                if root_speed >= best_speed:
+                    best_time, best_speed = float(root), root_speed
+                break
+        object.__setattr__(self, "_peak_cache", (best_time, best_speed))
+        return self._peak_cache
 
     def speed(self, t) -> np.ndarray:
         """Speed (norm of the velocity), m/s, of shape ``t.shape``."""
-        velocity = self(np.asarray(t, dtype=float), 1)
-        return np.abs(velocity) if self._scalar else np.linalg.norm(velocity, axis=-1)
+        velocity = self(times_array("t", t), 1)
+        return np.abs(velocity) if self.is_scalar else np.linalg.norm(velocity, axis=-1)
 
     @property
     def peak_speed(self) -> float:
@@ -202,26 +328,26 @@ class Trajectory(_core.CoreTrajectory):
         """Velocity at :attr:`peak_speed_time` (float for 1-D movements), m/s."""
         return self(float(self.peak_speed_time), 1)
 
-    # ----------------------------------------------------------------------------- sampling
+    # ------------------------------------------------------------------------- sampling
     def sample_times(self, rate: float) -> np.ndarray:
         """Times from ``start_time`` to ``end_time`` at ``rate`` Hz; ``end_time`` is always
-        the last sample."""
-        rate = _validation.positive("rate", rate)
-        count = int(math.floor(self.duration * rate + 1e-9)) + 1
-        t = self.start_time + np.arange(count) / rate
-        if self.end_time - t[-1] > 1e-9 / rate:
-            t = np.append(t, self.end_time)
-        else:
-            t[-1] = self.end_time
-        return t
+        the last sample. At most ``reachplan._core.MAX_SAMPLES`` samples (TooLargeError)."""
+        return np.array(_core.sample_times(self.start_time, self.duration, rate))
 
     def sample(self, rate: float, *, max_derivative: int = 3) -> dict[str, np.ndarray]:
         """Samples at ``rate`` Hz: ``{"time": (N,), "position": ..., "velocity": ..., ...}``
         up to ``max_derivative`` (arrays of shape ``(N,)`` or ``(N, dims)``)."""
-        max_derivative = _validation.integer("max_derivative", max_derivative, minimum=0)
+        if type(max_derivative) is not int or max_derivative < 0:
+            if isinstance(max_derivative, bool) or not isinstance(max_derivative, numbers.Integral):
+                raise ArgumentTypeError(
+                    f"max_derivative must be an integer, got {max_derivative!r}", "max_derivative")
+            if max_derivative < 0:
+                raise InvalidArgumentError(
+                    f"max_derivative must be an integer >= 0, got {max_derivative!r}",
+                    "max_derivative")
         t = self.sample_times(rate)
         table = {"time": t}
-        for nu in range(max_derivative + 1):
+        for nu in range(int(max_derivative) + 1):
             table[derivative_name(nu)] = self(t, nu)
         return table
 
@@ -234,7 +360,7 @@ class Trajectory(_core.CoreTrajectory):
         columns = {"time": table.pop("time")}
         axes = _AXIS_NAMES if self.dims <= 3 else tuple(str(i) for i in range(self.dims))
         for name, values in table.items():
-            if self._scalar:
+            if self.is_scalar:
                 columns[name] = values
             else:
                 for d in range(self.dims):
@@ -249,8 +375,20 @@ class Trajectory(_core.CoreTrajectory):
         return plot_trajectories([self], **kwargs)
 
     def __repr__(self) -> str:
-        shown = ", ".join(f"{k}={v!r}" for k, v in self.parameters.items())
-        return f"<Trajectory {self.model}({shown})>"
+        shown = ", ".join(f"{k}={v!r}" for k, v in self._parameters.items())
+        return f"<{type(self).__name__} {self._model}({shown})>"
 
 
-_core._set_trajectory_class(Trajectory)
+def planned(cls, core, model: str, names: tuple, values: tuple):
+    """The trajectory of a model function: ``cls`` over ``core``, with the model's name and
+    its arguments (``names`` and ``values``); the criterion text follows from ``core``. (Model
+    functions inline these three calls: planning one movement is a hot path.)"""
+    self = _new(cls)
+    _set_core(self, core)
+    _set_description(self, (model, names, values))
+    return self
+
+
+_new = object.__new__
+_set_core = Trajectory._core.__set__
+_set_description = Trajectory._description.__set__

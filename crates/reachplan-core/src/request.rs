@@ -228,43 +228,47 @@ fn entry_of(state: &State, i: usize) -> Option<&Entry> {
 /// The number of axes implied by the entries (None when every entry is a number for every
 /// axis), checking that the vectors agree.
 fn axes_of(request: &EffortRequest) -> Result<Option<usize>> {
-    let mut dims: Option<(usize, String)> = None;
-    let mut see = |name: String, values: &Values| -> Result<()> {
+    // Names are formatted only for an error.
+    let mut dims: Option<(usize, Side, usize, &str)> = None;
+    let mut see = |side: Side, i: usize, suffix: &'static str, values: &Values| -> Result<()> {
         if values.broadcast {
             return Ok(());
         }
-        match &dims {
-            None => dims = Some((values.values.len(), name)),
-            Some((d, first)) if *d != values.values.len() => {
+        match dims {
+            None => dims = Some((values.values.len(), side, i, suffix)),
+            Some((d, first_side, first_i, first_suffix)) if d != values.values.len() => {
+                let base = |side: Side, i: usize| if i == usize::MAX { side.state_name().to_string() } else { side.entry_name(i) };
+                let name = format!("{}{suffix}", base(side, i));
+                let first = format!("{}{first_suffix}", base(first_side, first_i));
                 return Err(CoreError::invalid(
                     &name,
                     format!("a number or one value per axis ({d} axes, as {first})"),
                     format!("{} values", values.values.len()),
-                ))
+                ));
             }
             _ => {}
         }
         Ok(())
     };
     for (side, position, state) in [(Side::Start, &request.start, &request.initial), (Side::End, &request.end, &request.final_)] {
-        let mut entries: Vec<(String, &Entry)> = vec![(side.entry_name(0), position)];
-        if let State::Entries(list) = state {
-            entries.extend(list.iter().enumerate().map(|(i, e)| (side.entry_name(i + 1), e)));
-        }
-        for (name, entry) in entries {
+        let listed: &[Entry] = match state {
+            State::Entries(list) => list,
+            _ => &[],
+        };
+        for (i, entry) in std::iter::once(position).chain(listed.iter()).enumerate() {
             match entry {
-                Entry::Value(values) => see(name, values)?,
-                Entry::Weighted { target, .. } => see(format!("{name}.target"), target)?,
+                Entry::Value(values) => see(side, i, "", values)?,
+                Entry::Weighted { target, .. } => see(side, i, ".target", target)?,
                 Entry::Natural => {}
             }
         }
         if let State::Matrix(m) = state {
             for target in &m.targets {
-                see(format!("{}.targets", side.state_name()), target)?;
+                see(side, usize::MAX, ".targets", target)?;
             }
         }
     }
-    Ok(dims.map(|(d, _)| d))
+    Ok(dims.map(|(d, ..)| d))
 }
 
 fn uses_conditions(request: &EffortRequest) -> bool {
@@ -458,4 +462,104 @@ fn matrix_weights(side: Side, state: &WeightedState, n: usize, duration: f64) ->
         .with_detail("use a duration or weights of moderate size"));
     }
     Ok(if state.normalized { (converted, checked.weight) } else { (checked.weight, converted) })
+}
+
+/// Start and end positions of a straight-line movement with their axes matched: a number is
+/// broadcast to the other's axes. Returns (start, end, scalar) with `scalar` true when both
+/// were numbers (a 1-D movement with scalar outputs).
+pub fn positions(start: &Values, end: &Values) -> Result<(SmallVec<[f64; 3]>, SmallVec<[f64; 3]>, bool)> {
+    start.check("start", "position")?;
+    end.check("end", "position")?;
+    let dims = match (start.broadcast, end.broadcast) {
+        (true, true) => 1,
+        (false, true) => start.values.len(),
+        (true, false) => end.values.len(),
+        (false, false) => {
+            if start.values.len() != end.values.len() {
+                return Err(CoreError::invalid(
+                    "end",
+                    format!("a position with as many axes as start ({})", start.values.len()),
+                    format!("{} axes", end.values.len()),
+                ));
+            }
+            start.values.len()
+        }
+    };
+    let spread = |v: &Values| (0..dims).map(|d| v.on_axis(d)).collect();
+    Ok((spread(start), spread(end), start.broadcast && end.broadcast))
+}
+
+/// An integer order >= 1 for models without fractional orders (an integral real is accepted).
+pub fn integer_order(order: Order, model: &str) -> Result<usize> {
+    match order {
+        Order::Integer(n) if n >= 1 => Ok(n),
+        Order::Real(x) if x.is_finite() && x >= 1.0 && x.fract() == 0.0 && x <= usize::MAX as f64 => Ok(x as usize),
+        Order::Integer(n) => Err(CoreError::invalid("order", "an integer >= 1", n)),
+        Order::Real(x) => Err(CoreError::invalid("order", format!("an integer >= 1 (the {model} model has no fractional order)"), x)),
+    }
+}
+
+/// The values of a per-axis parameter (a bound, say): one number for every axis or one per
+/// axis of a movement with `dims` axes.
+pub fn per_axis(argument: &str, values: &Values, dims: usize) -> Result<SmallVec<[f64; 3]>> {
+    if values.values.is_empty() || (!values.broadcast && values.values.len() != dims) {
+        return Err(CoreError::invalid(argument, format!("a number or one value per axis ({dims})"), format!("{} values", values.values.len())));
+    }
+    Ok((0..dims).map(|d| values.on_axis(d)).collect())
+}
+
+/// A planned minimum-time movement: the trajectory, its order, and the bound and control
+/// magnitude per axis (the switching fractions follow from the order).
+#[derive(Clone, Debug)]
+pub struct MinimumTimePlan {
+    pub trajectory: Trajectory,
+    pub scalar: bool,
+    pub order: usize,
+    pub max_control: SmallVec<[f64; 3]>,
+    pub control_magnitude: SmallVec<[f64; 3]>,
+}
+
+/// `minimum_time(start, end, order, max_control, duration, start_time)`: exactly one of the
+/// bound and the duration is given.
+pub fn plan_minimum_time(
+    start: &Values,
+    end: &Values,
+    order: Order,
+    max_control: Option<&Values>,
+    duration: Option<f64>,
+    start_time: f64,
+) -> Result<MinimumTimePlan> {
+    use crate::minimum_time::{self, Limit};
+    let n = integer_order(order, "minimum-time")?;
+    let (start, end, scalar) = positions(start, end)?;
+    let exactly_one = "given, or else duration (exactly one of them)";
+    match (max_control, duration) {
+        (Some(bound), None) => {
+            let bounds = per_axis("max_control", bound, start.len())?;
+            if start.len() == 1 {
+                let trajectory = minimum_time::plan_scalar(start[0], end[0], start_time, n, bounds[0])?;
+                return Ok(MinimumTimePlan { trajectory, scalar, order: n, max_control: bounds.clone(), control_magnitude: bounds });
+            }
+            let planned = minimum_time::plan(&start, &end, start_time, n, Limit::MaxControl(&bounds))?;
+            Ok(MinimumTimePlan {
+                trajectory: planned.trajectory,
+                scalar,
+                order: n,
+                max_control: SmallVec::from_vec(planned.max_control),
+                control_magnitude: SmallVec::from_vec(planned.control_magnitude),
+            })
+        }
+        (None, Some(duration)) => {
+            let planned = minimum_time::plan(&start, &end, start_time, n, Limit::Duration(duration))?;
+            Ok(MinimumTimePlan {
+                trajectory: planned.trajectory,
+                scalar,
+                order: n,
+                max_control: SmallVec::from_vec(planned.max_control),
+                control_magnitude: SmallVec::from_vec(planned.control_magnitude),
+            })
+        }
+        (Some(_), Some(_)) => Err(CoreError::invalid("max_control", exactly_one, "both")),
+        (None, None) => Err(CoreError::invalid("max_control", exactly_one, "neither")),
+    }
 }

@@ -1,447 +1,481 @@
-//! Bindings of the natural and weighted boundary conditions (paper Section III).
-//!
-//! Condition kinds are passed as small integers: 0 fixed, 1 natural, 2 weighted.
+//! Bindings of natural and weighted boundary conditions (paper Section III): the entry objects
+//! `natural`, `weighted(...)`, `weighted_state(...)` (frozen values of the core's canonical
+//! forms), weight normalisation, and many plans at once.
 
-use crate::errors::guarded;
-use crate::trajectory::PyTrajectory;
-use crate::minimum_effort::plain_number;
-use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
-use pyo3::exceptions::{PyTypeError, PyValueError};
+use crate::convert;
+use crate::errors::{guarded, guarded_without_gil, to_py_err};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::prelude::*;
-use pyo3::sync::GILOnceCell;
-use pyo3::types::{PyDict, PyFloat, PyInt, PyList, PyString, PyTuple, PyType};
-use pyo3::intern;
-use reachplan_core::minimum_effort::MAX_ORDER;
-use reachplan_core::boundary::{
-    self, Condition, EndConditions, EndData, Kind, MatrixWeight, BatchInput,
-};
+use pyo3::types::{PyFloat, PyList, PyTuple};
+use reachplan_core::boundary::{self, BatchEntry, BatchPlan, BatchRequest};
+use reachplan_core::request::{Entry, Values, Weight, WeightedState};
+use reachplan_core::CoreError;
 
-/// (orders, weight matrix rows, targets rows (one per order, one value per axis)).
-type MatrixArgument = (Vec<usize>, Vec<Vec<f64>>, Vec<Vec<f64>>);
+/// The natural (free) boundary entry: settled by the optimisation. One instance,
+/// `reachplan.natural`.
+#[pyclass(frozen, name = "Natural", module = "reachplan._core")]
+pub struct PyNatural;
 
-fn condition(kind: u8, weight: f64) -> PyResult<Condition> {
-    match kind {
-        0 => Ok(Condition::Fixed),
-        1 => Ok(Condition::Natural),
-        2 => Ok(Condition::Weighted(weight)),
-        other => Err(PyValueError::new_err(format!("unknown condition kind {other}"))),
+#[pymethods]
+impl PyNatural {
+    fn __repr__(&self) -> &'static str {
+        "reachplan.natural"
+    }
+
+    fn __reduce__(&self) -> &'static str {
+        "natural"
+    }
+
+    fn __copy__(slf: PyRef<'_, Self>) -> PyRef<'_, Self> {
+        slf
+    }
+
+    fn __deepcopy__<'py>(slf: PyRef<'py, Self>, _memo: &Bound<'py, PyAny>) -> PyRef<'py, Self> {
+        slf
     }
 }
 
-fn end_data(kinds: &[u8], weights: &[f64], values: Vec<Vec<f64>>, matrix: Option<MatrixArgument>) -> PyResult<EndData> {
-    let conditions = kinds
-        .iter()
-        .zip(weights)
-        .map(|(k, w)| condition(*k, *w))
-        .collect::<PyResult<Vec<_>>>()?;
-    let (matrix, matrix_targets) = match matrix {
-        Some((orders, rows, targets)) => {
-            let k = rows.len();
-            let weight: Vec<f64> = if rows.iter().all(|r| r.len() == k) {
-                rows.into_iter().flatten().collect()
-            } else {
-                // Wrong shape: let the core report the size.
-                vec![f64::NAN; k * k + 1]
-            };
-            (Some(MatrixWeight { orders, weight }), targets)
+/// Numbers given either as one value or as an array (per axis, or per plan in a batch).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Numbers {
+    pub values: Vec<f64>,
+    pub scalar: bool,
+}
+
+impl Numbers {
+    fn read(name: &str, value: &Bound<'_, PyAny>) -> PyResult<Numbers> {
+        if let Ok(number) = convert::real(name, value) {
+            return Ok(Numbers { values: vec![number], scalar: true });
         }
-        None => (None, Vec::new()),
-    };
-    Ok(EndData { conditions: EndConditions { conditions, matrix }, values, matrix_targets })
-}
-
-/// Plan one movement; returns (trajectory, formulation name, condition estimate).
-#[pyfunction]
-#[allow(clippy::too_many_arguments)]
-#[pyo3(signature = (order, start_time, duration, start_kinds, start_weights, start_values, end_kinds, end_weights, end_values, start_matrix=None, end_matrix=None))]
-fn boundary_plan(
-    py: Python<'_>,
-    order: usize,
-    start_time: f64,
-    duration: f64,
-    start_kinds: Vec<u8>,
-    start_weights: Vec<f64>,
-    start_values: Vec<Vec<f64>>,
-    end_kinds: Vec<u8>,
-    end_weights: Vec<f64>,
-    end_values: Vec<Vec<f64>>,
-    start_matrix: Option<MatrixArgument>,
-    end_matrix: Option<MatrixArgument>,
-) -> PyResult<(PyTrajectory, String, f64)> {
-    let start = end_data(&start_kinds, &start_weights, start_values, start_matrix)?;
-    let end = end_data(&end_kinds, &end_weights, end_values, end_matrix)?;
-    let plan = guarded(py, || boundary::plan(order, start_time, duration, &start, &end))?;
-    Ok((PyTrajectory::wrap(plan.trajectory), plan.formulation.name().to_string(), plan.condition))
-}
-
-/// One 1-D plan from flat entry arrays (start orders then end orders); returns
-/// (trajectory, formulation name, condition estimate).
-#[pyfunction]
-fn boundary_plan_scalar(
-    py: Python<'_>,
-    order: usize,
-    start_time: f64,
-    duration: f64,
-    kinds_codes: Vec<u8>,
-    weights: Vec<f64>,
-    values: Vec<f64>,
-) -> PyResult<(PyTrajectory, &'static str, f64)> {
-    let kinds = kinds(&kinds_codes)?;
-    let plan = guarded(py, || boundary::plan_scalar(order, start_time, duration, &kinds, &weights, &values))?;
-    Ok((PyTrajectory::wrap(plan.trajectory), plan.formulation.name(), plan.condition))
-}
-
-fn kinds(codes: &[u8]) -> PyResult<Vec<Kind>> {
-    codes
-        .iter()
-        .map(|c| match c {
-            0 => Ok(Kind::Fixed),
-            1 => Ok(Kind::Natural),
-            2 => Ok(Kind::Weighted),
-            other => Err(PyValueError::new_err(format!("unknown condition kind {other}"))),
-        })
-        .collect()
-}
-
-fn slices<'a>(arrays: &'a [PyReadonlyArray1<'_, f64>]) -> PyResult<Vec<&'a [f64]>> {
-    arrays.iter().map(|a| Ok(a.as_slice()?)).collect()
-}
-
-/// Plan many 1-D movements of one structure; returns (coefficients (plans, 2n), cost,
-/// condition).
-#[pyfunction]
-#[allow(clippy::too_many_arguments, clippy::type_complexity)]
-fn boundary_plan_batch<'py>(
-    py: Python<'py>,
-    order: usize,
-    start_kinds: Vec<u8>,
-    end_kinds: Vec<u8>,
-    durations: PyReadonlyArray1<'py, f64>,
-    start_values: Vec<PyReadonlyArray1<'py, f64>>,
-    end_values: Vec<PyReadonlyArray1<'py, f64>>,
-    start_weights: Vec<PyReadonlyArray1<'py, f64>>,
-    end_weights: Vec<PyReadonlyArray1<'py, f64>>,
-) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
-    let kinds_start = kinds(&start_kinds)?;
-    let kinds_end = kinds(&end_kinds)?;
-    let durations = durations.as_slice()?;
-    let values = [slices(&start_values)?, slices(&end_values)?];
-    let weights = [slices(&start_weights)?, slices(&end_weights)?];
-    let output = py.allow_threads(|| {
-        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            boundary::plan_batch(&BatchInput {
-                order,
-                kinds: [&kinds_start, &kinds_end],
-                durations,
-                values: [&values[0], &values[1]],
-                weights: [&weights[0], &weights[1]],
-            })
-        }))
-    });
-    let output = match output {
-        Ok(result) => guarded(py, || result)?,
-        Err(_) => guarded(py, || -> reachplan_core::Result<_> { panic!("panic in plan_batch") })?,
-    };
-    let count = durations.len();
-    let width = if count == 0 { 2 * order } else { output.coefficients.len() / count };
-    let coefficients = numpy::ndarray::Array2::from_shape_vec((count, width), output.coefficients)
-        .map_err(|e| PyValueError::new_err(e.to_string()))?;
-    Ok((
-        PyArray2::from_owned_array(py, coefficients),
-        PyArray1::from_vec(py, output.cost),
-        PyArray1::from_vec(py, output.condition),
-    ))
-}
-
-/// Evaluate many Bernstein plans at normalised times: (plans, len(s)).
-#[pyfunction]
-fn boundary_evaluate_batch<'py>(
-    py: Python<'py>,
-    coefficients: PyReadonlyArray2<'py, f64>,
-    durations: PyReadonlyArray1<'py, f64>,
-    fraction: PyReadonlyArray1<'py, f64>,
-    nu: usize,
-) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let shape = coefficients.shape().to_vec();
-    let coefficients = coefficients.as_slice()?.to_vec();
-    let durations = durations.as_slice()?.to_vec();
-    let fraction = fraction.as_slice()?.to_vec();
-    let degree = shape[1].saturating_sub(1);
-    let values = py
-        .allow_threads(|| std::panic::catch_unwind(|| boundary::evaluate_batch(&coefficients, degree, &durations, &fraction, nu)))
-        .map_err(|_| PyValueError::new_err("internal error in reachplan-core during evaluation (please report)"))?;
-    let values = guarded(py, || values)?;
-    let array = numpy::ndarray::Array2::from_shape_vec((shape[0], fraction.len()), values)
-        .map_err(|e| PyValueError::new_err(e.to_string()))?;
-    Ok(PyArray2::from_owned_array(py, array))
-}
-
-
-// ------------------------------------------------------------------------------ fast path
-
-/// The Python objects the compiled fast path recognises, registered by
-/// `reachplan.boundary` (`_set_boundary_classes`).
-struct BoundaryClasses {
-    natural: Py<PyAny>,
-    weighted: Py<PyType>,
-    trajectory: Py<PyType>,
-}
-
-static BOUNDARY_CLASSES: GILOnceCell<BoundaryClasses> = GILOnceCell::new();
-
-/// Register `reachplan.natural`, `reachplan.Weighted` and `reachplan.BoundaryTrajectory`
-/// (a subclass of CoreTrajectory with the slots `_boundary_weights`, `_formulation`,
-/// `_condition`) for the compiled fast path of `minimum_effort`.
-#[pyfunction]
-fn _set_boundary_classes(
-    py: Python<'_>,
-    natural: Bound<'_, PyAny>,
-    weighted: Bound<'_, PyType>,
-    trajectory: Bound<'_, PyType>,
-) -> PyResult<()> {
-    if !trajectory.is_subclass_of::<PyTrajectory>()? {
-        return Err(PyTypeError::new_err("the boundary trajectory class must subclass CoreTrajectory"));
+        let values = convert::values(name, value)?;
+        Ok(Numbers { values: values.values.to_vec(), scalar: false })
     }
-    let _ = BOUNDARY_CLASSES.set(
-        py,
-        BoundaryClasses { natural: natural.unbind(), weighted: weighted.unbind(), trajectory: trajectory.unbind() },
-    );
-    Ok(())
-}
 
+    fn to_object(&self, py: Python<'_>) -> PyResult<PyObject> {
+        if self.scalar {
+            return Ok(PyFloat::new(py, self.values[0]).into_any().unbind());
+        }
+        let array = PyArray1::from_vec(py, self.values.clone());
+        array.call_method1("setflags", (false,))?;
+        Ok(array.into_any().unbind())
+    }
 
-/// An exact Python float's value (the `type(x) is float` tests of `reachplan.boundary`).
-fn exact_float(value: &Bound<'_, PyAny>) -> Option<f64> {
-    if value.is_exact_instance_of::<PyFloat>() {
-        value.downcast::<PyFloat>().ok().map(|v| v.value())
-    } else {
-        None
+    fn as_values(&self) -> Values {
+        if self.scalar {
+            Values::scalar(self.values[0])
+        } else {
+            Values::vector(&self.values)
+        }
     }
 }
 
-/// `x ** y` as Python's float power computes it (C `pow`), or None where Python raises
-/// (overflow to infinity).
-fn python_power(x: f64, y: f64) -> Option<f64> {
-    let value = x.powf(y);
-    value.is_finite().then_some(value)
+/// A soft boundary entry: the penalty `1/2 weight (x^(i) - target)^2` of criterion (26).
+#[pyclass(frozen, name = "Weighted", module = "reachplan._core")]
+pub struct PyWeighted {
+    target: Numbers,
+    weight: Numbers,
+    normalized: bool,
 }
 
-/// Entry names per order: "start"/"end" for the positions, "initial[k]"/"final[k]" for
-/// derivative k + 1 (interned once).
-fn entry_name(py: Python<'_>, side: usize, i: usize) -> Py<PyString> {
-    static NAMES: GILOnceCell<Vec<[Py<PyString>; 2]>> = GILOnceCell::new();
-    let names = NAMES.get_or_init(py, || {
-        (0..MAX_ORDER)
-            .map(|i| {
-                let name = |side: usize| {
-                    let text = match (side, i) {
-                        (0, 0) => "start".to_string(),
-                        (1, 0) => "end".to_string(),
-                        (0, _) => format!("initial[{}]", i - 1),
-                        _ => format!("final[{}]", i - 1),
-                    };
-                    PyString::intern(py, &text).unbind()
-                };
-                [name(0), name(1)]
-            })
-            .collect()
-    });
-    names[i][side].clone_ref(py)
-}
-
-/// The criterion text of `reachplan.boundary._criterion(n)` (created once per order).
-fn criterion_text(py: Python<'_>, n: usize) -> Py<PyAny> {
-    static TEXTS: GILOnceCell<Vec<Py<PyAny>>> = GILOnceCell::new();
-    let texts = TEXTS.get_or_init(py, || {
-        (0..=MAX_ORDER)
-            .map(|n| {
-                PyString::new(
+impl PyWeighted {
+    /// The core entry of this object in `minimum_effort` (scalar weight required).
+    pub fn entry(&self, name: &str) -> PyResult<Entry> {
+        if !self.weight.scalar {
+            return Python::with_gil(|py| {
+                Err(to_py_err(
                     py,
-                    &format!(
-                        "1/2 int_0^T (d^{n} x / dt^{n})^2 dt + 1/2 sum of the boundary penalties \
-                         w_i (x^(i) - target_i)^2 (eq. 26)"
-                    ),
-                )
-                .into_any()
-                .unbind()
-            })
-            .collect()
-    });
-    texts[n].clone_ref(py)
-}
-
-/// Set a slot of a fresh instance, bypassing the class's immutability `__setattr__` (what
-/// `object.__setattr__` does in `BoundaryTrajectory.__init__`).
-fn set_slot(object: &Bound<'_, PyAny>, name: &Bound<'_, PyString>, value: &Bound<'_, PyAny>) -> PyResult<()> {
-    // SAFETY: three valid object pointers, the GIL held.
-    let status = unsafe { pyo3::ffi::PyObject_GenericSetAttr(object.as_ptr(), name.as_ptr(), value.as_ptr()) };
-    if status < 0 {
-        return Err(PyErr::fetch(object.py()));
-    }
-    Ok(())
-}
-
-/// The compiled fast path of `minimum_effort` with natural / weighted boundary conditions:
-/// a 1-D problem whose entries (start, end and the `initial` / `final` lists or tuples) are
-/// plain numbers, `reachplan.natural` or `reachplan.Weighted` objects with scalar float
-/// targets and weights, at least one of them natural or weighted. It computes exactly what
-/// `reachplan.boundary.plan` computes for such a call (the same weight conversions, the same
-/// core call, the same BoundaryTrajectory with the same parameters, criterion and
-/// boundary_weights); None for anything else, which the validating Python path handles.
-#[allow(clippy::too_many_arguments)]
-pub fn fast_plan(
-    py: Python<'_>,
-    start: &Bound<'_, PyAny>,
-    end: &Bound<'_, PyAny>,
-    duration: &Bound<'_, PyAny>,
-    order: Option<&Bound<'_, PyAny>>,
-    initial: Option<&Bound<'_, PyAny>>,
-    final_: Option<&Bound<'_, PyAny>>,
-    start_time: Option<&Bound<'_, PyAny>>,
-) -> PyResult<Option<Py<PyAny>>> {
-    let Some(classes) = BOUNDARY_CLASSES.get(py) else { return Ok(None) };
-    let Some(t) = plain_number(duration) else { return Ok(None) };
-    if t <= 0.0 {
-        return Ok(None);
-    }
-    let t0 = match start_time {
-        None => 0.0,
-        Some(value) => match plain_number(value) {
-            Some(v) => v,
-            None => return Ok(None),
-        },
-    };
-    let n = match order {
-        None => 3,
-        Some(value) if value.is_exact_instance_of::<PyInt>() => match value.extract::<usize>() {
-            Ok(n) if (1..=MAX_ORDER).contains(&n) => n,
-            _ => return Ok(None),
-        },
-        Some(_) => return Ok(None),
-    };
-    // The derivative lists (exact list or tuple, at most n - 1 entries; None = at rest).
-    let mut states: [Option<Bound<'_, PyAny>>; 2] = [None, None];
-    for (slot, state) in states.iter_mut().zip([initial, final_]) {
-        match state {
-            None => {}
-            Some(value) if value.is_none() => {}
-            Some(value) if value.is_exact_instance_of::<PyList>() || value.is_exact_instance_of::<PyTuple>() => {
-                if value.len()? > n - 1 {
-                    return Ok(None);
-                }
-                *slot = Some(value.clone());
-            }
-            Some(_) => return Ok(None),
+                    CoreError::invalid(&format!("{name}.weight"), "a single weight in minimum_effort (arrays of weights are for plan_batch)", format!("{:?}", self.weight.values)),
+                ))
+            });
         }
+        let w = self.weight.values[0];
+        Ok(Entry::Weighted {
+            target: self.target.as_values(),
+            weight: if self.normalized { Weight::Normalized(w) } else { Weight::Physical(w) },
+        })
     }
-    let size = 2 * n;
-    let mut kinds = Vec::with_capacity(size);
-    let mut weights = Vec::with_capacity(size);
-    let mut values = Vec::with_capacity(size);
-    let normalized = PyDict::new(py);
-    let mut soft_or_free = false;
-    let natural = classes.natural.bind(py);
-    let weighted_class = classes.weighted.bind(py);
-    for (side, position) in [start, end].into_iter().enumerate() {
-        let entries = states[side].as_ref();
-        let count = match entries {
-            Some(list) => list.len()?,
-            None => 0,
+
+    fn batch_entry(&self) -> BatchEntry<'_> {
+        BatchEntry::Weighted { target: &self.target.values, weight: &self.weight.values, normalized: self.normalized }
+    }
+}
+
+#[pymethods]
+impl PyWeighted {
+    #[new]
+    #[pyo3(signature = (target, weight = None, *, normalized_weight = None))]
+    fn new(py: Python<'_>, target: &Bound<'_, PyAny>, weight: Option<&Bound<'_, PyAny>>, normalized_weight: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+        let weight = weight.filter(|w| !w.is_none());
+        let normalized_weight = normalized_weight.filter(|w| !w.is_none());
+        let (given, normalized, name) = match (weight, normalized_weight) {
+            (Some(w), None) => (w, false, "weight"),
+            (None, Some(w)) => (w, true, "normalized_weight"),
+            (w, n) => {
+                let got = if w.is_some() && n.is_some() { "both" } else { "neither" };
+                return Err(to_py_err(
+                    py,
+                    CoreError::invalid("weight", "given, or else normalized_weight (exactly one of them)", got),
+                ));
+            }
         };
-        for i in 0..n {
-            let item;
-            let value = if i == 0 {
-                position
-            } else if i <= count {
-                let list = entries.unwrap();
-                item = match list.downcast::<PyList>() {
-                    Ok(list) => list.get_item(i - 1)?,
-                    Err(_) => list.get_item(i - 1)?,
-                };
-                &item
-            } else {
-                kinds.push(Kind::Fixed);
-                weights.push(0.0);
-                values.push(0.0);
-                continue;
-            };
-            if let Some(number) = plain_number(value) {
-                kinds.push(Kind::Fixed);
-                weights.push(0.0);
-                values.push(number);
-            } else if value.is(natural) {
-                kinds.push(Kind::Natural);
-                weights.push(0.0);
-                values.push(0.0);
-                soft_or_free = true;
-            } else if value.get_type().is(weighted_class) {
-                let Some(target) = exact_float(&value.getattr(intern!(py, "_target"))?) else { return Ok(None) };
-                if !target.is_finite() {
-                    return Ok(None);
-                }
-                let exponent = (2 * n - 1 - 2 * i) as f64;
-                let (weight, wbar) = if let Some(weight) = exact_float(&value.getattr(intern!(py, "_weight"))?) {
-                    let wbar = if weight == 0.0 || weight == f64::INFINITY {
-                        weight
-                    } else {
-                        let Some(power) = python_power(t, exponent) else { return Ok(None) };
-                        weight * power
-                    };
-                    (weight, wbar)
-                } else if let Some(wbar) = exact_float(&value.getattr(intern!(py, "_normalized_weight"))?) {
-                    let weight = if wbar == 0.0 || wbar == f64::INFINITY {
-                        wbar
-                    } else {
-                        let Some(power) = python_power(t, -exponent) else { return Ok(None) };
-                        wbar * power
-                    };
-                    (weight, wbar)
-                } else {
-                    return Ok(None);
-                };
-                kinds.push(Kind::Weighted);
-                weights.push(weight);
-                values.push(target);
-                normalized.set_item(entry_name(py, side, i), wbar)?;
-                soft_or_free = true;
-            } else {
-                return Ok(None);
-            }
+        let target = Numbers::read("target", target)?;
+        let weight = Numbers::read(name, given)?;
+        guarded(py, || {
+            target.as_values().values.iter().try_for_each(|v| reachplan_core::error::require_finite("target", *v).map(|_| ()))?;
+            weight.values.iter().try_for_each(|w| {
+                let w = if normalized { Weight::Normalized(*w) } else { Weight::Physical(*w) };
+                w.check(name).map(|_| ())
+            })
+        })?;
+        Ok(PyWeighted { target, weight, normalized })
+    }
+
+    /// Desired value of the derivative (unit m/s**i): a float, or a read-only array.
+    #[getter]
+    fn target(&self, py: Python<'_>) -> PyResult<PyObject> {
+        self.target.to_object(py)
+    }
+
+    /// Physical weight, or None when given as `normalized_weight`.
+    #[getter]
+    fn weight(&self, py: Python<'_>) -> PyResult<PyObject> {
+        if self.normalized {
+            Ok(py.None())
+        } else {
+            self.weight.to_object(py)
         }
     }
-    if !soft_or_free {
-        // Plain numbers only: the boundary-states path of minimum_effort.
-        return Ok(None);
+
+    /// Normalised weight `wbar`, or None when given as a physical `weight`.
+    #[getter]
+    fn normalized_weight(&self, py: Python<'_>) -> PyResult<PyObject> {
+        if self.normalized {
+            self.weight.to_object(py)
+        } else {
+            Ok(py.None())
+        }
     }
-    let plan = guarded(py, || boundary::plan_scalar(n, t0, t, &kinds, &weights, &values))?;
-    let given = |value: Option<&Bound<'_, PyAny>>, default: Py<PyAny>| value.map_or(default, |v| v.clone().unbind());
-    let parameters = vec![
-        ("start", start.clone().unbind()),
-        ("end", end.clone().unbind()),
-        ("duration", duration.clone().unbind()),
-        ("order", given(order, 3i64.into_pyobject(py)?.into_any().unbind())),
-        ("initial", given(initial, py.None())),
-        ("final", given(final_, py.None())),
-        ("start_time", given(start_time, PyFloat::new(py, 0.0).into_any().unbind())),
-    ];
-    let model = intern!(py, "minimum_effort").clone().into_any().unbind();
-    let trajectory = PyTrajectory::described(plan.trajectory, true, model, parameters, criterion_text(py, n));
-    // `_set_boundary_classes` checked that the class subclasses CoreTrajectory.
-    let object = trajectory.into_instance_of(py, Some(&classes.trajectory))?;
-    let bound = object.bind(py);
-    set_slot(bound, intern!(py, "_boundary_weights"), normalized.as_any())?;
-    set_slot(bound, intern!(py, "_formulation"), PyString::intern(py, plan.formulation.name()).as_any())?;
-    set_slot(bound, intern!(py, "_condition"), PyFloat::new(py, plan.condition).as_any())?;
-    Ok(Some(object))
+
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        match other.downcast::<PyWeighted>() {
+            Ok(other) => {
+                let other = other.get();
+                self.target == other.target && self.weight == other.weight && self.normalized == other.normalized
+            }
+            Err(_) => false,
+        }
+    }
+
+    fn __hash__(&self) -> u64 {
+        use std::hash::{Hash, Hasher};
+        let mut hasher = std::collections::hash_map::DefaultHasher::new();
+        for v in self.target.values.iter().chain(&self.weight.values) {
+            (if *v == 0.0 { 0.0 } else { *v }).to_bits().hash(&mut hasher);
+        }
+        (self.target.scalar, self.weight.scalar, self.normalized).hash(&mut hasher);
+        hasher.finish()
+    }
+
+    fn __repr__(&self) -> String {
+        let show = |n: &Numbers| if n.scalar { format!("{:?}", n.values[0]) } else { format!("{:?}", n.values) };
+        if self.normalized {
+            format!("reachplan.weighted({}, normalized_weight={})", show(&self.target), show(&self.weight))
+        } else {
+            format!("reachplan.weighted({}, {})", show(&self.target), show(&self.weight))
+        }
+    }
+
+    fn __reduce__(slf: &Bound<'_, Self>) -> PyResult<(PyObject, PyObject, PyObject)> {
+        let py = slf.py();
+        let this = slf.get();
+        let class = slf.get_type().into_any().unbind();
+        let target = this.target.to_object(py)?;
+        let weight = this.weight.to_object(py)?;
+        let (args, kwargs): (PyObject, PyObject) = if this.normalized {
+            (PyTuple::new(py, [target, py.None()])?.into_any().unbind(), [("normalized_weight", weight)].into_py_dict(py)?.into_any().unbind())
+        } else {
+            (PyTuple::new(py, [target, weight])?.into_any().unbind(), pyo3::types::PyDict::new(py).into_any().unbind())
+        };
+        let functools = py.import("functools")?;
+        let partial = functools.getattr("partial")?.call((class,), Some(kwargs.bind(py).downcast::<pyo3::types::PyDict>()?))?;
+        Ok((partial.unbind(), args, py.None()))
+    }
+}
+
+use pyo3::types::IntoPyDict;
+
+/// A matrix weight over several derivative orders at one end (Sec. III, comment 1).
+#[pyclass(frozen, name = "WeightedState", module = "reachplan._core")]
+pub struct PyWeightedState {
+    pub state: WeightedState,
+    target_shape: Vec<usize>,
+}
+
+#[pymethods]
+impl PyWeightedState {
+    /// `WeightedState(targets, matrix, orders, normalized)`: targets of shape (k,) or (k, dims),
+    /// a k x k symmetric positive semi-definite matrix, k distinct orders (None: 1..k).
+    #[new]
+    #[pyo3(signature = (targets, matrix, orders, normalized))]
+    fn new(py: Python<'_>, targets: &Bound<'_, PyAny>, matrix: &Bound<'_, PyAny>, orders: &Bound<'_, PyAny>, normalized: bool) -> PyResult<Self> {
+        let rows: Vec<Bound<'_, PyAny>> = sequence("targets", targets)?;
+        let mut target_values = Vec::with_capacity(rows.len());
+        let mut width = None;
+        for (r, row) in rows.iter().enumerate() {
+            let values = convert::values(&format!("targets[{r}]"), row)?;
+            width = Some(if values.broadcast { 0 } else { values.values.len() });
+            target_values.push(values);
+        }
+        let k = target_values.len();
+        let orders: Vec<usize> = if orders.is_none() {
+            (1..=k).collect()
+        } else {
+            sequence("orders", orders)?
+                .iter()
+                .map(|o| convert::count("orders", o, usize::MAX >> 1))
+                .collect::<PyResult<_>>()?
+        };
+        let matrix_rows = sequence("weight_matrix", matrix)?;
+        let mut flat = Vec::with_capacity(k * k);
+        for (r, row) in matrix_rows.iter().enumerate() {
+            let values = convert::values(&format!("weight_matrix[{r}]"), row)?;
+            flat.extend_from_slice(&values.values);
+        }
+        let state = WeightedState { orders, targets: target_values, matrix: flat, normalized };
+        guarded(py, || boundary::check_weighted_state(&state))?;
+        let target_shape = match width {
+            Some(w) if w > 0 => vec![k, w],
+            _ => vec![k],
+        };
+        Ok(PyWeightedState { state, target_shape })
+    }
+
+    /// Targets, shape (k,) or (k, dims), read-only.
+    #[getter]
+    fn targets<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let flat: Vec<f64> = self.state.targets.iter().flat_map(|t| t.values.iter().copied()).collect();
+        let array = PyArray1::from_vec(py, flat).reshape(self.target_shape.clone())?;
+        array.call_method1("setflags", (false,))?;
+        Ok(array.into_any())
+    }
+
+    /// The weight matrix as given (physical, or normalised if `is_normalized`), read-only.
+    #[getter]
+    fn weight_matrix<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let k = self.state.orders.len();
+        let array = PyArray1::from_vec(py, self.state.matrix.clone()).reshape([k, k])?;
+        array.call_method1("setflags", (false,))?;
+        Ok(array)
+    }
+
+    /// Derivative orders of the rows/columns (0 = position).
+    #[getter]
+    fn orders<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        PyTuple::new(py, &self.state.orders)
+    }
+
+    /// Whether `weight_matrix` is the normalised `Wbar`.
+    #[getter]
+    fn is_normalized(&self) -> bool {
+        self.state.normalized
+    }
+
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        match other.downcast::<PyWeightedState>() {
+            Ok(other) => self.state == other.get().state,
+            Err(_) => false,
+        }
+    }
+
+    fn __hash__(&self) -> u64 {
+        use std::hash::{Hash, Hasher};
+        let mut hasher = std::collections::hash_map::DefaultHasher::new();
+        self.state.orders.hash(&mut hasher);
+        for v in &self.state.matrix {
+            (if *v == 0.0 { 0.0 } else { *v }).to_bits().hash(&mut hasher);
+        }
+        hasher.finish()
+    }
+
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(PyObject, (PyObject, PyObject, PyObject, bool))> {
+        let py = slf.py();
+        let this = slf.get();
+        let class = slf.get_type().into_any().unbind();
+        Ok((
+            class,
+            (
+                this.targets(py)?.unbind(),
+                this.weight_matrix(py)?.into_any().unbind(),
+                this.orders(py)?.into_any().unbind(),
+                this.state.normalized,
+            ),
+        ))
+    }
+}
+
+fn sequence<'py>(name: &str, value: &Bound<'py, PyAny>) -> PyResult<Vec<Bound<'py, PyAny>>> {
+    if let Ok(list) = value.downcast::<PyList>() {
+        return Ok(list.iter().collect());
+    }
+    if let Ok(tuple) = value.downcast::<PyTuple>() {
+        return Ok(tuple.iter().collect());
+    }
+    if let Ok(array) = value.downcast::<PyUntypedArray>() {
+        if array.ndim() >= 1 {
+            return Ok(value.call_method0("tolist")?.downcast_into::<PyList>()?.iter().collect());
+        }
+    }
+    Err(crate::errors::type_error(name, "a sequence or an array", &value.repr().map(|r| r.to_string()).unwrap_or_default()))
+}
+
+/// `wbar = weight * duration^(2 order - 1 - 2 derivative)` (or the inverse, `physical`), for
+/// arrays of weights and durations (one of each, or one per element).
+#[pyfunction]
+fn convert_weights<'py>(
+    py: Python<'py>,
+    weights: PyReadonlyArray1<'py, f64>,
+    order: &Bound<'py, PyAny>,
+    derivative: &Bound<'py, PyAny>,
+    durations: PyReadonlyArray1<'py, f64>,
+    to_normalized: bool,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let order = convert::count("order", order, usize::MAX >> 1)?;
+    let derivative = convert::count("derivative", derivative, usize::MAX >> 1)?;
+    let (weights, durations) = (weights.as_slice()?, durations.as_slice()?);
+    let values = guarded(py, || boundary::convert_weights(weights, order, derivative, durations, to_normalized))?;
+    Ok(PyArray1::from_vec(py, values))
+}
+
+/// Many 1-D plans of one structure (internal; `reachplan.BoundaryBatch` wraps it).
+#[pyclass(frozen, name = "CoreBatch", module = "reachplan._core")]
+pub struct PyBatch {
+    plan: BatchPlan,
+}
+
+#[pymethods]
+impl PyBatch {
+    #[getter]
+    fn order(&self) -> usize {
+        self.plan.order
+    }
+
+    /// Bernstein coefficients, (plans, 2 order).
+    #[getter]
+    fn coefficients<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        PyArray1::from_slice(py, &self.plan.output.coefficients).reshape([self.plan.durations.len(), 2 * self.plan.order])
+    }
+
+    #[getter]
+    fn duration<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.plan.durations)
+    }
+
+    #[getter]
+    fn start_time<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.plan.start_times)
+    }
+
+    #[getter]
+    fn cost<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.plan.output.cost)
+    }
+
+    #[getter]
+    fn condition<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.plan.output.condition)
+    }
+
+    /// Normalised weights: a list of (entry name, array of one per plan).
+    #[getter]
+    fn boundary_weights<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        let list = PyList::empty(py);
+        for (name, values) in &self.plan.weights {
+            list.append((name.as_str(), PyArray1::from_slice(py, values)))?;
+        }
+        Ok(list)
+    }
+
+    /// The nu-th derivative of every plan at the times `t` (1-D float64): (plans, t.size).
+    fn evaluate<'py>(&self, py: Python<'py>, t: PyReadonlyArray1<'py, f64>, nu: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let nu = convert::count("nu", nu, crate::trajectory::MAX_DERIVATIVE)?;
+        let times = t.as_slice()?;
+        let plan = &self.plan;
+        let values = guarded_without_gil(py, || boundary::evaluate_batch_at(plan, times, nu))?;
+        PyArray1::from_vec(py, values).reshape([plan.durations.len(), times.len()])
+    }
+}
+
+/// One entry of a batch as the Python layer passes it: a float64 array (values), `natural`,
+/// or a `Weighted`.
+enum BatchItem {
+    Values(Vec<f64>),
+    Natural,
+    Weighted(Py<PyWeighted>),
+}
+
+fn batch_item(py: Python<'_>, name: &str, value: &Bound<'_, PyAny>) -> PyResult<BatchItem> {
+    if value.is_instance_of::<PyNatural>() {
+        return Ok(BatchItem::Natural);
+    }
+    if let Ok(weighted) = value.downcast::<PyWeighted>() {
+        return Ok(BatchItem::Weighted(weighted.clone().unbind()));
+    }
+    if value.is_instance_of::<PyWeightedState>() {
+        return Err(to_py_err(py, CoreError::invalid(name, "a number, an array, natural or weighted(...) in plan_batch", "a weighted_state")));
+    }
+    Ok(BatchItem::Values(Numbers::read(name, value)?.values))
+}
+
+/// `plan_batch(order, durations, start_times, start entries, end entries)`: the entries of
+/// each end are the position then derivatives 1, 2, ...
+#[pyfunction]
+fn plan_batch(
+    py: Python<'_>,
+    order: &Bound<'_, PyAny>,
+    durations: &Bound<'_, PyAny>,
+    start_times: &Bound<'_, PyAny>,
+    start: &Bound<'_, PyList>,
+    end: &Bound<'_, PyList>,
+) -> PyResult<PyBatch> {
+    let order = convert::count("order", order, usize::MAX >> 1)?;
+    let durations = Numbers::read("duration", durations)?.values;
+    let start_times = Numbers::read("start_time", start_times)?.values;
+    let mut items: [Vec<BatchItem>; 2] = [Vec::new(), Vec::new()];
+    for (s, (list, state)) in [(start, "initial"), (end, "final")].into_iter().enumerate() {
+        for (i, value) in list.iter().enumerate() {
+            let name = if i == 0 { (if s == 0 { "start" } else { "end" }).to_string() } else { format!("{state}[{}]", i - 1) };
+            items[s].push(batch_item(py, &name, &value)?);
+        }
+    }
+    let borrowed: Vec<Vec<PyRef<'_, PyWeighted>>> = items
+        .iter()
+        .map(|side| side.iter().filter_map(|item| if let BatchItem::Weighted(w) = item { Some(w.borrow(py)) } else { None }).collect())
+        .collect();
+    let mut entries: [Vec<BatchEntry<'_>>; 2] = [Vec::new(), Vec::new()];
+    for s in 0..2 {
+        let mut weighted = borrowed[s].iter();
+        for item in &items[s] {
+            entries[s].push(match item {
+                BatchItem::Values(v) => BatchEntry::Value(v),
+                BatchItem::Natural => BatchEntry::Natural,
+                BatchItem::Weighted(_) => weighted.next().expect("one borrow per weighted entry").batch_entry(),
+            });
+        }
+    }
+    let [start_entries, end_entries] = entries;
+    let request = BatchRequest { order, durations: &durations, start_times: &start_times, entries: [start_entries, end_entries] };
+    let plan = guarded(py, || boundary::plan_batch_request(&request))?;
+    Ok(PyBatch { plan })
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(_set_boundary_classes, m)?)?;
-    m.add_function(wrap_pyfunction!(boundary_plan, m)?)?;
-    m.add_function(wrap_pyfunction!(boundary_plan_scalar, m)?)?;
-    m.add_function(wrap_pyfunction!(boundary_plan_batch, m)?)?;
-    m.add_function(wrap_pyfunction!(boundary_evaluate_batch, m)?)?;
+    m.add_class::<PyNatural>()?;
+    m.add_class::<PyWeighted>()?;
+    m.add_class::<PyWeightedState>()?;
+    m.add_class::<PyBatch>()?;
+    m.add("natural", Py::new(m.py(), PyNatural)?)?;
+    m.add_function(wrap_pyfunction!(convert_weights, m)?)?;
+    m.add_function(wrap_pyfunction!(plan_batch, m)?)?;
     m.add("BOUNDARY_CONDITION_LIMIT", boundary::CONDITION_LIMIT)?;
-    m.add("BOUNDARY_GOOD_CONDITION", boundary::GOOD_CONDITION)?;
     Ok(())
 }

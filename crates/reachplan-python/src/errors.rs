@@ -15,15 +15,34 @@ fn exception_name(kind: ErrorKind) -> &'static str {
     }
 }
 
-/// A Python exception of the class matching the error's kind, with `.argument` set.
-pub fn to_py_err(py: Python<'_>, error: CoreError) -> PyErr {
+/// An instance of `reachplan.exceptions.<class>(message, argument)`.
+fn exception(py: Python<'_>, class: &str, message: String, argument: Option<String>) -> PyErr {
     let build = || -> PyResult<PyErr> {
         let module = py.import("reachplan.exceptions")?;
-        let class = module.getattr(exception_name(error.kind))?;
-        let instance = class.call1((error.message(), error.argument.clone()))?;
+        let instance = module.getattr(class)?.call1((message.clone(), argument.clone()))?;
         Ok(PyErr::from_value(instance))
     };
-    build().unwrap_or_else(|e| e)
+    build().unwrap_or_else(|_| PyRuntimeError::new_err(message))
+}
+
+/// The Python exception of the class matching the error's kind, with `.argument` set.
+pub fn to_py_err(py: Python<'_>, error: CoreError) -> PyErr {
+    exception(py, exception_name(error.kind), error.message(), Some(error.argument))
+}
+
+/// An `ArgumentTypeError`: `name` must be `requirement`, got `got`.
+pub fn type_error(name: &str, requirement: &str, got: &str) -> PyErr {
+    Python::with_gil(|py| exception(py, "ArgumentTypeError", format!("{name} must be {requirement}, got {got}"), Some(name.to_string())))
+}
+
+/// An `InternalError` for a panic (a bug in the core).
+fn internal(py: Python<'_>, payload: Box<dyn std::any::Any + Send>) -> PyErr {
+    let what = payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".to_string());
+    exception(py, "InternalError", format!("internal error in reachplan-core (please report): {what}"), None)
 }
 
 /// Run `f`, turning a core error into its Python exception and a panic (a bug) into a
@@ -32,18 +51,15 @@ pub fn guarded<T>(py: Python<'_>, f: impl FnOnce() -> reachplan_core::Result<T>)
     match catch_unwind(AssertUnwindSafe(f)) {
         Ok(Ok(value)) => Ok(value),
         Ok(Err(error)) => Err(to_py_err(py, error)),
-        Err(payload) => {
-            let what = payload
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| payload.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "unknown panic".to_string());
-            let message = format!("internal error in reachplan-core (please report): {what}");
-            let build = || -> PyResult<PyErr> {
-                let module = py.import("reachplan.exceptions")?;
-                Ok(PyErr::from_value(module.getattr("InternalError")?.call1((message.clone(),))?))
-            };
-            Err(build().unwrap_or_else(|_| PyRuntimeError::new_err(message)))
-        }
+        Err(payload) => Err(internal(py, payload)),
+    }
+}
+
+/// Like [`guarded`], with the GIL released while `f` runs (array evaluation).
+pub fn guarded_without_gil<T: Send>(py: Python<'_>, f: impl FnOnce() -> reachplan_core::Result<T> + Send) -> PyResult<T> {
+    match py.allow_threads(|| catch_unwind(AssertUnwindSafe(f))) {
+        Ok(Ok(value)) => Ok(value),
+        Ok(Err(error)) => Err(to_py_err(py, error)),
+        Err(payload) => Err(internal(py, payload)),
     }
 }

@@ -1,11 +1,13 @@
 //! PyO3 bindings of reachplan-core, importable as `reachplan._core`.
 //!
-//! This layer only converts types and maps errors: core errors become the exceptions of
-//! `reachplan.exceptions`, and a panic (a bug) becomes `InternalError`, never a crash.
+//! This layer only converts types and maps errors: Python objects become the core's plain
+//! values (`convert`), every check and every canonical form is the core's, core errors become
+//! the exceptions of `reachplan.exceptions`, and a panic (a bug) becomes `InternalError`, never
+//! a crash.
 
 mod boundary;
+mod convert;
 mod errors;
-mod fastcall;
 mod fitting;
 mod minimum_effort;
 mod minimum_time;
@@ -20,7 +22,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     minimum_time::register(m)?;
     boundary::register(m)?;
     fitting::register(m)?;
-    m.add("MAX_ORDER", reachplan_core::minimum_effort::MAX_ORDER)?;
-    m.add("MAX_BOUNDARY_STATE_ORDER", reachplan_core::minimum_effort::MAX_BOUNDARY_STATE_ORDER)?;
+    m.add("MAX_SAMPLES", reachplan_core::error::MAX_SAMPLES)?;
     Ok(())
 }

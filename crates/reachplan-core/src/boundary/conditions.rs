@@ -221,3 +221,61 @@ pub(super) fn check_end(side: Side, end: &EndConditions, order: usize) -> Result
     };
     Ok(EndConditions { conditions: end.conditions.clone(), matrix })
 }
+
+/// Check a matrix-weighted end state on its own (before it meets an order): k distinct
+/// orders, one target per order, a k x k finite symmetric positive semi-definite matrix.
+pub fn check_weighted_state(state: &crate::request::WeightedState) -> Result<()> {
+    let k = state.orders.len();
+    if state.targets.len() != k || k == 0 {
+        return Err(CoreError::invalid(
+            "targets",
+            "a non-empty array with one target per order (k,) or (k, dims)",
+            format!("{} targets for orders {:?}", state.targets.len(), state.orders),
+        ));
+    }
+    for t in &state.targets {
+        if let Some(v) = t.values.iter().find(|v| !v.is_finite()) {
+            return Err(CoreError::invalid("targets", "finite", v));
+        }
+    }
+    let width = state.targets[0].values.len();
+    if state.targets.iter().any(|t| t.values.len() != width || t.broadcast != state.targets[0].broadcast) {
+        return Err(CoreError::invalid("targets", "rows of equal length (k,) or (k, dims)", "ragged rows"));
+    }
+    let limit = state.orders.iter().max().copied().unwrap_or(0) + 1;
+    check_matrix_weight(Side::Start, &MatrixWeight { orders: state.orders.clone(), weight: state.matrix.clone() }, limit)
+        .map(|_| ())
+        .map_err(|mut e| {
+            e.argument = e.argument.replace("initial.", "");
+            if e.argument == "orders" && e.requirement.starts_with("derivative orders from 0") {
+                e.requirement = "distinct derivative orders >= 0".into();
+            }
+            e
+        })
+}
+
+/// Normalised weights `wbar = w T^(2n-1-2i)` of physical ones (or physical of normalised,
+/// `to_normalized` false), elementwise over `weights` and `durations` (each one value or one per
+/// element). 0 and inf are kept.
+pub fn convert_weights(weights: &[f64], order: usize, derivative: usize, durations: &[f64], to_normalized: bool) -> Result<Vec<f64>> {
+    crate::minimum_effort::require_order(order)?;
+    if derivative >= order {
+        return Err(CoreError::invalid("derivative", format!("an integer from 0 to order - 1 = {}", order - 1), derivative));
+    }
+    let count = weights.len().max(durations.len());
+    if (weights.len() != 1 && weights.len() != count) || (durations.len() != 1 && durations.len() != count) || count == 0 {
+        return Err(CoreError::invalid("duration", format!("one value or one per weight ({})", weights.len()), format!("{} values", durations.len())));
+    }
+    let name = if to_normalized { "weight" } else { "normalized_weight" };
+    (0..count)
+        .map(|k| {
+            let w = weights[if weights.len() == 1 { 0 } else { k }];
+            let t = durations[if durations.len() == 1 { 0 } else { k }];
+            crate::error::require_positive("duration", t)?;
+            let given = if to_normalized { crate::request::Weight::Physical(w) } else { crate::request::Weight::Normalized(w) };
+            given.check(name)?;
+            let (physical, normalized) = given.both(name, order, derivative, t)?;
+            Ok(if to_normalized { normalized } else { physical })
+        })
+        .collect()
+}
