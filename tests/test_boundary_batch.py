@@ -15,18 +15,24 @@ def test_batch_matches_equation_30_and_single_plans():
     entry = rp.weighted(0.0, normalized_weight=wbar)
     batch = rp.plan_batch(0.0, distance, duration, order=3, initial=[0.0, entry], final=[0.0, entry])
     assert len(batch) == count and batch.coefficients.shape == (count, 6)
-    s = np.linspace(0.0, 1.0, 21)
+    # Absolute times t, the same for every plan (the (t, nu) convention of every curve):
+    # s = t / T_k per plan, and the boundary state beyond each plan's end.
+    t = np.linspace(0.0, 1.0, 41)
+    s = np.clip(t[None, :] / duration[:, None], 0.0, 1.0)
+    w = wbar[:, None]
     # Eq. 30 in normalised time, with wbar -> inf the minimum-jerk quintic.
     with np.errstate(invalid="ignore"):
         exact = np.where(
-            np.isinf(wbar)[:, None], s**3 * (10 - 15 * s + 6 * s**2),
-            s**2 * (30 + 10 * wbar[:, None] * s - 15 * (2 + wbar[:, None]) * s**2
-                    + 6 * (2 + wbar[:, None]) * s**3) / (12 + np.where(np.isinf(wbar), 0, wbar))[:, None])
-    assert np.max(np.abs(batch.evaluate(s) - distance[:, None] * exact)) <= 1e-12
-    velocity = batch.evaluate([0.5], nu=1)[:, 0]
+            np.isinf(w), s**3 * (10 - 15 * s + 6 * s**2),
+            s**2 * (30 + 10 * w * s - 15 * (2 + w) * s**2 + 6 * (2 + w) * s**3)
+            / (12 + np.where(np.isinf(w), 0, w)))
+    assert np.max(np.abs(batch(t) - distance[:, None] * exact)) <= 1e-12
+    # Peak velocity at the middle, for one common duration.
+    common = rp.plan_batch(0.0, distance, 0.5, order=3, initial=[0.0, entry], final=[0.0, entry])
+    velocity = common(0.25, nu=1)[:, 0]
     with np.errstate(invalid="ignore"):
         peak = np.where(np.isinf(wbar), 15 / 8, 15 * (wbar + 10) / (8 * (wbar + 12)))
-    assert np.max(np.abs(velocity - peak * distance / duration)) <= 1e-12 * np.max(distance / duration)
+    assert np.max(np.abs(velocity - peak * distance / 0.5)) <= 1e-12 * np.max(distance / 0.5)
     with np.errstate(invalid="ignore"):
         cost = np.where(np.isinf(wbar), 360.0, 360 * (wbar + 2) / (wbar + 12))
     assert np.allclose(batch.cost, cost * distance**2 * duration**-5, rtol=1e-12, atol=0)
@@ -34,8 +40,8 @@ def test_batch_matches_equation_30_and_single_plans():
     for k in (0, 7, count - 1):
         single = batch.trajectory(k)
         assert single.parameters == batch.parameters(k)
-        t = duration[k] * s
-        assert np.max(np.abs(single(t, 2) - batch.evaluate(s, 2)[k])) <= 1e-9 * distance[k] / duration[k] ** 2
+        times = np.linspace(-0.1, 1.2, 27) * duration[k]
+        assert np.max(np.abs(single(times, 2) - batch(times, 2)[k])) <= 1e-9 * distance[k] / duration[k] ** 2
         assert single.cost() == pytest.approx(batch.cost[k], rel=1e-12)
 
 

@@ -23,7 +23,7 @@ def test_weighted_needs_exactly_one_weight():
         rp.weighted(0.0)
     with pytest.raises(rp.InvalidArgumentError, match="exactly one"):
         rp.weighted(0.0, 1.0, normalized_weight=1.0)
-    with pytest.raises(rp.InvalidArgumentError, match="target must be a number"):
+    with pytest.raises(rp.ArgumentTypeError, match="target must be a real number"):
         rp.weighted(rp.natural, 1.0)
     with pytest.raises(rp.InvalidArgumentError, match="target must be finite"):
         rp.weighted(math.inf, 1.0)
@@ -32,7 +32,7 @@ def test_weighted_needs_exactly_one_weight():
 def test_array_weight_is_for_plan_batch_only():
     with pytest.raises(rp.InvalidArgumentError, match="plan_batch") as info:
         rp.minimum_effort(0.0, 1.0, 1.0, initial=[0.0, rp.weighted(0.0, [1.0, 2.0])])
-    assert info.value.argument == "initial[1]"
+    assert info.value.argument == "initial[1].weight"
 
 
 @pytest.mark.parametrize("matrix, message", [
@@ -56,19 +56,23 @@ def test_weight_matrix_orders_must_exist():
         rp.weighted_state([0.0, 0.0], np.eye(2), orders=[1, 1])
 
 
-@pytest.mark.parametrize("call, argument", [
-    (lambda: rp.minimum_effort(0.0, 1.0, rp.natural, initial=[rp.natural]), "duration"),
-    (lambda: rp.beta_profile(rp.natural, 1.0, 1.0, a=2, b=3), "start"),
-    (lambda: rp.minimum_effort(0.0, 1.0, 1.0, order=2.5, initial=[rp.natural]), "order"),
+@pytest.mark.parametrize("call, argument, error", [
+    (lambda: rp.minimum_effort(0.0, 1.0, rp.natural, initial=[rp.natural]), "duration",
+     rp.ArgumentTypeError),
+    (lambda: rp.beta_profile(rp.natural, 1.0, 1.0, a=2, b=3), "start", rp.ArgumentTypeError),
+    (lambda: rp.minimum_effort(0.0, 1.0, 1.0, order=2.5, initial=[rp.natural]), "order",
+     rp.InvalidArgumentError),
     (lambda: rp.minimum_effort(0.0, 1.0, 1.0, start_time=rp.natural, initial=[rp.natural]),
-     "start_time"),
+     "start_time", rp.ArgumentTypeError),
     (lambda: rp.minimum_effort(0.0, rp.weighted(1.0, 1.0), 1.0, order=3,
-                               final=[rp.weighted_state([0.0], [[1.0]])]), "final[0]"),
+                               final=[rp.weighted_state([0.0], [[1.0]])]), "final[0]",
+     rp.InvalidArgumentError),
 ])
-def test_natural_where_a_value_is_required(call, argument):
-    with pytest.raises(rp.InvalidArgumentError) as info:
+def test_natural_where_a_value_is_required(call, argument, error):
+    # natural where a number is required is a wrong type; where a value breaks a
+    # requirement (an integer order), a wrong value.
+    with pytest.raises(error) as info:
         call()
-    assert isinstance(info.value, ValueError)
     assert info.value.argument == argument
 
 

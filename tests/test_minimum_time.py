@@ -298,7 +298,7 @@ def test_more_bad_input():
         minimum_time(0.0, 1.0, order=True, max_control=1.0)
     with pytest.raises(InvalidArgumentError, match="start must be finite"):
         minimum_time(math.nan, 1.0, max_control=1.0)
-    with pytest.raises(InvalidArgumentError, match="one bound per axis"):
+    with pytest.raises(InvalidArgumentError, match="one value per axis"):
         minimum_time([0.0, 0.0], [1.0, 1.0], max_control=[1.0, 2.0, 3.0])
     with pytest.raises(InvalidArgumentError, match="start_time"):
         minimum_time(0.0, 1.0, max_control=1.0, start_time=math.inf)

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 import numbers
+from types import MappingProxyType
 
 import numpy as np
 
@@ -62,7 +63,7 @@ def times_array(name: str, value) -> np.ndarray:
         raise ArgumentTypeError(
             f"{name} must be a real number or an array of real numbers, got {_short(value)} "
             f"(dtype {array.dtype})", name)
-    return np.ascontiguousarray(array, dtype=np.float64)
+    return np.asarray(array, dtype=np.float64, order="C")
 
 
 def _rebuild(model: str, parameters: dict):
@@ -178,12 +179,11 @@ class Trajectory:
             if array.ndim == 0 and core.scalar:
                 return float(result)
             return result
-        if not isinstance(out, np.ndarray):
-            raise ArgumentTypeError(f"out must be a NumPy array, got {type(out).__name__}", "out")
-        if out.dtype != np.float64 or not out.flags.c_contiguous or not out.flags.writeable:
+        if not isinstance(out, np.ndarray) or out.dtype != np.float64 or not out.flags.c_contiguous or not out.flags.writeable:
             raise InvalidArgumentError(
-                f"out must be a writeable C-contiguous float64 array, got dtype {out.dtype}, "
-                f"contiguous={out.flags.c_contiguous}, writeable={out.flags.writeable}", "out")
+                f"out must be a writeable C-contiguous float64 array, got "
+                f"{_short(out) if not isinstance(out, np.ndarray) else f'dtype {out.dtype}'}",
+                "out")
         if np.may_share_memory(array, out):
             array = array.copy()
         core.evaluate(array, nu, out)
@@ -221,9 +221,9 @@ class Trajectory:
         return self._model
 
     @property
-    def parameters(self) -> dict:
-        """The arguments of the model function, as given (a copy)."""
-        return dict(self._parameters)
+    def parameters(self):
+        """The arguments of the model function, as given (a read-only mapping)."""
+        return MappingProxyType(self._parameters)
 
     @property
     def criterion(self) -> str:

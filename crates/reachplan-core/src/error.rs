@@ -115,12 +115,22 @@ pub fn require_sample_count(argument: &str, count: f64) -> Result<usize> {
     }
 }
 
+/// A number as an error message shows it: the shortest text that reads back as the same
+/// float (`0.0`, `-1.5`, `1e300`), and `nan`, `inf`, `-inf`.
+pub fn show(value: f64) -> String {
+    if value.is_nan() {
+        "nan".to_string()
+    } else {
+        format!("{value:?}")
+    }
+}
+
 /// Check that `value` is finite.
 pub fn require_finite(argument: &str, value: f64) -> Result<f64> {
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(CoreError::invalid(argument, "finite", value))
+        Err(CoreError::invalid(argument, "finite", show(value)))
     }
 }
 
@@ -129,7 +139,7 @@ pub fn require_positive(argument: &str, value: f64) -> Result<f64> {
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
-        Err(CoreError::invalid(argument, "positive and finite", value))
+        Err(CoreError::invalid(argument, "positive and finite", show(value)))
     }
 }
 

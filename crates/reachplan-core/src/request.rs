@@ -50,8 +50,8 @@ impl Values {
             return Err(CoreError::invalid(argument, "a number or a non-empty vector of numbers", "an empty vector"));
         }
         if let Some(v) = self.values.iter().find(|v| !v.is_finite()) {
-            let shown = if self.broadcast { format!("{v}") } else { format!("{:?}", self.values.as_slice()) };
-            return Err(CoreError::invalid(argument, format!("a finite {what}"), shown));
+            let shown = if self.broadcast { crate::error::show(*v) } else { format!("{:?}", self.values.as_slice()) };
+            return Err(CoreError::invalid(argument, "finite", shown).with_detail(format!("every {what} must be a finite number")));
         }
         Ok(())
     }
@@ -79,7 +79,7 @@ impl Weight {
         if self.value() >= 0.0 {
             Ok(self)
         } else {
-            Err(CoreError::invalid(argument, "a weight >= 0 (0 = natural, inf = fixed)", self.value()))
+            Err(CoreError::invalid(argument, ">= 0 (0 = natural, inf = fixed)", crate::error::show(self.value())))
         }
     }
 
@@ -154,7 +154,7 @@ impl Order {
             Order::Integer(n) => minimum_effort::require_order(n).map(Order::Integer),
             Order::Real(x) => {
                 if !(x.is_finite() && (1.0..=MAX_ORDER as f64).contains(&x)) {
-                    return Err(CoreError::invalid("order", format!("a number from 1 to {MAX_ORDER}"), x));
+                    return Err(CoreError::invalid("order", format!("a number from 1 to {MAX_ORDER}"), crate::error::show(x)));
                 }
                 if x.fract() == 0.0 {
                     Ok(Order::Integer(x as usize))
@@ -242,7 +242,7 @@ fn axes_of(request: &EffortRequest) -> Result<Option<usize>> {
                 let first = format!("{}{first_suffix}", base(first_side, first_i));
                 return Err(CoreError::invalid(
                     &name,
-                    format!("a number or one value per axis ({d} axes, as {first})"),
+                    format!("a number or one value per axis ({d}), as many axes as {first} ({d})"),
                     format!("{} values", values.values.len()),
                 ));
             }
@@ -493,7 +493,10 @@ pub fn positions(start: &Values, end: &Values) -> Result<(SmallVec<[f64; 3]>, Sm
 pub fn integer_order(order: Order, model: &str) -> Result<usize> {
     match order {
         Order::Integer(n) if n >= 1 => Ok(n),
-        Order::Real(x) if x.is_finite() && x >= 1.0 && x.fract() == 0.0 && x <= usize::MAX as f64 => Ok(x as usize),
+        Order::Real(x) if x.is_finite() && x >= 1.0 && x.fract() == 0.0 && x <= 1e9 => Ok(x as usize),
+        Order::Real(x) if x.is_finite() && x >= 1.0 && x.fract() == 0.0 => {
+            Err(CoreError::ill_conditioned("order", format!("an order within the accuracy contract of the {model} model"), crate::error::show(x)))
+        }
         Order::Integer(n) => Err(CoreError::invalid("order", "an integer >= 1", n)),
         Order::Real(x) => Err(CoreError::invalid("order", format!("an integer >= 1 (the {model} model has no fractional order)"), x)),
     }

@@ -95,6 +95,18 @@ impl PyWeighted {
         })
     }
 
+    fn converted(&self, py: Python<'_>, order: &Bound<'_, PyAny>, derivative: &Bound<'_, PyAny>, duration: &Bound<'_, PyAny>, to_normalized: bool) -> PyResult<PyObject> {
+        let order = convert::count("order", order, usize::MAX >> 1)?;
+        let derivative = convert::count("derivative", derivative, usize::MAX >> 1)?;
+        let duration = convert::real("duration", duration)?;
+        let values = if self.normalized == to_normalized {
+            guarded(py, || boundary::convert_weights(&self.weight.values, order, derivative, &[duration], to_normalized).map(|_| self.weight.values.clone()))?
+        } else {
+            guarded(py, || boundary::convert_weights(&self.weight.values, order, derivative, &[duration], to_normalized))?
+        };
+        Numbers { values, scalar: self.weight.scalar }.to_object(py)
+    }
+
     fn batch_entry(&self) -> BatchEntry<'_> {
         BatchEntry::Weighted { target: &self.target.values, weight: &self.weight.values, normalized: self.normalized }
     }
@@ -154,6 +166,17 @@ impl PyWeighted {
         } else {
             Ok(py.None())
         }
+    }
+
+    /// The normalised weight `wbar` of this entry for derivative `derivative` of a problem of
+    /// order `order` and duration `duration` (s).
+    fn normalized(&self, py: Python<'_>, order: &Bound<'_, PyAny>, derivative: &Bound<'_, PyAny>, duration: &Bound<'_, PyAny>) -> PyResult<PyObject> {
+        self.converted(py, order, derivative, duration, true)
+    }
+
+    /// The physical weight of this entry (see `normalized`).
+    fn physical(&self, py: Python<'_>, order: &Bound<'_, PyAny>, derivative: &Bound<'_, PyAny>, duration: &Bound<'_, PyAny>) -> PyResult<PyObject> {
+        self.converted(py, order, derivative, duration, false)
     }
 
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {

@@ -119,7 +119,7 @@ pub fn count(name: &str, value: &Bound<'_, PyAny>, limit: usize) -> PyResult<usi
     if number < 0 || number > limit as i128 {
         return Err(crate::errors::to_py_err(
             value.py(),
-            reachplan_core::CoreError::invalid(name, format!("an integer from 0 to {limit}"), number),
+            reachplan_core::CoreError::invalid(name, format!("an integer >= 0 and <= {limit}"), number),
         ));
     }
     Ok(number as usize)
@@ -153,7 +153,10 @@ pub fn values(name: &str, value: &Bound<'_, PyAny>) -> PyResult<Values> {
     let requirement = "a real number or a 1-D sequence of real numbers";
     if let Ok(array) = value.downcast::<PyUntypedArray>() {
         if array.ndim() != 1 {
-            return Err(type_error(name, requirement, &format!("an array of shape {:?}", array.shape())));
+            return Err(crate::errors::to_py_err(
+                value.py(),
+                reachplan_core::CoreError::invalid(name, "a number or a 1-D vector", format!("an array of shape {:?}", array.shape())),
+            ));
         }
         if !matches!(array.dtype().kind(), b'i' | b'u' | b'f') || value.hasattr("mask").unwrap_or(false) {
             return Err(type_error(name, requirement, &format!("{} (dtype {})", short(value), array.dtype())));
@@ -170,6 +173,12 @@ pub fn values(name: &str, value: &Bound<'_, PyAny>) -> PyResult<Values> {
     };
     let mut numbers = Vec::with_capacity(items.len());
     for (i, item) in items.iter().enumerate() {
+        if item.is_instance_of::<PyList>() || item.is_instance_of::<PyTuple>() || item.is_instance_of::<PyUntypedArray>() {
+            return Err(crate::errors::to_py_err(
+                value.py(),
+                reachplan_core::CoreError::invalid(name, "a number or a 1-D vector", format!("a nested sequence {}", short(value))),
+            ));
+        }
         numbers.push(real(&format!("{name}[{i}]"), item)?);
     }
     Ok(Values::vector(&numbers))

@@ -138,7 +138,7 @@ pub fn require_weight(argument: &str, weight: f64) -> Result<f64> {
     } else {
         Err(CoreError::invalid(
             argument,
-            "a weight >= 0 (0 = natural, inf = fixed)",
+            ">= 0 (0 = natural, inf = fixed)",
             weight,
         ))
     }
