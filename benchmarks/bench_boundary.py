@@ -176,7 +176,12 @@ def main():
     bernstein, cost = numpy_batch(distance, duration, weight)
     s = np.linspace(0.0, 1.0, 21)
     exact = distance[:, None] * exact_eq30(s[None, :], (weight * duration)[:, None])
-    error_batch = np.max(np.abs(result.evaluate(s) - exact) / distance[:, None])
+    # batch(t) takes absolute times shared by every plan: evaluate each plan at its own
+    # s * T through its trajectory is slow, so compare at common times t and s = t / T.
+    t = np.linspace(0.0, duration.min(), 21)
+    s_each = t[None, :] / duration[:, None]
+    exact_at_t = distance[:, None] * exact_eq30(s_each, (weight * duration)[:, None])
+    error_batch = np.max(np.abs(result(t) - exact_at_t) / distance[:, None])
     from math import comb
     basis = np.array([[comb(5, j) * x**j * (1 - x) ** (5 - j) for j in range(6)] for x in s])
     error_numpy = np.max(np.abs(bernstein @ basis.T - exact) / distance[:, None])

@@ -378,7 +378,8 @@ fn plan_conditions(request: &EffortRequest, n: usize, dims: usize, scalar: bool)
         let mut conditions = Vec::with_capacity(n);
         let mut values = Vec::with_capacity(n);
         for i in 0..n {
-            let name = side.entry_name(i);
+            // Entry names are formatted only for errors and reported weights.
+            let rename = |suffix: &'static str| move |e: CoreError| CoreError { argument: format!("{}{suffix}", side.entry_name(i)), ..e };
             let rest = Entry::Value(Values::scalar(0.0));
             let entry = if i == 0 {
                 position
@@ -389,7 +390,7 @@ fn plan_conditions(request: &EffortRequest, n: usize, dims: usize, scalar: bool)
             };
             match entry {
                 Entry::Value(v) => {
-                    v.check(&name, if i == 0 { "position" } else { "value" })?;
+                    v.check("", if i == 0 { "position" } else { "value" }).map_err(rename(""))?;
                     conditions.push(Condition::Fixed);
                     values.push((0..dims).map(|d| v.on_axis(d)).collect());
                 }
@@ -398,11 +399,10 @@ fn plan_conditions(request: &EffortRequest, n: usize, dims: usize, scalar: bool)
                     values.push(vec![0.0; dims]);
                 }
                 Entry::Weighted { target, weight } => {
-                    target.check(&format!("{name}.target"), "target")?;
-                    let weight_name = format!("{name}.weight");
-                    weight.check(&weight_name)?;
-                    let (physical, normalized) = weight.both(&weight_name, n, i, duration)?;
-                    weights.push((name.clone(), NormalizedWeight::Entry(normalized)));
+                    target.check("", "target").map_err(rename(".target"))?;
+                    weight.check("").map_err(rename(".weight"))?;
+                    let (physical, normalized) = weight.both("", n, i, duration).map_err(rename(".weight"))?;
+                    weights.push((side.entry_name(i), NormalizedWeight::Entry(normalized)));
                     conditions.push(Condition::Weighted(physical));
                     values.push((0..dims).map(|d| target.on_axis(d)).collect());
                 }
@@ -429,7 +429,27 @@ fn plan_conditions(request: &EffortRequest, n: usize, dims: usize, scalar: bool)
         };
         ends.push(EndData { conditions: EndConditions { conditions, matrix }, values, matrix_targets });
     }
-    let plan = boundary::plan(n, request.start_time, duration, &ends[0], &ends[1])?;
+    let plan = if dims == 1 && ends.iter().all(|e| e.conditions.matrix.is_none()) {
+        // One axis, no matrix weight: the entry with the cached per-structure kernel.
+        let mut kinds = Vec::with_capacity(2 * n);
+        let mut physical = Vec::with_capacity(2 * n);
+        let mut values = Vec::with_capacity(2 * n);
+        for end in &ends {
+            for (condition, value) in end.conditions.conditions.iter().zip(&end.values) {
+                let (kind, weight) = match condition {
+                    Condition::Fixed => (boundary::Kind::Fixed, 0.0),
+                    Condition::Natural => (boundary::Kind::Natural, 0.0),
+                    Condition::Weighted(w) => (boundary::Kind::Weighted, *w),
+                };
+                kinds.push(kind);
+                physical.push(weight);
+                values.push(value[0]);
+            }
+        }
+        boundary::plan_scalar(n, request.start_time, duration, &kinds, &physical, &values)?
+    } else {
+        boundary::plan(n, request.start_time, duration, &ends[0], &ends[1])?
+    };
     Ok(EffortPlan {
         trajectory: plan.trajectory,
         scalar,

@@ -3,7 +3,7 @@
 
 use crate::boundary::{PyNatural, PyWeighted, PyWeightedState};
 use crate::errors::type_error;
-use numpy::{PyArrayDescrMethods, PyUntypedArray, PyUntypedArrayMethods};
+use numpy::{PyArrayDescrMethods, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::sync::GILOnceCell;
 use pyo3::types::{PyBool, PyFloat, PyInt, PyList, PyString, PyTuple};
@@ -161,8 +161,9 @@ pub fn values(name: &str, value: &Bound<'_, PyAny>) -> PyResult<Values> {
         if !matches!(array.dtype().kind(), b'i' | b'u' | b'f') || value.hasattr("mask").unwrap_or(false) {
             return Err(type_error(name, requirement, &format!("{} (dtype {})", short(value), array.dtype())));
         }
-        let list = value.call_method0("tolist")?;
-        return values(name, &list);
+        let converted = value.call_method1("astype", ("float64",))?;
+        let array = converted.downcast::<numpy::PyArray1<f64>>()?.readonly();
+        return Ok(Values::vector(array.as_slice()?));
     }
     let items: Vec<Bound<'_, PyAny>> = if let Ok(list) = value.downcast::<PyList>() {
         list.iter().collect()
