@@ -227,9 +227,11 @@ def test_implausible_units_are_refused_with_a_hint(tmp_path):
     assert info.value.argument == "length_unit"
     (rec,) = rp.read_recordings(path, check_units=False)  # explicit opt-out
     assert rec.positions[-1, 0] == pytest.approx(49.0)
-    with pytest.raises(DataError, match="time_unit must be one of"):
-        rp.read_recordings(path, time_unit="minutes")
-    with pytest.raises(DataError, match="length_unit must be a positive"):
+    # a bad unit is a bad argument, not bad data: never skipped as a bad trial
+    with pytest.raises(rp.InvalidArgumentError, match="time_unit must be one of") as info:
+        rp.read_recordings(path, time_unit="minutes", skip_bad_trials=True)
+    assert not isinstance(info.value, DataError)
+    with pytest.raises(rp.InvalidArgumentError, match="length_unit must be a positive"):
         rp.read_recordings(path, length_unit=-1.0)
 
 
@@ -249,13 +251,13 @@ def test_wrong_column_names_in_a_file(tmp_path):
         rp.read_recordings(path, position_columns=["X", "Y"])
     with pytest.raises(DataError, match="column number 9 is out of range"):
         rp.read_recordings(path, position_columns=[9])
-    with pytest.raises(DataError, match="either position_columns or markers"):
+    with pytest.raises(rp.InvalidArgumentError, match="either position_columns or markers"):
         rp.read_recordings(path, position_columns=["x"], markers=[["x"], ["y"]])
     wide = write_table(tmp_path / "w.csv", np.column_stack([t, p, p]).tolist(),
                        header=["time", "a", "b", "c", "d", "e", "f"])
     with pytest.raises(DataError, match="cannot tell the position columns"):
         rp.read_recordings(wide)
-    with pytest.raises(DataError, match="preset must be one of"):
+    with pytest.raises(rp.InvalidArgumentError, match="preset must be one of"):
         rp.read_recordings(path, preset="vicon")
 
 
