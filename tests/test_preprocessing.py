@@ -193,7 +193,6 @@ def test_irregular_times_to_a_given_rate():
         ([0, np.nan, 0.02, 0.03], [0, 1, 2, 3], {}, "time must be finite"),
         (np.arange(50) / 30, np.zeros(50), {"cutoff": 20.0}, "below the Nyquist frequency"),
         ([[0, 1]], [0, 1], {}, r"time must be 1-D"),
-        ("abc", [0, 1], {}, "time must be an array of numbers"),
     ],
 )
 def test_bad_input_is_a_clear_data_error(time, positions, options, message):

@@ -176,9 +176,14 @@ def test_dataframe_errors_name_the_column():
         rp.recordings_from_dataframe(frame, time_column="seconds")
     with pytest.raises(DataError, match="position column 'y' not found"):
         rp.recordings_from_dataframe(frame, position_columns=["x", "y"])
-    bad = frame.assign(x=["0.0", "oops", "2"])
-    with pytest.raises(DataError, match=r"position column 'x' must hold numbers, got 'oops'"):
+    bad = frame.assign(x=[0.0, object(), 2.0])
+    with pytest.raises(DataError, match=r"position column 'x' must hold numbers, got <object"):
         rp.recordings_from_dataframe(bad, position_columns=["x"])
+    # strings in a DataFrame are a wrong type (a file's text, in contrast, is parsed)
+    text = frame.assign(x=["0.0", "1.0", "2"])
+    with pytest.raises(rp.ArgumentTypeError, match=r"position column 'x' must hold numbers, "
+                                                   r"got the string '0.0' in 3 rows"):
+        rp.recordings_from_dataframe(text, position_columns=["x"])
     with pytest.raises(rp.ArgumentTypeError, match="pandas DataFrame"):
         rp.recordings_from_dataframe({"time": [0, 1]})
 

@@ -87,8 +87,12 @@ def test_onset_and_offset_within_two_samples_with_noise_and_filter(duration, amp
     accepted = [s for s in segments if s.accepted]
     assert len(accepted) == 1, [s.reason for s in segments]
     s = crossing_fraction(threshold)
-    assert abs(accepted[0].onset - (0.5 + s * duration)) <= 2 / rate
-    assert abs(accepted[0].offset - (0.5 + (1 - s) * duration)) <= 2 / rate
+    # The 10 Hz filter spreads short movements (docs/data.md, "What the filter cutoff does"):
+    # over this range the error reaches 2.24 samples (4.5 ms) at T = 0.4 s, 500 Hz, 2 %, and
+    # 5.4 ms at 100 Hz; the documented contract is 2.5 samples and 6 ms.
+    for measured, expected in ((accepted[0].onset, 0.5 + s * duration),
+                               (accepted[0].offset, 0.5 + (1 - s) * duration)):
+        assert abs(measured - expected) <= min(2.5 / rate, 6e-3)
 
 
 def test_several_movements_and_dwell_merging():

@@ -44,9 +44,12 @@ from pathlib import Path
 import numpy as np
 
 from . import _validation
-from .exceptions import ArgumentTypeError, DataError, InvalidArgumentError
+from ._validation import _short
+from .exceptions import ArgumentTypeError, DataError, InvalidArgumentError, TooLargeError
+from .recordings.recording import float_array
 
-__all__ = ["Kinematics", "Gap", "preprocess", "DEFAULTS"]
+__all__ = ["Kinematics", "Gap", "preprocess", "check_options", "DEFAULTS",
+           "MAX_RESAMPLED_SAMPLES"]
 
 DEFAULTS = {
     "cutoff": 10.0,
@@ -63,6 +66,17 @@ DEFAULTS = {
 
 MIN_SAMPLES = 4
 """Fewest valid samples :func:`preprocess` accepts."""
+
+MAX_RESAMPLED_SAMPLES = 5_000_000
+"""Most samples of the uniform grid :func:`preprocess` resamples to (83 minutes at 1 kHz);
+more is a :class:`~reachplan.exceptions.TooLargeError` (see ``docs/data.md`` for the memory
+this bounds)."""
+
+MAX_FILTER_ORDER = 8
+"""Highest Butterworth order per pass."""
+
+DIFFERENTIATIONS = ("central", "savgol")
+INTERPOLATIONS = ("pchip", "linear", "cubic")
 
 
 @dataclass(frozen=True)
@@ -177,30 +191,113 @@ class Kinematics:
 # argument checks
 
 
-def _number(name: str, value, *, allow_none: bool = False, positive: bool = True):
+def _number(name: str, value, *, allow_none: bool = False, minimum_inclusive: bool = False):
+    """A finite real number > 0 (>= 0 with ``minimum_inclusive``), or None if allowed."""
     if value is None and allow_none:
         return None
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise ArgumentTypeError(f"{name} must be a real number, got {value!r}", name)
-    number = float(value)
-    if not math.isfinite(number) or (positive and number <= 0):
-        raise InvalidArgumentError(f"{name} must be positive and finite, got {value!r}", name)
+    number = _validation.real(name, value)
+    if not math.isfinite(number) or number < 0 or (number == 0 and not minimum_inclusive):
+        requirement = ">= 0 and finite" if minimum_inclusive else "positive and finite"
+        raise InvalidArgumentError(
+            f"{name} must be {requirement}{' or None' if allow_none else ''}, got {value!r}",
+            name)
     return number
+
+
+def _choice(name: str, value, choices: tuple) -> str:
+    if not isinstance(value, str):
+        raise ArgumentTypeError(
+            f"{name} must be one of {', '.join(map(repr, choices))}, got {_short(value)}", name)
+    if value not in choices:
+        raise InvalidArgumentError(
+            f"{name} must be one of {', '.join(map(repr, choices))}, got {value!r}", name)
+    return value
+
+
+def check_options(
+    *,
+    rate=None,
+    cutoff=DEFAULTS["cutoff"],
+    filter_order=DEFAULTS["filter_order"],
+    max_gap=DEFAULTS["max_gap"],
+    differentiation=DEFAULTS["differentiation"],
+    interpolation=DEFAULTS["interpolation"],
+    max_speed=DEFAULTS["max_speed"],
+    jump_ratio=DEFAULTS["jump_ratio"],
+    min_jump_speed=DEFAULTS["min_jump_speed"],
+    savgol_window=DEFAULTS["savgol_window"],
+) -> dict:
+    """Check the options of :func:`preprocess` without data; returns them in canonical form.
+
+    :func:`preprocess` runs exactly these checks, so a caller (the ``reachplan fit`` command
+    line, a batch) can refuse bad options before reading any recording. Wrong types (strings,
+    bools, ...) are an :class:`ArgumentTypeError`, bad values an :class:`InvalidArgumentError`,
+    each naming the option, the requirement and the value. The only check that needs data is
+    ``cutoff`` against the Nyquist frequency of the default ``rate`` (one over the median time
+    step): with ``rate`` given, it is made here too.
+
+    Returns
+    -------
+    dict
+        The ten options, numbers as floats, ``filter_order`` as an int.
+    """
+    checked = {
+        "rate": _number("rate", rate, allow_none=True),
+        "cutoff": _number("cutoff", cutoff, allow_none=True),
+        "filter_order": _validation.integer("filter_order", filter_order),
+        "max_gap": _number("max_gap", max_gap),
+        "differentiation": _choice("differentiation", differentiation, DIFFERENTIATIONS),
+        "interpolation": _choice("interpolation", interpolation, INTERPOLATIONS),
+        "max_speed": _number("max_speed", max_speed, allow_none=True),
+        "jump_ratio": _number("jump_ratio", jump_ratio, allow_none=True),
+        "min_jump_speed": _number("min_jump_speed", min_jump_speed, minimum_inclusive=True),
+        "savgol_window": _number("savgol_window", savgol_window),
+    }
+    if not 1 <= checked["filter_order"] <= MAX_FILTER_ORDER:
+        raise InvalidArgumentError(
+            f"filter_order must be an integer from 1 to {MAX_FILTER_ORDER}, got "
+            f"{checked['filter_order']}", "filter_order")
+    if checked["rate"] is not None:
+        _check_nyquist(checked["cutoff"], checked["rate"], InvalidArgumentError)
+    return checked
+
+
+def _check_nyquist(cutoff, rate: float, error_class) -> None:
+    """``cutoff < rate / 2``; an InvalidArgumentError for a given rate, a DataError for the
+    rate of the data (one over the median time step)."""
+    if cutoff is not None and cutoff >= rate / 2:
+        of = "" if error_class is InvalidArgumentError else " of the data"
+        raise error_class(
+            f"cutoff must be below the Nyquist frequency{of} rate / 2 = {rate / 2:.4g} Hz, got "
+            f"{cutoff!r} Hz",
+            "cutoff",
+        )
+
+
+def _grid_size(t0: float, t1: float, rate: float, rate_given: bool) -> int:
+    """Samples of the uniform grid ``t0 + k / rate`` up to ``t1``, at most
+    :data:`MAX_RESAMPLED_SAMPLES` (TooLargeError naming ``rate`` if it was given, else
+    ``time``: a corrupt time stamp makes the span huge)."""
+    span = t1 - t0
+    exact = span * rate
+    if not (math.isfinite(exact) and exact + 1 <= MAX_RESAMPLED_SAMPLES):
+        name = "rate" if rate_given else "time"
+        raise TooLargeError(
+            f"{name}: the resampled grid (rate * (time[-1] - time[0]) + 1 samples) must hold at "
+            f"most {MAX_RESAMPLED_SAMPLES:,} samples, got {exact + 1:.4g} (rate {rate:.6g} Hz "
+            f"over {span:.6g} s"
+            + ("" if rate_given else "; the rate is one over the median time step, so a time "
+               "stamp far from the others, e.g. a corrupt one, makes the span huge") + ")",
+            name,
+        )
+    return int(math.floor(exact + 1e-6)) + 1
 
 
 def _inputs(time, positions) -> tuple[np.ndarray, np.ndarray, bool]:
     if positions is None and hasattr(time, "time") and hasattr(time, "positions"):
         time, positions = time.time, time.positions  # a Recording
-    try:
-        t = np.asarray(time, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise DataError(f"time must be an array of numbers, got {str(time)[:60]!r}", "time") from None
-    try:
-        x = np.asarray(positions, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise DataError(
-            f"positions must be an array of numbers, got {str(positions)[:60]!r}", "positions"
-        ) from None
+    t = float_array("time", time)
+    x = float_array("positions", positions)
     if t.ndim != 1:
         raise DataError(f"time must be 1-D (N,), got shape {t.shape}", "time")
     if t.size == 0:
@@ -415,9 +512,17 @@ def preprocess(
 
     Raises
     ------
+    ArgumentTypeError
+        Times, positions or options of the wrong type (strings, booleans, ...).
+    InvalidArgumentError
+        An option out of its range (see :func:`check_options`), a cutoff at or above the
+        Nyquist frequency ``rate / 2``.
+    TooLargeError
+        A resampled grid of more than :data:`MAX_RESAMPLED_SAMPLES` samples (a huge ``rate``,
+        or a corrupt time stamp far from the others).
     DataError
         Empty input, shapes that do not match, time not increasing, all samples missing, fewer
-        than 4 valid samples, a cutoff at or above the Nyquist frequency.
+        than 4 valid samples.
     """
     if positions is None and hasattr(time, "time") and hasattr(time, "positions"):
         where = time.source or "recording"
@@ -433,27 +538,16 @@ def preprocess(
             )
         except DataError as error:  # name the recording in the message
             raise DataError(f"{where}: {error}", error.argument) from None
+    options = check_options(
+        rate=rate, cutoff=cutoff, filter_order=filter_order, max_gap=max_gap,
+        differentiation=differentiation, interpolation=interpolation, max_speed=max_speed,
+        jump_ratio=jump_ratio, min_jump_speed=min_jump_speed, savgol_window=savgol_window)
+    rate_given = options["rate"] is not None
+    cutoff, filter_order, max_gap = options["cutoff"], options["filter_order"], options["max_gap"]
+    differentiation, interpolation = options["differentiation"], options["interpolation"]
+    max_speed, jump_ratio = options["max_speed"], options["jump_ratio"]
+    min_jump_speed, savgol_window = options["min_jump_speed"], options["savgol_window"]
     t, x, _ = _inputs(time, positions)
-    max_gap = _number("max_gap", max_gap)
-    cutoff = _number("cutoff", cutoff, allow_none=True)
-    if isinstance(filter_order, bool) or not isinstance(filter_order, (int, np.integer)) or not 1 <= filter_order <= 8:
-        raise InvalidArgumentError(
-            f"filter_order must be an integer from 1 to 8, got {filter_order!r}", "filter_order"
-        )
-    if differentiation not in ("central", "savgol"):
-        raise InvalidArgumentError(
-            f"differentiation must be 'central' or 'savgol', got {differentiation!r}",
-            "differentiation",
-        )
-    if interpolation not in ("pchip", "linear", "cubic"):
-        raise InvalidArgumentError(
-            f"interpolation must be 'pchip', 'linear' or 'cubic', got {interpolation!r}",
-            "interpolation",
-        )
-    max_speed = _number("max_speed", max_speed, allow_none=True)
-    jump_ratio = _number("jump_ratio", jump_ratio, allow_none=True)
-    min_jump_speed = _number("min_jump_speed", min_jump_speed, positive=False)
-    savgol_window = _number("savgol_window", savgol_window)
 
     valid = ~np.isnan(x).any(axis=1)
     missing = int((~valid).sum())
@@ -470,16 +564,10 @@ def preprocess(
             f"{int(valid.sum())} < {MIN_SAMPLES}",
             "positions",
         )
-    if rate is None:
-        rate = float(1.0 / np.median(np.diff(t)))
-    rate = _number("rate", rate)
-    if cutoff is not None and cutoff >= rate / 2:
-        raise DataError(
-            f"cutoff must be below the Nyquist frequency rate / 2 = {rate / 2:.4g} Hz, got "
-            f"{cutoff!r} Hz",
-            "cutoff",
-        )
-    count = int(math.floor((t[-1] - t[0]) * rate + 1e-6)) + 1
+    rate = options["rate"] if rate_given else float(1.0 / np.median(np.diff(t)))
+    if not rate_given:
+        _check_nyquist(cutoff, rate, DataError)
+    count = _grid_size(float(t[0]), float(t[-1]), rate, rate_given)
     grid = t[0] + np.arange(count) / rate
     gaps = _gaps(t, valid, max_gap)
     resampled = _resample(t, x, valid, grid, max_gap, interpolation)

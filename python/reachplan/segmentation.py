@@ -39,9 +39,25 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from . import _validation
+from ._validation import _short
 from .exceptions import ArgumentTypeError, DataError, InvalidArgumentError
+from .recordings.recording import float_array
 
-__all__ = ["Segment", "segment_movements", "find_movements", "primary_movement"]
+__all__ = ["Segment", "segment_movements", "find_movements", "primary_movement",
+           "check_options", "DEFAULTS"]
+
+DEFAULTS = {
+    "threshold": 0.05,
+    "min_duration": 0.1,
+    "dwell": 0.0,
+    "min_peak_speed": None,
+    "noise_ratio": 20.0,
+}
+"""Documented defaults of :func:`segment_movements`."""
+
+PRIMARY_CRITERIA = ("peak_speed", "amplitude", "duration", "first")
+"""Values of ``by=`` of :func:`primary_movement`."""
 
 
 @dataclass(frozen=True)
@@ -98,14 +114,40 @@ NO_MOVEMENT_SPEED = 1e-10
 def _real(name, value, *, allow_none=False, minimum=0.0, inclusive=True):
     if value is None and allow_none:
         return None
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise ArgumentTypeError(f"{name} must be a real number, got {value!r}", name)
-    number = float(value)
+    number = _validation.real(name, value)
     ok = math.isfinite(number) and (number >= minimum if inclusive else number > minimum)
     if not ok:
         op = ">=" if inclusive else ">"
         raise InvalidArgumentError(f"{name} must be finite and {op} {minimum}, got {value!r}", name)
     return number
+
+
+def check_options(
+    *,
+    threshold=DEFAULTS["threshold"],
+    min_duration=DEFAULTS["min_duration"],
+    dwell=DEFAULTS["dwell"],
+    min_peak_speed=DEFAULTS["min_peak_speed"],
+    noise_ratio=DEFAULTS["noise_ratio"],
+) -> dict:
+    """Check the options of :func:`segment_movements` without data; returns them as floats
+    (``min_peak_speed`` may stay None).
+
+    :func:`segment_movements` runs exactly these checks, so a caller can refuse bad options
+    before reading any recording: wrong types (strings, bools, ...) are an
+    :class:`ArgumentTypeError`, bad values an :class:`InvalidArgumentError`, each naming the
+    option, the requirement and the value.
+    """
+    threshold = _real("threshold", threshold, minimum=0.0, inclusive=False)
+    if threshold >= 1:
+        raise InvalidArgumentError(f"threshold must be in (0, 1), got {threshold!r}", "threshold")
+    return {
+        "threshold": threshold,
+        "min_duration": _real("min_duration", min_duration),
+        "dwell": _real("dwell", dwell),
+        "min_peak_speed": _real("min_peak_speed", min_peak_speed, allow_none=True),
+        "noise_ratio": _real("noise_ratio", noise_ratio),
+    }
 
 
 def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
@@ -189,11 +231,20 @@ def segment_movements(
 
     Raises
     ------
+    ArgumentTypeError
+        Arrays or options of the wrong type (strings, booleans, ...).
+    InvalidArgumentError
+        An option out of its range (see :func:`check_options`).
     DataError
         Shapes that differ, fewer than 3 samples, time not increasing, no finite speed.
     """
-    t = np.asarray(time, dtype=np.float64)
-    v = np.asarray(speed, dtype=np.float64)
+    options = check_options(threshold=threshold, min_duration=min_duration, dwell=dwell,
+                            min_peak_speed=min_peak_speed, noise_ratio=noise_ratio)
+    threshold, min_duration, dwell = (options["threshold"], options["min_duration"],
+                                      options["dwell"])
+    min_peak_speed, noise_ratio = options["min_peak_speed"], options["noise_ratio"]
+    t = float_array("time", time)
+    v = float_array("speed", speed)
     if t.ndim != 1 or v.shape != t.shape:
         raise DataError(
             f"time and speed must be 1-D arrays of equal length, got shapes {t.shape} and {v.shape}",
@@ -201,15 +252,7 @@ def segment_movements(
         )
     if t.size < 3:
         raise DataError(f"speed: too few samples to segment: {t.size} < 3", "speed")
-    if not np.isfinite(t).all() or (np.diff(t) <= 0).any():
-        raise DataError("time must be finite and strictly increasing", "time")
-    threshold = _real("threshold", threshold, minimum=0.0, inclusive=False)
-    if threshold >= 1:
-        raise InvalidArgumentError(f"threshold must be in (0, 1), got {threshold!r}", "threshold")
-    min_duration = _real("min_duration", min_duration)
-    dwell = _real("dwell", dwell)
-    min_peak_speed = _real("min_peak_speed", min_peak_speed, allow_none=True)
-    noise_ratio = _real("noise_ratio", noise_ratio)
+    _validation.increasing_times(t)
     if (v[np.isfinite(v)] < 0).any():
         raise DataError("speed must be >= 0 (a norm), got negative values", "speed")
     finite = np.isfinite(v)
@@ -354,6 +397,8 @@ def find_movements(
             unknown[0],
         )
     min_amplitude = _real("min_amplitude", min_amplitude, allow_none=True)
+    check_options(threshold=threshold, min_duration=min_duration, dwell=dwell,
+                  min_peak_speed=min_peak_speed, noise_ratio=noise_ratio)  # before the work
     kinematics = preprocess(time, positions, **preprocessing)
     segments = segment_movements(
         kinematics.time,
@@ -393,10 +438,20 @@ def primary_movement(segments, *, by="peak_speed"):
         Criterion: the largest peak speed (default), amplitude or duration, or the first
         accepted movement in time.
     """
-    if by not in ("peak_speed", "amplitude", "duration", "first"):
-        raise InvalidArgumentError(
-            f"by must be 'peak_speed', 'amplitude', 'duration' or 'first', got {by!r}", "by"
+    if not isinstance(by, str) or by not in PRIMARY_CRITERIA:
+        error = InvalidArgumentError if isinstance(by, str) else ArgumentTypeError
+        raise error(
+            f"by must be 'peak_speed', 'amplitude', 'duration' or 'first', got {_short(by)}", "by"
         )
+    if isinstance(segments, Segment) or not hasattr(segments, "__iter__"):
+        raise ArgumentTypeError(
+            f"segments must be a sequence of Segment, got {_short(segments)}", "segments")
+    segments = list(segments)
+    for index, segment in enumerate(segments):
+        if not isinstance(segment, Segment):
+            raise ArgumentTypeError(
+                f"segments must hold Segment objects, got {_short(segment)} at index {index}",
+                "segments")
     accepted = [s for s in segments if s.accepted]
     if not accepted:
         return None

@@ -274,7 +274,7 @@ def read_recordings(
     }
     if preset is not None:
         if not isinstance(preset, str) or preset not in PRESETS:
-            raise InvalidArgumentError(
+            raise (InvalidArgumentError if isinstance(preset, str) else ArgumentTypeError)(
                 f"preset must be one of {sorted(PRESETS)} or None, got {_short(preset)}",
                 "preset")
         chosen = dict(PRESETS[preset])
@@ -341,7 +341,7 @@ def read_recordings(
                 frame, columns, time_unit=options["time_unit"],
                 length_unit=options["length_unit"], missing_sentinel=sentinel,
                 check_units=check_units, source=str(path), trial=trial,
-                skip_bad_trials=skip_bad_trials, errors=errors))
+                skip_bad_trials=skip_bad_trials, errors=errors, from_text=True))
         except DataError as error:
             if not skip_bad_trials:
                 raise

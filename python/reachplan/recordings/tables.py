@@ -66,15 +66,30 @@ def _guess_positions(frame, used, where: str):
     )
 
 
-def _numeric(frame, column, where: str, role: str) -> np.ndarray:
+def _numeric(frame, column, where: str, role: str, from_text: bool) -> np.ndarray:
+    """A column as float64. Text read from a file is parsed (a cell that is not a number is a
+    DataError naming it); a DataFrame's column must already hold numbers (strings are an
+    ArgumentTypeError: convert them with ``pandas.to_numeric``)."""
     import pandas as pd
 
     series = frame[column]
-    if series.dtype.kind in "iuf" or (series.dtype.kind == "b" and role == "occlusion"):
+    kind = series.dtype.kind
+    if kind in "iuf" or (kind == "b" and role == "occlusion"):
         return series.to_numpy(dtype=np.float64)
-    if series.dtype.kind == "b":
+    if kind == "b":
         raise DataError(f"{where}: {role} column {column!r} must hold numbers, got booleans",
                         role)
+    if kind in "mM":
+        raise DataError(
+            f"{where}: {role} column {column!r} must hold numbers, got {series.dtype} values; "
+            f"convert them to numbers first (e.g. seconds since the first sample)", role)
+    if not from_text:
+        text = series.map(lambda value: isinstance(value, (str, bytes)))
+        if text.any():
+            raise ArgumentTypeError(
+                f"{where}: {role} column {column!r} must hold numbers, got the string "
+                f"{series[text].iloc[0]!r} in {int(text.sum())} rows (convert the column with "
+                f"pandas.to_numeric)", role)
     converted = pd.to_numeric(series, errors="coerce")
     bad = converted.isna() & series.notna()
     if bad.any():
@@ -174,8 +189,10 @@ def frame_recordings(
     trial=None,
     skip_bad_trials: bool = False,
     errors: list | None = None,
+    from_text: bool = False,
 ) -> list[Recording]:
-    """Recordings of a parsed table (options already checked): one, or one per trial."""
+    """Recordings of a table (options already checked): one, or one per trial.
+    ``from_text``: the table was parsed from a file (cells that are strings are parsed)."""
     where = source
     if frame.shape[0] == 0:
         raise DataError(f"{where}: no samples (empty table)", "frame")
@@ -193,15 +210,15 @@ def frame_recordings(
     marker_names = [[_column(frame, c, where, "position") for c in m] for m in spec]
     flag_names = [_column(frame, c, where, "occlusion") for c in columns.occlusion]
 
-    time_all = _numeric(frame, time_name, where, "time")
+    time_all = _numeric(frame, time_name, where, "time", from_text)
     blocks_all = [
-        np.column_stack([_numeric(frame, c, where, "position") for c in m]) for m in marker_names
+        np.column_stack([_numeric(frame, c, where, "position", from_text) for c in m]) for m in marker_names
     ]
     flags_all = None
     if flag_names:
         flags_all = np.zeros(frame.shape[0], dtype=bool)
         for c in flag_names:
-            values = _numeric(frame, c, where, "occlusion")
+            values = _numeric(frame, c, where, "occlusion", from_text)
             flags_all |= np.nan_to_num(values, nan=1.0) != 0
     metadata = {
         "time_column": str(time_name),
