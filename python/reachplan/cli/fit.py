@@ -307,8 +307,8 @@ def _checked_fixed(pairs, models) -> dict:
             FIT_MODELS[model].plan(values)
         except ReachplanError as error:
             given = ", ".join(f"{k}={v!r}" for k, v in fixed.items())
-            raise CommandError(f"argument --fix: {given} is not a movement of --models "
-                               f"{model}: {' '.join(str(error).split())}") from None
+            raise CommandError(f"argument --fix: {given}: {' '.join(str(error).split())} "
+                               f"(the planning function of --models {model})") from None
     return fixed
 
 
