@@ -4,6 +4,8 @@ installed console script."""
 import io
 import json
 import os
+import re
+import shlex
 import shutil
 import subprocess
 import sys
@@ -226,3 +228,81 @@ def test_a_bug_is_reported_in_one_line_with_status_1(capsys, monkeypatch):
     assert status == 1
     assert err.strip().splitlines() == [
         "reachplan plan: internal error: RuntimeError: boom (please report this)"]
+
+
+# --------------------------------------------------------------------------------------------
+# every example of docs/cli.md, in process, from a folder holding a copy of tests/data
+
+DOCS = Path(__file__).parent.parent / "docs" / "cli.md"
+
+
+def _documented_examples():
+    """(command, expected output lines, more output follows) of every ``$ reachplan ...``
+    line in the console blocks of docs/cli.md."""
+    examples, block, current = [], False, None
+    for line in DOCS.read_text(encoding="utf-8").splitlines():
+        if line.startswith("```"):
+            block = line.strip() == "```console"
+            current = None
+            continue
+        if not block:
+            continue
+        if line.startswith("$ "):
+            current = [line[2:], [], False]
+            examples.append(current)
+        elif current is not None:
+            if line.strip() == "...":
+                current[2] = True
+            elif not current[2]:
+                current[1].append(line)
+    return [tuple(example) for example in examples]
+
+
+EXAMPLES = _documented_examples()
+
+
+def _timings(lines):
+    return [re.sub(r"\(\d+(\.\d+)? s\)", "(T s)", line) for line in lines]
+
+
+def test_the_documentation_has_examples_of_every_command_and_model():
+    commands = " ".join(command for command, _, _ in EXAMPLES)
+    for name in ("plan", "fit", "figures"):
+        assert f"reachplan {name}" in commands
+    for model in MODELS:
+        assert f"--model {model}" in commands or model == "minimum_jerk"
+    from reachplan.cli import FIT_MODELS
+
+    for model in FIT_MODELS:
+        assert model in commands, model
+
+
+@pytest.mark.parametrize("command, expected, more", EXAMPLES, ids=[e[0] for e in EXAMPLES])
+def test_documented_example(command, expected, more, tmp_path, monkeypatch, capsys):
+    shutil.copytree(Path(__file__).parent / "data", tmp_path / "tests" / "data")
+    monkeypatch.chdir(tmp_path)
+    words = shlex.split(command)
+    head = redirect = None
+    if "|" in words:  # only "| head -N" is used
+        at = words.index("|")
+        assert words[at + 1:at + 2] == ["head"], command
+        head, words = int(words[at + 2].lstrip("-")), words[:at]
+    if ">" in words:
+        at = words.index(">")
+        redirect, words = words[at + 1], words[:at]
+    assert words[0] == "reachplan", command
+    status = main(words[1:])
+    captured = capsys.readouterr()
+    out = captured.out.splitlines()
+    if head is not None:
+        out = out[:head]
+    if redirect is not None:
+        (tmp_path / redirect).write_text(captured.out)
+        out = []
+    error = bool(expected) and ": error: " in expected[0]
+    assert status == (2 if error else 0), captured.err
+    actual = _timings(out + captured.err.splitlines())
+    wanted = _timings(expected)
+    assert actual[:len(wanted)] == wanted
+    if not more:
+        assert len(actual) == len(wanted), actual

@@ -67,10 +67,10 @@ DEFAULTS = {
 MIN_SAMPLES = 4
 """Fewest valid samples :func:`preprocess` accepts."""
 
-MAX_RESAMPLED_SAMPLES = 5_000_000
-"""Most samples of the uniform grid :func:`preprocess` resamples to (83 minutes at 1 kHz);
-more is a :class:`~reachplan.exceptions.TooLargeError` (see ``docs/data.md`` for the memory
-this bounds)."""
+MAX_RESAMPLED_SAMPLES = 2_000_000
+"""Most samples of the uniform grid :func:`preprocess` resamples to (33 minutes at 1 kHz,
+2.2 hours at 250 Hz); more is a :class:`~reachplan.exceptions.TooLargeError`. A call on 3-D
+positions peaks at 0.3 to 0.45 kB per grid sample, so the limit keeps it below about 1 GB."""
 
 MAX_FILTER_ORDER = 8
 """Highest Butterworth order per pass."""
