@@ -148,6 +148,36 @@ def test_plan_errors_are_one_line_with_status_2(capsys, tmp_path, monkeypatch, a
     assert list(tmp_path.iterdir()) == []   # nothing half-written
 
 
+def test_plan_models_are_the_planning_functions():
+    assert set(MODELS) == {"minimum_effort", "minimum_jerk", "beta_profile", "minimum_time",
+                           "bounded_effort"}
+    for name in MODELS:
+        assert callable(getattr(rp, name)) and name in rp.__all__
+
+
+@pytest.mark.parametrize("argv, given", [
+    (["--duration", "0.5", "--max-control", "40"], "got both"),
+    ([], "got neither"),
+])
+def test_minimum_time_takes_exactly_one_of_duration_and_max_control(capsys, argv, given):
+    status, out, err = run(capsys, "plan", "--model", "minimum_time", *argv)
+    assert_one_line_error(status, out, err, "plan", "exactly one of them")
+    assert given in err
+
+
+def test_minimum_time_with_a_duration_is_that_long(capsys):
+    status, out, _ = run(capsys, "plan", "--model", "minimum_time", "--duration", "0.8",
+                         "--rate", "10")
+    assert status == 0
+    table = pd.read_csv(io.StringIO(out))
+    assert table["time"].iloc[-1] == 0.8 and table["position"].iloc[-1] == pytest.approx(0.3)
+
+
+def test_a_weighted_entry_with_axes_says_how_to_write_it(capsys):
+    status, out, err = run(capsys, "plan", "--initial", "0,0~wbar=12")
+    assert_one_line_error(status, out, err, "plan", "--initial 0 --initial 0~wbar=12")
+
+
 def test_unwritable_output_is_one_line(capsys, tmp_path):
     folder = tmp_path / "folder"
     folder.mkdir()

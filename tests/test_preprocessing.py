@@ -16,7 +16,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import reachplan as rp
-from reachplan.exceptions import DataError, InvalidArgumentError
+from reachplan.exceptions import DataError, InvalidArgumentError, TooLargeError
 
 
 def fitted_amplitude_and_phase(t, y, frequency):
@@ -233,3 +233,79 @@ def test_errors_on_a_recording_name_it():
         rp.preprocess(rec)
     with pytest.raises(DataError, match=r"^rtgData.txt \(trial 17\): positions: too few"):
         rp.find_movements(rec)
+
+
+# --------------------------------------------------------------------------------------------
+# sizes beyond the documented limit, wrong types, options checked without data
+
+
+def test_a_huge_rate_is_refused_before_allocating():
+    t = np.arange(50) / 100.0
+    with pytest.raises(TooLargeError, match=r"must hold at most 2,000,000 samples, got "
+                                               r"4\.9e\+11 \(rate 1e\+12 Hz over 0\.49 s") as info:
+        rp.preprocess(t, t, rate=1e12, cutoff=None)
+    assert info.value.argument == "rate" and isinstance(info.value, InvalidArgumentError)
+
+
+def test_one_corrupt_time_stamp_is_refused_not_resampled():
+    t = np.arange(200) / 100.0
+    x = np.column_stack([t, t, t])
+    corrupt = t.copy()
+    corrupt[-1] = 1e9   # a corrupt stamp, still increasing: a 1e9 s span at 100 Hz
+    with pytest.raises(TooLargeError, match=r"time: .* at most 2,000,000 samples, got "
+                                               r"1e\+11 .*corrupt") as info:
+        rp.preprocess(corrupt, x)
+    assert info.value.argument == "time"
+
+
+def test_the_limit_is_inclusive():
+    from reachplan.preprocessing import MAX_RESAMPLED_SAMPLES
+
+    assert MAX_RESAMPLED_SAMPLES == 2_000_000
+    t = np.array([0.0, 1.0, 2.0, 3.0, 4.0])
+    rate = (MAX_RESAMPLED_SAMPLES - 1) / 4.0    # exactly the limit: t0 + k / rate, k < limit
+    kinematics = rp.preprocess(t, t, rate=rate, cutoff=None, max_gap=2.0)
+    assert kinematics.time.size == MAX_RESAMPLED_SAMPLES
+    with pytest.raises(TooLargeError):
+        rp.preprocess(t, t, rate=rate * (1 + 1e-6), cutoff=None, max_gap=2.0)
+
+
+@pytest.mark.parametrize("time, positions, options, message", [
+    (["0", "0.1", "0.2", "0.3", "0.4"], [0, 1, 2, 3, 4], {}, "time must hold real numbers"),
+    ("abc", [0, 1], {}, "time must be an array of real numbers"),
+    (None, None, {}, "time must be an array of real numbers"),
+    (np.arange(5) / 10, [True, False, True, True, False], {}, "positions must hold real"),
+    (np.arange(5) / 10, [[0, None]] * 5, {}, "positions must hold real"),
+    (np.arange(5) / 10, np.arange(5.0), {"rate": "100"}, "rate must be a real number"),
+    (np.arange(5) / 10, np.arange(5.0), {"cutoff": True}, "cutoff must be a real number"),
+    (np.arange(5) / 10, np.arange(5.0), {"filter_order": 2.0}, "filter_order must be an int"),
+    (np.arange(5) / 10, np.arange(5.0), {"differentiation": 1}, "differentiation must be"),
+    (np.arange(5) / 10, np.arange(5.0), {"max_speed": "fast"}, "max_speed must be a real"),
+])
+def test_wrong_types_are_argument_type_errors(time, positions, options, message):
+    with pytest.raises(rp.ArgumentTypeError, match=message):
+        rp.preprocess(time, positions, **options)
+
+
+@pytest.mark.parametrize("options, message", [
+    ({"cutoff": -5.0}, "cutoff must be positive and finite or None, got -5.0"),
+    ({"rate": 100.0, "cutoff": 50.0}, "below the Nyquist frequency rate / 2 = 50 Hz"),
+    ({"min_jump_speed": -1.0}, "min_jump_speed must be >= 0"),
+    ({"filter_order": 9}, "filter_order must be an integer from 1 to 8, got 9"),
+    ({"interpolation": "nearest"}, "interpolation must be one of 'pchip'"),
+])
+def test_check_options_needs_no_data(options, message):
+    with pytest.raises(InvalidArgumentError, match=message):
+        rp.preprocessing.check_options(**options)
+
+
+def test_check_options_returns_the_canonical_defaults():
+    checked = rp.preprocessing.check_options(filter_order=np.int64(3), cutoff=12)
+    assert checked == dict(rp.preprocessing.DEFAULTS, rate=None, cutoff=12.0, filter_order=3)
+    assert type(checked["filter_order"]) is int and type(checked["cutoff"]) is float
+
+
+def test_a_cutoff_above_the_data_nyquist_is_a_data_error():
+    t = np.arange(50) / 30.0   # 30 Hz data: the default 10 Hz cutoff is fine, 20 Hz is not
+    with pytest.raises(DataError, match="Nyquist frequency of the data rate / 2 = 15 Hz"):
+        rp.preprocess(t, t, cutoff=20.0)

@@ -483,3 +483,124 @@ def test_trial_column_with_mixed_and_missing_values():
     np.testing.assert_array_equal(recs[1].positions[:, 0], [5, 6, 7])
     with pytest.raises(DataError, match="trial column 'trial' is empty in 1 rows"):
         rp.recordings_from_dataframe(frame.assign(trial=["a", None, "a", 2, "a", 2]))
+
+
+# --------------------------------------------------------------------------------------------
+# which files of a folder are recordings (the one discovery of read_recordings and the CLI)
+
+
+def test_folders_leave_out_documentation_and_hidden_files(tmp_path):
+    t, p = sample_rows()
+    for name in ("trial_1.csv", "trial_2.TXT", "b.tsv"):
+        write_table(tmp_path / name, np.column_stack([t, p]).tolist(),
+                    header=["time", "x", "y", "z"])
+    for name in ("README.md", "README.txt", "LICENSE", "license.txt", "CHANGES.csv",
+                 ".trial_0.csv", "._trial_1.csv", "notes.md"):
+        (tmp_path / name).write_text("not a recording\n")
+    (tmp_path / "sub.csv").mkdir()   # a folder with a recording's suffix
+    names = [p.name for p in rp.recordings.recording_files(tmp_path)]
+    assert names == ["b.tsv", "trial_1.csv", "trial_2.TXT"]
+    assert [r.source for r in rp.read_recordings(tmp_path)] == [
+        str(tmp_path / name) for name in names]
+    # a file named explicitly is always read, whatever its name
+    assert rp.recordings.recording_files(tmp_path / "notes.md") == [tmp_path / "notes.md"]
+
+
+def test_a_preset_reads_only_its_recordings_from_a_folder(tmp_path):
+    folder = tmp_path / "par1"
+    folder.mkdir()
+    for name in ("par1_trial_0.csv", "par1_trial_80.csv", "LICENSE", "README.md"):
+        (folder / name).write_bytes((TATHUM / name).read_bytes())
+    # next to the trials in the real dataset: calibration recordings and the trial log
+    (folder / "par1_calibration_1.csv").write_bytes((TATHUM / "par1_trial_0.csv").read_bytes())
+    (folder / "par1_tathum.csv").write_text("trials.thisN,target,keep_trial\n0,1,True\n")
+    recordings = rp.read_recordings(folder, preset="tathum")
+    assert [r.trial for r in recordings] == [0, 80]
+    assert len(rp.read_recordings(folder, preset="tathum", pattern="*calibration*")) == 1
+    assert rp.recordings.PRESETS["tathum"]["pattern"] == "*trial*.csv"
+    with pytest.raises(DataError, match="holds no files matching '\\*.c3d'"):
+        rp.read_recordings(folder, pattern="*.c3d")
+
+
+# --------------------------------------------------------------------------------------------
+# options are checked before any file is read, and never skipped as a bad trial
+
+
+@pytest.mark.parametrize("options, error, message", [
+    ({"time_unit": "minutes"}, rp.InvalidArgumentError, "time_unit must be one of"),
+    ({"length_unit": True}, rp.ArgumentTypeError, "length_unit must be one of"),
+    ({"missing_sentinel": "0"}, rp.ArgumentTypeError, "missing_sentinel must be a real"),
+    ({"check_units": "no"}, rp.ArgumentTypeError, "check_units must be True or False"),
+    ({"skip_bad_trials": 1}, rp.ArgumentTypeError, "skip_bad_trials must be True or False"),
+    ({"errors": {}}, rp.ArgumentTypeError, "errors must be a list or None"),
+    ({"format": "xls"}, rp.InvalidArgumentError, "format must be one of"),
+    ({"preset": 5}, rp.ArgumentTypeError, "preset must be one of"),
+    ({"sep": 5}, rp.ArgumentTypeError, "sep must be a str"),
+    ({"sep": "(("}, rp.InvalidArgumentError, "sep must be one character or a regular"),
+    ({"header": "yes"}, rp.ArgumentTypeError, "header must be"),
+    ({"header": -1}, rp.InvalidArgumentError, "header must be a row number >= 0"),
+    ({"pattern": 5}, rp.ArgumentTypeError, "pattern must be a str"),
+    ({"time_column": 2.5}, rp.ArgumentTypeError, "time_column must name a column"),
+    ({"time_column": True}, rp.ArgumentTypeError, "time_column must name a column"),
+    ({"trial_column": ["trial"]}, rp.ArgumentTypeError, "trial_column must name a column"),
+    ({"position_columns": ["x"] * 4}, rp.InvalidArgumentError, "1 to 3 columns"),
+    ({"position_columns": [None]}, rp.ArgumentTypeError, "position_columns must name"),
+    ({"markers": "x"}, rp.InvalidArgumentError, "markers must be a non-empty list"),
+    ({"markers": [["x", "y"], ["z"]]}, rp.InvalidArgumentError, "same number"),
+    ({"occlusion_columns": 1.5}, rp.ArgumentTypeError, "occlusion_columns must be"),
+])
+def test_bad_reading_options_are_refused_before_reading(tmp_path, options, error, message):
+    empty = tmp_path / "empty.csv"
+    empty.write_text("")   # a bad trial that skip_bad_trials would skip
+    with pytest.raises(error, match=message) as info:
+        rp.read_recordings(empty, **{"skip_bad_trials": True, **options})
+    assert not isinstance(info.value, DataError)   # an argument, not the data
+    assert info.value.argument == next(iter(options))
+
+
+# --------------------------------------------------------------------------------------------
+# wrong types are ArgumentTypeError, never silently converted
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda t, p: rp.recording_from_arrays([str(v) for v in t], p), "time must hold real"),
+    (lambda t, p: rp.recording_from_arrays(t, p > 0.1), "positions must hold real numbers"),
+    (lambda t, p: rp.recording_from_arrays(t, None), "positions must be an array"),
+    (lambda t, p: rp.recording_from_arrays(t, [[0.0, "a"]] * len(t)), "positions must hold"),
+    (lambda t, p: rp.recording_from_arrays(t, p, occluded=["yes"] * len(t)), "occluded must"),
+    (lambda t, p: rp.recording_from_arrays(t, p, time_unit=None), "time_unit must be one of"),
+    (lambda t, p: rp.recording_from_arrays(t, p, check_units=1), "check_units must be"),
+    (lambda t, p: rp.recording_from_arrays(t, p, source=5), "source must be a str"),
+    (lambda t, p: rp.recording_from_arrays(t, p, metadata=[1]), "metadata must be a mapping"),
+    (lambda t, p: rp.Recording(t, [str(v) for v in t]), "positions must hold real numbers"),
+    (lambda t, p: rp.Recording(t, p, metadata=5), "metadata must be a mapping"),
+    (lambda t, p: rp.read_recordings(5), "paths must be a path"),
+    (lambda t, p: rp.read_recordings([Path("a.csv"), 5]), "paths must hold file paths"),
+    (lambda t, p: rp.recordings_from_dataframe(pd.DataFrame({"time": t, "x": p[:, 0]}),
+                                               time_column=["time"]), "time_column must"),
+])
+def test_wrong_types_are_argument_type_errors(call, message):
+    t, p = sample_rows()
+    with pytest.raises(rp.ArgumentTypeError, match=message):
+        call(t, p)
+
+
+@pytest.mark.parametrize("frame, message", [
+    (pd.DataFrame({"time": np.arange(5) / 10, "x": [True, False, True, True, False]}),
+     "must hold numbers, got booleans"),
+    (pd.DataFrame({"time": pd.date_range("2020", periods=5, freq="10ms"),
+                   "x": np.arange(5.0)}), "got datetime64"),
+    (pd.DataFrame(np.zeros((5, 3)), columns=["time", "x", "x"]), "appears 2 times"),
+])
+def test_dataframe_columns_that_are_not_numbers(frame, message):
+    with pytest.raises(DataError, match=message):
+        rp.recordings_from_dataframe(frame, position_columns=["x"])
+
+
+def test_unreadable_files_are_data_errors_naming_the_file(tmp_path):
+    binary = tmp_path / "binary.csv"
+    binary.write_bytes(bytes(range(256)) * 8)
+    with pytest.raises(DataError, match="binary.csv: cannot parse as a table"):
+        rp.read_recordings(binary)
+    with pytest.raises(DataError, match="cannot read as C3D|needs the optional dependency"):
+        rp.read_recordings(binary, format="c3d")

@@ -240,3 +240,41 @@ def test_kinesis_fixtures_reasons():
     assert seg1[-1].reason == "touches the end of the recording"
     assert results[17][1][0].accepted
     assert results[22][1][0].reason.startswith("ends in a gap of 0.6")
+
+
+# --------------------------------------------------------------------------------------------
+# wrong types and options checked without data
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda t, v: rp.segment_movements([str(x) for x in t], v), "time must hold real numbers"),
+    (lambda t, v: rp.segment_movements(t, v > 0.1), "speed must hold real numbers"),
+    (lambda t, v: rp.segment_movements(None, v), "time must be an array"),
+    (lambda t, v: rp.segment_movements(t, v, threshold="0.05"), "threshold must be a real"),
+    (lambda t, v: rp.segment_movements(t, v, dwell=True), "dwell must be a real"),
+    (lambda t, v: rp.segment_movements(t, v, min_peak_speed="1"), "min_peak_speed must be"),
+    (lambda t, v: rp.primary_movement(5), "segments must be a sequence of Segment"),
+    (lambda t, v: rp.primary_movement([1, 2]), "segments must hold Segment objects"),
+    (lambda t, v: rp.primary_movement([], by=3), "by must be"),
+    (lambda t, v: rp.find_movements(t, np.column_stack([t, t]), min_amplitude="1"),
+     "min_amplitude must be a real number"),
+    (lambda t, v: rp.find_movements(t, np.column_stack([t, t]), window=3), "unknown options"),
+])
+def test_wrong_types_are_argument_type_errors(call, message):
+    t = np.arange(100) / 100.0
+    v = np.sin(np.pi * t) ** 2
+    with pytest.raises(ArgumentTypeError, match=message):
+        call(t, v)
+
+
+def test_find_movements_checks_segmentation_options_before_preprocessing():
+    with pytest.raises(InvalidArgumentError, match=r"threshold must be in \(0, 1\)"):
+        rp.find_movements([0.0, 0.1], [0.0, 0.0], threshold=2.0)   # too short to preprocess
+
+
+def test_check_options_needs_no_data():
+    assert rp.segmentation.check_options() == rp.segmentation.DEFAULTS
+    with pytest.raises(InvalidArgumentError, match=r"threshold must be in \(0, 1\), got 5.0"):
+        rp.segmentation.check_options(threshold=5)
+    with pytest.raises(InvalidArgumentError, match="min_duration must be finite and >= 0"):
+        rp.segmentation.check_options(min_duration=math.nan)

@@ -74,10 +74,12 @@ def recording_files(paths, *, pattern: str | None = None) -> list[Path]:
         raise ArgumentTypeError(
             f"paths must be a path or a sequence of paths, got {_short(paths)}", "paths"
         )
-    files: list[Path] = []
+    paths = list(paths)
     for entry in paths:
         if not isinstance(entry, (str, os.PathLike)):
             raise ArgumentTypeError(f"paths must hold file paths, got {_short(entry)}", "paths")
+    files: list[Path] = []
+    for entry in paths:
         path = Path(entry)
         if path.is_dir():
             try:
