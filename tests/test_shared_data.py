@@ -100,3 +100,18 @@ def test_kinesis_every_trial():
         a2, d2, p2 = medians([s for t, s in other.items() if s.onset - starts[t] < 1.0])
         assert abs(a2 / amplitude - 1) < 0.02 and abs(d2 / duration - 1) < 0.05
         assert abs(p2 / peak - 1) < 0.03
+
+
+def test_the_dataset_folders_read_with_their_presets_give_exactly_the_trials():
+    """The real folders hold calibration recordings, a trial log, README and LICENSE files
+    next to the trials: the presets' file patterns read the trials only."""
+    par1 = SHARED / "tathum_aiming" / "data_3d" / "trajectory_data" / "par1"
+    errors = []
+    recordings = rp.read_recordings(par1, preset="tathum", skip_bad_trials=True, errors=errors)
+    assert sorted(r.trial for r in recordings) == sorted(
+        int(re.search(r"\d+$", p.stem).group()) for p in tathum_files()
+        if p.stat().st_size > 0)
+    assert sorted(trial for _, trial, _ in errors) == [4, 10, 21, 97, 110, 123]
+    assert len(recordings) == 122
+    kinesis = rp.read_recordings(SHARED / "kinesis_rtg", preset="kinesis")
+    assert len(kinesis) == 45 and {Path(r.source).name for r in kinesis} == {"rtgData.txt"}
