@@ -279,7 +279,6 @@ def run_plan(args) -> int:
     return 0
 
 
-
 def _check_image_format(path: Path) -> None:
     from matplotlib.backend_bases import FigureCanvasBase
 

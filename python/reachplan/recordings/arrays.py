@@ -117,7 +117,17 @@ def recording_from_arrays(
     occluded : array_like of bool, shape (N,), optional
         True where a sample is flagged as occluded (masked to NaN).
     check_units : bool
-        Raise :class:`DataError` on implausible units (see module docstring).
+        Raise :class:`DataError` on implausible units (see the package docstring).
+
+    Raises
+    ------
+    ArgumentTypeError
+        Arrays that do not hold real numbers (strings, booleans, None), options of the wrong
+        type.
+    InvalidArgumentError
+        Unknown units, non-positive unit scales.
+    DataError
+        Shapes that do not match, time not increasing, every sample missing, implausible units.
     """
     if not isinstance(source, str):
         raise ArgumentTypeError(f"source must be a str, got {_short(source)}", "source")

@@ -212,7 +212,8 @@ def frame_recordings(
 
     time_all = _numeric(frame, time_name, where, "time", from_text)
     blocks_all = [
-        np.column_stack([_numeric(frame, c, where, "position", from_text) for c in m]) for m in marker_names
+        np.column_stack([_numeric(frame, c, where, "position", from_text) for c in m])
+        for m in marker_names
     ]
     flags_all = None
     if flag_names:
@@ -317,6 +318,10 @@ def recordings_from_dataframe(
 
     Raises
     ------
+    ArgumentTypeError
+        A frame that is not a DataFrame, options of the wrong type, a column of strings.
+    InvalidArgumentError
+        Options out of range (unknown units, 4 position columns, ...).
     DataError
         Missing columns (the message lists the available ones), non-numeric values, empty or
         all-missing trials, time not increasing within a trial, implausible units.
@@ -337,7 +342,7 @@ def recordings_from_dataframe(
     missing_sentinel = checked_sentinel(missing_sentinel)
     check_units = checked_flag("check_units", check_units)
     if trial_column == "trial" and "trial" not in frame.columns:
-        columns = replace(columns, trial=None)  # the default is optional: a frame without it is one trial
+        columns = replace(columns, trial=None)  # optional by default: no column, one trial
     return frame_recordings(
         frame,
         columns,
