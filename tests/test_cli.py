@@ -4,6 +4,8 @@ installed console script."""
 import io
 import json
 import os
+import re
+import shlex
 import shutil
 import subprocess
 import sys
@@ -146,6 +148,36 @@ def test_plan_errors_are_one_line_with_status_2(capsys, tmp_path, monkeypatch, a
     assert list(tmp_path.iterdir()) == []   # nothing half-written
 
 
+def test_plan_models_are_the_planning_functions():
+    assert set(MODELS) == {"minimum_effort", "minimum_jerk", "beta_profile", "minimum_time",
+                           "bounded_effort"}
+    for name in MODELS:
+        assert callable(getattr(rp, name)) and name in rp.__all__
+
+
+@pytest.mark.parametrize("argv, given", [
+    (["--duration", "0.5", "--max-control", "40"], "got both"),
+    ([], "got neither"),
+])
+def test_minimum_time_takes_exactly_one_of_duration_and_max_control(capsys, argv, given):
+    status, out, err = run(capsys, "plan", "--model", "minimum_time", *argv)
+    assert_one_line_error(status, out, err, "plan", "exactly one of them")
+    assert given in err
+
+
+def test_minimum_time_with_a_duration_is_that_long(capsys):
+    status, out, _ = run(capsys, "plan", "--model", "minimum_time", "--duration", "0.8",
+                         "--rate", "10")
+    assert status == 0
+    table = pd.read_csv(io.StringIO(out))
+    assert table["time"].iloc[-1] == 0.8 and table["position"].iloc[-1] == pytest.approx(0.3)
+
+
+def test_a_weighted_entry_with_axes_says_how_to_write_it(capsys):
+    status, out, err = run(capsys, "plan", "--initial", "0,0~wbar=12")
+    assert_one_line_error(status, out, err, "plan", "--initial 0 --initial 0~wbar=12")
+
+
 def test_unwritable_output_is_one_line(capsys, tmp_path):
     folder = tmp_path / "folder"
     folder.mkdir()
@@ -226,3 +258,81 @@ def test_a_bug_is_reported_in_one_line_with_status_1(capsys, monkeypatch):
     assert status == 1
     assert err.strip().splitlines() == [
         "reachplan plan: internal error: RuntimeError: boom (please report this)"]
+
+
+# --------------------------------------------------------------------------------------------
+# every example of docs/cli.md, in process, from a folder holding a copy of tests/data
+
+DOCS = Path(__file__).parent.parent / "docs" / "cli.md"
+
+
+def _documented_examples():
+    """(command, expected output lines, more output follows) of every ``$ reachplan ...``
+    line in the console blocks of docs/cli.md."""
+    examples, block, current = [], False, None
+    for line in DOCS.read_text(encoding="utf-8").splitlines():
+        if line.startswith("```"):
+            block = line.strip() == "```console"
+            current = None
+            continue
+        if not block:
+            continue
+        if line.startswith("$ "):
+            current = [line[2:], [], False]
+            examples.append(current)
+        elif current is not None:
+            if line.strip() == "...":
+                current[2] = True
+            elif not current[2]:
+                current[1].append(line)
+    return [tuple(example) for example in examples]
+
+
+EXAMPLES = _documented_examples()
+
+
+def _timings(lines):
+    return [re.sub(r"\(\d+(\.\d+)? s\)", "(T s)", line) for line in lines]
+
+
+def test_the_documentation_has_examples_of_every_command_and_model():
+    commands = " ".join(command for command, _, _ in EXAMPLES)
+    for name in ("plan", "fit", "figures"):
+        assert f"reachplan {name}" in commands
+    for model in MODELS:
+        assert f"--model {model}" in commands or model == "minimum_jerk"
+    from reachplan.cli import FIT_MODELS
+
+    for model in FIT_MODELS:
+        assert model in commands, model
+
+
+@pytest.mark.parametrize("command, expected, more", EXAMPLES, ids=[e[0] for e in EXAMPLES])
+def test_documented_example(command, expected, more, tmp_path, monkeypatch, capsys):
+    shutil.copytree(Path(__file__).parent / "data", tmp_path / "tests" / "data")
+    monkeypatch.chdir(tmp_path)
+    words = shlex.split(command)
+    head = redirect = None
+    if "|" in words:  # only "| head -N" is used
+        at = words.index("|")
+        assert words[at + 1:at + 2] == ["head"], command
+        head, words = int(words[at + 2].lstrip("-")), words[:at]
+    if ">" in words:
+        at = words.index(">")
+        redirect, words = words[at + 1], words[:at]
+    assert words[0] == "reachplan", command
+    status = main(words[1:])
+    captured = capsys.readouterr()
+    out = captured.out.splitlines()
+    if head is not None:
+        out = out[:head]
+    if redirect is not None:
+        (tmp_path / redirect).write_text(captured.out)
+        out = []
+    error = bool(expected) and ": error: " in expected[0]
+    assert status == (2 if error else 0), captured.err
+    actual = _timings(out + captured.err.splitlines())
+    wanted = _timings(expected)
+    assert actual[:len(wanted)] == wanted
+    if not more:
+        assert len(actual) == len(wanted), actual
