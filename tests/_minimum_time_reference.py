@@ -44,7 +44,7 @@ def bang_bang_value(nodes, s, k: int):
 
 
 def closed_form_midpoint_velocity(n: int):
-    """NOTES.md: vbar(1/2) = 2^(n-1) [1 + 2 sum_(1 <= s < n/2) (-1)^s cos^(n-1)(pi s / n)]."""
+    """docs/corrections.md: vbar(1/2) = 2^(n-1) [1 + 2 sum_(1 <= s < n/2) (-1)^s cos^(n-1)(pi s / n)]."""
     with mp.workdps(DPS):
         total = 1 + 2 * mp.fsum((-1) ** s * mp.cos(mp.pi * s / n) ** (n - 1)
                                 for s in range(1, n) if 2 * s < n)

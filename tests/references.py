@@ -47,7 +47,7 @@ def table1_peak_velocity(n: int) -> Fraction:
 
 
 def rest_to_rest_cost(n: int, distance, duration):
-    """The closed form 1/2 L^2 T^(1-2n) (2n-1)! (2n-2)! / ((n-1)!)^2 (NOTES.md) as an mpf."""
+    """The closed form 1/2 L^2 T^(1-2n) (2n-1)! (2n-2)! / ((n-1)!)^2 (docs/corrections.md) as an mpf."""
     with mp.workdps(DIGITS):
         integral = mp.mpf(factorial(2 * n - 1) * factorial(2 * n - 2)) / factorial(n - 1) ** 2
         return integral * mp.mpf(distance) ** 2 / 2 * mp.mpf(duration) ** (1 - 2 * n)

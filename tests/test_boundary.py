@@ -112,7 +112,7 @@ def test_physical_units_scale_with_normalised_weight(distance, duration, wbar):
 
 
 def test_notes_counter_example_order_2():
-    """NOTES.md point 1: n = 2, velocities fixed at 0, weight w on both positions (targets 0
+    """docs/corrections.md, point 1: n = 2, velocities fixed at 0, weight w on both positions (targets 0
     and 1): x(0) = 12/(w+24), x(T) = (w+12)/(w+24). The printed signs fail at w = 24."""
     for w in [0.5, 6.0, 24.0, 100.0]:
         reach = rp.minimum_effort(rp.weighted(0.0, w), rp.weighted(1.0, w), 1.0, order=2)
@@ -123,7 +123,7 @@ def test_notes_counter_example_order_2():
 
 def test_degenerate_unique_case_returns_lower_order_solution():
     """n = 4 with position and velocity fixed (2(k+1) = n): the cubic 3 s^2 - 2 s^3, zero
-    cost (NOTES.md point 2)."""
+    cost (docs/corrections.md, point 2)."""
     reach = rp.minimum_effort(0.0, 1.0, 1.0, order=4, initial=[0.0, rp.natural, rp.natural],
                               final=[0.0, rp.natural, rp.natural])
     assert np.max(np.abs(reach(GRID) - (3 * GRID**2 - 2 * GRID**3))) <= 1e-14

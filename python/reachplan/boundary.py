@@ -186,8 +186,8 @@ class BoundaryTrajectory(Trajectory):
 
     @property
     def formulation(self) -> str:
-        """``"hermite"`` (boundary derivatives as unknowns) or ``"control"`` (start state and
-        Legendre coefficients of the control as unknowns)."""
+        """``"bernstein"`` (Bernstein coefficients of the position as unknowns) or ``"control"``
+        (start state and Legendre coefficients of the control as unknowns)."""
         return self._core.formulation
 
     @property

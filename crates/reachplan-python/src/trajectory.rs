@@ -7,7 +7,6 @@ use crate::errors::{guarded, guarded_without_gil, to_py_err};
 use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyFloat, PyInt, PyList};
-use reachplan_core::boundary::Formulation;
 use reachplan_core::request::{EffortKind, NormalizedWeight, Order};
 use reachplan_core::{CoreError, Trajectory};
 use smallvec::SmallVec;
@@ -209,10 +208,7 @@ impl PyTrajectory {
     #[getter]
     fn formulation(&self) -> Option<&'static str> {
         match &self.details {
-            Details::Effort { kind: EffortKind::Conditions { formulation, .. }, .. } => Some(match formulation {
-                Formulation::Bernstein => "hermite",
-                Formulation::Control => "control",
-            }),
+            Details::Effort { kind: EffortKind::Conditions { formulation, .. }, .. } => Some(formulation.name()),
             _ => None,
         }
     }

@@ -100,7 +100,7 @@ pub(super) fn weight_exponent(order: usize, i: usize, j: usize) -> i32 {
     2 * order as i32 - 1 - i as i32 - j as i32
 }
 
-/// `wbar = w T^(2n-1-2i)` for the entry of derivative order `derivative` (NOTES.md point 3).
+/// `wbar = w T^(2n-1-2i)` for the entry of derivative order `derivative` (docs/corrections.md, point 3).
 /// 0 and +inf are kept as they are.
 pub fn normalized_weight(weight: f64, order: usize, derivative: usize, duration: f64) -> f64 {
     if weight == 0.0 || weight.is_infinite() {

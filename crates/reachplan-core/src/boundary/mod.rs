@@ -8,12 +8,12 @@
 //! over polynomials of degree 2n - 1 (the optimum always lies there), where each boundary
 //! entry (end e in {0, 1}, order i < n) is fixed (a hard constraint), natural (free) or
 //! weighted, plus an optional symmetric PSD matrix weight over a set S of orders at each end.
-//! Physical weights scale as `wbar_i = w_i T^(2n-1-2i)` (NOTES.md point 3), matrix weights as
+//! Physical weights scale as `wbar_i = w_i T^(2n-1-2i)` (docs/corrections.md, point 3), matrix weights as
 //! `Wbar_ij = W_ij T^(2n-1-i-j)`, targets of order i as `T^i target_i`; the physical criterion
 //! is `T^(1-2n) Jbar`.
 //!
 //! The natural conditions of the paper are never coded by hand (their printed signs are
-//! wrong for odd n - 1 - i, NOTES.md point 1): the convex quadratic is minimised directly as
+//! wrong for odd n - 1 - i, docs/corrections.md, point 1): the convex quadratic is minimised directly as
 //! an equality-constrained linear least-squares problem in one of two formulations,
 //!
 //! - [`Formulation::Bernstein`]: the unknowns are the 2n boundary derivatives z = (X^(i)(0),
@@ -31,7 +31,7 @@
 //! too and the better of the two is used. Above [`CONDITION_LIMIT`] the request fails with
 //! [`ErrorKind::IllConditioned`] instead of returning an inaccurate trajectory.
 //!
-//! Uniqueness (NOTES.md point 2) is decided exactly, in rational arithmetic: the criterion is
+//! Uniqueness (docs/corrections.md, point 2) is decided exactly, in rational arithmetic: the criterion is
 //! strictly convex iff no nonzero polynomial of degree < n vanishes in every constrained order
 //! (fixed, weighted with w > 0, or in the range of a matrix weight) at both ends.
 //!

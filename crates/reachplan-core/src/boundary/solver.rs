@@ -571,7 +571,7 @@ pub fn plan_scalar(order: usize, start_time: f64, duration: f64, kinds: &[Kind],
 }
 
 /// Plan the movement minimising criterion (26) with the given boundary conditions.
-/// Values are physical (derivative i in unit/s^i); weights physical (NOTES.md point 3).
+/// Values are physical (derivative i in unit/s^i); weights physical (docs/corrections.md, point 3).
 pub fn plan(order: usize, start_time: f64, duration: f64, start: &EndData, end: &EndData) -> Result<Plan> {
     require_order(order)?;
     crate::error::require_finite("start_time", start_time)?;

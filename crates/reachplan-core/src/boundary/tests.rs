@@ -29,7 +29,7 @@ fn equation_30() {
     }
 }
 
-/// NOTES.md counter-example: n = 2, velocities fixed at 0, weight w on both positions.
+/// docs/corrections.md, point 1: the counter-example: n = 2, velocities fixed at 0, weight w on both positions.
 #[test]
 fn notes_counter_example() {
     for w in [0.5, 24.0, 100.0] {

@@ -100,7 +100,7 @@ pub(super) fn is_unique(n: usize, mask: [&[bool]; 2], matrices: [Option<&MatrixW
         if mask[0].iter().all(|b| *b) || mask[1].iter().all(|b| *b) {
             return true;
         }
-        // Contiguous orders 0..k0 and 0..kT: unique iff k0 + kT + 2 >= n (NOTES.md point 2).
+        // Contiguous orders 0..k0 and 0..kT: unique iff k0 + kT + 2 >= n (docs/corrections.md, point 2).
         let contiguous = |m: &[bool]| -> Option<usize> {
             let count = m.iter().take_while(|b| **b).count();
             if m[count..].iter().any(|b| *b) {
