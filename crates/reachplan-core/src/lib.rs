@@ -1,7 +1,7 @@
 //! reachplan-core: the model mathematics and evaluation kernels of reachplan.
 //!
 //! Implements the models of Svinin, Yamamoto and Goncharenko, "Simple Models in Trajectory
-//! Planning of Human-Like Reaching Movements", with the corrections of `NOTES.md`. Pure Rust;
+//! Planning of Human-Like Reaching Movements", with the corrections of docs/notation.md. Pure Rust;
 //! it knows nothing about Python. Every public function returns [`error::Result`] instead of
 //! panicking on bad input.
 //!
@@ -15,6 +15,7 @@ pub mod error;
 pub mod fitting_kernels;
 pub mod minimum_effort;
 pub mod minimum_time;
+pub mod numerics;
 pub mod profile;
 pub mod trajectory;
 

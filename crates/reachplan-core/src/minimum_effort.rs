@@ -9,6 +9,7 @@
 use crate::beta_profile::{integer_beta_bernstein, BetaProfile};
 use crate::bernstein::Bernstein;
 use crate::error::{require_finite, require_positive, CoreError, Result};
+use crate::numerics::WideFloat;
 use crate::profile::NormalizedProfile;
 use crate::trajectory::{Axis, Trajectory};
 use std::sync::{Arc, OnceLock};
@@ -33,7 +34,8 @@ pub struct Movement<'a> {
 }
 
 impl Movement<'_> {
-    /// Validate positions and times.
+    /// Validate positions and times (the trajectory checks the time map and the scale of
+    /// positions and velocities again when it is built).
     pub fn check(&self) -> Result<()> {
         if self.start.is_empty() {
             return Err(CoreError::invalid("start", "a position with at least one axis", "an empty vector"));
@@ -50,15 +52,44 @@ impl Movement<'_> {
                 require_finite(name, *v)?;
             }
         }
+        for (a, b) in self.start.iter().zip(self.end) {
+            if !(b - a).is_finite() {
+                return Err(CoreError::invalid("end", "at a finite distance from start", format!("{b} (start {a})"))
+                    .with_detail("end - start overflows float64"));
+            }
+        }
         require_finite("start_time", self.start_time)?;
         require_positive("duration", self.duration)?;
         Ok(())
     }
 
-    /// Sum over axes of the squared displacement.
+    /// Sum over axes of the squared displacement (float64; +inf when it overflows).
     pub fn squared_distance(&self) -> f64 {
-        self.start.iter().zip(self.end).map(|(a, b)| (b - a) * (b - a)).sum()
+        self.wide_squared_distance().to_f64()
     }
+
+    /// Sum over axes of the squared displacement, without overflow: `m^2 sum (L_d / m)^2`
+    /// with `m` the largest |L_d|.
+    pub fn wide_squared_distance(&self) -> WideFloat {
+        let lengths = || self.start.iter().zip(self.end).map(|(a, b)| b - a);
+        let largest = lengths().fold(0.0f64, |m, l| m.max(l.abs()));
+        if largest == 0.0 {
+            return WideFloat::from_f64(0.0);
+        }
+        let ratios: f64 = lengths().map(|l| (l / largest) * (l / largest)).sum();
+        let m = WideFloat::from_f64(largest);
+        m.mul(m).mul(WideFloat::from_f64(ratios))
+    }
+}
+
+/// The effort cost in physical units, `1/2 L^2 c T^(1-2n)`, of a normalised cost `c` (for a
+/// unit distance, `int_0^1 (xbar^(n))^2 ds`) times the squared distance: in extended range,
+/// so that neither `T^(1-2n)` nor the factorials overflow on the way (the rounded result
+/// may: see [`Trajectory::checked_cost`]).
+pub fn physical_effort_cost(normalized: WideFloat, order: usize, duration: f64) -> WideFloat {
+    WideFloat::from_f64(0.5)
+        .mul(normalized)
+        .mul(WideFloat::from_f64(duration).powi(1 - 2 * order as i64))
 }
 
 /// Check an integer order.
@@ -71,21 +102,22 @@ pub fn require_order(order: usize) -> Result<usize> {
 }
 
 /// The closed-form minimal cost of the normalised rest-to-rest problem:
-/// int_0^1 (xbar^(n))^2 ds = (2n-1)! (2n-2)! / ((n-1)!)^2 (NOTES.md).
-pub fn normalized_rest_to_rest_cost(order: usize) -> f64 {
-    // (2n-1)!/(n-1)! * (2n-2)!/(n-1)! as products, to avoid overflowing factorials.
-    let a: f64 = (order..2 * order).map(|k| k as f64).product();
-    let b: f64 = (order..2 * order - 1).map(|k| k as f64).product();
-    a * b
+/// int_0^1 (xbar^(n))^2 ds = (2n-1)! (2n-2)! / ((n-1)!)^2 (docs/notation.md), as the exact
+/// products (2n-1)!/(n-1)! (2n-2)!/(n-1)! in extended range (~1e429 at n = 100).
+pub fn normalized_rest_to_rest_cost(order: usize) -> WideFloat {
+    WideFloat::product_of_integers(order, 2 * order).mul(WideFloat::product_of_integers(order, 2 * order - 1))
 }
 
 /// The effort criterion 1/2 int (x^(n))^2 dt of profile-based axes, exactly from the
-/// Bernstein coefficients.
-fn effort_cost(profiles: &[Bernstein], axes: &[Axis], order: usize, duration: f64) -> f64 {
-    let integrals: Vec<f64> =
-        profiles.iter().map(|p| p.integral_of_squared_derivative(order)).collect();
+/// Bernstein coefficients (+inf when the integral overflows float64).
+fn effort_cost(profiles: &[Bernstein], axes: &[Axis], order: usize, duration: f64) -> WideFloat {
+    let integrals: Vec<f64> = profiles
+        .iter()
+        .map(|p| p.integral_of_squared_derivative(order))
+        .map(|v| if v.is_finite() { v } else { f64::INFINITY })
+        .collect();
     let total: f64 = axes.iter().map(|a| a.scale * a.scale * integrals[a.profile]).sum();
-    0.5 * total * duration.powf(1.0 - 2.0 * order as f64)
+    physical_effort_cost(WideFloat::from_f64(total), order, duration)
 }
 
 /// The normalised rest-to-rest profile I_s(n, n) of integer order n. It is built once per
@@ -96,8 +128,8 @@ pub fn rest_to_rest_profile(order: usize) -> Result<Arc<Bernstein>> {
 }
 
 /// (profile, normalised cost) of order n, built once.
-fn cached_rest_to_rest(order: usize) -> Result<&'static (Arc<Bernstein>, f64)> {
-    static PROFILES: [OnceLock<(Arc<Bernstein>, f64)>; MAX_ORDER + 1] =
+fn cached_rest_to_rest(order: usize) -> Result<&'static (Arc<Bernstein>, WideFloat)> {
+    static PROFILES: [OnceLock<(Arc<Bernstein>, WideFloat)>; MAX_ORDER + 1] =
         [const { OnceLock::new() }; MAX_ORDER + 1];
     require_order(order)?;
     Ok(PROFILES[order].get_or_init(|| {
@@ -111,8 +143,7 @@ pub fn rest_to_rest(movement: Movement, order: usize) -> Result<Trajectory> {
     let (shared, normalized_cost) = cached_rest_to_rest(order)?;
     // The cached profile lives as long as the program: referenced without a count.
     let profile: &'static dyn NormalizedProfile = shared.as_ref();
-    let cost = 0.5 * movement.squared_distance() * normalized_cost
-        * movement.duration.powi(1 - 2 * order as i32);
+    let cost = physical_effort_cost(movement.wide_squared_distance().mul(*normalized_cost), order, movement.duration);
     Trajectory::straight_line(
         movement.start,
         movement.end,
@@ -178,11 +209,17 @@ pub fn with_boundary_states(
         let mut end_data = vec![0.0; order];
         start_data[0] = movement.start[d];
         end_data[0] = movement.end[d];
-        for (i, values) in initial.iter().enumerate() {
-            start_data[i + 1] = values[d] * duration.powi(i as i32 + 1);
-        }
-        for (i, values) in final_.iter().enumerate() {
-            end_data[i + 1] = values[d] * duration.powi(i as i32 + 1);
+        for (name, states, data) in [("initial", initial, &mut start_data), ("final", final_, &mut end_data)] {
+            for (i, values) in states.iter().enumerate() {
+                data[i + 1] = values[d] * duration.powi(i as i32 + 1);
+                if !data[i + 1].is_finite() {
+                    return Err(CoreError::invalid(
+                        &format!("{name}[{i}]"),
+                        format!("such that {name}[{i}] * duration^{} is finite", i + 1),
+                        values[d],
+                    ));
+                }
+            }
         }
         profiles.push(Bernstein::from_endpoint_derivatives(&start_data, &end_data));
         axes.push(Axis { profile: d, offset: 0.0, scale: 1.0 });
@@ -205,7 +242,7 @@ pub fn integer_order(order: f64) -> Option<usize> {
 /// Rest-to-rest profile I_s(order, order) for a real order >= 1 (Fig. 2). For an integer
 /// order this is exactly [`rest_to_rest`], with the effort cost; for a fractional order the
 /// cost is that of the criterion I_s(a, a) does minimise,
-/// 1/2 int xdot^2 / (s (1 - s))^(a-1) dt = 1/2 L^2 / (T B(a, a)) (NOTES.md).
+/// 1/2 int xdot^2 / (s (1 - s))^(a-1) dt = 1/2 L^2 / (T B(a, a)) (docs/notation.md).
 pub fn fractional(movement: Movement, order: f64) -> Result<Trajectory> {
     if !(order.is_finite() && order >= 1.0 && order <= MAX_ORDER as f64) {
         return Err(CoreError::invalid(
@@ -226,7 +263,10 @@ pub fn fractional(movement: Movement, order: f64) -> Result<Trajectory> {
 pub fn beta(movement: Movement, a: f64, b: f64) -> Result<Trajectory> {
     movement.check()?;
     let shape = BetaProfile::new(a, b)?;
-    let cost = 0.5 * movement.squared_distance() / (movement.duration * shape.beta());
+    let cost = WideFloat::from_f64(0.5)
+        .mul(movement.wide_squared_distance())
+        .mul(WideFloat::from_f64((-shape.ln_beta()).exp()))
+        .div(WideFloat::from_f64(movement.duration));
     let profile: Arc<dyn NormalizedProfile> = match (integer_order(a), integer_order(b)) {
         (Some(na), Some(nb)) => Arc::new(integer_beta_bernstein(na, nb)),
         _ => Arc::new(shape),
@@ -253,7 +293,7 @@ mod tests {
     fn closed_form_costs() {
         let expected = [1.0, 12.0, 720.0, 100800.0];
         for (n, e) in expected.iter().enumerate() {
-            assert_eq!(normalized_rest_to_rest_cost(n + 1), *e);
+            assert_eq!(normalized_rest_to_rest_cost(n + 1).to_f64(), *e);
         }
     }
 
@@ -263,7 +303,7 @@ mod tests {
         // stays at rounding level up to order 30 (float64 alone: 1e-11 at order 12).
         for n in 1..=30 {
             let p = integer_beta_bernstein(n, n);
-            let exact = normalized_rest_to_rest_cost(n);
+            let exact = normalized_rest_to_rest_cost(n).to_f64();
             let integral = p.integral_of_squared_derivative(n);
             assert!((integral - exact).abs() <= 1e-14 * exact, "n={n}: {integral} vs {exact}");
         }

@@ -4,7 +4,7 @@
 //! and scales a profile to physical units. Every model supplies its profile through this trait;
 //! derivatives are with respect to s (the trajectory divides by duration^nu).
 
-use crate::bernstein::{scaled_horner_affine_slice, scaled_horner_slice, Bernstein, TimeMap};
+use crate::trajectory::TimeMap;
 use std::fmt::Debug;
 
 /// A normalised profile on [0, 1]. Implementations must accept any s in [0, 1] and NaN
@@ -13,44 +13,31 @@ pub trait NormalizedProfile: Send + Sync + Debug {
     /// The nu-th derivative with respect to s at one s in [0, 1].
     fn evaluate(&self, s: f64, nu: usize) -> f64;
 
-    /// The nu-th derivative at every s (already inside [0, 1] or NaN) into `out`.
+    /// An upper bound of `|P^(nu)(s)|` over [0, 1] (finite, or +inf when the derivative's
+    /// table overflowed), `Some(0.0)` exactly when the nu-th derivative is identically zero,
+    /// `None` when no bound is known (the derivative may be unbounded at the ends). The
+    /// trajectory checks `scale / T^nu` times this bound against float64's range.
+    fn derivative_bound(&self, nu: usize) -> Option<f64>;
+
+    /// The largest `nu` evaluated within the accuracy contract, or `None` when every `nu` is
+    /// (polynomials: exact zeros beyond their degree).
+    fn max_derivative(&self) -> Option<usize> {
+        None
+    }
+
+    /// The fused path from times: `out[i] = map.output(t_i, P^(nu)(map.normalize(t_i)))`
+    /// (see [`TimeMap`], the one evaluation rule). This default applies the rule sample by
+    /// sample; the polynomial profiles override it with lane-parallel kernels that compute
+    /// the same thing.
+    fn evaluate_mapped(&self, t: &[f64], nu: usize, map: &TimeMap, out: &mut [f64]) {
+        for (x, o) in t.iter().zip(out.iter_mut()) {
+            *o = map.output(*x, self.evaluate(map.normalize(*x), nu));
+        }
+    }
+
+    /// The nu-th derivative at every s (in [0, 1], or NaN) into `out`: the fused path with
+    /// the identity map.
     fn evaluate_slice(&self, s: &[f64], nu: usize, out: &mut [f64]) {
-        for (x, o) in s.iter().zip(out.iter_mut()) {
-            *o = self.evaluate(*x, nu);
-        }
-    }
-
-    /// The fused path from times: `out[i] = map(P^(nu)(s_i))` (see [`TimeMap`]). Returns
-    /// false, writing nothing, when the profile has no fused kernel for this `nu`; the caller
-    /// then normalises, evaluates and scales in separate steps.
-    fn evaluate_mapped(&self, _t: &[f64], _nu: usize, _map: &TimeMap, _out: &mut [f64]) -> bool {
-        false
-    }
-}
-
-impl NormalizedProfile for Bernstein {
-    fn evaluate(&self, s: f64, nu: usize) -> f64 {
-        Bernstein::evaluate(self, s, nu)
-    }
-
-    fn evaluate_slice(&self, s: &[f64], nu: usize, out: &mut [f64]) {
-        match self.scaled_derivative(nu) {
-            Some(c) => scaled_horner_slice(c, s, out),
-            None => {
-                for (x, o) in s.iter().zip(out.iter_mut()) {
-                    *o = 0.0 * x;
-                }
-            }
-        }
-    }
-
-    fn evaluate_mapped(&self, t: &[f64], nu: usize, map: &TimeMap, out: &mut [f64]) -> bool {
-        match self.scaled_derivative(nu) {
-            Some(c) => {
-                scaled_horner_affine_slice(c, t, map, out);
-                true
-            }
-            None => false,
-        }
+        self.evaluate_mapped(s, nu, &TimeMap::NORMALIZED, out)
     }
 }

@@ -1,20 +1,154 @@
-//! Straight-line or per-axis trajectories built from normalised profiles.
+//! Straight-line or per-axis trajectories built from normalised profiles: the time map, the
+//! one rule for values outside the movement, at NaN times and for the sign of zero, and the
+//! evaluation driver every path (point and array, fused and multi-axis) goes through.
 //!
 //! A trajectory has `dims` axes. Axis d is `offset_d + scale_d * P_k(s)` with
 //! s = (t - start_time) / duration and P_k one of the trajectory's normalised profiles
 //! (a straight-line movement shares one profile between all axes). The nu-th time
 //! derivative is `scale_d * P_k^(nu)(s) / duration^nu`.
 //!
-//! Outside [start_time, end_time] the trajectory holds its boundary state: the position stays
-//! at its value at the nearest end and every derivative (nu >= 1) is zero. A NaN time gives
-//! NaN in every output.
+//! **The evaluation rule** ([`TimeMap::normalize`] and [`TimeMap::output`], nothing else
+//! decides it): outside [start_time, end_time] the trajectory holds its boundary state (the
+//! position stays at its value at the nearest end, every derivative nu >= 1 is +0.0); a NaN
+//! time gives NaN in every output; no output is -0.0. Every kernel computes
+//! `output(t, P^(nu)(normalize(t)))`.
+//!
+//! **What a trajectory refuses** (docs/accuracy.md, "Numerical contract"): a time map that
+//! float64 cannot resolve, and any derivative whose scale `|scale_d| / T^nu` times the
+//! profile's largest nu-th derivative is not a normal float64 (checked for positions and
+//! velocities when the trajectory is built, for other `nu` when they are evaluated).
 
-use crate::bernstein::{end_exact_inverse, TimeMap};
 use crate::error::{require_finite, require_positive, CoreError, Result};
+use crate::numerics::{describe_magnitude, WideFloat};
 use crate::profile::NormalizedProfile;
 use rayon::prelude::*;
 use smallvec::{smallvec, SmallVec};
 use std::sync::Arc;
+
+/// The affine time map of an evaluation kernel: `s = clamp((t - start) * inverse_duration,
+/// 0, 1)` and `out = scale * P(s) + offset`; with `zero_outside`, a time outside
+/// `[start, end]` gives 0.0 (the derivatives of a trajectory holding its boundary state).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TimeMap {
+    pub start: f64,
+    pub end: f64,
+    /// 1 / duration, rounded up (see [`end_exact_inverse`]) so that the end time maps to
+    /// s = 1 exactly.
+    pub inverse_duration: f64,
+    pub scale: f64,
+    /// Never -0.0 (so that no output is -0.0).
+    pub offset: f64,
+    pub zero_outside: bool,
+    /// Write the output with non-temporal (streaming) stores: for outputs much larger than
+    /// the caches, which then are not read for ownership nor evicted into (a hint; kernels
+    /// without streaming stores ignore it).
+    pub stream: bool,
+}
+
+impl TimeMap {
+    /// The identity map on normalised time s (no clamping effect inside [0, 1]).
+    pub const NORMALIZED: TimeMap = TimeMap {
+        start: 0.0,
+        end: 1.0,
+        inverse_duration: 1.0,
+        scale: 1.0,
+        offset: 0.0,
+        zero_outside: false,
+        stream: false,
+    };
+
+    /// The normalised time of `t`, clamped to [0, 1]; NaN fails both comparisons and stays
+    /// NaN; +-inf go to 1 and 0. A time at or after the end maps to s = 1 exactly.
+    #[inline(always)]
+    pub fn normalize(&self, t: f64) -> f64 {
+        let s = (t - self.start) * self.inverse_duration;
+        let s = if s < 0.0 { 0.0 } else { s };
+        if s > 1.0 { 1.0 } else { s }
+    }
+
+    /// The output at time `t` for the profile value `p = P^(nu)(normalize(t))`:
+    /// `scale * p + offset` (two roundings, no fused multiply-add, so every processor gives
+    /// the same bits), or 0.0 outside `[start, end]` with `zero_outside`. NaN stays NaN; a
+    /// zero is +0.0 (the offset is never -0.0).
+    #[inline(always)]
+    pub fn output(&self, t: f64, p: f64) -> f64 {
+        let value = self.scale * p + self.offset;
+        let outside = (t < self.start) | (t > self.end);
+        if self.zero_outside & outside { 0.0 } else { value }
+    }
+
+    /// The output of an axis that does not move (or a derivative that is identically
+    /// zero): the offset, or 0.0 outside, or NaN for a NaN time, whatever the profile.
+    #[inline(always)]
+    pub fn constant(&self, t: f64) -> f64 {
+        self.output(t, 0.0 * self.normalize(t))
+    }
+}
+
+/// `1 / (end - start)`, raised by the few ulps needed for `(end - start) * inverse >= 1`:
+/// with the plain reciprocal of the duration the end time can map to s = 1 - eps (or
+/// further from 1 when |start| >> duration) and miss the final boundary state. Every other
+/// s moves by at most that rounding of the time itself.
+pub fn end_exact_inverse(start: f64, end: f64, duration: f64) -> f64 {
+    // The interval as the floats represent it: end - start differs from duration by the
+    // rounding of start + duration when |start| >> duration.
+    let span = end - start;
+    let mut inverse = 1.0 / if span > 0.0 { span } else { duration };
+    for _ in 0..4 {
+        if (end - start) * inverse >= 1.0 {
+            break;
+        }
+        inverse = f64::from_bits(inverse.to_bits() + 1);
+    }
+    inverse
+}
+
+/// How many ulps of `|start_time| + duration` a duration must span at least: then float64
+/// times resolve the movement in 2^20 (about 10^6) steps.
+pub const MIN_DURATION_ULPS: f64 = 1048576.0;
+
+/// The unit in the last place of a positive finite float.
+fn ulp(x: f64) -> f64 {
+    f64::from_bits(x.to_bits() + 1) - x
+}
+
+/// Check the time map of a movement: `start_time` finite, `duration` a positive normal
+/// float64 with a finite end time, and `duration >= 2^20 ulp(|start_time| + duration)`.
+/// Returns (end_time, end-exact inverse duration).
+pub fn check_time_map(start_time: f64, duration: f64) -> Result<(f64, f64)> {
+    require_finite("start_time", start_time)?;
+    require_positive("duration", duration)?;
+    if duration < f64::MIN_POSITIVE {
+        return Err(CoreError::ill_conditioned(
+            "duration",
+            format!("a normal float64 (at least {:e} s)", f64::MIN_POSITIVE),
+            duration,
+        )
+        .with_detail("1 / duration would overflow"));
+    }
+    let end_time = start_time + duration;
+    if !end_time.is_finite() {
+        return Err(CoreError::invalid("duration", "such that start_time + duration is finite", duration)
+            .with_detail(format!("start_time is {start_time}")));
+    }
+    let reach = start_time.abs() + duration;
+    let resolution = MIN_DURATION_ULPS * ulp(reach);
+    if !(duration >= resolution) {
+        return Err(CoreError::ill_conditioned(
+            "duration",
+            format!("at least 2^20 ulp(|start_time| + duration) = {resolution:e} s"),
+            duration,
+        )
+        .with_detail(format!(
+            "float64 times near start_time = {start_time} cannot resolve a shorter movement (end_time would be {end_time})"
+        )));
+    }
+    Ok((end_time, end_exact_inverse(start_time, end_time, duration)))
+}
+
+/// The largest magnitude of a derivative the kernels produce: a margin of 4 below
+/// `f64::MAX` absorbs the rounding of the Horner sums.
+const MAX_DERIVATIVE_SCALE: f64 = f64::MAX / 4.0;
 
 /// A trajectory's reference to a normalised profile: shared (reference counted), or one of
 /// the models' cached profiles, which live as long as the program. Planning from a cached
@@ -68,17 +202,27 @@ pub struct Axis {
     pub scale: f64,
 }
 
+/// The map of one axis for one derivative order.
+#[derive(Clone, Copy, Debug)]
+struct AxisMap {
+    map: TimeMap,
+    /// The axis does not move or the derivative is identically zero: [`TimeMap::constant`].
+    constant: bool,
+}
+
 /// An immutable trajectory. Cloning is cheap (profiles are shared).
 #[derive(Clone, Debug)]
 pub struct Trajectory {
     start_time: f64,
     duration: f64,
+    end_time: f64,
+    inverse_duration: f64,
     profiles: Profiles,
     axes: Axes,
-    cost: f64,
+    cost: WideFloat,
 }
 
-/// Samples per block in the evaluation kernel (the block lives in L1 cache).
+/// Samples per block of the multi-axis path (the block lives in L1 cache).
 const BLOCK: usize = 512;
 /// Arrays at least this long are split over the rayon thread pool.
 const PARALLEL_THRESHOLD: usize = 1 << 16;
@@ -88,17 +232,19 @@ const STREAM_THRESHOLD: usize = 1 << 20;
 
 impl Trajectory {
     /// A trajectory from profiles and axes. `cost` is the value of the criterion the model
-    /// minimised (in physical units), or NaN where the model minimises nothing.
+    /// minimised (in physical units, a float64 or a [`WideFloat`] out of its range), or NaN
+    /// where the model minimises nothing. Checks the time map, the axes, and the scale of
+    /// positions and velocities (see the module documentation).
     pub fn new(
         start_time: f64,
         duration: f64,
         profiles: Vec<Arc<dyn NormalizedProfile>>,
         axes: Vec<Axis>,
-        cost: f64,
+        cost: impl Into<WideFloat>,
     ) -> Result<Self> {
         Trajectory::from_parts(start_time, duration,
                                profiles.into_iter().map(ProfileRef::Shared).collect(),
-                               Axes::from_vec(axes), cost)
+                               Axes::from_vec(axes), cost.into())
     }
 
     fn from_parts(
@@ -106,19 +252,31 @@ impl Trajectory {
         duration: f64,
         profiles: Profiles,
         axes: Axes,
-        cost: f64,
+        cost: WideFloat,
     ) -> Result<Self> {
-        require_finite("start_time", start_time)?;
-        require_positive("duration", duration)?;
+        let (end_time, inverse_duration) = check_time_map(start_time, duration)?;
         if axes.is_empty() {
             return Err(CoreError::invalid("start", "a position with at least one axis", "none"));
         }
-        for axis in &axes {
+        let mut axes = axes;
+        for axis in axes.iter_mut() {
             if axis.profile >= profiles.len() {
                 return Err(CoreError::invalid("axes", "indices of existing profiles", axis.profile));
             }
+            require_finite("start", axis.offset)?;
+            if !axis.scale.is_finite() {
+                return Err(CoreError::invalid("end", "at a finite distance from start", "an overflowing distance")
+                    .with_detail(format!("start {}", axis.offset)));
+            }
+            // No output is -0.0: the offset is added last.
+            axis.offset += 0.0;
         }
-        Ok(Trajectory { start_time, duration, profiles, axes, cost })
+        let trajectory = Trajectory { start_time, duration, end_time, inverse_duration, profiles, axes, cost };
+        trajectory.axis_maps(0).map_err(|e| relabel(e, "end", "such that the positions are normal float64 numbers"))?;
+        trajectory
+            .axis_maps(1)
+            .map_err(|e| relabel(e, "duration", "long enough that the velocities' scale is a normal float64"))?;
+        Ok(trajectory)
     }
 
     /// A straight-line movement from `start` to `end` with one shared profile (P(0) = 0,
@@ -129,35 +287,35 @@ impl Trajectory {
         start_time: f64,
         duration: f64,
         profile: impl Into<ProfileRef>,
-        cost: f64,
+        cost: impl Into<WideFloat>,
     ) -> Result<Self> {
+        if start.len() != end.len() {
+            return Err(CoreError::invalid(
+                "end",
+                format!("a position with as many axes as start ({})", start.len()),
+                format!("{} axes", end.len()),
+            ));
+        }
         let axes = start
             .iter()
             .zip(end)
             .map(|(a, b)| Axis { profile: 0, offset: *a, scale: b - a })
             .collect();
-        Trajectory::from_parts(start_time, duration, smallvec![profile.into()], axes, cost)
+        Trajectory::from_parts(start_time, duration, smallvec![profile.into()], axes, cost.into())
     }
 
-    /// A 1-D movement from `start` to `end` along a cached profile, for planners that have
-    /// checked their arguments: `start_time`, `start` and `end` finite, `duration` positive
-    /// and finite (the fast planning paths).
+    /// A 1-D movement from `start` to `end` along a cached profile (no reference count);
+    /// the same checks as [`Trajectory::straight_line`].
     pub fn one_axis(
         start: f64,
         end: f64,
         start_time: f64,
         duration: f64,
         profile: &'static dyn NormalizedProfile,
-        cost: f64,
-    ) -> Self {
-        debug_assert!(start_time.is_finite() && duration.is_finite() && duration > 0.0);
-        Trajectory {
-            start_time,
-            duration,
-            profiles: smallvec![ProfileRef::Static(profile)],
-            axes: smallvec![Axis { profile: 0, offset: start, scale: end - start }],
-            cost,
-        }
+        cost: impl Into<WideFloat>,
+    ) -> Result<Self> {
+        let axes = smallvec![Axis { profile: 0, offset: start, scale: end - start }];
+        Trajectory::from_parts(start_time, duration, smallvec![ProfileRef::Static(profile)], axes, cost.into())
     }
 
     pub fn start_time(&self) -> f64 {
@@ -168,8 +326,9 @@ impl Trajectory {
         self.duration
     }
 
+    /// start_time + duration, rounded.
     pub fn end_time(&self) -> f64 {
-        self.start_time + self.duration
+        self.end_time
     }
 
     pub fn dims(&self) -> usize {
@@ -184,146 +343,171 @@ impl Trajectory {
         &self.profiles
     }
 
-    /// The criterion's value (physical units); NaN where the model minimises nothing.
+    /// The criterion's value (physical units) rounded to float64: NaN where the model
+    /// minimises nothing, +inf above `f64::MAX`, gradual underflow to 0 below
+    /// `f64::MIN_POSITIVE`. [`Trajectory::checked_cost`] refuses the last two.
     pub fn cost(&self) -> f64 {
-        self.cost
+        self.cost.to_f64()
     }
 
-    /// The map of the fused kernel for a 1-D trajectory, or None when the scale factor
-    /// overflows (then the stepwise path keeps identically zero derivatives at zero).
-    fn fused_map(&self, nu: usize, stream: bool) -> Option<TimeMap> {
-        if self.axes.len() != 1 {
-            return None;
-        }
-        let axis = self.axes[0];
-        let scale = if nu == 0 { axis.scale } else { axis.scale * self.duration.powf(-(nu as f64)) };
-        scale.is_finite().then(|| TimeMap {
-            start: self.start_time,
-            end: self.end_time(),
-            inverse_duration: end_exact_inverse(self.start_time, self.end_time(), self.duration),
-            scale,
-            offset: if nu == 0 { axis.offset } else { 0.0 },
-            zero_outside: nu > 0,
-            stream,
+    /// The criterion's value (physical units), or an IllConditioned error (argument
+    /// `duration`) when it is not a normal float64 (overflow, or non-zero below
+    /// `f64::MIN_POSITIVE`). NaN where the model minimises nothing.
+    pub fn checked_cost(&self) -> Result<f64> {
+        self.cost.to_normal_f64().ok_or_else(|| {
+            CoreError::ill_conditioned(
+                "duration",
+                "such that the criterion's value (cost) is a normal float64",
+                format!("{} (cost {})", self.duration, describe_magnitude(self.cost)),
+            )
+            .with_detail("the cost is outside float64's range [2.2e-308, 1.8e308]; compare costs in other units")
         })
     }
 
-    /// The fused one-pass evaluation of a 1-D trajectory; false if it does not apply.
-    fn evaluate_fused(&self, t: &[f64], nu: usize, out: &mut [f64], stream: bool) -> bool {
-        match self.fused_map(nu, stream) {
-            Some(map) => self.profiles[self.axes[0].profile].evaluate_mapped(t, nu, &map, out),
-            None => false,
+    /// Check that the nu-th derivative can be evaluated within the accuracy contract (what
+    /// every evaluation checks first): an IllConditioned error naming `nu` when it is beyond
+    /// a non-polynomial profile's [`NormalizedProfile::max_derivative`] or its scale is not
+    /// a normal float64.
+    pub fn check_derivative(&self, nu: usize) -> Result<()> {
+        self.axis_maps(nu).map(|_| ())
+    }
+
+    /// The map of every axis for the nu-th derivative, checked.
+    fn axis_maps(&self, nu: usize) -> Result<SmallVec<[AxisMap; 1]>> {
+        let mut maps = SmallVec::with_capacity(self.axes.len());
+        let mut time_power = None;
+        for axis in &self.axes {
+            let profile = &self.profiles[axis.profile];
+            let bound = profile.derivative_bound(nu);
+            let identically_zero = bound == Some(0.0);
+            if let Some(max) = profile.max_derivative() {
+                if nu > max && !identically_zero {
+                    return Err(CoreError::ill_conditioned(
+                        "nu",
+                        format!("at most {max} for a profile that is not a polynomial (real order or Beta shapes)"),
+                        nu,
+                    )
+                    .with_detail("float64 cannot meet the accuracy contract beyond (docs/accuracy.md); integer orders and shapes take any nu"));
+                }
+            }
+            let mut map = TimeMap {
+                start: self.start_time,
+                end: self.end_time,
+                inverse_duration: self.inverse_duration,
+                scale: 0.0,
+                offset: if nu == 0 { axis.offset } else { 0.0 },
+                zero_outside: nu > 0,
+                stream: false,
+            };
+            if axis.scale == 0.0 || identically_zero {
+                maps.push(AxisMap { map, constant: true });
+                continue;
+            }
+            let factor = if nu == 0 {
+                WideFloat::from_f64(axis.scale)
+            } else {
+                let power = *time_power
+                    .get_or_insert_with(|| WideFloat::from_f64(self.duration).powi(-(nu as i64)));
+                WideFloat::from_f64(axis.scale).mul(power)
+            };
+            let magnitude = factor.mul(WideFloat::from_f64(bound.unwrap_or(1.0)));
+            let scale = factor.to_normal_f64();
+            let largest = magnitude.to_normal_f64();
+            match (scale, largest) {
+                (Some(scale), Some(largest)) if largest.abs() <= MAX_DERIVATIVE_SCALE => map.scale = scale,
+                _ => return Err(scale_error(nu, magnitude)),
+            }
+            maps.push(AxisMap { map, constant: false });
         }
+        Ok(maps)
     }
 
     /// The nu-th derivative of every axis at one time, into `out` (length dims).
-    pub fn evaluate_at(&self, t: f64, nu: usize, out: &mut [f64]) {
-        if self.evaluate_fused(&[t], nu, &mut out[..1], false) {
-            return;
-        }
-        let mut s = [0.0];
-        let mut values = [0.0];
-        self.normalize(&[t], &mut s);
-        for (d, axis) in self.axes.iter().enumerate() {
-            self.profiles[axis.profile].evaluate_slice(&s, nu, &mut values);
-            out[d] = self.finish(t, nu, values[0], axis);
-        }
+    pub fn evaluate_at(&self, t: f64, nu: usize, out: &mut [f64]) -> Result<()> {
+        self.check_output(1, out.len())?;
+        let maps = self.axis_maps(nu)?;
+        self.evaluate_serial(&[t], nu, &maps, out, false);
+        Ok(())
     }
 
     /// The nu-th derivative at every time of `t` into `out`, laid out row-major as
     /// `(t.len(), dims)`. Large arrays are evaluated in parallel.
-    pub fn evaluate(&self, t: &[f64], nu: usize, out: &mut [f64]) {
+    pub fn evaluate(&self, t: &[f64], nu: usize, out: &mut [f64]) -> Result<()> {
         self.evaluate_with(t, nu, out, false)
     }
 
     /// Like [`Trajectory::evaluate`] for an `out` that was just allocated (not in any cache):
     /// large outputs are then written with streaming stores, which measured faster there
     /// (and slower into an array that is reused, so `evaluate` does not).
-    pub fn evaluate_new(&self, t: &[f64], nu: usize, out: &mut [f64]) {
+    pub fn evaluate_new(&self, t: &[f64], nu: usize, out: &mut [f64]) -> Result<()> {
         self.evaluate_with(t, nu, out, true)
     }
 
-    fn evaluate_with(&self, t: &[f64], nu: usize, out: &mut [f64], fresh: bool) {
+    fn check_output(&self, samples: usize, length: usize) -> Result<()> {
+        if length != samples * self.dims() {
+            return Err(CoreError::invalid(
+                "out",
+                format!("of length t.len() * dims = {}", samples * self.dims()),
+                length,
+            ));
+        }
+        Ok(())
+    }
+
+    fn evaluate_with(&self, t: &[f64], nu: usize, out: &mut [f64], fresh: bool) -> Result<()> {
+        self.check_output(t.len(), out.len())?;
+        let maps = self.axis_maps(nu)?;
         let dims = self.dims();
-        assert_eq!(out.len(), t.len() * dims, "output length must be t.len() * dims");
         let stream = fresh && out.len() >= STREAM_THRESHOLD;
         if t.len() >= PARALLEL_THRESHOLD {
             let chunk = BLOCK * 16;
             t.par_chunks(chunk)
                 .zip(out.par_chunks_mut(chunk * dims))
-                .for_each(|(tc, oc)| self.evaluate_serial(tc, nu, oc, stream));
+                .for_each(|(tc, oc)| self.evaluate_serial(tc, nu, &maps, oc, stream));
         } else {
-            self.evaluate_serial(t, nu, out, stream);
+            self.evaluate_serial(t, nu, &maps, out, stream);
         }
+        Ok(())
     }
 
-    fn normalize(&self, t: &[f64], s: &mut [f64]) {
-        let inverse = 1.0 / self.duration;
-        let end_time = self.end_time();
-        for (x, o) in t.iter().zip(s.iter_mut()) {
-            // (t - t0) / T with a multiplication can round end_time to s = 1 - eps, which
-            // would miss the final boundary state; t >= end_time maps to s = 1 exactly.
-            // f64::clamp keeps NaN as NaN (NaN >= end_time is false).
-            *o = if *x >= end_time { 1.0 } else { ((x - self.start_time) * inverse).clamp(0.0, 1.0) };
-        }
-    }
-
-    #[inline(always)]
-    fn finish(&self, t: f64, nu: usize, value: f64, axis: &Axis) -> f64 {
-        if axis.scale == 0.0 && !value.is_nan() {
-            // An axis that does not move (see evaluate_serial).
-            if nu == 0 { axis.offset } else { 0.0 }
-        } else if nu == 0 {
-            axis.offset + axis.scale * value
-        } else if t < self.start_time || t > self.end_time() {
-            0.0
-        } else {
-            // 0 + ...: the same bits as the array path (offset + scale v, offset 0), which
-            // turns a -0 into +0.
-            0.0 + axis.scale * scale_derivative(value, self.duration.powf(-(nu as f64)))
-        }
-    }
-
-    fn evaluate_serial(&self, t: &[f64], nu: usize, out: &mut [f64], stream: bool) {
-        if self.evaluate_fused(t, nu, out, stream) {
+    /// One pass over `t`: a 1-D trajectory straight through its profile's fused kernel; more
+    /// axes block by block, each profile evaluated once per block (identity scale) and each
+    /// axis mapped by the same [`TimeMap::output`].
+    fn evaluate_serial(&self, t: &[f64], nu: usize, maps: &[AxisMap], out: &mut [f64], stream: bool) {
+        let dims = self.dims();
+        if dims == 1 {
+            let AxisMap { mut map, constant } = maps[0];
+            if constant {
+                for (x, o) in t.iter().zip(out.iter_mut()) {
+                    *o = map.constant(*x);
+                }
+            } else {
+                map.stream = stream;
+                self.profiles[self.axes[0].profile].evaluate_mapped(t, nu, &map, out);
+            }
             return;
         }
-        let dims = self.dims();
-        let mut s = [0.0; BLOCK];
+        let identity = TimeMap {
+            start: self.start_time,
+            end: self.end_time,
+            inverse_duration: self.inverse_duration,
+            ..TimeMap::NORMALIZED
+        };
         let mut values = [0.0; BLOCK];
-        let time_scale = self.duration.powf(-(nu as f64));
-        let (t0, t1) = (self.start_time, self.end_time());
         for (block_index, tb) in t.chunks(BLOCK).enumerate() {
             let n = tb.len();
-            self.normalize(tb, &mut s[..n]);
             let ob = &mut out[block_index * BLOCK * dims..(block_index * BLOCK + n) * dims];
             for (k, profile) in self.profiles.iter().enumerate() {
-                profile.evaluate_slice(&s[..n], nu, &mut values[..n]);
-                if nu > 0 {
-                    for (v, x) in values[..n].iter_mut().zip(tb) {
-                        // Outside the movement the derivatives are zero (NaN stays NaN).
-                        *v = if *x < t0 || *x > t1 { 0.0 } else { scale_derivative(*v, time_scale) };
-                    }
+                let used = self.axes.iter().zip(maps).any(|(a, m)| a.profile == k && !m.constant);
+                if used {
+                    profile.evaluate_mapped(tb, nu, &identity, &mut values[..n]);
                 }
-                for (d, axis) in self.axes.iter().enumerate() {
+                for (d, (axis, m)) in self.axes.iter().zip(maps).enumerate() {
                     if axis.profile != k {
                         continue;
                     }
-                    let offset = if nu == 0 { axis.offset } else { 0.0 };
-                    if axis.scale == 0.0 {
-                        // An axis that does not move: constant, even where the profile's
-                        // derivative is infinite (fractional Beta profiles at the ends).
-                        for (i, v) in values[..n].iter().enumerate() {
-                            ob[i * dims + d] = if v.is_nan() { f64::NAN } else { offset };
-                        }
-                    } else if dims == 1 {
-                        for (o, v) in ob.iter_mut().zip(&values[..n]) {
-                            *o = offset + axis.scale * v;
-                        }
-                    } else {
-                        for (i, v) in values[..n].iter().enumerate() {
-                            ob[i * dims + d] = offset + axis.scale * v;
-                        }
+                    for (i, x) in tb.iter().enumerate() {
+                        ob[i * dims + d] = if m.constant { m.map.constant(*x) } else { m.map.output(*x, values[i]) };
                     }
                 }
             }
@@ -331,22 +515,28 @@ impl Trajectory {
     }
 }
 
-/// value / duration^nu, where an identically zero derivative stays zero even when
-/// duration^-nu overflows.
-#[inline(always)]
-fn scale_derivative(value: f64, time_scale: f64) -> f64 {
-    if value == 0.0 {
-        0.0
-    } else {
-        value * time_scale
-    }
+/// The error of a derivative whose scale is not a normal float64.
+fn scale_error(nu: usize, magnitude: WideFloat) -> CoreError {
+    CoreError::ill_conditioned(
+        "nu",
+        "such that the derivative's scale |end - start| / duration^nu times the profile's largest nu-th derivative is a normal float64 (at most 4.5e307)",
+        format!("{nu} (scale {})", describe_magnitude(magnitude)),
+    )
+}
+
+/// A construction-time failure of the position (nu = 0) or velocity (nu = 1) check, told in
+/// terms of the planning arguments.
+fn relabel(error: CoreError, argument: &str, requirement: &str) -> CoreError {
+    let mut relabeled = CoreError::new(error.kind, argument, requirement, error.value.clone());
+    relabeled.detail = Some(format!("{} ({})", error.requirement, error.value));
+    relabeled
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::beta_profile::integer_beta_bernstein;
     use crate::bernstein::Bernstein;
+    use crate::beta_profile::integer_beta_bernstein;
 
     fn minimum_jerk() -> Trajectory {
         let profile = Arc::new(integer_beta_bernstein(3, 3));
@@ -357,14 +547,33 @@ mod tests {
     fn holds_the_boundary_state_outside() {
         let traj = minimum_jerk();
         let mut out = vec![0.0; 8];
-        traj.evaluate(&[0.0, 10.0, f64::NAN, 1.5], 0, &mut out);
+        traj.evaluate(&[0.0, 10.0, f64::NAN, 1.5], 0, &mut out).unwrap();
         assert_eq!(&out[..4], &[1.0, 2.0, 3.0, -2.0]);
         assert!(out[4].is_nan() && out[5].is_nan());
-        traj.evaluate(&[0.0, 10.0, f64::NAN, 1.5], 1, &mut out);
+        traj.evaluate(&[0.0, 10.0, f64::NAN, 1.5], 1, &mut out).unwrap();
         assert_eq!(&out[..4], &[0.0; 4]);
         assert!(out[4].is_nan());
         // Peak velocity of minimum jerk: 15/8 L / T at the midpoint.
         assert!((out[6] - 15.0 / 8.0 * 2.0 / 2.0).abs() < 1e-14);
+        // Beyond the degree: exact zeros inside and outside, NaN at NaN, for any nu.
+        traj.evaluate(&[0.0, 1.0, f64::NAN, 1.5], 1 << 40, &mut out).unwrap();
+        assert_eq!(out.iter().map(|v| v.to_bits()).collect::<Vec<_>>()[..4], [0u64; 4]);
+        assert!(out[4].is_nan() && out[5].is_nan());
+        assert_eq!(&out[6..], &[0.0, 0.0]);
+    }
+
+    #[test]
+    fn no_output_is_negative_zero() {
+        let profile = Arc::new(integer_beta_bernstein(3, 3));
+        let traj = Trajectory::straight_line(&[-0.0], &[-1.0], 0.0, 1.0, profile, f64::NAN).unwrap();
+        let t = [-1.0, 0.0, 0.5, 1.0, 2.0];
+        for nu in 0..7 {
+            let mut out = [1.0; 5];
+            traj.evaluate(&t, nu, &mut out).unwrap();
+            for v in out {
+                assert!(v != 0.0 || v.is_sign_positive(), "nu={nu} {out:?}");
+            }
+        }
     }
 
     #[test]
@@ -372,7 +581,7 @@ mod tests {
         // one_axis (a cached profile, no reference count) and straight_line (shared) are the
         // same trajectory.
         let profile: &'static Bernstein = Box::leak(Box::new(integer_beta_bernstein(4, 4)));
-        let fast = Trajectory::one_axis(0.5, -1.0, 0.25, 2.0, profile, 3.0);
+        let fast = Trajectory::one_axis(0.5, -1.0, 0.25, 2.0, profile, 3.0).unwrap();
         let shared = Trajectory::straight_line(&[0.5], &[-1.0], 0.25, 2.0, Arc::new(profile.clone()), 3.0)
             .unwrap();
         assert_eq!((fast.start_time(), fast.duration(), fast.cost(), fast.axes()),
@@ -380,8 +589,8 @@ mod tests {
         let t: Vec<f64> = (0..101).map(|i| -0.1 + 2.5 * i as f64 / 100.0).collect();
         for nu in 0..6 {
             let (mut a, mut b) = (vec![0.0; t.len()], vec![0.0; t.len()]);
-            fast.evaluate(&t, nu, &mut a);
-            shared.evaluate(&t, nu, &mut b);
+            fast.evaluate(&t, nu, &mut a).unwrap();
+            shared.evaluate(&t, nu, &mut b).unwrap();
             assert_eq!(a, b, "nu={nu}");
         }
     }
@@ -397,12 +606,12 @@ mod tests {
                 let times = &t[offset..offset + n];
                 let mut normal = vec![0.0; n + 3];
                 let mut streamed = vec![0.0; n + 3];
-                traj.evaluate(times, nu, &mut normal[offset..offset + n]);
-                traj.evaluate_new(times, nu, &mut streamed[offset..offset + n]);
+                traj.evaluate(times, nu, &mut normal[offset..offset + n]).unwrap();
+                traj.evaluate_new(times, nu, &mut streamed[offset..offset + n]).unwrap();
                 assert_eq!(normal, streamed, "nu={nu} offset={offset}");
                 let mut one = [0.0];
                 for i in (0..n).step_by(100_003) {
-                    traj.evaluate_at(times[i], nu, &mut one);
+                    traj.evaluate_at(times[i], nu, &mut one).unwrap();
                     assert_eq!(one[0], streamed[offset + i]);
                 }
             }
@@ -414,11 +623,38 @@ mod tests {
         let traj = minimum_jerk();
         let t: Vec<f64> = (0..(PARALLEL_THRESHOLD + 1001)).map(|i| 0.3 + i as f64 * 3e-5).collect();
         let mut parallel = vec![0.0; t.len() * 2];
-        traj.evaluate(&t, 2, &mut parallel);
+        traj.evaluate(&t, 2, &mut parallel).unwrap();
         let mut one = [0.0; 2];
         for (i, x) in t.iter().enumerate().step_by(997) {
-            traj.evaluate_at(*x, 2, &mut one);
+            traj.evaluate_at(*x, 2, &mut one).unwrap();
             assert_eq!(&parallel[2 * i..2 * i + 2], &one);
         }
+    }
+
+    #[test]
+    fn refuses_what_float64_cannot_represent() {
+        let profile = || Arc::new(integer_beta_bernstein(3, 3));
+        // The distance overflows.
+        let e = Trajectory::straight_line(&[-1e308], &[1e308], 0.0, 1.0, profile(), 0.0).unwrap_err();
+        assert_eq!(e.argument, "end");
+        // Positions up to 4.5e307 in magnitude; the velocity bound 5 * 2e307 / 0.1 overflows.
+        let e = Trajectory::straight_line(&[-1e307], &[1e307], 0.0, 0.1, profile(), 0.0).unwrap_err();
+        assert_eq!(e.argument, "duration");
+        assert!(Trajectory::straight_line(&[-1e307], &[1e307], 0.0, 10.0, profile(), 0.0).is_ok());
+        let e = Trajectory::straight_line(&[-8e307], &[8e307], 0.0, 1e300, profile(), 0.0).unwrap_err();
+        assert_eq!(e.argument, "end");
+        // The time map cannot resolve 1 ms at 1e17 s (ulp(1e17) = 16 s).
+        let e = Trajectory::straight_line(&[0.0], &[1.0], 1e17, 1e-3, profile(), 0.0).unwrap_err();
+        assert_eq!((e.argument.as_str(), e.kind), ("duration", crate::ErrorKind::IllConditioned));
+        // 2^20 ulp(1e3 + 1e-3) = 1.19e-7 s: 1e-6 s at start_time 1e3 is fine, 1e-7 s is not.
+        assert!(Trajectory::straight_line(&[0.0], &[1.0], 1e3, 1e-6, profile(), 0.0).is_ok());
+        assert!(Trajectory::straight_line(&[0.0], &[1.0], 1e3, 1e-7, profile(), 0.0).is_err());
+        // Jerk of a 1 m move in 1e-103 s: 60 / 1e-309 overflows; velocity 1.9e103 does not.
+        let traj = Trajectory::straight_line(&[0.0], &[1.0], 0.0, 1e-103, profile(), 0.0).unwrap();
+        let mut out = [0.0];
+        assert!(traj.evaluate_at(0.0, 2, &mut out).is_ok());
+        let e = traj.evaluate_at(0.0, 3, &mut out).unwrap_err();
+        assert_eq!(e.argument, "nu");
+        assert!(traj.evaluate(&[0.0, 1.0], 0, &mut out).is_err());
     }
 }

@@ -1,0 +1,336 @@
+//! One of each: double-double arithmetic, binomial coefficients, factorials and
+//! extended-range products. Every other module of the core takes these from here.
+//!
+//! - **Double-double** is [`twofloat::TwoFloat`] (~106 bits: `hi + lo`, `|lo| <= ulp(hi)/2`).
+//!   Its sums, products and quotients by a float64 are accurate to ~1e-32 relative; its
+//!   quotient of two double-doubles is not (it forms `1 - b.hi / b.hi` without a fused
+//!   multiply-add and is only float64-accurate), so divide with [`dd_divide`].
+//!   Converting to float64 (`f64::from`) returns `hi`, the value rounded to nearest.
+//! - **Binomials** C(n, k): exact in 128-bit integers while they fit, double-double beyond
+//!   ([`binomial_dd`], [`binomial_row`]); [`binomial`] is the same value rounded to float64.
+//! - **Factorials** k! and 1/k! in double-double ([`factorial_dd`]), rounded once to float64
+//!   ([`inverse_factorials`]).
+//! - **Extended range**: [`WideFloat`], a double-double mantissa with its own binary exponent,
+//!   for products such as the effort cost `L^2 (2n-1)!(2n-2)!/((n-1)!)^2 T^(1-2n)` or the
+//!   derivative scale `L / T^nu`, whose factors overflow or underflow float64 although the
+//!   product may not (docs/accuracy.md, "Numerical contract").
+
+use std::borrow::Cow;
+use std::sync::OnceLock;
+pub use twofloat::TwoFloat;
+
+/// `x` as a double-double (exact).
+#[inline]
+pub fn dd(x: f64) -> TwoFloat {
+    TwoFloat::from(x)
+}
+
+/// `a / b` in double-double, accurate to ~1e-32: one float64 quotient by `b.hi`, then one
+/// correction step with the exact remainder (instead of twofloat's own `TwoFloat / TwoFloat`,
+/// which is only float64-accurate).
+#[inline]
+pub fn dd_divide(a: TwoFloat, b: TwoFloat) -> TwoFloat {
+    let first = a / b.hi();
+    let remainder = a - first * b;
+    first + remainder / b.hi()
+}
+
+/// `x^p` in double-double by `p` successive products (exact order of rounding, p small).
+pub fn dd_powi(x: TwoFloat, p: usize) -> TwoFloat {
+    (0..p).fold(dd(1.0), |acc, _| acc * x)
+}
+
+/// C(n, k) in double-double: from the exact integer while it fits in i128 (exact below
+/// 2^106, rounded once to ~1e-32 above), a double-double product of the ratios
+/// `(n - i) / (i + 1)` beyond (relative error ~1e-32 per step). 0 for k > n.
+pub fn binomial_dd(n: usize, k: usize) -> TwoFloat {
+    if k > n {
+        return dd(0.0);
+    }
+    let k = k.min(n - k);
+    let mut exact: Option<i128> = Some(1);
+    for i in 0..k {
+        // C(n, i+1) = C(n, i) * (n - i) / (i + 1), an integer at every step.
+        exact = exact.and_then(|v| v.checked_mul((n - i) as i128)).map(|v| v / (i as i128 + 1));
+    }
+    match exact {
+        Some(v) => TwoFloat::from(v),
+        None => (0..k).fold(dd(1.0), |acc, i| acc * (n - i) as f64 / (i + 1) as f64),
+    }
+}
+
+/// C(n, k) rounded to float64 (correctly rounded while the exact value fits in i128); 0 for
+/// k > n.
+pub fn binomial(n: usize, k: usize) -> f64 {
+    f64::from(binomial_dd(n, k))
+}
+
+/// The row C(m, 0..=m) in double-double, computed by the recurrence of [`binomial_dd`].
+fn compute_binomial_row(m: usize) -> Vec<TwoFloat> {
+    let mut row = Vec::with_capacity(m + 1);
+    let mut exact: Option<i128> = Some(1);
+    let mut value = dd(1.0);
+    row.push(value);
+    for j in 0..m {
+        exact = exact.and_then(|v| v.checked_mul((m - j) as i128)).map(|v| v / (j as i128 + 1));
+        value = match exact {
+            Some(v) => TwoFloat::from(v),
+            None => value * (m - j) as f64 / (j + 1) as f64,
+        };
+        row.push(value);
+    }
+    row
+}
+
+/// Rows up to this `m` of [`binomial_row`] are computed once and shared.
+const CACHED_BINOMIAL_ROWS: usize = 400;
+
+/// The row C(m, 0..=m) in double-double: from a table built once for m <= 400 (every
+/// degree and Gram row the models use), computed for larger m.
+pub fn binomial_row(m: usize) -> Cow<'static, [TwoFloat]> {
+    static ROWS: OnceLock<Vec<Vec<TwoFloat>>> = OnceLock::new();
+    if m > CACHED_BINOMIAL_ROWS {
+        return Cow::Owned(compute_binomial_row(m));
+    }
+    let rows = ROWS.get_or_init(|| (0..=CACHED_BINOMIAL_ROWS).map(compute_binomial_row).collect());
+    Cow::Borrowed(rows[m].as_slice())
+}
+
+/// k! in double-double (exact up to 32!, relative error ~1e-32 beyond; overflows to
+/// infinity above 170!).
+pub fn factorial_dd(k: usize) -> TwoFloat {
+    (2..=k).fold(dd(1.0), |acc, i| acc * i as f64)
+}
+
+/// 1/k! rounded once to float64 from double-double.
+pub fn inverse_factorial(k: usize) -> f64 {
+    f64::from(dd_divide(dd(1.0), factorial_dd(k)))
+}
+
+/// `[1/0!, 1/1!, ..., 1/n!]`, each rounded once to float64 from double-double.
+pub fn inverse_factorials(n: usize) -> Vec<f64> {
+    (0..=n).map(inverse_factorial).collect()
+}
+
+/// The falling factorial x (x - 1) ... (x - k + 1) in float64 (1 for k = 0).
+pub fn falling_factorial(x: f64, k: usize) -> f64 {
+    (0..k).fold(1.0, |acc, i| acc * (x - i as f64))
+}
+
+/// `x * 2^exponent`, rounded once (only the last of the scaling steps can be inexact: the
+/// earlier ones keep the value normal).
+pub fn scale_by_power_of_two(x: f64, exponent: i64) -> f64 {
+    let power = |e: i64| f64::from_bits(((e + 1023) as u64) << 52);
+    let mut x = x;
+    let mut e = exponent.clamp(-4000, 4000);
+    while e > 1000 {
+        x *= power(1000);
+        e -= 1000;
+    }
+    while e < -1000 {
+        x *= power(-1000);
+        e += 1000;
+    }
+    if e < -1022 {
+        // 2^e is subnormal itself: two steps, the first exact for x in [1, 2).
+        x *= power(-1022);
+        e += 1022;
+    }
+    x * power(e)
+}
+
+/// The binary exponent of a finite non-zero float: `x = m 2^e` with `|m|` in [1, 2).
+fn exponent_of(x: f64) -> i64 {
+    let bits = x.to_bits();
+    let biased = ((bits >> 52) & 0x7ff) as i64;
+    if biased == 0 {
+        // Subnormal: normalise first.
+        exponent_of(x * 2f64.powi(64)) - 64
+    } else {
+        biased - 1023
+    }
+}
+
+/// A number `mantissa * 2^exponent` with a double-double mantissa (`|mantissa.hi|` in
+/// [1, 2), or 0, or not finite) and an unbounded binary exponent: products and powers that
+/// leave float64's range on the way, rounded to float64 once at the end.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WideFloat {
+    mantissa: TwoFloat,
+    exponent: i64,
+}
+
+impl WideFloat {
+    /// Not a number (e.g. the cost of a trajectory whose model minimises nothing).
+    pub const NAN: WideFloat = WideFloat { mantissa: TwoFloat::NAN, exponent: 0 };
+
+    /// A double-double value, normalised.
+    pub fn from_dd(x: TwoFloat) -> WideFloat {
+        let hi = x.hi();
+        if hi == 0.0 || !hi.is_finite() {
+            return WideFloat { mantissa: x, exponent: 0 };
+        }
+        let e = exponent_of(hi);
+        // Scaling both parts by the same power of two is exact (unless lo is subnormal).
+        let (hi, lo) = (scale_by_power_of_two(hi, -e), scale_by_power_of_two(x.lo(), -e));
+        let mantissa = TwoFloat::try_from((hi, lo)).unwrap_or_else(|_| dd(hi));
+        WideFloat { mantissa, exponent: e }
+    }
+
+    /// A float64 value (exact).
+    pub fn from_f64(x: f64) -> WideFloat {
+        WideFloat::from_dd(dd(x))
+    }
+
+    /// The product, rounded to ~1e-32 relative.
+    pub fn mul(self, other: WideFloat) -> WideFloat {
+        let product = WideFloat::from_dd(self.mantissa * other.mantissa);
+        WideFloat { mantissa: product.mantissa, exponent: product.exponent + self.exponent + other.exponent }
+    }
+
+    /// The sum, rounded to ~1e-32 of the larger term.
+    pub fn add(self, other: WideFloat) -> WideFloat {
+        let (a, b) = if self.exponent >= other.exponent { (self, other) } else { (other, self) };
+        if b.mantissa.hi() == 0.0 {
+            return a;
+        }
+        if a.mantissa.hi() == 0.0 {
+            return b;
+        }
+        let shift = b.exponent - a.exponent;
+        let (hi, lo) = (scale_by_power_of_two(b.mantissa.hi(), shift), scale_by_power_of_two(b.mantissa.lo(), shift));
+        let aligned = TwoFloat::new_add(hi, lo);
+        let sum = WideFloat::from_dd(a.mantissa + aligned);
+        WideFloat { mantissa: sum.mantissa, exponent: sum.exponent + a.exponent }
+    }
+
+    /// The quotient, rounded to ~1e-32 relative.
+    pub fn div(self, other: WideFloat) -> WideFloat {
+        let quotient = WideFloat::from_dd(dd_divide(self.mantissa, other.mantissa));
+        WideFloat { mantissa: quotient.mantissa, exponent: quotient.exponent + self.exponent - other.exponent }
+    }
+
+    /// `self^p` for any integer p, by binary powering (relative error ~1e-32 |p|).
+    pub fn powi(self, p: i64) -> WideFloat {
+        let mut result = WideFloat::from_f64(1.0);
+        let mut base = self;
+        let mut remaining = p.unsigned_abs();
+        while remaining > 0 {
+            if remaining & 1 == 1 {
+                result = result.mul(base);
+            }
+            base = base.mul(base);
+            remaining >>= 1;
+        }
+        if p < 0 {
+            WideFloat::from_f64(1.0).div(result)
+        } else {
+            result
+        }
+    }
+
+    /// The product of the integers `from..to` (1 for an empty range), exact to ~1e-32.
+    pub fn product_of_integers(from: usize, to: usize) -> WideFloat {
+        (from..to).fold(WideFloat::from_f64(1.0), |acc, k| acc.mul(WideFloat::from_f64(k as f64)))
+    }
+
+    /// Rounded to float64: infinity above `f64::MAX`, gradual underflow below
+    /// `f64::MIN_POSITIVE` (see [`WideFloat::to_normal_f64`] for a checked conversion).
+    pub fn to_f64(self) -> f64 {
+        let hi = self.mantissa.hi();
+        if hi == 0.0 || !hi.is_finite() {
+            return hi;
+        }
+        scale_by_power_of_two(hi, self.exponent)
+    }
+
+    /// Rounded to float64 when the result is a normal float64 (or zero, or NaN as given),
+    /// None when it overflows or is non-zero below `f64::MIN_POSITIVE` (where float64 keeps
+    /// fewer than 53 bits).
+    pub fn to_normal_f64(self) -> Option<f64> {
+        let value = self.to_f64();
+        let hi = self.mantissa.hi();
+        if hi == 0.0 || hi.is_nan() {
+            return Some(value);
+        }
+        (value.is_finite() && value.abs() >= f64::MIN_POSITIVE).then_some(value)
+    }
+
+    /// The decimal logarithm (approximate, for messages), -inf for 0.
+    pub fn log10(self) -> f64 {
+        let hi = self.mantissa.hi();
+        hi.abs().log10() + self.exponent as f64 * std::f64::consts::LOG10_2
+    }
+
+    /// Whether the value is NaN.
+    pub fn is_nan(self) -> bool {
+        self.mantissa.hi().is_nan()
+    }
+}
+
+impl From<f64> for WideFloat {
+    fn from(x: f64) -> Self {
+        WideFloat::from_f64(x)
+    }
+}
+
+/// `|x|` rendered for a message: the float64 value when it is finite and non-zero, else
+/// `~1e<exponent>`.
+pub fn describe_magnitude(x: WideFloat) -> String {
+    let value = x.to_f64();
+    if value.is_finite() && value != 0.0 {
+        format!("{value:e}")
+    } else {
+        format!("~1e{:.0}", x.log10())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn binomials_are_exact_integers() {
+        assert_eq!(binomial(5, 2), 10.0);
+        // C(59, 29) = 59132290782430712 (exact integer arithmetic, Python math.comb).
+        assert_eq!(binomial(59, 29), 59132290782430712.0_f64);
+        assert_eq!(binomial(3, 5), 0.0);
+        // math.comb(200, 100) = 90548514656103281165404177077484163874504589675413336841320
+        // (exceeds i128): float64 9.054851465610328e58.
+        assert_eq!(binomial(200, 100), 9.054851465610328e58);
+        let row = binomial_row(200);
+        assert_eq!(f64::from(row[100]), 9.054851465610328e58);
+        assert_eq!(row.len(), 201);
+        assert_eq!(binomial_row(500).len(), 501);
+    }
+
+    #[test]
+    fn double_double_division_is_accurate() {
+        // 1/3 in double-double: hi = 0.3333333333333333 (float64), residual below 1e-32.
+        let third = dd_divide(dd(1.0), dd(3.0));
+        let residual = third * 3.0 - 1.0;
+        assert!(residual.hi().abs() < 1e-31, "{residual:?}");
+        // 1/7! = 1/5040 rounded to float64 (fractions.Fraction(1, 5040) -> float).
+        assert_eq!(inverse_factorial(7), 1.0 / 5040.0);
+        assert_eq!(inverse_factorials(3), vec![1.0, 1.0, 0.5, 1.0 / 6.0]);
+    }
+
+    #[test]
+    fn wide_floats_leave_the_float64_range_and_come_back() {
+        // 1e-3^-199 = 1e597, times 1e-500 = 1e97 (exact decimal arithmetic).
+        let big = WideFloat::from_f64(1e-3).powi(-199);
+        assert!(big.to_f64().is_infinite());
+        assert!(big.to_normal_f64().is_none());
+        let back = big.mul(WideFloat::from_f64(1e-300)).mul(WideFloat::from_f64(1e-200)).to_f64();
+        assert!((back / 1e97 - 1.0).abs() < 1e-14, "{back}");
+        assert_eq!(WideFloat::from_f64(2.0).powi(-1074).to_f64(), 5e-324);
+        assert!(WideFloat::from_f64(2.0).powi(-1074).to_normal_f64().is_none());
+        assert_eq!(WideFloat::from_f64(0.0).to_normal_f64(), Some(0.0));
+        assert_eq!(WideFloat::product_of_integers(1, 21).to_f64(), 2432902008176640000.0);
+        assert!((WideFloat::from_f64(10.0).powi(400).log10() - 400.0).abs() < 1e-9);
+        assert_eq!(scale_by_power_of_two(1.5, -1074), 5e-324 * 2.0);
+        let sum = WideFloat::from_f64(1e300).powi(2).add(WideFloat::from_f64(3e299).mul(WideFloat::from_f64(1e300)));
+        assert!((sum.log10() - 600.1139433523068).abs() < 1e-9, "{}", sum.log10());
+        assert_eq!(WideFloat::from_f64(0.25).add(WideFloat::from_f64(0.5)).to_f64(), 0.75);
+    }
+}
