@@ -54,7 +54,7 @@ pub fn require_shape(argument: &str, value: f64) -> Result<f64> {
         return Err(CoreError::invalid(argument, "a finite real number >= 1", value));
     }
     if value > MAX_SHAPE {
-        return Err(CoreError::ill_conditioned(argument, format!("at most {MAX_SHAPE}"), value)
+        return Err(CoreError::ill_conditioned(argument, format!("at most {MAX_SHAPE:?}"), format!("{value:?}"))
             .with_detail("the accuracy contract of the Beta profile covers shapes 1..100 (docs/accuracy.md)"));
     }
     Ok(value)

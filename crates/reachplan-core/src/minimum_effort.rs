@@ -54,7 +54,7 @@ impl Movement<'_> {
         }
         for (a, b) in self.start.iter().zip(self.end) {
             if !(b - a).is_finite() {
-                return Err(CoreError::invalid("end", "at a finite distance from start", format!("{b} (start {a})"))
+                return Err(CoreError::invalid("end", "at a finite distance from start", format!("{b:?} (start {a:?})"))
                     .with_detail("end - start overflows float64"));
             }
         }

@@ -122,25 +122,25 @@ pub fn check_time_map(start_time: f64, duration: f64) -> Result<(f64, f64)> {
         return Err(CoreError::ill_conditioned(
             "duration",
             format!("a normal float64 (at least {:e} s)", f64::MIN_POSITIVE),
-            duration,
+            format!("{duration:?}"),
         )
         .with_detail("1 / duration would overflow"));
     }
     let end_time = start_time + duration;
     if !end_time.is_finite() {
-        return Err(CoreError::invalid("duration", "such that start_time + duration is finite", duration)
-            .with_detail(format!("start_time is {start_time}")));
+        return Err(CoreError::invalid("duration", "such that start_time + duration is finite", format!("{duration:?}"))
+            .with_detail(format!("start_time is {start_time:?}")));
     }
     let reach = start_time.abs() + duration;
     let resolution = MIN_DURATION_ULPS * ulp(reach);
     if !(duration >= resolution) {
         return Err(CoreError::ill_conditioned(
             "duration",
-            format!("at least 2^20 ulp(|start_time| + duration) = {resolution:e} s"),
-            duration,
+            format!("at least 2^20 ulp(|start_time| + duration) = {resolution:?} s"),
+            format!("{duration:?}"),
         )
         .with_detail(format!(
-            "float64 times near start_time = {start_time} cannot resolve a shorter movement (end_time would be {end_time})"
+            "float64 times near start_time = {start_time:?} cannot resolve a shorter movement (end_time would be {end_time:?})"
         )));
     }
     Ok((end_time, end_exact_inverse(start_time, end_time, duration)))

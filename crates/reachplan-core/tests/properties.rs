@@ -1,10 +1,15 @@
-//! Property tests of the core kernels (seeded by proptest's deterministic default config).
+//! Property tests of the core kernels and trajectories.
+//!
+//! Every proptest runs from a fixed seed ([`seeded`]) and writes no failure file, so a run is
+//! the same run on every machine and never touches the tree. Tolerances are those of
+//! docs/accuracy.md, cited at each use.
 //!
 //! References written here, independent of the code under test: de Casteljau's algorithm for
 //! Bernstein evaluation, repeated differencing for derivatives, and the symmetry identities of
 //! the regularized incomplete Beta function.
 
 use proptest::prelude::*;
+use proptest::test_runner::{RngAlgorithm, RngSeed};
 use reachplan_core::bernstein::{scaled_horner, scaled_horner_slice, Bernstein};
 use reachplan_core::beta_profile::{integer_beta_bernstein, BetaProfile};
 use reachplan_core::minimum_effort::{self, Movement};
@@ -29,12 +34,26 @@ fn derivative(b: &[f64]) -> Vec<f64> {
     b.windows(2).map(|w| m * (w[1] - w[0])).collect()
 }
 
-fn config() -> ProptestConfig {
-    ProptestConfig { cases: 256, ..ProptestConfig::default() }
+/// `cases` cases from the fixed seed `seed`, no failure persistence.
+fn seeded(cases: u32, seed: u64) -> ProptestConfig {
+    ProptestConfig {
+        cases,
+        rng_algorithm: RngAlgorithm::ChaCha,
+        rng_seed: RngSeed::Fixed(seed),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    }
+}
+
+/// The float64 rounding of the times themselves (docs/accuracy.md, "Input ranges": "an
+/// evaluation time t carries an error of eps |t|"): the normalised time of two recipes may
+/// differ by up to this much.
+fn time_rounding(start_time: f64, duration: f64) -> f64 {
+    4.0 * EPS * (start_time.abs() + duration) / duration
 }
 
 proptest! {
-    #![proptest_config(config())]
+    #![proptest_config(seeded(256, 0x5EED_0001))]
 
     /// The Hermite-data map meets every endpoint derivative to a few ulps of the data.
     #[test]
@@ -61,7 +80,10 @@ proptest! {
     }
 
     /// Scalar kernel, slice kernel (AVX2 when available) and de Casteljau agree within the
-    /// rounding bound 4 N eps sum_j |b_j| B_j(s).
+    /// rounding bound of docs/accuracy.md ("General boundary states": `~2N eps sum_j
+    /// |b_j^(nu)| B_j(s)` for each of the two recipes, and the float64 differencing of the
+    /// reference, a factor 2 per derivative), and the scalar and array kernels give the same
+    /// bits ("Numerical contract": no fused multiply-add).
     #[test]
     fn kernels_agree_with_de_casteljau(
         b in prop::collection::vec(-100.0f64..100.0, 1..32),
@@ -81,14 +103,15 @@ proptest! {
         let mut out = vec![0.0; s.len()];
         match p.scaled_derivative(nu) {
             Some(c) => scaled_horner_slice(c, &s, &mut out),
-            None => out.iter_mut().for_each(|o| *o = 0.0),
+            None => p.evaluate_slice(&s, nu, &mut out),
         }
         for (x, o) in s.iter().zip(&out) {
             let exact = de_casteljau(&reference, *x);
             let bound = 8.0 * (m + 1.0) * EPS * de_casteljau(&absolute, *x) * (1u64 << nu) as f64 + 1e-300;
             prop_assert!((o - exact).abs() <= bound, "s={} nu={} {} {}", x, nu, o, exact);
             let scalar = p.evaluate(*x, nu);
-            prop_assert!((scalar - o).abs() <= bound);
+            // + 0.0: the kernels' outputs are never -0.0 (docs/accuracy.md, "Evaluation rules").
+            prop_assert_eq!((scalar + 0.0).to_bits(), o.to_bits());
             if let Some(c) = p.scaled_derivative(nu) {
                 prop_assert_eq!(scaled_horner(c, *x).to_bits(), scalar.to_bits());
             }
@@ -138,10 +161,10 @@ proptest! {
         let traj = minimum_effort::rest_to_rest(movement, n).unwrap();
         let times: Vec<f64> = t.iter().map(|x| start_time + x * duration).chain([f64::NAN]).collect();
         let mut out = vec![0.0; times.len() * 2];
-        traj.evaluate(&times, nu, &mut out);
+        traj.evaluate(&times, nu, &mut out).unwrap();
         let mut one = [0.0; 2];
         for (i, x) in times.iter().enumerate() {
-            traj.evaluate_at(*x, nu, &mut one);
+            traj.evaluate_at(*x, nu, &mut one).unwrap();
             for d in 0..2 {
                 let value = out[2 * i + d];
                 if x.is_nan() {
@@ -180,8 +203,8 @@ proptest! {
         let mut x = [0.0];
         let mut y = [0.0];
         for s in [0.1, 0.35, 0.5, 0.9] {
-            forward.evaluate_at(s, 0, &mut x);
-            backward.evaluate_at(1.0 - s, 0, &mut y);
+            forward.evaluate_at(s, 0, &mut x).unwrap();
+            backward.evaluate_at(1.0 - s, 0, &mut y).unwrap();
             prop_assert!((x[0] - y[0]).abs() <= 1e-12 * (1.0 + x[0].abs()));
         }
     }
@@ -216,7 +239,7 @@ fn boundary_states_above_the_contract_are_ill_conditioned() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 512, rng_algorithm: proptest::test_runner::RngAlgorithm::ChaCha, ..ProptestConfig::default() })]
+    #![proptest_config(seeded(512, 0x5EED_0002))]
 
     /// The end time maps to s = 1 exactly in the fused kernel (the reciprocal of the duration
     /// alone can give s = 1 - eps): the end position is the end, every derivative is 0.
@@ -233,22 +256,26 @@ proptest! {
         let trajectory = reachplan_core::minimum_effort::rest_to_rest(movement, order).unwrap();
         let t = [trajectory.end_time()];
         let mut out = [f64::NAN];
-        trajectory.evaluate(&t, 0, &mut out);
+        trajectory.evaluate(&t, 0, &mut out).unwrap();
         prop_assert_eq!(out[0], end);
         for nu in 1..order {
-            trajectory.evaluate(&t, nu, &mut out);
+            trajectory.evaluate(&t, nu, &mut out).unwrap();
             prop_assert_eq!(out[0], 0.0);
         }
     }
 }
 
 proptest! {
-    #![proptest_config(config())]
+    #![proptest_config(seeded(256, 0x5EED_0003))]
 
     /// Minimum-time trajectories (piecewise polynomials): the fused kernel over arrays and
     /// the point path give the same bits; both agree with the profile evaluated at the
-    /// normalised time (the stepwise recipe); outside the movement the boundary state is
-    /// held; the end time reaches the end state exactly.
+    /// normalised time (the stepwise recipe) within the contract of docs/accuracy.md
+    /// ("Numerical contract", minimum time: 1e-13 of each derivative's scale) once the two
+    /// recipes' normalised times, which differ by the rounding of the times themselves
+    /// ([`time_rounding`]), are allowed for: the value must lie between the profile's values
+    /// at s -+ that rounding (x^(n) jumps at the switchings); outside the movement the
+    /// boundary state is held; the end time reaches the end state exactly.
     #[test]
     fn minimum_time_paths_agree(
         order in 1usize..=12,
@@ -265,12 +292,14 @@ proptest! {
         times.sort_by(f64::total_cmp);
         times.extend([f64::NAN, t0, t1]);
         let mut out = vec![0.0; times.len()];
-        traj.evaluate(&times, nu, &mut out);
+        traj.evaluate(&times, nu, &mut out).unwrap();
         let profile = minimum_time_profile(order).unwrap();
         let time_scale = duration.powi(-(nu as i32));
+        let delta = time_rounding(t0, duration);
+        let size = end.abs() * time_scale * profile.derivative_bound(nu).unwrap();
         let mut one = [0.0];
         for (x, value) in times.iter().zip(&out) {
-            traj.evaluate_at(*x, nu, &mut one);
+            traj.evaluate_at(*x, nu, &mut one).unwrap();
             if x.is_nan() {
                 prop_assert!(value.is_nan() && one[0].is_nan());
                 continue;
@@ -282,17 +311,19 @@ proptest! {
                 continue;
             }
             let s = ((x - t0) / duration).clamp(0.0, 1.0);
-            let expected = if nu == 0 { end * profile.evaluate(s, 0) } else { end * profile.evaluate(s, nu) * time_scale };
-            // The profile's derivatives grow like Ubar = 4^(n-1) (n-1)!; s itself moves by
-            // an ulp between the two recipes.
-            let size = end.abs() * time_scale * profile.evaluate(0.5, nu).abs().max(1.0) * 4f64.powi(order as i32);
-            prop_assert!((value - expected).abs() <= 64.0 * EPS * size, "t = {} {} {}", x, value, expected);
+            let at = |s: f64| end * profile.evaluate(s.clamp(0.0, 1.0), nu) * time_scale;
+            let candidates = [at(s - delta), at(s), at(s + delta)];
+            let lo = candidates.iter().cloned().fold(f64::INFINITY, f64::min);
+            let hi = candidates.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+            let tolerance = 1e-13 * size;
+            prop_assert!(*value >= lo - tolerance && *value <= hi + tolerance,
+                         "t = {} value {} not in [{}, {}]", x, value, lo, hi);
         }
         let mut last = [0.0];
-        traj.evaluate(&[t1], 0, &mut last);
+        traj.evaluate(&[t1], 0, &mut last).unwrap();
         prop_assert_eq!(last[0], end);
         for k in 1..order {
-            traj.evaluate(&[t1], k, &mut last);
+            traj.evaluate(&[t1], k, &mut last).unwrap();
             prop_assert_eq!(last[0], 0.0);
         }
     }

@@ -8,7 +8,7 @@
 //! Anything that is not a fast path (arrays, `out=`, unusual argument types) is handed to the
 //! Python implementation, which validates it.
 
-use crate::errors::guarded;
+use crate::errors::{guarded, to_py_err};
 use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyReadwriteArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::impl_::pyclass_init::PyObjectInit;
@@ -286,14 +286,14 @@ impl PyTrajectory {
                 if this.scalar {
                     let value = guarded(py, || {
                         let mut value = [0.0];
-                        this.inner.evaluate_at(time, order, &mut value);
+                        this.inner.evaluate_at(time, order, &mut value)?;
                         Ok(value[0])
                     })?;
                     return Ok(PyFloat::new(py, value).into_any().unbind());
                 }
                 let values = guarded(py, || {
                     let mut values = vec![0.0; this.inner.dims()];
-                    this.inner.evaluate_at(time, order, &mut values);
+                    this.inner.evaluate_at(time, order, &mut values)?;
                     Ok(values)
                 })?;
                 return Ok(PyArray1::from_vec(py, values).into_any().unbind());
@@ -333,16 +333,17 @@ impl PyTrajectory {
         self.inner.dims()
     }
 
-    /// The criterion's value (physical units).
+    /// The criterion's value (physical units); IllConditionedError when it is outside
+    /// float64's normal range.
     #[getter]
-    fn cost(&self) -> f64 {
-        self.inner.cost()
+    fn cost(&self, py: Python<'_>) -> PyResult<f64> {
+        guarded(py, || self.inner.checked_cost())
     }
 
     /// Same as `cost` (the Python class turns it into the method `cost()`).
     #[getter]
-    fn _cost(&self) -> f64 {
-        self.inner.cost()
+    fn _cost(&self, py: Python<'_>) -> PyResult<f64> {
+        guarded(py, || self.inner.checked_cost())
     }
 
     /// Whether outputs are scalars (a 1-D movement given by scalar positions).
@@ -433,7 +434,7 @@ impl PyTrajectory {
     fn evaluate_scalar(&self, py: Python<'_>, t: f64, nu: usize) -> PyResult<f64> {
         guarded(py, || {
             let mut out = [0.0];
-            self.inner.evaluate_at(t, nu, &mut out);
+            self.inner.evaluate_at(t, nu, &mut out)?;
             Ok(out[0])
         })
     }
@@ -442,7 +443,7 @@ impl PyTrajectory {
     fn evaluate_point<'py>(&self, py: Python<'py>, t: f64, nu: usize) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let values = guarded(py, || {
             let mut out = vec![0.0; self.inner.dims()];
-            self.inner.evaluate_at(t, nu, &mut out);
+            self.inner.evaluate_at(t, nu, &mut out)?;
             Ok(out)
         })?;
         Ok(PyArray1::from_vec(py, values))
@@ -469,8 +470,8 @@ impl PyTrajectory {
         {
             let slice = unsafe { out.as_slice_mut()? };
             let inner = &self.inner;
-            py.allow_threads(|| guarded_quiet(|| inner.evaluate_new(times, nu, slice)))
-                .map_err(PyValueError::new_err)?;
+            let result = py.allow_threads(|| guarded_quiet(|| inner.evaluate_new(times, nu, slice)));
+            result.map_err(PyValueError::new_err)?.map_err(|e| to_py_err(py, e))?;
         }
         Ok(out)
     }
@@ -494,8 +495,8 @@ impl PyTrajectory {
             )));
         }
         let inner = &self.inner;
-        py.allow_threads(|| guarded_quiet(|| inner.evaluate(times, nu, slice)))
-            .map_err(PyValueError::new_err)
+        let result = py.allow_threads(|| guarded_quiet(|| inner.evaluate(times, nu, slice)));
+        result.map_err(PyValueError::new_err)?.map_err(|e| to_py_err(py, e))
     }
 }
 
@@ -510,7 +511,7 @@ fn _set_trajectory_class(py: Python<'_>, class: Bound<'_, PyType>) -> PyResult<(
 }
 
 /// Catch a panic without the GIL (inside `allow_threads`), returning its message.
-fn guarded_quiet(f: impl FnOnce()) -> Result<(), String> {
+fn guarded_quiet<T>(f: impl FnOnce() -> T) -> Result<T, String> {
     std::panic::catch_unwind(std::panic::AssertUnwindSafe(f))
         .map_err(|_| "internal error in reachplan-core during evaluation (please report)".to_string())
 }

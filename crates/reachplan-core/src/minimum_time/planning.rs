@@ -50,7 +50,7 @@ fn minimal_duration_context(error: CoreError, duration: f64) -> CoreError {
         return error;
     }
     let detail = error.detail.clone().unwrap_or_default();
-    error.with_detail(format!("{detail} (the minimal duration {duration:e} s that max_control implies)"))
+    error.with_detail(format!("{detail} (the minimal duration {duration:?} s that max_control implies)"))
 }
 
 /// What limits the movement: a bound on |x^(n)| per axis (one value for every axis, or one
