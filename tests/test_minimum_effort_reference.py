@@ -298,6 +298,10 @@ def test_rest_to_rest_cost_closed_form(n):
     distance, duration = 0.37, 0.8
     reach = rp.minimum_effort(1.0, 1.0 + distance, duration, order=n)
     expected = float(rest_to_rest_cost(n, distance, duration))
+    if math.isinf(expected):  # n = 100: ~1e419, beyond float64 (docs/accuracy.md)
+        with pytest.raises(rp.exceptions.IllConditionedError):
+            reach.cost()
+        return
     assert reach.cost() == pytest.approx(expected, rel=COST_TOLERANCE)
 
 

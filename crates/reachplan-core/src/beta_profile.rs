@@ -26,9 +26,9 @@ pub const MAX_SHAPE: f64 = 100.0;
 
 /// The highest derivative of a non-integer-shape profile within the accuracy contract. The
 /// Leibniz sum of the nu-th derivative cancels more with every order (at shapes near 100,
-/// 3e-12 of the derivative's size at nu = 6, 1e-9 at nu = 10, every digit lost near
-/// nu = 30); beyond this the trajectory refuses `nu` (IllConditioned).
-pub const MAX_DERIVATIVE: usize = 6;
+/// ~1e-10 of the derivative's size at nu = 8, 1e-9 at nu = 10, every digit lost near
+/// nu = 30; docs/accuracy.md); beyond this the trajectory refuses `nu` (IllConditioned).
+pub const MAX_DERIVATIVE: usize = 8;
 
 /// I_s(a, b) for integer a, b >= 1 in exact Bernstein form.
 pub fn integer_beta_bernstein(a: usize, b: usize) -> Bernstein {

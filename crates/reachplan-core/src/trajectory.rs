@@ -32,8 +32,7 @@ use std::sync::Arc;
 pub struct TimeMap {
     pub start: f64,
     pub end: f64,
-    /// 1 / duration, rounded up (see [`end_exact_inverse`]) so that the end time maps to
-    /// s = 1 exactly.
+    /// 1 / (end - start).
     pub inverse_duration: f64,
     pub scale: f64,
     /// Never -0.0 (so that no output is -0.0).
@@ -57,13 +56,17 @@ impl TimeMap {
         stream: false,
     };
 
-    /// The normalised time of `t`, clamped to [0, 1]; NaN fails both comparisons and stays
-    /// NaN; +-inf go to 1 and 0. A time at or after the end maps to s = 1 exactly.
+    /// The normalised time of `t`: `(t - start) * inverse_duration` clamped to [0, 1), and
+    /// exactly 1 for `t >= end` (so the final boundary state is returned exactly, and a time
+    /// before the end never lands on s = 1, where a Beta profile's derivatives can be
+    /// singular). NaN fails every comparison and stays NaN; +-inf go to 1 and 0.
     #[inline(always)]
     pub fn normalize(&self, t: f64) -> f64 {
+        const BELOW_ONE: f64 = 1.0 - f64::EPSILON / 2.0;
         let s = (t - self.start) * self.inverse_duration;
         let s = if s < 0.0 { 0.0 } else { s };
-        if s > 1.0 { 1.0 } else { s }
+        let s = if s > BELOW_ONE { BELOW_ONE } else { s };
+        if t >= self.end { 1.0 } else { s }
     }
 
     /// The output at time `t` for the profile value `p = P^(nu)(normalize(t))`:
@@ -85,24 +88,6 @@ impl TimeMap {
     }
 }
 
-/// `1 / (end - start)`, raised by the few ulps needed for `(end - start) * inverse >= 1`:
-/// with the plain reciprocal of the duration the end time can map to s = 1 - eps (or
-/// further from 1 when |start| >> duration) and miss the final boundary state. Every other
-/// s moves by at most that rounding of the time itself.
-pub fn end_exact_inverse(start: f64, end: f64, duration: f64) -> f64 {
-    // The interval as the floats represent it: end - start differs from duration by the
-    // rounding of start + duration when |start| >> duration.
-    let span = end - start;
-    let mut inverse = 1.0 / if span > 0.0 { span } else { duration };
-    for _ in 0..4 {
-        if (end - start) * inverse >= 1.0 {
-            break;
-        }
-        inverse = f64::from_bits(inverse.to_bits() + 1);
-    }
-    inverse
-}
-
 /// How many ulps of `|start_time| + duration` a duration must span at least: then float64
 /// times resolve the movement in 2^20 (about 10^6) steps.
 pub const MIN_DURATION_ULPS: f64 = 1048576.0;
@@ -114,7 +99,7 @@ fn ulp(x: f64) -> f64 {
 
 /// Check the time map of a movement: `start_time` finite, `duration` a positive normal
 /// float64 with a finite end time, and `duration >= 2^20 ulp(|start_time| + duration)`.
-/// Returns (end_time, end-exact inverse duration).
+/// Returns (end_time, 1 / (end_time - start_time)), the interval as float64 represents it.
 pub fn check_time_map(start_time: f64, duration: f64) -> Result<(f64, f64)> {
     require_finite("start_time", start_time)?;
     require_positive("duration", duration)?;
@@ -143,7 +128,7 @@ pub fn check_time_map(start_time: f64, duration: f64) -> Result<(f64, f64)> {
             "float64 times near start_time = {start_time:?} cannot resolve a shorter movement (end_time would be {end_time:?})"
         )));
     }
-    Ok((end_time, end_exact_inverse(start_time, end_time, duration)))
+    Ok((end_time, 1.0 / (end_time - start_time)))
 }
 
 /// The largest magnitude of a derivative the kernels produce: a margin of 4 below
@@ -344,24 +329,26 @@ impl Trajectory {
     }
 
     /// The criterion's value (physical units) rounded to float64: NaN where the model
-    /// minimises nothing, +inf above `f64::MAX`, gradual underflow to 0 below
-    /// `f64::MIN_POSITIVE`. [`Trajectory::checked_cost`] refuses the last two.
+    /// minimises nothing, +inf above `f64::MAX` ([`Trajectory::checked_cost`] refuses it),
+    /// gradual underflow (subnormal or 0) below `f64::MIN_POSITIVE`.
     pub fn cost(&self) -> f64 {
         self.cost.to_f64()
     }
 
-    /// The criterion's value (physical units), or an IllConditioned error (argument
-    /// `duration`) when it is not a normal float64 (overflow, or non-zero below
-    /// `f64::MIN_POSITIVE`). NaN where the model minimises nothing.
+    /// The criterion's value (physical units) as [`Trajectory::cost`], or an IllConditioned
+    /// error (argument `duration`) when it overflows float64. NaN where the model minimises
+    /// nothing.
     pub fn checked_cost(&self) -> Result<f64> {
-        self.cost.to_normal_f64().ok_or_else(|| {
-            CoreError::ill_conditioned(
+        let cost = self.cost.to_f64();
+        if cost.is_infinite() {
+            return Err(CoreError::ill_conditioned(
                 "duration",
-                "such that the criterion's value (cost) is a normal float64",
-                format!("{} (cost {})", self.duration, describe_magnitude(self.cost)),
+                "such that the criterion's value (cost) is at most 1.8e308 (float64)",
+                format!("{:?} (cost {})", self.duration, describe_magnitude(self.cost)),
             )
-            .with_detail("the cost is outside float64's range [2.2e-308, 1.8e308]; compare costs in other units")
-        })
+            .with_detail("plan in other units (a longer duration or a smaller distance) to compare such costs"));
+        }
+        Ok(cost)
     }
 
     /// Check that the nu-th derivative can be evaluated within the accuracy contract (what
