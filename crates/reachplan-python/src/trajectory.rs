@@ -65,14 +65,14 @@ impl PyTrajectory {
         if self.scalar {
             let value = guarded(py, || {
                 let mut value = [0.0];
-                self.inner.evaluate_at(time, nu, &mut value);
+                self.inner.evaluate_at(time, nu, &mut value)?;
                 Ok(value[0])
             })?;
             return Ok(PyFloat::new(py, value).into_any().unbind());
         }
         let values = guarded(py, || {
             let mut values = vec![0.0; self.inner.dims()];
-            self.inner.evaluate_at(time, nu, &mut values);
+            self.inner.evaluate_at(time, nu, &mut values)?;
             Ok(values)
         })?;
         Ok(PyArray1::from_vec(py, values).into_any().unbind())
@@ -105,8 +105,7 @@ impl PyTrajectory {
                     let mut writer = array.try_readwrite().map_err(|e| to_py_err(py, CoreError::invalid("out", "writeable", e)))?;
                     let slice = writer.as_slice_mut().map_err(|e| to_py_err(py, CoreError::invalid("out", "contiguous", e)))?;
                     guarded_without_gil(py, || {
-                        inner.evaluate_new(times, nu, slice);
-                        Ok(())
+                        inner.evaluate_new(times, nu, slice)
                     })?;
                 }
                 Ok(array)
@@ -126,8 +125,7 @@ impl PyTrajectory {
                         to_py_err(py, CoreError::invalid("out", "a C-contiguous float64 array", "a non-contiguous array"))
                     })?;
                     guarded_without_gil(py, || {
-                        inner.evaluate(times, nu, slice);
-                        Ok(())
+                        inner.evaluate(times, nu, slice)
                     })?;
                 }
                 Ok(array)
@@ -163,8 +161,8 @@ impl PyTrajectory {
 
     /// The criterion's value (physical units).
     #[getter]
-    fn cost(&self) -> f64 {
-        self.inner.cost()
+    fn cost(&self, py: Python<'_>) -> PyResult<f64> {
+        guarded(py, || self.inner.checked_cost())
     }
 
     /// What model and variant this is: "rest_to_rest", "boundary_states", "fractional",

@@ -562,8 +562,7 @@ pub fn evaluate_batch_at(plan: &BatchPlan, t: &[f64], nu: usize) -> Result<Vec<f
         .map(|(k, (o, c))| {
             let profile: Arc<dyn NormalizedProfile> = Arc::new(Bernstein::new(c.to_vec()));
             let trajectory = Trajectory::new(plan.start_times[k], plan.durations[k], vec![profile], vec![Axis { profile: 0, offset: 0.0, scale: 1.0 }], plan.output.cost[k])?;
-            trajectory.evaluate(t, nu, o);
-            Ok(())
+            trajectory.evaluate(t, nu, o)
         })
         .collect();
     for r in results {
