@@ -9,7 +9,6 @@ import numpy as np
 from . import _core
 from .boundary import Weighted, natural
 from .exceptions import ArgumentTypeError, InvalidArgumentError
-from .trajectory import times_array
 
 __all__ = ["BoundaryBatch", "plan_batch"]
 
@@ -74,7 +73,7 @@ class BoundaryBatch:
         return int(self._core.duration.shape[0])
 
     def __call__(self, t, nu=0) -> np.ndarray:
-        times = times_array("t", t)
+        times = _core.as_real_array("t", t)
         if times.ndim > 1:
             raise InvalidArgumentError(
                 f"t must be a scalar or a 1-D array of times, got shape {times.shape}", "t")

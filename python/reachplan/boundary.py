@@ -23,14 +23,10 @@ weights, checks uniqueness (:class:`~reachplan.exceptions.IllPosedProblemError`)
 
 from __future__ import annotations
 
-from types import MappingProxyType
-from typing import Any, Mapping
-
 import numpy as np
 
 from . import _core
 from .exceptions import InvalidArgumentError
-from .trajectory import Trajectory
 
 __all__ = [
     "natural",
@@ -51,13 +47,6 @@ natural = _core.natural
 """The natural (free) boundary entry, e.g. ``initial=[0.0, natural]``."""
 
 Weighted = _core.Weighted
-Weighted.__doc__ = """A soft boundary entry: the penalty ``1/2 weight (x^(i) - target)^2`` (eq. 26).
-
-Build it with :func:`weighted`. Immutable; equal by value; pickles. Exactly one of
-:attr:`weight` (physical) and :attr:`normalized_weight` (dimensionless ``wbar``) is set, the
-other is ``None``. :attr:`target` and the weight are floats, or read-only arrays (per axis in
-:func:`~reachplan.minimum_effort`, per plan in :func:`~reachplan.plan_batch`)."""
-
 WeightedState = _core.WeightedState
 
 
@@ -120,13 +109,15 @@ def weighted_state(targets, weight_matrix=None, *, orders=None, normalized_weigh
 
 
 def _convert(weight, order, derivative, duration, to_normalized: bool):
-    from .trajectory import times_array
-
     name = "weight" if to_normalized else "normalized_weight"
-    weights = times_array(name, weight)
-    durations = times_array("duration", duration)
-    shape = np.broadcast_shapes(weights.shape, durations.shape) if weights.size and durations.size \
-        else weights.shape
+    weights = _core.as_real_array(name, weight)
+    durations = _core.as_real_array("duration", duration)
+    try:
+        shape = np.broadcast_shapes(weights.shape, durations.shape)
+    except ValueError:
+        raise InvalidArgumentError(
+            f"duration must be one value or one per weight (shape {weights.shape}), got shape "
+            f"{durations.shape}", "duration") from None
     result = _core.convert_weights(weights.ravel(), order, derivative, durations.ravel(),
                                    to_normalized)
     return float(result[0]) if shape == () else result.reshape(shape)
@@ -160,37 +151,4 @@ def physical_weight(normalized_weight, *, order, derivative, duration):
     return _convert(normalized_weight, order, derivative, duration, False)
 
 
-def _readonly(value):
-    array = np.array(value, dtype=float)
-    array.setflags(write=False)
-    return array
-
-
-class BoundaryTrajectory(Trajectory):
-    """A :class:`~reachplan.Trajectory` planned with natural or weighted boundary conditions.
-
-    Adds :attr:`boundary_weights` (the normalised weights), :attr:`formulation` and
-    :attr:`condition` (the numerical method used and its condition estimate).
-    """
-
-    __slots__ = ()
-
-    @property
-    def boundary_weights(self) -> Mapping[str, Any]:
-        """Normalised weights ``wbar_i = w_i T^(2n-1-2i)`` by entry name (``"start"``,
-        ``"initial[1]"``, ``"final[0]"``, ...; ``"initial.weight_matrix"`` for a matrix
-        weight, ``Wbar_ij = W_ij T^(2n-1-i-j)``, a read-only array). Only soft (weighted)
-        entries appear; inf means the entry was weighted as fixed. Read-only."""
-        return MappingProxyType({name: value if isinstance(value, float) else _readonly(value)
-                                 for name, value in self._core.boundary_weights})
-
-    @property
-    def formulation(self) -> str:
-        """``"bernstein"`` (Bernstein coefficients of the position as unknowns) or ``"control"``
-        (start state and Legendre coefficients of the control as unknowns)."""
-        return self._core.formulation
-
-    @property
-    def condition(self) -> float:
-        """Condition estimate of the least-squares problem that was solved (<= CONDITION_LIMIT)."""
-        return self._core.condition
+BoundaryTrajectory = _core.BoundaryTrajectory

@@ -18,8 +18,6 @@ Every argument is checked by the Rust core (``reachplan._core``); this module on
 from __future__ import annotations
 
 from . import _core
-from .boundary import BoundaryTrajectory
-from .trajectory import Trajectory, planned
 
 __all__ = ["minimum_effort", "minimum_jerk", "beta_profile", "MAX_ORDER",
            "MAX_BOUNDARY_STATE_ORDER"]
@@ -33,12 +31,7 @@ MAX_BOUNDARY_STATE_ORDER: int = _core.MAX_BOUNDARY_STATE_ORDER
 docs/accuracy.md)."""
 
 _plan = _core.minimum_effort
-_new = object.__new__
-_set_core = Trajectory._core.__set__
-_set_description = Trajectory._description.__set__
-_EFFORT = ("start", "end", "duration", "order", "initial", "final", "start_time")
-_JERK = ("start", "end", "duration", "initial", "final", "start_time")
-_BETA = ("start", "end", "duration", "a", "b", "start_time")
+_plan_beta = _core.beta_profile
 
 
 def minimum_effort(start, end, duration, *, order=3, initial=None, final=None, start_time=0.0):
@@ -83,12 +76,7 @@ def minimum_effort(start, end, duration, *, order=3, initial=None, final=None, s
     InvalidArgumentError, IllPosedProblemError, IllConditionedError, ArgumentTypeError
         For bad input, naming the argument, the requirement and the value.
     """
-    core = _plan(start, end, duration, order, initial, final, start_time)
-    self = _new(BoundaryTrajectory if core.kind == "conditions" else Trajectory)
-    _set_core(self, core)
-    _set_description(self, ("minimum_effort", _EFFORT,
-                            (start, end, duration, order, initial, final, start_time)))
-    return self
+    return _plan("minimum_effort", start, end, duration, order, initial, final, start_time)
 
 
 def minimum_jerk(start, end, duration, *, initial=None, final=None, start_time=0.0):
@@ -111,12 +99,7 @@ def minimum_jerk(start, end, duration, *, initial=None, final=None, start_time=0
     Trajectory
         ``cost()`` is ``1/2 int (d^3 x / dt^3)^2 dt``.
     """
-    core = _plan(start, end, duration, 3, initial, final, start_time)
-    self = _new(BoundaryTrajectory if core.kind == "conditions" else Trajectory)
-    _set_core(self, core)
-    _set_description(self, ("minimum_jerk", _JERK,
-                            (start, end, duration, initial, final, start_time)))
-    return self
+    return _plan("minimum_jerk", start, end, duration, 3, initial, final, start_time)
 
 
 def beta_profile(start, end, duration, *, a, b, start_time=0.0):
@@ -140,5 +123,4 @@ def beta_profile(start, end, duration, *, a, b, start_time=0.0):
     start_time : float, optional
         Time of the start, s.
     """
-    core = _core.beta_profile(start, end, duration, a, b, start_time)
-    return planned(Trajectory, core, "beta_profile", _BETA, (start, end, duration, a, b, start_time))
+    return _plan_beta(start, end, duration, a, b, start_time)

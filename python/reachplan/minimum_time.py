@@ -24,15 +24,11 @@ from __future__ import annotations
 import numpy as np
 
 from . import _core
-from .trajectory import Trajectory
 
 __all__ = ["minimum_time", "MinimumTimeTrajectory", "switch_fractions", "MAX_ORDER"]
 
 MAX_ORDER: int = _core.MINIMUM_TIME_MAX_ORDER
 """Largest order of the minimum-time model within the accuracy contract."""
-
-_CRITERION = "T = int_0^T dt (the movement time, s)"
-
 
 def switch_fractions(order) -> np.ndarray:
     """The normalised switching times ``tau_i = sin^2(pi i / (2 order))``, i = 0..order
@@ -43,87 +39,9 @@ def switch_fractions(order) -> np.ndarray:
     return values
 
 
-def _readonly(values) -> np.ndarray:
-    array = np.array(values, dtype=float)
-    array.setflags(write=False)
-    return array
-
-
-class MinimumTimeTrajectory(Trajectory):
-    """A :class:`~reachplan.Trajectory` of the minimum-time model, with its bang-bang data.
-
-    Extra read-only attributes: :attr:`order`, :attr:`switch_times` (absolute, s, all n+1
-    instants t_0..t_n), :attr:`switch_fractions`, :attr:`control_signs` (sign of ``x^(n)`` on
-    each interval), :attr:`max_control` (the bound per axis: given, or the smallest achieving
-    the given duration) and :attr:`control_magnitude` (``|x^(n)|`` on every interval; equals
-    :attr:`max_control` on the limiting axis, is smaller on the others).
-
-    Build it with :func:`minimum_time`.
-    """
-
-    __slots__ = ()
-
-    def _peak(self) -> tuple[float, float]:
-        """(time, speed) of the largest speed: at T/2 exactly (the velocity of the symmetric
-        bang-bang movement rises on [0, T/2]; verified for every order up to MAX_ORDER)."""
-        middle = self.start_time + 0.5 * self.duration
-        return middle, float(np.linalg.norm(np.atleast_1d(self(middle, 1))))
-
-    def _per_axis(self, values):
-        if self.is_scalar:
-            return float(values[0])
-        return _readonly(values)
-
-    @property
-    def order(self) -> int:
-        """Order n of the integrator (number of bang-bang intervals)."""
-        return self._core.order
-
-    @property
-    def switch_fractions(self) -> np.ndarray:
-        """Normalised switching times ``tau_i = sin^2(pi i / 2n)``, read-only, shape (n+1,)."""
-        return _readonly(self._core.bang_bang[0])
-
-    @property
-    def switch_times(self) -> np.ndarray:
-        """The n+1 switching instants ``t_0 = start_time, ..., t_n = end_time`` (eq. 43), s;
-        read-only array of shape (n+1,)."""
-        times = self.start_time + self.duration * np.array(self._core.bang_bang[0])
-        times[0], times[-1] = self.start_time, self.end_time
-        times.setflags(write=False)
-        return times
-
-    @property
-    def control_signs(self) -> np.ndarray:
-        """Sign of ``x^(n)`` on each of the n intervals, read-only: shape (n,) for a 1-D
-        movement, (n, dims) otherwise (0 on an axis that does not move)."""
-        order = self.order
-        direction = np.sign(np.atleast_1d(self.end) - np.atleast_1d(self.start))
-        pattern = np.where(np.arange(order) % 2 == 0, 1.0, -1.0)
-        result = pattern * direction[0] if self.is_scalar else np.outer(pattern, direction)
-        result.setflags(write=False)
-        return result
-
-    @property
-    def max_control(self):
-        """The bound on ``|x^(n)|`` per axis, m/s**n (float for a 1-D movement)."""
-        return self._per_axis(self._core.bang_bang[1])
-
-    @property
-    def control_magnitude(self):
-        """``|x^(n)|`` on every interval per axis, m/s**n (float for a 1-D movement)."""
-        return self._per_axis(self._core.bang_bang[2])
-
-    def __repr__(self) -> str:
-        return (f"<MinimumTimeTrajectory order={self.order} duration={self.duration:.6g} s "
-                f"{self.model}({', '.join(f'{k}={v!r}' for k, v in self._parameters.items())})>")
-
+MinimumTimeTrajectory = _core.MinimumTimeTrajectory
 
 _plan = _core.minimum_time
-_new = object.__new__
-_set_core = Trajectory._core.__set__
-_set_description = Trajectory._description.__set__
-_NAMES = ("start", "end", "order", "max_control", "duration", "start_time")
 
 
 def minimum_time(start, end, *, order=3, max_control=None, duration=None, start_time=0.0):
@@ -161,9 +79,4 @@ def minimum_time(start, end, *, order=3, max_control=None, duration=None, start_
     IllConditionedError
         ``order`` above ``MAX_ORDER``.
     """
-    core = _plan(start, end, order, max_control, duration, start_time)
-    self = _new(MinimumTimeTrajectory)
-    _set_core(self, core)
-    _set_description(self, ("minimum_time", _NAMES,
-                            (start, end, order, max_control, duration, start_time)))
-    return self
+    return _plan(start, end, order, max_control, duration, start_time)

@@ -16,6 +16,7 @@ pub mod fitting_kernels;
 pub mod minimum_effort;
 pub mod minimum_time;
 pub mod numerics;
+pub mod peak;
 pub mod profile;
 pub mod request;
 pub mod sampling;

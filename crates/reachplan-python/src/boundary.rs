@@ -13,7 +13,7 @@ use reachplan_core::CoreError;
 
 /// The natural (free) boundary entry: settled by the optimisation. One instance,
 /// `reachplan.natural`.
-#[pyclass(frozen, name = "Natural", module = "reachplan._core")]
+#[pyclass(frozen, name = "Natural", module = "reachplan")]
 pub struct PyNatural;
 
 #[pymethods]
@@ -70,7 +70,12 @@ impl Numbers {
 }
 
 /// A soft boundary entry: the penalty `1/2 weight (x^(i) - target)^2` of criterion (26).
-#[pyclass(frozen, name = "Weighted", module = "reachplan._core")]
+///
+/// Build it with `reachplan.weighted`. Immutable; equal by value; pickles. Exactly one of
+/// `weight` (physical) and `normalized_weight` (dimensionless `wbar`) is set, the other is None.
+/// `target` and the weight are floats, or read-only arrays (per axis in `minimum_effort`, per
+/// plan in `plan_batch`).
+#[pyclass(frozen, name = "Weighted", module = "reachplan")]
 pub struct PyWeighted {
     target: Numbers,
     weight: Numbers,
@@ -227,8 +232,10 @@ impl PyWeighted {
 
 use pyo3::types::IntoPyDict;
 
-/// A matrix weight over several derivative orders at one end (Sec. III, comment 1).
-#[pyclass(frozen, name = "WeightedState", module = "reachplan._core")]
+/// A matrix weight over several derivative orders at one end (Sec. III, comment 1): the
+/// penalty `1/2 (x_S - targets)^T W (x_S - targets)` over the orders `orders`. Build it with
+/// `reachplan.weighted_state`. Immutable; equal by value; pickles.
+#[pyclass(frozen, name = "WeightedState", module = "reachplan")]
 pub struct PyWeightedState {
     pub state: WeightedState,
     target_shape: Vec<usize>,

@@ -1,67 +1,104 @@
-//! The compiled trajectory object that `reachplan.Trajectory` wraps: a core trajectory, whether
-//! its outputs are scalars, and the model's data (order, switching times, normalised weights,
-//! ...), all read-only.
+//! The trajectory objects every model returns: frozen compiled classes over the core's
+//! trajectory (`reachplan.Trajectory`, and its subclasses `BoundaryTrajectory` and
+//! `MinimumTimeTrajectory` that add the model's data). They hold the call's arguments as given
+//! (for `parameters`, `repr` and pickling) and the canonical request (for equality).
 
 use crate::convert;
-use crate::errors::{guarded, guarded_without_gil, to_py_err};
-use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use crate::errors::{guarded, guarded_without_gil, to_py_err, type_error};
+use numpy::{PyArray1, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::prelude::*;
-use pyo3::types::{PyFloat, PyInt, PyList};
-use reachplan_core::request::{EffortKind, NormalizedWeight, Order};
+use pyo3::sync::GILOnceCell;
+use pyo3::types::{PyBool, PyBytes, PyComplex, PyDict, PyFloat, PyInt, PyString, PyTuple};
+use reachplan_core::request::{EffortKind, EffortRequest, NormalizedWeight, Order, Values};
 use reachplan_core::{CoreError, Trajectory};
 use smallvec::SmallVec;
+use std::sync::OnceLock;
 
-/// Largest derivative order accepted by evaluation.
+/// Largest derivative order accepted by evaluation (the core bounds it further per profile).
 pub const MAX_DERIVATIVE: usize = 1 << 20;
 
-/// The model-specific data of a trajectory.
-#[derive(Clone, Debug)]
+/// The model-specific data of a trajectory and its canonical request.
+#[derive(Clone, Debug, PartialEq)]
 pub enum Details {
-    /// `minimum_effort` (rest to rest, boundary states, fractional, or natural/weighted entries).
-    Effort { order: Order, kind: EffortKind },
+    /// `minimum_effort` / `minimum_jerk`.
+    Effort { request: EffortRequest, order: Order, kind: EffortKind },
     /// `beta_profile(a, b)`.
-    Beta { a: f64, b: f64 },
+    Beta { start: Values, end: Values, duration: f64, a: f64, b: f64, start_time: f64 },
     /// `minimum_time`.
-    MinimumTime { order: usize, max_control: SmallVec<[f64; 3]>, control_magnitude: SmallVec<[f64; 3]> },
-    /// A model with no data beyond the trajectory (its name).
-    Plain(&'static str),
+    MinimumTime {
+        start: Values,
+        end: Values,
+        bound: Option<Values>,
+        duration: Option<f64>,
+        start_time: f64,
+        order: usize,
+        max_control: SmallVec<[f64; 3]>,
+        control_magnitude: SmallVec<[f64; 3]>,
+    },
+    /// A model described by its criterion only (`bounded_effort`), with its canonical
+    /// arguments as text for equality.
+    Plain { criterion: String, key: String },
 }
 
-/// A compiled, immutable trajectory (internal; `reachplan.Trajectory` wraps it).
-#[pyclass(frozen, name = "CoreTrajectory", module = "reachplan._core")]
+/// An immutable, callable trajectory (made by a model function, not directly).
+///
+/// Read-only attributes: `start_time`, `duration`, `end_time` (s), `start`, `end` (positions
+/// at the two ends: floats for 1-D movements, else read-only arrays of shape (dims,)), `dims`,
+/// `model` (the function that made it), `parameters` (its arguments as given) and `criterion`
+/// (what `cost()` evaluates).
+///
+/// `traj(t, nu=0, *, out=None)` evaluates the nu-th time derivative (m/s**nu) at `t` (s, any
+/// shape); NaN gives NaN; outside [start_time, end_time] the boundary state holds (position at
+/// the nearest end, derivatives zero). The result is a float for a scalar `t` of a 1-D
+/// movement, otherwise an array of shape `t.shape` (1-D movement) or `t.shape + (dims,)`;
+/// `out`, a writeable C-contiguous float64 array of that shape, receives it instead (it may
+/// share memory with `t`: the times are then copied first).
+///
+/// Trajectories are equal when made by the same model from equal canonical arguments; they
+/// hash accordingly, copy as themselves and pickle by re-planning from their parameters.
+#[pyclass(frozen, subclass, name = "Trajectory", module = "reachplan")]
 pub struct PyTrajectory {
     pub inner: Trajectory,
     pub scalar: bool,
     pub details: Details,
+    model: &'static str,
+    names: &'static [&'static str],
+    arguments: Py<PyTuple>,
+    peak: OnceLock<(f64, f64)>,
 }
+
+/// A trajectory planned with natural or weighted boundary conditions.
+#[pyclass(frozen, extends = PyTrajectory, name = "BoundaryTrajectory", module = "reachplan")]
+pub struct PyBoundaryTrajectory;
+
+/// A trajectory of the minimum-time model, with its bang-bang data.
+#[pyclass(frozen, extends = PyTrajectory, name = "MinimumTimeTrajectory", module = "reachplan")]
+pub struct PyMinimumTimeTrajectory;
 
 impl PyTrajectory {
-    pub fn new(inner: Trajectory, scalar: bool, details: Details) -> Self {
-        PyTrajectory { inner, scalar, details }
-    }
-}
-
-fn derivative(nu: &Bound<'_, PyAny>) -> PyResult<usize> {
-    if nu.is_exact_instance_of::<PyInt>() {
-        if let Ok(n) = nu.extract::<usize>() {
-            if n <= MAX_DERIVATIVE {
-                return Ok(n);
-            }
+    /// A trajectory of `model` called with `arguments` (named `names`), as the right class.
+    pub fn create(
+        py: Python<'_>,
+        inner: Trajectory,
+        scalar: bool,
+        details: Details,
+        model: &'static str,
+        names: &'static [&'static str],
+        arguments: Bound<'_, PyTuple>,
+    ) -> PyResult<PyObject> {
+        let boundary = matches!(details, Details::Effort { kind: EffortKind::Conditions { .. }, .. });
+        let minimum_time = matches!(details, Details::MinimumTime { .. });
+        let base = PyTrajectory { inner, scalar, details, model, names, arguments: arguments.unbind(), peak: OnceLock::new() };
+        if boundary {
+            return Ok(Py::new(py, PyClassInitializer::from(base).add_subclass(PyBoundaryTrajectory))?.into_any());
         }
+        if minimum_time {
+            return Ok(Py::new(py, PyClassInitializer::from(base).add_subclass(PyMinimumTimeTrajectory))?.into_any());
+        }
+        Ok(Py::new(py, base)?.into_any())
     }
-    convert::count("nu", nu, MAX_DERIVATIVE)
-}
 
-#[pymethods]
-impl PyTrajectory {
-    /// The nu-th derivative at one time `t` (s): a float for a scalar trajectory, else an
-    /// array of shape (dims,).
-    fn at(&self, py: Python<'_>, t: &Bound<'_, PyAny>, nu: &Bound<'_, PyAny>) -> PyResult<PyObject> {
-        let time = match t.downcast_exact::<PyFloat>() {
-            Ok(float) => float.value(),
-            Err(_) => convert::real("t", t)?,
-        };
-        let nu = derivative(nu)?;
+    fn value_at(&self, py: Python<'_>, time: f64, nu: usize) -> PyResult<PyObject> {
         if self.scalar {
             let value = guarded(py, || {
                 let mut value = [0.0];
@@ -75,180 +112,539 @@ impl PyTrajectory {
             self.inner.evaluate_at(time, nu, &mut values)?;
             Ok(values)
         })?;
-        Ok(PyArray1::from_vec(py, values).into_any().unbind())
+        readonly(PyArray1::from_vec(py, values).into_any())
     }
 
-    /// The nu-th derivative at a C-contiguous float64 array of times: a new array of shape
-    /// `t.shape` (scalar trajectory) or `t.shape + (dims,)`, or written into `out` (a
-    /// writeable C-contiguous float64 array of that shape that does not overlap `t`).
-    #[pyo3(signature = (t, nu, out = None))]
-    fn evaluate<'py>(
-        &self,
-        py: Python<'py>,
-        t: PyReadonlyArrayDyn<'py, f64>,
-        nu: &Bound<'py, PyAny>,
-        out: Option<Bound<'py, PyArrayDyn<f64>>>,
-    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let nu = derivative(nu)?;
-        let mut shape = t.shape().to_vec();
+    fn evaluate_array<'py>(&self, py: Python<'py>, times: &Bound<'py, PyArrayDyn<f64>>, nu: usize, out: Option<&Bound<'py, PyAny>>) -> PyResult<PyObject> {
+        let mut shape = times.shape().to_vec();
         if !self.scalar {
             shape.push(self.inner.dims());
         }
-        let times = t.as_slice().map_err(|_| to_py_err(py, CoreError::invalid("t", "a C-contiguous float64 array", "a non-contiguous array")))?;
         let inner = &self.inner;
-        match out {
-            None => {
-                reachplan_core::error::require_sample_count("t", (times.len() * inner.dims()) as f64).map_err(|e| to_py_err(py, e))?;
-                // SAFETY: every element is written by `evaluate_new` before the array is returned.
-                let array = unsafe { PyArrayDyn::<f64>::new(py, shape, false) };
-                {
-                    let mut writer = array.try_readwrite().map_err(|e| to_py_err(py, CoreError::invalid("out", "writeable", e)))?;
-                    let slice = writer.as_slice_mut().map_err(|e| to_py_err(py, CoreError::invalid("out", "contiguous", e)))?;
-                    guarded_without_gil(py, || {
-                        inner.evaluate_new(times, nu, slice)
-                    })?;
-                }
-                Ok(array)
+        let Some(out) = out else {
+            reachplan_core::error::require_sample_count("t", (times.len() as f64) * inner.dims() as f64).map_err(|e| to_py_err(py, e))?;
+            let reader = times.readonly();
+            let slice = reader.as_slice()?;
+            // SAFETY: every element is written by `evaluate_new` before the array is returned.
+            let array = unsafe { PyArrayDyn::<f64>::new(py, shape, false) };
+            {
+                let mut writer = array.readwrite();
+                let target = writer.as_slice_mut()?;
+                guarded_without_gil(py, || inner.evaluate_new(slice, nu, target))?;
             }
-            Some(array) => {
-                if array.shape() != shape.as_slice() {
-                    return Err(to_py_err(
-                        py,
-                        CoreError::invalid("out", format!("a writeable C-contiguous float64 array of shape {shape:?}"), format!("shape {:?}", array.shape())),
-                    ));
-                }
-                {
-                    let mut writer = array.try_readwrite().map_err(|_| {
-                        to_py_err(py, CoreError::invalid("out", "a writeable array that does not overlap t", "an array in use"))
-                    })?;
-                    let slice = writer.as_slice_mut().map_err(|_| {
-                        to_py_err(py, CoreError::invalid("out", "a C-contiguous float64 array", "a non-contiguous array"))
-                    })?;
-                    guarded_without_gil(py, || {
-                        inner.evaluate(times, nu, slice)
-                    })?;
-                }
-                Ok(array)
+            if times.ndim() == 0 && self.scalar {
+                return Ok(array.call_method0("item")?.unbind());
             }
+            return Ok(array.into_any().unbind());
+        };
+        let requirement = format!("a writeable C-contiguous float64 array of shape {shape:?}");
+        let Ok(array) = out.downcast::<PyArrayDyn<f64>>() else {
+            return Err(to_py_err(py, CoreError::invalid("out", requirement, short(out))));
+        };
+        if array.shape() != shape.as_slice() || !array.is_c_contiguous() {
+            return Err(to_py_err(py, CoreError::invalid("out", requirement, format!("an array of shape {:?}", array.shape()))));
+        }
+        let Ok(mut writer) = array.try_readwrite() else {
+            return Err(to_py_err(py, CoreError::invalid("out", requirement, "a read-only array")));
+        };
+        let target = writer.as_slice_mut()?;
+        // `out` may share memory with `t`: the times are copied first then.
+        let copied: Vec<f64>;
+        let source: &[f64] = match times.try_readonly() {
+            Ok(reader) => {
+                copied = reader.as_slice()?.to_vec();
+                &copied
+            }
+            Err(_) => {
+                // SAFETY: `t` is a C-contiguous float64 array that `out` may overlap; it is
+                // copied before anything is written.
+                copied = unsafe { times.as_slice()? }.to_vec();
+                &copied
+            }
+        };
+        guarded_without_gil(py, || inner.evaluate(source, nu, target))?;
+        Ok(out.clone().unbind())
+    }
+
+    fn kwargs<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let dict = PyDict::new(py);
+        for (name, value) in self.names.iter().zip(self.arguments.bind(py).iter()) {
+            dict.set_item(*name, value)?;
+        }
+        Ok(dict)
+    }
+
+    fn criterion_text(&self) -> String {
+        match &self.details {
+            Details::Effort { order: Order::Real(a), .. } => {
+                format!("1/2 int_0^T xdot^2 / (s (1 - s))^{} dt, s = t/T (the criterion I_s({a}, {a}) minimises)", a - 1.0)
+            }
+            Details::Effort { order: Order::Integer(n), kind: EffortKind::Conditions { .. }, .. } => format!(
+                "1/2 int_0^T (d^{n} x / dt^{n})^2 dt + 1/2 sum of the boundary penalties w_i (x^(i) - target_i)^2 (eq. 26)"
+            ),
+            Details::Effort { order: Order::Integer(n), .. } => format!("1/2 int_0^T (d^{n} x / dt^{n})^2 dt"),
+            Details::Beta { a, b, .. } => format!(
+                "1/2 int_0^T xdot^2 / (s^{} (1 - s)^{}) dt, s = t/T (the criterion I_s({a}, {b}) minimises)",
+                a - 1.0,
+                b - 1.0
+            ),
+            Details::MinimumTime { .. } => "T = int_0^T dt (the movement time, s)".to_string(),
+            Details::Plain { criterion, .. } => criterion.clone(),
         }
     }
 
+    fn peak(&self, py: Python<'_>) -> PyResult<(f64, f64)> {
+        if let Some(peak) = self.peak.get() {
+            return Ok(*peak);
+        }
+        let peak = match &self.details {
+            // The symmetric bang-bang movement's speed rises on [0, T/2] (every order checked).
+            Details::MinimumTime { .. } => {
+                let middle = self.inner.start_time() + 0.5 * self.inner.duration();
+                let mut velocity = vec![0.0; self.inner.dims()];
+                guarded(py, || self.inner.evaluate_at(middle, 1, &mut velocity))?;
+                (middle, velocity.iter().map(|v| v * v).sum::<f64>().sqrt())
+            }
+            _ => guarded(py, || reachplan_core::peak::peak_speed(&self.inner))?,
+        };
+        Ok(*self.peak.get_or_init(|| peak))
+    }
+}
+
+fn short(value: &Bound<'_, PyAny>) -> String {
+    let text = value.repr().map(|r| r.to_string()).unwrap_or_default();
+    if text.chars().count() > 80 {
+        format!("{}...", text.chars().take(77).collect::<String>())
+    } else {
+        text
+    }
+}
+
+fn readonly(array: Bound<'_, PyAny>) -> PyResult<PyObject> {
+    array.call_method1("setflags", (false,))?;
+    Ok(array.unbind())
+}
+
+fn derivative(nu: &Bound<'_, PyAny>) -> PyResult<usize> {
+    if nu.is_exact_instance_of::<PyInt>() {
+        if let Ok(n) = nu.extract::<usize>() {
+            if n <= MAX_DERIVATIVE {
+                return Ok(n);
+            }
+        }
+    }
+    convert::count("nu", nu, MAX_DERIVATIVE)
+}
+
+fn numpy(py: Python<'_>) -> PyResult<&Bound<'_, PyModule>> {
+    static NUMPY: GILOnceCell<Py<PyModule>> = GILOnceCell::new();
+    Ok(NUMPY.get_or_try_init(py, || -> PyResult<Py<PyModule>> { Ok(py.import("numpy")?.unbind()) })?.bind(py))
+}
+
+/// Times as a C-contiguous float64 array: real numbers only (no bools, strings, complex,
+/// datetimes, objects or masked arrays).
+pub fn times<'py>(name: &str, value: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let py = value.py();
+    let requirement = "a real number or an array of real numbers";
+    let refused = value.is_none()
+        || value.is_instance_of::<PyString>()
+        || value.is_instance_of::<PyBytes>()
+        || value.is_instance_of::<PyBool>()
+        || value.is_instance_of::<PyComplex>()
+        || value.hasattr("mask").unwrap_or(false);
+    if refused {
+        return Err(type_error(name, requirement, &format!("{} of type {}", short(value), value.get_type().name()?)));
+    }
+    if let Ok(array) = value.downcast::<PyArrayDyn<f64>>() {
+        if array.is_c_contiguous() {
+            return Ok(array.clone());
+        }
+    }
+    let array = numpy(py)?
+        .call_method1("asarray", (value,))
+        .map_err(|_| type_error(name, requirement, &short(value)))?;
+    let kind = array.downcast::<PyUntypedArray>().map(|a| a.dtype().kind()).unwrap_or(b'O');
+    if !matches!(kind, b'i' | b'u' | b'f') {
+        return Err(type_error(name, requirement, &format!("{} (dtype kind {:?})", short(value), kind as char)));
+    }
+    let kwargs = PyDict::new(py);
+    kwargs.set_item("dtype", "float64")?;
+    kwargs.set_item("order", "C")?;
+    let converted = numpy(py)?.call_method("asarray", (array,), Some(&kwargs))?;
+    Ok(converted.downcast_into::<PyArrayDyn<f64>>()?)
+}
+
+#[pymethods]
+impl PyTrajectory {
+    /// `traj(t, nu=0, *, out=None)`: the nu-th time derivative at `t` (s, any shape).
+    #[pyo3(signature = (t, nu = None, *, out = None))]
+    fn __call__(&self, py: Python<'_>, t: &Bound<'_, PyAny>, nu: Option<&Bound<'_, PyAny>>, out: Option<&Bound<'_, PyAny>>) -> PyResult<PyObject> {
+        let nu = match nu {
+            None => 0,
+            Some(value) => derivative(value)?,
+        };
+        let out = out.filter(|o| !o.is_none());
+        if out.is_none() {
+            if let Ok(float) = t.downcast::<PyFloat>() {
+                return self.value_at(py, float.value(), nu);
+            }
+            if t.is_instance_of::<PyInt>() && !t.is_instance_of::<PyBool>() {
+                return self.value_at(py, convert::real("t", t)?, nu);
+            }
+        }
+        let array = times("t", t)?;
+        self.evaluate_array(py, &array, nu, out)
+    }
+
+    /// Time of the start, s.
     #[getter]
     fn start_time(&self) -> f64 {
         self.inner.start_time()
     }
 
+    /// Movement time T, s.
     #[getter]
     fn duration(&self) -> f64 {
         self.inner.duration()
     }
 
+    /// Time of the end, `start_time + duration`, s.
     #[getter]
     fn end_time(&self) -> f64 {
         self.inner.end_time()
     }
 
+    /// Number of axes.
     #[getter]
     fn dims(&self) -> usize {
         self.inner.dims()
     }
 
-    /// Whether outputs are scalars (a 1-D movement given by scalar positions).
+    /// Whether this is a 1-D movement given by scalar positions (scalar outputs).
     #[getter]
-    fn scalar(&self) -> bool {
+    fn is_scalar(&self) -> bool {
         self.scalar
     }
 
-    /// The criterion's value (physical units).
+    /// Name of the model function that made it.
     #[getter]
+    fn model(&self) -> &'static str {
+        self.model
+    }
+
+    /// The arguments of the model function, as given (a read-only mapping).
+    #[getter]
+    fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        static PROXY: GILOnceCell<Py<PyAny>> = GILOnceCell::new();
+        let proxy = PROXY.get_or_try_init(py, || -> PyResult<Py<PyAny>> { Ok(py.import("types")?.getattr("MappingProxyType")?.unbind()) })?;
+        proxy.bind(py).call1((self.kwargs(py)?,))
+    }
+
+    /// What `cost()` evaluates, in words and symbols.
+    #[getter]
+    fn criterion(&self) -> String {
+        self.criterion_text()
+    }
+
+    /// Position at `start_time` (float for 1-D movements, else a read-only array).
+    #[getter]
+    fn start(&self, py: Python<'_>) -> PyResult<PyObject> {
+        self.value_at(py, self.inner.start_time(), 0)
+    }
+
+    /// Position at `end_time` (float for 1-D movements, else a read-only array).
+    #[getter]
+    fn end(&self, py: Python<'_>) -> PyResult<PyObject> {
+        self.value_at(py, self.inner.end_time(), 0)
+    }
+
+    /// Straight-line distance between `start` and `end`.
+    #[getter]
+    fn distance(&self, py: Python<'_>) -> PyResult<f64> {
+        let dims = self.inner.dims();
+        let (mut a, mut b) = (vec![0.0; dims], vec![0.0; dims]);
+        guarded(py, || {
+            self.inner.evaluate_at(self.inner.start_time(), 0, &mut a)?;
+            self.inner.evaluate_at(self.inner.end_time(), 0, &mut b)
+        })?;
+        Ok(a.iter().zip(&b).map(|(x, y)| (y - x) * (y - x)).sum::<f64>().sqrt())
+    }
+
+    /// The value of the criterion the model minimises (see `criterion`), exactly from the
+    /// closed form or the polynomial coefficients (no quadrature), physical units.
     fn cost(&self, py: Python<'_>) -> PyResult<f64> {
         guarded(py, || self.inner.checked_cost())
     }
 
-    /// What model and variant this is: "rest_to_rest", "boundary_states", "fractional",
-    /// "conditions", "beta_profile", "minimum_time", or a plain model's name.
+    /// Speed (norm of the velocity), m/s, of shape `t.shape`.
+    fn speed<'py>(&self, py: Python<'py>, t: &Bound<'py, PyAny>) -> PyResult<PyObject> {
+        let array = times("t", t)?;
+        let velocity = self.evaluate_array(py, &array, 1, None)?;
+        let numpy = numpy(py)?;
+        if self.scalar {
+            return Ok(numpy.call_method1("abs", (velocity,))?.unbind());
+        }
+        let kwargs = PyDict::new(py);
+        kwargs.set_item("axis", -1)?;
+        Ok(numpy.getattr("linalg")?.call_method("norm", (velocity,), Some(&kwargs))?.unbind())
+    }
+
+    /// Largest speed over the movement, m/s.
     #[getter]
-    fn kind(&self) -> &'static str {
-        match &self.details {
-            Details::Effort { kind, .. } => match kind {
-                EffortKind::RestToRest => "rest_to_rest",
-                EffortKind::BoundaryStates => "boundary_states",
-                EffortKind::Fractional => "fractional",
-                EffortKind::Conditions { .. } => "conditions",
-            },
-            Details::Beta { .. } => "beta_profile",
-            Details::MinimumTime { .. } => "minimum_time",
-            Details::Plain(name) => name,
+    fn peak_speed(&self, py: Python<'_>) -> PyResult<f64> {
+        Ok(self.peak(py)?.1)
+    }
+
+    /// Time of the largest speed, s (absolute, like `start_time`).
+    #[getter]
+    fn peak_speed_time(&self, py: Python<'_>) -> PyResult<f64> {
+        Ok(self.peak(py)?.0)
+    }
+
+    /// Velocity at `peak_speed_time` (float for 1-D movements), m/s.
+    #[getter]
+    fn peak_velocity(&self, py: Python<'_>) -> PyResult<PyObject> {
+        let time = self.peak(py)?.0;
+        self.value_at(py, time, 1)
+    }
+
+    /// Times from `start_time` to `end_time` at `rate` Hz; `end_time` is always the last
+    /// sample. At most `reachplan.MAX_SAMPLES` samples (TooLargeError).
+    fn sample_times<'py>(&self, py: Python<'py>, rate: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let rate = convert::real("rate", rate)?;
+        let (start, duration) = (self.inner.start_time(), self.inner.duration());
+        let values = guarded(py, || reachplan_core::sampling::sample_times(start, duration, rate))?;
+        Ok(PyArray1::from_vec(py, values))
+    }
+
+    /// Samples at `rate` Hz: `{"time": (N,), "position": ..., "velocity": ..., ...}` up to
+    /// `max_derivative` (arrays of shape (N,) or (N, dims)).
+    #[pyo3(signature = (rate, *, max_derivative = None))]
+    fn sample<'py>(&self, py: Python<'py>, rate: &Bound<'py, PyAny>, max_derivative: Option<&Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyDict>> {
+        let highest = match max_derivative {
+            None => 3,
+            Some(value) => convert::count("max_derivative", value, 64)?,
+        };
+        let t = self.sample_times(py, rate)?;
+        let table = PyDict::new(py);
+        table.set_item("time", &t)?;
+        let times = t.to_dyn().clone();
+        for nu in 0..=highest {
+            table.set_item(derivative_name(nu), self.evaluate_array(py, &times, nu, None)?)?;
+        }
+        Ok(table)
+    }
+
+    /// Samples at `rate` Hz as a pandas DataFrame: column `time` (s), then `position`,
+    /// `velocity`, ... (1-D) or `position_x`, `position_y`, ...
+    #[pyo3(signature = (rate, *, max_derivative = None))]
+    fn to_dataframe<'py>(&self, py: Python<'py>, rate: &Bound<'py, PyAny>, max_derivative: Option<&Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyAny>> {
+        let table = self.sample(py, rate, max_derivative)?;
+        let columns = PyDict::new(py);
+        let dims = self.inner.dims();
+        const AXES: [&str; 3] = ["x", "y", "z"];
+        for (name, values) in table.iter() {
+            let name: String = name.extract()?;
+            if self.scalar || name == "time" {
+                columns.set_item(name, values)?;
+                continue;
+            }
+            for d in 0..dims {
+                let axis = if dims <= 3 { AXES[d].to_string() } else { d.to_string() };
+                let column = values.get_item((py.Ellipsis(), d))?;
+                columns.set_item(format!("{name}_{axis}"), column)?;
+            }
+        }
+        py.import("pandas")?.getattr("DataFrame")?.call1((columns,))
+    }
+
+    /// Plot position, velocity, acceleration and jerk panels (see
+    /// `reachplan.plotting.plot_trajectories`). Returns the matplotlib figure.
+    #[pyo3(signature = (**kwargs))]
+    fn plot<'py>(slf: &Bound<'py, Self>, kwargs: Option<&Bound<'py, PyDict>>) -> PyResult<Bound<'py, PyAny>> {
+        let py = slf.py();
+        let plotting = py.import("reachplan.plotting")?;
+        plotting.getattr("plot_trajectories")?.call((vec![slf.clone()],), kwargs)
+    }
+
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        match other.downcast::<PyTrajectory>() {
+            Ok(other) => {
+                let other = other.get();
+                self.model == other.model && self.details == other.details
+            }
+            Err(_) => false,
         }
     }
 
-    /// The order: an int, a float (fractional profiles), or None.
-    #[getter]
-    fn order(&self, py: Python<'_>) -> PyObject {
-        match &self.details {
-            Details::Effort { order: Order::Integer(n), .. } => n.into_pyobject(py).unwrap().into_any().unbind(),
-            Details::Effort { order: Order::Real(x), .. } => PyFloat::new(py, *x).into_any().unbind(),
-            Details::MinimumTime { order, .. } => order.into_pyobject(py).unwrap().into_any().unbind(),
-            _ => py.None(),
-        }
+    fn __hash__(&self) -> u64 {
+        use std::hash::{Hash, Hasher};
+        let mut hasher = std::collections::hash_map::DefaultHasher::new();
+        self.model.hash(&mut hasher);
+        format!("{:?}", self.details).replace("-0.0", "0.0").hash(&mut hasher);
+        hasher.finish()
     }
 
-    /// The Beta shapes (a, b), or None.
-    #[getter]
-    fn shapes(&self) -> Option<(f64, f64)> {
-        match &self.details {
-            Details::Beta { a, b } => Some((*a, *b)),
-            _ => None,
-        }
+    /// Pickled as the model function and its arguments (re-planned when unpickled).
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let function = py.import("reachplan")?.getattr(self.model)?;
+        let partial = py.import("functools")?.getattr("partial")?.call((function,), Some(&self.kwargs(py)?))?;
+        Ok((partial, PyTuple::empty(py)))
     }
 
-    /// The formulation that solved a plan with natural/weighted entries, or None.
-    #[getter]
-    fn formulation(&self) -> Option<&'static str> {
-        match &self.details {
-            Details::Effort { kind: EffortKind::Conditions { formulation, .. }, .. } => Some(formulation.name()),
-            _ => None,
-        }
+    fn __copy__(slf: PyRef<'_, Self>) -> PyRef<'_, Self> {
+        slf
     }
 
-    /// The condition estimate of a plan with natural/weighted entries, or None.
-    #[getter]
-    fn condition(&self) -> Option<f64> {
-        match &self.details {
-            Details::Effort { kind: EffortKind::Conditions { condition, .. }, .. } => Some(*condition),
-            _ => None,
-        }
+    fn __deepcopy__<'py>(slf: PyRef<'py, Self>, _memo: &Bound<'py, PyAny>) -> PyRef<'py, Self> {
+        slf
     }
 
-    /// Normalised weights by entry name: a list of (name, float) and (name, list of rows).
+    fn __repr__(slf: &Bound<'_, Self>) -> PyResult<String> {
+        let py = slf.py();
+        let this = slf.get();
+        let mut shown = Vec::with_capacity(this.names.len());
+        for (name, value) in this.names.iter().zip(this.arguments.bind(py).iter()) {
+            shown.push(format!("{name}={}", value.repr()?));
+        }
+        Ok(format!("<{} {}({})>", slf.get_type().name()?, this.model, shown.join(", ")))
+    }
+}
+
+#[pymethods]
+impl PyBoundaryTrajectory {
+    /// Normalised weights `wbar_i = w_i T^(2n-1-2i)` by entry name (`"start"`, `"initial[1]"`,
+    /// ...; `"initial.weight_matrix"` for a matrix weight, a read-only array). Only soft
+    /// (weighted) entries appear; inf means the entry was weighted as fixed. Read-only.
     #[getter]
-    fn boundary_weights<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
-        let list = PyList::empty(py);
-        if let Details::Effort { kind: EffortKind::Conditions { weights, .. }, .. } = &self.details {
+    fn boundary_weights<'py>(slf: PyRef<'py, Self>, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let dict = PyDict::new(py);
+        if let Details::Effort { kind: EffortKind::Conditions { weights, .. }, .. } = &slf.as_super().details {
             for (name, weight) in weights {
                 match weight {
-                    NormalizedWeight::Entry(w) => list.append((name.as_str(), *w))?,
+                    NormalizedWeight::Entry(w) => dict.set_item(name, *w)?,
                     NormalizedWeight::Matrix { size, values } => {
-                        let rows: Vec<Vec<f64>> = values.chunks(*size).map(|r| r.to_vec()).collect();
-                        list.append((name.as_str(), rows))?
+                        let array = PyArray1::from_slice(py, values).reshape([*size, *size])?.into_any();
+                        dict.set_item(name, readonly(array)?)?
                     }
                 }
             }
         }
-        Ok(list)
+        py.import("types")?.getattr("MappingProxyType")?.call1((dict,))
     }
 
-    /// Minimum-time data: (switch fractions tau_0..tau_n, bound per axis, |x^(n)| per axis), or None.
+    /// `"bernstein"` (Bernstein coefficients of the position as unknowns) or `"control"`
+    /// (start state and Legendre coefficients of the control as unknowns).
     #[getter]
-    fn bang_bang(&self, py: Python<'_>) -> PyResult<Option<(Vec<f64>, Vec<f64>, Vec<f64>)>> {
-        match &self.details {
-            Details::MinimumTime { order, max_control, control_magnitude } => {
-                let fractions = guarded(py, || reachplan_core::minimum_time::switch_fractions(*order))?;
-                Ok(Some((fractions, max_control.to_vec(), control_magnitude.to_vec())))
-            }
-            _ => Ok(None),
+    fn formulation(slf: PyRef<'_, Self>) -> &'static str {
+        match &slf.as_super().details {
+            Details::Effort { kind: EffortKind::Conditions { formulation, .. }, .. } => formulation.name(),
+            _ => "",
         }
     }
+
+    /// Condition estimate of the least-squares problem that was solved (<= CONDITION_LIMIT).
+    #[getter]
+    fn condition(slf: PyRef<'_, Self>) -> f64 {
+        match &slf.as_super().details {
+            Details::Effort { kind: EffortKind::Conditions { condition, .. }, .. } => *condition,
+            _ => f64::NAN,
+        }
+    }
+}
+
+impl PyMinimumTimeTrajectory {
+    fn data(slf: &PyRef<'_, Self>) -> (usize, SmallVec<[f64; 3]>, SmallVec<[f64; 3]>) {
+        match &slf.as_super().details {
+            Details::MinimumTime { order, max_control, control_magnitude, .. } => (*order, max_control.clone(), control_magnitude.clone()),
+            _ => (0, SmallVec::new(), SmallVec::new()),
+        }
+    }
+
+    fn per_axis(slf: &PyRef<'_, Self>, py: Python<'_>, values: &[f64]) -> PyResult<PyObject> {
+        let base = slf.as_super();
+        if base.scalar {
+            return Ok(PyFloat::new(py, values[0]).into_any().unbind());
+        }
+        let spread: Vec<f64> = (0..base.inner.dims()).map(|d| if values.len() == 1 { values[0] } else { values[d] }).collect();
+        readonly(PyArray1::from_vec(py, spread).into_any())
+    }
+}
+
+#[pymethods]
+impl PyMinimumTimeTrajectory {
+    /// Order n of the integrator (number of bang-bang intervals).
+    #[getter]
+    fn order(slf: PyRef<'_, Self>) -> usize {
+        Self::data(&slf).0
+    }
+
+    /// Normalised switching times `tau_i = sin^2(pi i / 2n)`, i = 0..n, read-only.
+    #[getter]
+    fn switch_fractions(slf: PyRef<'_, Self>, py: Python<'_>) -> PyResult<PyObject> {
+        let order = Self::data(&slf).0;
+        let values = guarded(py, || reachplan_core::minimum_time::switch_fractions(order))?;
+        readonly(PyArray1::from_vec(py, values).into_any())
+    }
+
+    /// The n+1 switching instants `t_0 = start_time, ..., t_n = end_time` (eq. 43), s.
+    #[getter]
+    fn switch_times(slf: PyRef<'_, Self>, py: Python<'_>) -> PyResult<PyObject> {
+        let order = Self::data(&slf).0;
+        let base = slf.as_super();
+        let (start, duration, end) = (base.inner.start_time(), base.inner.duration(), base.inner.end_time());
+        let mut values = guarded(py, || reachplan_core::minimum_time::switch_fractions(order))?;
+        for v in values.iter_mut() {
+            *v = start + duration * *v;
+        }
+        let last = values.len() - 1;
+        values[0] = start;
+        values[last] = end;
+        readonly(PyArray1::from_vec(py, values).into_any())
+    }
+
+    /// Sign of `x^(n)` on each of the n intervals: shape (n,) for a 1-D movement, (n, dims)
+    /// otherwise (0 on an axis that does not move).
+    #[getter]
+    fn control_signs(slf: PyRef<'_, Self>, py: Python<'_>) -> PyResult<PyObject> {
+        let order = Self::data(&slf).0;
+        let base = slf.as_super();
+        let dims = base.inner.dims();
+        let (mut a, mut b) = (vec![0.0; dims], vec![0.0; dims]);
+        guarded(py, || {
+            base.inner.evaluate_at(base.inner.start_time(), 0, &mut a)?;
+            base.inner.evaluate_at(base.inner.end_time(), 0, &mut b)
+        })?;
+        let direction: Vec<f64> = a.iter().zip(&b).map(|(x, y)| if y > x { 1.0 } else if y < x { -1.0 } else { 0.0 }).collect();
+        let mut values = Vec::with_capacity(order * dims);
+        for i in 0..order {
+            let sign = if i % 2 == 0 { 1.0 } else { -1.0 };
+            values.extend(direction.iter().map(|d| sign * d));
+        }
+        let array = PyArray1::from_vec(py, values);
+        let shaped = if base.scalar { array.into_any() } else { array.reshape([order, dims])?.into_any() };
+        readonly(shaped)
+    }
+
+    /// The bound on `|x^(n)|` per axis, m/s**n (float for a 1-D movement).
+    #[getter]
+    fn max_control(slf: PyRef<'_, Self>, py: Python<'_>) -> PyResult<PyObject> {
+        let (_, bound, _) = Self::data(&slf);
+        Self::per_axis(&slf, py, &bound)
+    }
+
+    /// `|x^(n)|` on every interval per axis, m/s**n (float for a 1-D movement).
+    #[getter]
+    fn control_magnitude(slf: PyRef<'_, Self>, py: Python<'_>) -> PyResult<PyObject> {
+        let (_, _, magnitude) = Self::data(&slf);
+        Self::per_axis(&slf, py, &magnitude)
+    }
+}
+
+/// `position`, `velocity`, ... for nu = 0, 1, ...; `derivative_<nu>` beyond.
+pub fn derivative_name(nu: usize) -> String {
+    const NAMES: [&str; 7] = ["position", "velocity", "acceleration", "jerk", "snap", "crackle", "pop"];
+    NAMES.get(nu).map(|s| s.to_string()).unwrap_or_else(|| format!("derivative_{nu}"))
 }
 
 /// Times from `start_time` to `start_time + duration` at `rate` Hz, ending exactly at the end.
@@ -258,8 +654,18 @@ fn sample_times(py: Python<'_>, start_time: f64, duration: f64, rate: &Bound<'_,
     guarded(py, || reachplan_core::sampling::sample_times(start_time, duration, rate))
 }
 
+/// `value` as a C-contiguous float64 array of real numbers (ArgumentTypeError naming `name`
+/// otherwise).
+#[pyfunction]
+fn as_real_array<'py>(name: &str, value: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    times(name, value)
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyTrajectory>()?;
+    m.add_function(wrap_pyfunction!(as_real_array, m)?)?;
+    m.add_class::<PyBoundaryTrajectory>()?;
+    m.add_class::<PyMinimumTimeTrajectory>()?;
     m.add_function(wrap_pyfunction!(sample_times, m)?)?;
     m.add("MAX_DERIVATIVE", MAX_DERIVATIVE)?;
     Ok(())
