@@ -10,6 +10,7 @@
 
 pub mod bernstein;
 pub mod boundary;
+pub mod bounded_effort;
 pub mod beta_profile;
 pub mod error;
 pub mod fitting_kernels;
