@@ -948,6 +948,7 @@ pub fn piecewise_control_trajectory(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::error::ErrorKind;
 
     #[test]
     fn switch_fractions_are_sin_squared() {
