@@ -21,7 +21,7 @@ from hypothesis import given, settings, strategies as st
 
 import reachplan
 from reachplan import InfeasibleError, InvalidArgumentError, bounded_effort, minimum_time
-from reachplan.exceptions import ArgumentTypeError, IllConditionedError
+from reachplan.exceptions import ArgumentTypeError, IllConditionedError, TooLargeError
 
 from _minimum_time_reference import DPS, bang_bang_effort
 
@@ -156,7 +156,15 @@ def test_parameters_rebuild_the_trajectory():
     ({"order": 3, "cost_order": 3}, InvalidArgumentError, "cost_order"),
     ({"order": 3, "cost_order": 0}, InvalidArgumentError, "cost_order"),
     ({"intervals": 5}, InvalidArgumentError, "intervals"),
-    ({"intervals": 10 ** 12}, InvalidArgumentError, "intervals"),
+    ({"intervals": 10 ** 12}, TooLargeError, "intervals"),
+    ({"intervals": 10 ** 30}, InvalidArgumentError, "intervals"),
+    ({"intervals": -5}, InvalidArgumentError, "intervals"),
+    ({"order": -1}, InvalidArgumentError, "order"),
+    ({"order": "3"}, ArgumentTypeError, "order"),
+    ({"cost_order": 1.5}, ArgumentTypeError, "cost_order"),
+    ({"max_control": [1.0, 2.0]}, InvalidArgumentError, "max_control"),
+    ({"max_control": "fast"}, ArgumentTypeError, "max_control"),
+    ({"start_time": math.inf}, InvalidArgumentError, "start_time"),
     ({"intervals": 100.5}, ArgumentTypeError, "intervals"),
     ({"order": 6}, IllConditionedError, "order"),
 ])
@@ -170,9 +178,34 @@ def test_bad_input_is_a_clear_error(kwargs, error, argument):
     assert str(caught.value).startswith(argument)
 
 
+@pytest.mark.parametrize("start, end, error, argument", [
+    ([0.0, math.nan], [1.0, 1.0], InvalidArgumentError, "start"),
+    (0.0, [1.0, math.inf], InvalidArgumentError, "end"),
+    (10 ** 400, 0.0, InvalidArgumentError, "start"),
+    ([[0.0, 1.0]], [[1.0, 2.0]], InvalidArgumentError, "start"),
+    ([0.0, 0.0], [1.0, 1.0, 1.0], InvalidArgumentError, "end"),
+    ([], [], InvalidArgumentError, "start"),
+    ("a", 1.0, ArgumentTypeError, "start"),
+    (0.0, None, ArgumentTypeError, "end"),
+    (-1e308, 1e308, InvalidArgumentError, "end"),
+])
+def test_bad_positions_are_a_clear_error(start, end, error, argument):
+    with pytest.raises(error) as caught:
+        bounded_effort(start, end, 10.0, max_control=1.0)
+    assert caught.value.argument == argument
+    assert str(caught.value).startswith(argument)
+
+
+def test_a_scalar_bound_and_a_scalar_position_apply_to_every_axis():
+    plan = bounded_effort(0.0, [1.0, -2.0], 10.0, max_control=1.0)
+    per_axis = bounded_effort([0.0, 0.0], [1.0, -2.0], 10.0, max_control=[1.0, 1.0])
+    t = np.linspace(0.0, 10.0, 101)
+    assert np.array_equal(plan(t), per_axis(t))
+
+
 def test_order_four_just_above_the_minimum_time_has_five_arcs():
-    # NOTES.md: n = 4 (m = 3) just above T_min: + - singular + -, the singular control a
-    # polynomial of degree n - 3 = 1 strictly inside the bounds.
+    # n = 4 (m = 3) just above T_min: + - singular + -, the singular control a polynomial of
+    # degree n - 3 = 1 strictly inside the bounds (docs/minimum-time.md).
     bound = 1.0
     duration = 1.05 * _minimum_duration(4, 1.0, bound)
     plan = bounded_effort(0.0, 1.0, duration, order=4, cost_order=3, max_control=bound)

@@ -4,6 +4,7 @@
 //! `reachplan.exceptions`, and a panic (a bug) becomes `InternalError`, never a crash.
 
 mod boundary;
+mod bounded_effort;
 mod errors;
 mod fastcall;
 mod fitting;
@@ -19,6 +20,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     minimum_effort::register(m)?;
     minimum_time::register(m)?;
     boundary::register(m)?;
+    bounded_effort::register(m)?;
     fitting::register(m)?;
     m.add("MAX_ORDER", reachplan_core::minimum_effort::MAX_ORDER)?;
     m.add("MAX_BOUNDARY_STATE_ORDER", reachplan_core::minimum_effort::MAX_BOUNDARY_STATE_ORDER)?;
