@@ -1,4 +1,4 @@
-"""Benchmark of the minimum-time model and bounded-control planning against their peers.
+"""Benchmark of the minimum-time model against Ruckig.
 
 Run: python benchmarks/bench_minimum_time.py [--quick]
 
@@ -10,8 +10,8 @@ Run: python benchmarks/bench_minimum_time.py [--quick]
    with new objects. The calls are timed inline (timeit), in interleaved rounds.
 2. Sampling it at 10^6 times from one array (position, velocity, acceleration) vs ruckig's
    Trajectory.at_time in a Python loop (per sample).
-3. Bounded-effort planning (n = 3, m = 2, T = 1.2 T_min) at 1000 intervals vs the same QP
-   written in cvxpy and solved by the same solver (Clarabel).
+
+Bounded-effort planning has its own benchmark, benchmarks/bench_bounded_effort.py.
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ import timeit
 import numpy as np
 
 import reachplan
-from reachplan import bounded_effort, minimum_time
+from reachplan import minimum_time
 
 
 def best(function, repeat: int, number: int) -> float:
@@ -128,75 +128,6 @@ def sampling(ours, peer, quick: bool):
     print(f"  reachplan position only           {t_position * 1e9:8.2f} ns/sample   ratio = {t_peer / t_position:.0f}")
 
 
-def cvxpy_problem(order, cost_order, bound, breakpoints):
-    """The QP of reachplan.bounded_effort (same variables, constraints and cost) in cvxpy."""
-    import cvxpy as cp
-    from scipy import sparse
-
-    n, m = order, cost_order
-    h = np.diff(breakpoints)
-    K = h.size
-    fact = [math.factorial(k) for k in range(2 * n + 2)]
-    Z = cp.Variable((K + 1, n))
-    constraints = [Z[0, :] == 0, Z[K, 0] == 1, Z[K, 1:] == 0]
-    jump = Z[1:, n - 1] - Z[:-1, n - 1]
-    for i in range(n - 1):
-        rhs = 0
-        for j in range(i, n):
-            rhs = rhs + cp.multiply(h ** (j - i) / fact[j - i], Z[:-1, j])
-        rhs = rhs + cp.multiply(h ** (n - i - 1) / fact[n - i], jump)
-        constraints.append(Z[1:, i] == rhs)
-    constraints += [jump <= bound * h, -jump <= bound * h]
-    # Cost 1/2 sum_k w_k' H_k w_k (exact per piece; the same blocks as reachplan's QP, so
-    # the two solve the same problem): as one sparse quadratic form.
-    from reachplan.bounded_effort import _cost_blocks
-
-    H, local = _cost_blocks(n, m, h)
-    size = n - m + 1
-    rows = np.repeat(local[:, :, None], size, 2).ravel()
-    cols = np.repeat(local[:, None, :], size, 1).ravel()
-    P = sparse.csc_matrix((H.ravel(), (rows, cols)), shape=(n * (K + 1),) * 2)
-    y = cp.vec(Z, order="C")
-    objective = cp.Minimize(0.5 * cp.quad_form(y, P, assume_PSD=True))
-    return cp.Problem(objective, constraints), Z
-
-
-def bounded(quick: bool):
-    import cvxpy as cp
-    from reachplan import _core
-    from reachplan.bounded_effort import _grid
-
-    length, bound, intervals = 1.0, 1.0, 1000
-    t_min = minimum_time(0.0, length, order=3, max_control=bound).duration
-    duration = 1.2 * t_min
-    plan = bounded_effort(0.0, length, duration, order=3, cost_order=2, max_control=bound,
-                          intervals=intervals)
-    theta = t_min / duration
-    normalized_bound = _core.minimum_time_normalized_control(3) / theta ** 3
-    grid = _grid(intervals, (1 - theta) / 2 + theta * np.array(_core.minimum_time_switch_fractions(3)))
-
-    def ours():
-        bounded_effort(0.0, length, duration, order=3, cost_order=2, max_control=bound,
-                       intervals=intervals)
-
-    def peer():
-        problem, Z = cvxpy_problem(3, 2, normalized_bound, grid)
-        problem.solve(solver=cp.CLARABEL)
-        return problem, Z
-
-    repeat = 2 if quick else 5
-    t_ours = best(ours, repeat, 1)
-    t_peer = best(peer, repeat, 1)
-    problem, Z = peer()
-    # Same optimum: cvxpy's objective is 1/2 int xddot^2 ds (normalised); ours in physical units.
-    theirs = problem.value * length ** 2 * duration ** (1 - 2 * 2)
-    assert abs(theirs - plan.cost()) <= 1e-6 * plan.cost(), (theirs, plan.cost())
-    print(f"bounded-effort planning, n = 3, m = 2, T = 1.2 T_min, {intervals} intervals")
-    print(f"  reachplan.bounded_effort          {t_ours * 1e3:8.2f} ms")
-    print(f"  cvxpy (Clarabel), same QP         {t_peer * 1e3:8.2f} ms   ratio = {t_peer / t_ours:.2f}")
-    print(f"  costs: reachplan {plan.cost():.12g}, cvxpy {theirs:.12g}")
-
-
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer repetitions")
@@ -204,7 +135,6 @@ def main(argv=None) -> int:
     print(f"reachplan {reachplan.__version__}, numpy {np.__version__}, python {sys.version.split()[0]}")
     ours, peer = planning(args.quick)
     sampling(ours, peer, args.quick)
-    bounded(args.quick)
     return 0
 
 
