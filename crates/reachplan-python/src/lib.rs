@@ -6,6 +6,7 @@
 //! a crash.
 
 mod boundary;
+mod bounded_effort;
 mod convert;
 mod errors;
 mod fitting;
@@ -21,6 +22,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     minimum_effort::register(m)?;
     minimum_time::register(m)?;
     boundary::register(m)?;
+    bounded_effort::register(m)?;
     fitting::register(m)?;
     m.add("MAX_SAMPLES", reachplan_core::error::MAX_SAMPLES)?;
     Ok(())
