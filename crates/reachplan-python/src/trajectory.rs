@@ -225,6 +225,15 @@ fn readonly(array: Bound<'_, PyAny>) -> PyResult<PyObject> {
     Ok(array.unbind())
 }
 
+/// A derivative order argument: an integer from 0 to [`MAX_DERIVATIVE`] (None is refused).
+pub struct Derivative(pub usize);
+
+impl<'py> FromPyObject<'py> for Derivative {
+    fn extract_bound(value: &Bound<'py, PyAny>) -> PyResult<Self> {
+        derivative(value).map(Derivative)
+    }
+}
+
 fn derivative(nu: &Bound<'_, PyAny>) -> PyResult<usize> {
     if nu.is_exact_instance_of::<PyInt>() {
         if let Ok(n) = nu.extract::<usize>() {
@@ -277,12 +286,9 @@ pub fn times<'py>(name: &str, value: &Bound<'py, PyAny>) -> PyResult<Bound<'py, 
 #[pymethods]
 impl PyTrajectory {
     /// `traj(t, nu=0, *, out=None)`: the nu-th time derivative at `t` (s, any shape).
-    #[pyo3(signature = (t, nu = None, *, out = None))]
-    fn __call__(&self, py: Python<'_>, t: &Bound<'_, PyAny>, nu: Option<&Bound<'_, PyAny>>, out: Option<&Bound<'_, PyAny>>) -> PyResult<PyObject> {
-        let nu = match nu {
-            None => 0,
-            Some(value) => derivative(value)?,
-        };
+    #[pyo3(signature = (t, nu = Derivative(0), *, out = None))]
+    fn __call__(&self, py: Python<'_>, t: &Bound<'_, PyAny>, nu: Derivative, out: Option<&Bound<'_, PyAny>>) -> PyResult<PyObject> {
+        let nu = nu.0;
         let out = out.filter(|o| !o.is_none());
         if out.is_none() {
             if let Ok(float) = t.downcast::<PyFloat>() {
