@@ -148,21 +148,20 @@ impl PyTrajectory {
             return Err(to_py_err(py, CoreError::invalid("out", requirement, "a read-only array")));
         };
         let target = writer.as_slice_mut()?;
-        // `out` may share memory with `t`: the times are copied first then.
-        let copied: Vec<f64>;
-        let source: &[f64] = match times.try_readonly() {
+        // `out` may share memory with `t` (numpy's borrow check refuses the read then): the
+        // times are copied first.
+        match times.try_readonly() {
             Ok(reader) => {
-                copied = reader.as_slice()?.to_vec();
-                &copied
+                let source = reader.as_slice()?;
+                guarded_without_gil(py, || inner.evaluate(source, nu, target))?;
             }
             Err(_) => {
-                // SAFETY: `t` is a C-contiguous float64 array that `out` may overlap; it is
-                // copied before anything is written.
-                copied = unsafe { times.as_slice()? }.to_vec();
-                &copied
+                // SAFETY: `t` is a C-contiguous float64 array; it is copied before anything is
+                // written into `out`.
+                let copied = unsafe { times.as_slice()? }.to_vec();
+                guarded_without_gil(py, || inner.evaluate(&copied, nu, target))?;
             }
-        };
-        guarded_without_gil(py, || inner.evaluate(source, nu, target))?;
+        }
         Ok(out.clone().unbind())
     }
 
