@@ -12,7 +12,7 @@ pub mod bernstein;
 pub mod boundary;
 pub mod beta_profile;
 pub mod error;
-pub mod fitting_kernels;
+pub mod fitting;
 pub mod minimum_effort;
 pub mod minimum_time;
 pub mod profile;
