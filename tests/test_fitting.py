@@ -1,4 +1,4 @@
-"""Fitting (issue 5): synthetic round trips, parameter handling, bad input, compare, pickling.
+"""Fitting: synthetic round trips, parameter handling, bad input, compare, pickling.
 
 Truth comes from the generating model (planned with reachplan's planning functions, whose own
 correctness is tested elsewhere) plus seeded noise; the fit must recover it within its
@@ -39,7 +39,7 @@ def _random_movement(rng, model):
         truth["order"] = rng.uniform(2.5, 5.0)
         trajectory = rp.minimum_effort(start, end, duration, order=truth["order"],
                                        start_time=start_time)
-    elif model == "beta":
+    elif model == "beta_profile":
         truth["a"], truth["b"] = rng.uniform(1.5, 4.0), rng.uniform(2.0, 6.0)
         trajectory = rp.beta_profile(start, end, duration, a=truth["a"], b=truth["b"],
                                      start_time=start_time)
@@ -75,7 +75,7 @@ def _round_trip(model, cases=40, seed=11):
     return list(continuous), np.abs(np.array(z)), np.array(relative)
 
 
-@pytest.mark.parametrize("model", ["minimum_jerk", "minimum_effort", "beta",
+@pytest.mark.parametrize("model", ["minimum_jerk", "minimum_effort", "beta_profile",
                                    pytest.param("weighted", marks=needs_weighted),
                                    pytest.param("minimum_time", marks=needs_minimum_time)])
 def test_synthetic_round_trip_within_standard_errors(model):
@@ -104,8 +104,8 @@ def test_filter_bias_is_removed_by_filtering_the_model():
     # filtering the model like the data recovers the truth to < 1 % on noise-free data.
     trajectory = rp.beta_profile([0, 0, 0], [0.2, 0.1, 0.05], 0.5, a=2.0, b=4.0, start_time=0.5)
     t, x = synthetic_recording(trajectory, rate=250.0, noise=0.0)
-    plain = rp.fit(t, x, model="beta", filter_model=False)
-    filtered = rp.fit(t, x, model="beta")
+    plain = rp.fit(t, x, model="beta_profile", filter_model=False)
+    filtered = rp.fit(t, x, model="beta_profile")
     assert plain.params["b"] > 4.4
     assert abs(filtered.params["a"] - 2.0) < 0.01 and abs(filtered.params["b"] - 4.0) < 0.02
     assert abs(filtered.params["duration"] - 0.5) < 0.002
@@ -139,18 +139,18 @@ def test_weighted_adapter_trajectory_is_equation_30():
     assert np.allclose(trajectory(s), _eq30(s, w), atol=1e-12)
 
 
-@pytest.mark.parametrize("name", ["minimum_jerk", "minimum_effort", "beta",
+@pytest.mark.parametrize("name", ["minimum_jerk", "minimum_effort", "beta_profile",
                                   pytest.param("weighted", marks=needs_weighted),
                                   pytest.param("minimum_time", marks=needs_minimum_time)])
 def test_speed_jacobian_matches_finite_differences(name):
-    from reachplan.fitting.core import _ModelFilter
+    from reachplan.fitting.model_filter import ModelFilter
 
     model = MODELS[name]
-    shape = {"minimum_jerk": {}, "minimum_effort": {"order": 3.7}, "beta": {"a": 2.2, "b": 3.9},
+    shape = {"minimum_jerk": {}, "minimum_effort": {"order": 3.7}, "beta_profile": {"a": 2.2, "b": 3.9},
              "weighted": {"normalized_weight": 3.0}, "minimum_time": {"order": 3}}[name]
     t = np.arange(0.0, 1.2, 1.0 / 200.0)
     params = [0.3123, 0.52, 0.27]  # start not on a sample (the one-sided kink)
-    for operator in (None, _ModelFilter(200.0, 10.0, 2, True)):
+    for operator in (None, ModelFilter(200.0, 10.0, 2, True)):
         value, jacobian = model.speed(t, *params, shape, operator)
         continuous = [k for k in model.shape_names if k not in model.discrete]
         vector = params + [shape[k] for k in continuous]
@@ -182,7 +182,7 @@ def test_fixed_parameters_stay_fixed(movement):
     result = rp.fit(t, x, model="minimum_effort", fixed={"order": 3.5})
     assert result.params["order"] == 3.5 and result.stderr["order"] == 0.0
     assert "order" not in result.free and result.n_parameters == 3
-    result = rp.fit(t, x, model="beta", fixed={"a": 2.0, "duration": 0.6,
+    result = rp.fit(t, x, model="beta_profile", fixed={"a": 2.0, "duration": 0.6,
                                                "start": [0.0, 0.0]})
     assert result.params["a"] == 2.0 and result.params["duration"] == 0.6
     assert np.array_equal(result.params["start"], [0.0, 0.0])
@@ -191,17 +191,17 @@ def test_fixed_parameters_stay_fixed(movement):
 
 def test_bounds_are_respected_and_reported(movement):
     t, x = movement
-    result = rp.fit(t, x, model="beta", bounds={"a": (2.5, 5.0)})
+    result = rp.fit(t, x, model="beta_profile", bounds={"a": (2.5, 5.0)})
     assert 2.5 <= result.params["a"] <= 5.0
     assert "a" in result.at_bounds
     assert "a = 2.5 is at its bound" in result.report()
-    result = rp.fit(t, x, model="beta", bounds={"duration": (0.3, 0.5)})
+    result = rp.fit(t, x, model="beta_profile", bounds={"duration": (0.3, 0.5)})
     assert result.params["duration"] <= 0.5 + 1e-12 and "duration" in result.at_bounds
 
 
 def test_initial_values_are_used(movement):
     t, x = movement
-    result = rp.fit(t, x, model="beta", initial={"a": 3.0, "b": 3.0})
+    result = rp.fit(t, x, model="beta_profile", initial={"a": 3.0, "b": 3.0})
     assert result.initial["a"] == 3.0 and result.initial["b"] == 3.0
     assert abs(result.params["a"] - 2.2) < 0.2
 
@@ -209,13 +209,13 @@ def test_initial_values_are_used(movement):
 def test_bad_parameter_names_and_models(movement):
     t, x = movement
     with pytest.raises(InvalidArgumentError, match="unknown parameter 'order'"):
-        rp.fit(t, x, model="beta", fixed={"order": 3})
+        rp.fit(t, x, model="beta_profile", fixed={"order": 3})
     with pytest.raises(InvalidArgumentError, match="model must be one of"):
         rp.fit(t, x, model="lognormal")
     with pytest.raises(InvalidArgumentError, match="low < high"):
-        rp.fit(t, x, model="beta", bounds={"a": (3, 2)})
+        rp.fit(t, x, model="beta_profile", bounds={"a": (3, 2)})
     with pytest.raises(InvalidArgumentError, match="covariance"):
-        rp.fit(t, x, model="beta", covariance="bootstrap")
+        rp.fit(t, x, model="beta_profile", covariance="bootstrap")
 
 
 # ------------------------------------------------------------------------------ bad input
@@ -239,7 +239,7 @@ def test_bad_input_gives_a_clear_error(case):
     elif case == "text":
         x = "positions"
     with pytest.raises(ReachplanError) as info:
-        rp.fit(t, x, model="beta")
+        rp.fit(t, x, model="beta_profile")
     assert isinstance(info.value, (DataError, InvalidArgumentError))
     assert "scipy" not in str(info.value)
 
@@ -253,11 +253,11 @@ def test_no_movement_names_the_rejected_segments():
 
 
 def test_singular_jacobian_gives_nan_and_a_diagnostic():
-    from reachplan.fitting.core import _hac_covariance
+    from reachplan.fitting.covariance import parameter_covariance
 
     notes = []
     jacobian = np.column_stack([np.ones(50), 2 * np.ones(50), np.arange(50.0)])
-    cov = _hac_covariance(jacobian, np.ones(50), 5, "noise", notes, ("p", "q", "r"))
+    cov = parameter_covariance(jacobian, np.ones(50), "noise", 5, None, ("p", "q", "r"), notes)
     assert np.all(np.isnan(cov)) and "singular" in notes[0]
 
 
@@ -291,21 +291,21 @@ def test_compare_picks_the_generating_model():
     rng = np.random.default_rng(4)
     cases = {
         "minimum_jerk": rp.minimum_jerk([0, 0, 0], [0.2, 0.1, 0.05], 0.5, start_time=0.5),
-        "beta": rp.beta_profile([0, 0, 0], [0.2, 0.1, 0.05], 0.5, a=2.0, b=4.5, start_time=0.5),
+        "beta_profile": rp.beta_profile([0, 0, 0], [0.2, 0.1, 0.05], 0.5, a=2.0, b=4.5, start_time=0.5),
         "minimum_effort": rp.minimum_effort([0, 0, 0], [0.2, 0.1, 0.05], 0.5, order=5.0,
                                             start_time=0.5),
     }
     movements = {name: synthetic_recording(tr, rate=200.0, noise=0.0001, rng=rng)
                  for name, tr in cases.items()}
     table = rp.compare(list(movements.values()), models=["minimum_jerk", "minimum_effort",
-                                                         "beta"], progress=False, workers=1)
+                                                         "beta_profile"], progress=False, workers=1)
     assert len(table) == 9 and set(table["status"]) == {"ok"}
     for index, name in enumerate(movements):
         rows = table[table["movement"] == index]
         assert rows.loc[rows["best_bic"], "model"].item() == name
         assert rows["delta_bic"].min() == 0.0
     summary = rp.summarize(table)
-    assert summary.loc["beta", "best_bic"] == 1 and summary.loc["minimum_jerk", "fitted"] == 3
+    assert summary.loc["beta_profile", "best_bic"] == 1 and summary.loc["minimum_jerk", "fitted"] == 3
 
 
 # ------------------------------------------------------------------------------ pickling / batch
@@ -326,7 +326,7 @@ def test_trajectory_pickle_round_trip():
 
 def test_fit_result_pickle_round_trip(movement):
     t, x = movement
-    result = rp.fit(t, x, model="beta")
+    result = rp.fit(t, x, model="beta_profile")
     copy = pickle.loads(pickle.dumps(result))
     assert copy.params["a"] == result.params["a"] and copy.aic == result.aic
     assert np.array_equal(copy.params["end"], result.params["end"])
@@ -337,7 +337,7 @@ def _batch_movements():
     rng = np.random.default_rng(8)
     out = []
     for _ in range(5):
-        trajectory, _, _ = _random_movement(rng, "beta")
+        trajectory, _, _ = _random_movement(rng, "beta_profile")
         out.append(synthetic_recording(trajectory, rate=200.0, rng=rng))
     t = np.arange(0.0, 1.0, 0.005)
     out.insert(2, (t, np.full((t.size, 3), np.nan)))  # all missing: a failure, not a crash
@@ -346,12 +346,12 @@ def _batch_movements():
 
 def test_fit_batch_reports_failures_per_movement():
     movements = _batch_movements()
-    results = rp.fit_batch(movements, model="beta", workers=1, progress=False)
+    results = rp.fit_batch(movements, model="beta_profile", workers=1, progress=False)
     assert [r.ok for r in results] == [True, True, False, True, True, True]
     assert results[2].movement == 2 and "missing" in results[2].reason.lower()
     serial = [r.params["a"] for r in results if r.ok]
     # the process pool gives the same numbers
-    pooled = rp.fit_batch(movements, model="beta", workers=2, progress=False, chunk_size=2)
+    pooled = rp.fit_batch(movements, model="beta_profile", workers=2, progress=False, chunk_size=2)
     assert [r.params["a"] for r in pooled if r.ok] == serial
     table = rp.fitting.results_table(pooled)
     assert list(table["status"]) == ["ok", "ok", "failed", "ok", "ok", "ok"]
@@ -363,8 +363,8 @@ def test_fit_batch_on_a_dask_executor():
     with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
                                   dashboard_address=None) as cluster, \
             distributed.Client(cluster) as client:
-        results = rp.fit_batch(movements, model="beta", executor=client.get_executor(),
+        results = rp.fit_batch(movements, model="beta_profile", executor=client.get_executor(),
                                progress=False, chunk_size=2)
     assert [r.ok for r in results] == [True, True, False, True, True, True]
-    serial = rp.fit_batch(movements, model="beta", workers=1, progress=False)
+    serial = rp.fit_batch(movements, model="beta_profile", workers=1, progress=False)
     assert [r.params["a"] for r in results if r.ok] == [r.params["a"] for r in serial if r.ok]

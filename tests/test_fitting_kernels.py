@@ -70,3 +70,92 @@ def test_kernels_reject_bad_arguments():
         _core.beta_speed_profile(t, 0.0, -1.0, 1.0, 2.0, 2.0)
     with pytest.raises(InvalidArgumentError):
         _core.beta_position_profile(t, 2.0, float("nan"))
+
+
+def _iir_pass(sos, x):
+    """Causal cascade of second-order sections (transposed direct form II, zero state),
+    written out in NumPy."""
+    y = x.copy()
+    for b0, b1, b2, _, a1, a2 in sos:
+        z1 = np.zeros(x.shape[1])
+        z2 = np.zeros(x.shape[1])
+        for i in range(y.shape[0]):
+            u = y[i].copy()
+            out = b0 * u + z1
+            z1 = b1 * u - a1 * out + z2
+            z2 = b2 * u - a2 * out
+            y[i] = out
+    return y
+
+
+@pytest.mark.parametrize("central", [True, False])
+def test_noise_adjoint_is_padding_filter_and_difference(central):
+    # M^T of the noise covariance: zero padding, the zero-phase filter (its own adjoint), then
+    # for speeds the central difference; against the IIR passes written out above
+    rate, cutoff = 200.0, 10.0
+    sos = np.ascontiguousarray(signal.butter(2, cutoff, fs=rate, output="sos"))
+    pad = 60
+    matrix = np.random.default_rng(6).normal(size=(40, 3))
+    margin = pad + 2
+    padded = np.zeros((40 + 2 * margin + pad, 3))
+    padded[margin:margin + 40] = matrix
+    filtered = _iir_pass(sos, padded)
+    filtered = _iir_pass(sos, filtered[::-1])[::-1][:40 + 2 * margin]
+    expected = filtered
+    if central:
+        expected = np.zeros_like(filtered)
+        expected[1:-1] = 0.5 * (filtered[2:] - filtered[:-2])
+    out = _core.noise_adjoint(matrix, sos, pad, central)
+    np.testing.assert_allclose(out, expected, rtol=0, atol=1e-15)
+    # the forward-backward pass is scipy's zero-phase filter once the tail has decayed
+    assert np.allclose(signal.sosfiltfilt(sos, padded, axis=0, padlen=0)[:40 + 2 * margin],
+                       filtered, atol=1e-9)
+
+
+def _problem(model, values, free, use_end, t=None, observed=None, usable=None):
+    t = np.linspace(0.0, 1.0, 120) if t is None else t
+    observed = np.zeros(t.size if usable is None else int(usable.sum())) \
+        if observed is None else observed
+    return _core.BetaSpeedProblem(model, t, observed, usable, None, False, 0, values, free,
+                                  use_end)
+
+
+def test_speed_problem_columns_are_the_kernel_columns():
+    # Beta profile, (start_time, end_time) parametrisation: duration = end - start, the
+    # start_time column at fixed end_time is d/dt0 - d/dT; minimum effort: d/d order =
+    # d/da + d/db. The residual is model minus observed at the usable samples only.
+    t = np.linspace(0.0, 1.0, 120)
+    observed = np.cos(t[::2])
+    usable = np.zeros(t.size, dtype=bool)
+    usable[::2] = True
+    problem = _problem("beta_profile", [0.1, 0.9, 0.3, 2.0, 3.0], [0, 1, 2, 3, 4], True, t,
+                       observed, usable)
+    speed, jacobian = problem.evaluate(np.array([0.1, 0.9, 0.3, 2.0, 3.0]))
+    value, columns = _core.beta_speed_profile(t[usable], 0.1, 0.8, 0.3, 2.0, 3.0)
+    np.testing.assert_array_equal(speed, value)
+    np.testing.assert_array_equal(problem.residual(np.array([0.1, 0.9, 0.3, 2.0, 3.0])),
+                                  value - observed)
+    np.testing.assert_array_equal(jacobian[:, 0], columns[:, 0] - columns[:, 1])
+    np.testing.assert_array_equal(jacobian[:, 1:], columns[:, 1:])
+    effort = _problem("minimum_effort", [0.1, 0.8, 0.3, 3.5], [3, 1], False)
+    _, jac = effort.evaluate(np.array([3.5, 0.8]))
+    _, columns = _core.beta_speed_profile(np.linspace(0.0, 1.0, 120), 0.1, 0.8, 0.3, 3.5, 3.5)
+    np.testing.assert_array_equal(jac[:, 0], columns[:, 3] + columns[:, 4])
+    np.testing.assert_array_equal(jac[:, 1], columns[:, 1])
+
+
+def test_speed_problem_errors_name_the_parameter():
+    problem = _problem("beta_profile", [0.1, 0.9, 1.0, 2.0, 3.0], [0, 1, 2, 3, 4], True)
+    with pytest.raises(InvalidArgumentError, match="a must be a finite real number >= 1, got 0.5"):
+        problem.residual(np.array([0.1, 0.9, 1.0, 0.5, 3.0]))
+    with pytest.raises(InvalidArgumentError, match="duration must be positive"):
+        problem.jacobian(np.array([0.5, 0.4, 1.0, 2.0, 3.0]))
+    with pytest.raises(InvalidArgumentError, match="model must be one of the Beta-family"):
+        _problem("beta", [0.1, 0.9, 1.0, 2.0, 3.0], [0], True)
+    with pytest.raises(InvalidArgumentError, match="observed must be one speed per usable"):
+        _problem("minimum_jerk", [0.1, 0.9, 1.0], [0], True, observed=np.zeros(3))
+    with pytest.raises(InvalidArgumentError, match="free must be distinct parameter indices"):
+        _problem("minimum_jerk", [0.1, 0.9, 1.0], [0, 3], True)
+    with pytest.raises(InvalidArgumentError, match="sos must be"):
+        _core.BetaSpeedProblem("minimum_jerk", np.zeros(3), np.zeros(3), None, np.ones((1, 5)),
+                               True, 0, [0.1, 0.9, 1.0], [0], True)

@@ -8,18 +8,23 @@ A movement that cannot be fitted gives a :class:`FitFailure` with the reason; th
 
 from __future__ import annotations
 
+import functools
+import inspect
 import math
 import os
-from typing import Any, Iterable, List, Optional, Sequence, Tuple
+from collections.abc import Iterable, Mapping
+from typing import Any, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from ..exceptions import InvalidArgumentError, ReachplanError
+from .. import _validation
+from ..exceptions import ArgumentTypeError, InvalidArgumentError, ReachplanError
 from .result import FitFailure, FitResult
 
-__all__ = ["fit_batch", "compare", "summarize", "results_table"]
+__all__ = ["fit_batch", "compare", "summarize", "results_table", "DEFAULT_MODELS"]
 
-DEFAULT_MODELS = ("minimum_jerk", "minimum_effort", "beta")
+DEFAULT_MODELS = ("minimum_jerk", "minimum_effort", "beta_profile")
+"""The models :func:`compare` fits unless told otherwise."""
 
 
 def _movement_arrays(movement, index):
@@ -28,42 +33,102 @@ def _movement_arrays(movement, index):
     if hasattr(movement, "time") and hasattr(movement, "positions"):
         trial = getattr(movement, "trial", None)
         return (index if trial is None else trial), movement.time, movement.positions
-    if isinstance(movement, dict) and "time" in movement and "positions" in movement:
+    if isinstance(movement, Mapping) and "time" in movement and "positions" in movement:
         return movement.get("trial", index), movement["time"], movement["positions"]
     if isinstance(movement, (tuple, list)) and len(movement) == 2:
         return index, movement[0], movement[1]
-    raise InvalidArgumentError(
+    raise ArgumentTypeError(
         f"movements[{index}] must be a Recording, a mapping with 'time' and 'positions' or a "
         f"pair (t, positions), got {type(movement).__name__}", "movements")
 
 
-def _fit_one(identifier, time, positions, model, options):
+def _movements(movements) -> list:
+    """The (identifier, time, positions) of every movement of an iterable."""
+    if isinstance(movements, (str, bytes)) or not isinstance(movements, Iterable):
+        raise ArgumentTypeError(
+            f"movements must be an iterable of recordings, mappings or (t, positions) pairs, "
+            f"got {type(movements).__name__}", "movements")
+    return [_movement_arrays(m, i) for i, m in enumerate(movements)]
+
+
+@functools.lru_cache(maxsize=None)
+def _fit_keywords() -> Tuple[str, ...]:
     from .core import fit
 
+    return tuple(name for name, p in inspect.signature(fit).parameters.items()
+                 if p.kind is inspect.Parameter.KEYWORD_ONLY and name not in ("model", "movement"))
+
+
+def _prepare(models: Sequence[str], options: dict, caller: str) -> dict:
+    """The checked options of :func:`reachplan.fit` for each model: {model: (FitOptions,
+    PreprocessingOptions, SegmentationOptions, segment)}. A bad option is an error here, once,
+    not a failure of every movement."""
+    from .core import check_segment_choice
+    from .options import FitOptions, PreprocessingOptions, SegmentationOptions
+
+    for name in options:
+        if name not in _fit_keywords():
+            raise ArgumentTypeError(
+                f"{caller}() got an unknown option {name!r}; the options of fit are "
+                f"{', '.join(_fit_keywords())}", name)
+    get = options.get
+    preprocessing = PreprocessingOptions(
+        rate=get("rate"), cutoff=get("cutoff", 10.0), filter_order=get("filter_order", 2),
+        max_gap=get("max_gap", 0.05), differentiation=get("differentiation", "central"),
+        further=get("preprocessing"))
+    segmentation = SegmentationOptions(
+        threshold=get("threshold", 0.05), min_duration=get("min_duration", 0.1),
+        dwell=get("dwell", 0.0), min_peak_speed=get("min_peak_speed"),
+        further=get("segmentation"))
+    segment = check_segment_choice(get("segment", "largest"))
+    prepared = {}
+    for model in models:
+        fit_options = FitOptions(
+            model=model, fixed=get("fixed"), bounds=get("bounds"), initial=get("initial"),
+            margin=get("margin", 0.5), covariance=get("covariance", "noise"),
+            filter_model=get("filter_model", True))
+        prepared[model] = (fit_options, preprocessing, segmentation, segment)
+    return prepared
+
+
+def _fit_one(identifier, time, positions, model, prepared):
+    from .core import fit_recording
+
     try:
-        return fit(time, positions, model=model, movement=identifier, **options)
+        return fit_recording(time, positions, *prepared[model][:3], prepared[model][3],
+                             identifier)
     except ReachplanError as error:
         return FitFailure(identifier, model, str(error), type(error).__name__)
     except Exception as error:  # a bug: reported per movement, the batch goes on
         return FitFailure(identifier, model, f"internal error: {error!r}", "InternalError")
 
 
-def _fit_chunk(tasks, options):
+def _fit_chunk(tasks, prepared):
     """Worker entry point (module level, picklable): fit every (id, t, x, model) task."""
-    return [_fit_one(identifier, time, positions, model, options)
+    return [_fit_one(identifier, time, positions, model, prepared)
             for identifier, time, positions, model in tasks]
 
 
-def _run(tasks, options, executor, workers, progress, chunk_size):
+def _check_execution(executor, workers, progress, chunk_size):
+    if executor is not None and not callable(getattr(executor, "submit", None)):
+        raise ArgumentTypeError(
+            f"executor must be a concurrent.futures.Executor (with submit) or None, got "
+            f"{executor!r} of type {type(executor).__name__}", "executor")
+    if workers is not None:
+        workers = _validation.integer("workers", workers, minimum=1)
+    if not isinstance(progress, (bool, np.bool_)):
+        raise ArgumentTypeError(f"progress must be True or False, got {progress!r} of type "
+                                f"{type(progress).__name__}", "progress")
+    if chunk_size is not None:
+        chunk_size = _validation.integer("chunk_size", chunk_size, minimum=1)
+    return workers, bool(progress), chunk_size
+
+
+def _run(tasks, prepared, executor, workers, progress, chunk_size):
     from tqdm.auto import tqdm
 
     total = len(tasks)
-    if workers is not None:
-        workers = int(workers)
-        if workers < 1:
-            raise InvalidArgumentError(f"workers must be an integer >= 1, got {workers}",
-                                       "workers")
-    show = bool(progress) and total > 1
+    show = progress and total > 1
     bar = tqdm(total=total, disable=not show, desc="fitting", unit="fit")
     results: List[Any] = [None] * total
     own = None
@@ -72,7 +137,7 @@ def _run(tasks, options, executor, workers, progress, chunk_size):
             workers = workers or os.cpu_count() or 1
             if workers == 1 or total < 8:
                 for i, task in enumerate(tasks):
-                    results[i] = _fit_chunk([task], options)[0]
+                    results[i] = _fit_chunk([task], prepared)[0]
                     bar.update(1)
                 return results
             from concurrent.futures import ProcessPoolExecutor
@@ -86,7 +151,7 @@ def _run(tasks, options, executor, workers, progress, chunk_size):
         futures = {}
         for start in range(0, total, chunk_size):
             chunk = tasks[start:start + chunk_size]
-            futures[executor.submit(_fit_chunk, chunk, options)] = (start, len(chunk))
+            futures[executor.submit(_fit_chunk, chunk, prepared)] = (start, len(chunk))
         for future in as_completed(futures):
             start, count = futures[future]
             try:
@@ -116,7 +181,8 @@ def fit_batch(movements: Iterable, *, model: str = "minimum_jerk", executor=None
         :func:`reachplan.read_recordings` returns), mappings ``{"time", "positions"}`` or
         pairs ``(t, positions)``.
     model : str
-        As in :func:`reachplan.fit`.
+        As in :func:`reachplan.fit` (``"minimum_jerk"``, ``"minimum_effort"``,
+        ``"beta_profile"``, ``"weighted"``, ``"minimum_time"``).
     executor : concurrent.futures.Executor, optional
         Where to run: default a ProcessPoolExecutor over ``workers`` local processes. Pass e.g.
         ``distributed.Client(...).get_executor()`` to run on a Dask cluster.
@@ -127,19 +193,26 @@ def fit_batch(movements: Iterable, *, model: str = "minimum_jerk", executor=None
     chunk_size : int, optional
         Movements per task sent to the executor.
     **options
-        Options of :func:`reachplan.fit` (fixed, bounds, cutoff, threshold, ...).
+        Options of :func:`reachplan.fit` (fixed, bounds, cutoff, threshold, ...), checked once
+        before any movement is fitted.
 
     Returns
     -------
     list of FitResult or FitFailure
-        In the order of ``movements``; a FitFailure (``ok`` False) carries the reason.
+        In the order of ``movements``; a FitFailure (``ok`` False) carries the reason (a
+        recording that cannot be used). Bad options raise instead.
     """
-    items = [_movement_arrays(m, i) for i, m in enumerate(movements)]
+    workers, progress, chunk_size = _check_execution(executor, workers, progress, chunk_size)
+    prepared = _prepare((model,), options, "fit_batch")
+    items = _movements(movements)
     tasks = [(identifier, time, positions, model) for identifier, time, positions in items]
-    return _run(tasks, options, executor, workers, progress, chunk_size)
+    return _run(tasks, prepared, executor, workers, progress, chunk_size)
 
 
-def _row(result) -> dict:
+def _row(result, index) -> dict:
+    if not isinstance(result, (FitResult, FitFailure)):
+        raise ArgumentTypeError(f"results[{index}] must be a FitResult or a FitFailure, got "
+                                f"{type(result).__name__}", "results")
     if not result.ok:
         return {"movement": result.movement, "model": result.model, "status": "failed",
                 "reason": result.reason}
@@ -174,7 +247,11 @@ def results_table(results: Sequence) -> "pandas.DataFrame":
     the ``reason``."""
     import pandas as pd
 
-    return pd.DataFrame([_row(r) for r in results])
+    if isinstance(results, (FitResult, FitFailure)) or not isinstance(results, Iterable):
+        raise ArgumentTypeError(f"results must be a sequence of FitResult / FitFailure, got "
+                                f"{type(results).__name__}", "results")
+    rows = [_row(r, i) for i, r in enumerate(results)]
+    return pd.DataFrame(rows, columns=None if rows else ["movement", "model", "status", "reason"])
 
 
 def compare(t, positions=None, *, models: Sequence[str] = DEFAULT_MODELS, executor=None,
@@ -200,23 +277,27 @@ def _compare(t, positions=None, *, models=DEFAULT_MODELS, executor=None, workers
     """compare() returning (table, results) (the results in table order)."""
     if isinstance(models, str):
         models = [models]
+    if not isinstance(models, Iterable):
+        raise ArgumentTypeError(f"models must be a model name or a sequence of them, got "
+                                f"{models!r} of type {type(models).__name__}", "models")
     models = list(models)
     if not models:
         raise InvalidArgumentError("models must name at least one model, got []", "models")
-    from .models import get_model
-
-    for m in models:
-        get_model(m)
+    workers, progress, _ = _check_execution(executor, workers, progress, None)
+    prepared = _prepare(models, options, "compare")
     if positions is not None:
-        movements = [(t, positions)]
+        items = [_movement_arrays((t, positions), 0)]
         if workers is None and executor is None:
             workers = 1
     else:
-        movements = list(t)
-    items = [_movement_arrays(m, i) for i, m in enumerate(movements)]
+        items = _movements(t)
+        if not items:
+            raise InvalidArgumentError("movements must hold at least one movement, got none "
+                                       "(call compare(t, positions) for one recording)",
+                                       "movements")
     tasks = [(identifier, time, pos, model) for identifier, time, pos in items
              for model in models]
-    results = _run(tasks, options, executor, workers, progress, None)
+    results = _run(tasks, prepared, executor, workers, progress, None)
     table = results_table(results)
     for column in ("aic", "bic"):
         if column not in table:
@@ -238,6 +319,13 @@ def summarize(table) -> "pandas.DataFrame":
     shape parameter."""
     import pandas as pd
 
+    if not isinstance(table, pd.DataFrame):
+        raise ArgumentTypeError(f"table must be the pandas DataFrame of compare, got "
+                                f"{type(table).__name__}", "table")
+    missing = [c for c in ("model", "status") if c not in table]
+    if missing:
+        raise InvalidArgumentError(f"table must have the columns of compare (model, status, "
+                                   f"...), got one without {missing[0]!r}", "table")
     rows = []
     for model, group in table.groupby("model", sort=False):
         ok = group[group["status"] == "ok"]
@@ -250,4 +338,5 @@ def summarize(table) -> "pandas.DataFrame":
             if column in ok and ok[column].notna().any():
                 row[f"median_{column}"] = float(ok[column].median())
         rows.append(row)
-    return pd.DataFrame(rows).set_index("model")
+    columns = None if rows else ["model", "fitted", "failed", "best_aic", "best_bic"]
+    return pd.DataFrame(rows, columns=columns).set_index("model")

@@ -7,10 +7,13 @@ Every model is fitted through its speed profile along the movement::
 with ``p`` the model's normalised position profile (``p(0) = 0``, ``p(1) = 1``), ``T`` the
 ``duration`` and ``L`` the ``amplitude`` (path length, m). An adapter knows its shape
 parameters (named as in the planning functions), their default bounds, a starting value from
-the data, the speed model with its analytic Jacobian over a whole sample array, the position
+the data, the speed model with its analytic Jacobian over a whole sample array, the
+least-squares problem the optimizer solves (:meth:`SpeedModel.speed_problem`), the position
 profile ``p(s)`` and how to build the fitted :class:`reachplan.Trajectory`.
 
-Jacobian columns are always ``(start_time, duration, amplitude, *shape_names)``.
+Jacobian columns are always ``(start_time, duration, amplitude, *shape_names)``. Model names
+are those of the planning functions: ``minimum_jerk``, ``minimum_effort``, ``beta_profile``,
+``weighted`` (boundary conditions of ``reachplan.weighted``) and ``minimum_time``.
 """
 
 from __future__ import annotations
@@ -22,7 +25,7 @@ from typing import Dict, Tuple
 import numpy as np
 
 from .. import _core
-from ..exceptions import InvalidArgumentError
+from ..exceptions import ArgumentTypeError, InvalidArgumentError
 
 __all__ = ["MODELS", "get_model", "SpeedModel"]
 
@@ -34,12 +37,18 @@ class SpeedModel:
 
     name: str = ""
     shape_names: Tuple[str, ...] = ()
+    #: default bounds of the shape parameters (the fit's box unless ``bounds=`` says otherwise)
     shape_bounds: Dict[str, Tuple[float, float]] = {}
     #: integer shape parameters chosen by trying every value (not by least squares)
     discrete: Tuple[str, ...] = ()
 
     def available(self) -> None:
         """Raise InvalidArgumentError if the planning function is missing from this build."""
+
+    def shape_domain(self) -> Dict[str, Tuple[float, float]]:
+        """The closed interval of values each shape parameter may take (the planning
+        function's domain); fixed values, bounds and starting values must lie inside it."""
+        return {}
 
     def shape_guess(self, peak_fraction: float) -> Dict[str, float]:
         """Starting values of the shape parameters from the observed time of peak speed as a
@@ -59,8 +68,9 @@ class SpeedModel:
 
     def speed(self, t: np.ndarray, start_time: float, duration: float, amplitude: float,
               shape: Dict[str, float], operator=None) -> Tuple[np.ndarray, np.ndarray]:
-        """Speed (N,) at times ``t`` (N,) and its Jacobian (N, 3 + len(shape_names)),
-        passed through the preprocessing ``operator`` if given (uniform ``t``)."""
+        """Speed (N,) at times ``t`` (N,) and its Jacobian (N, 3 + number of continuous shape
+        parameters), passed through the preprocessing ``operator`` (a
+        :class:`~reachplan.fitting.model_filter.ModelFilter`) if given (uniform ``t``)."""
         value, jacobian = self.raw_speed(t, start_time, duration, amplitude, shape)
         if operator is None:
             return value, jacobian
@@ -72,12 +82,15 @@ class SpeedModel:
         """The model speed and Jacobian without preprocessing."""
         raise NotImplementedError
 
-    def speed_function(self, t, operator=None):
-        """``f(start_time, duration, amplitude, shape) -> (speed, jacobian)`` at the fixed
-        times ``t`` (the fit's inner loop)."""
-        def evaluate(start_time, duration, amplitude, shape):
-            return self.speed(t, start_time, duration, amplitude, shape, operator)
-        return evaluate
+    def speed_problem(self, window, operator, values, free, use_end):
+        """The least-squares problem of the speed fit on ``window`` (a
+        :class:`~reachplan.fitting.window.FitWindow`): an object with ``residual(x)``,
+        ``jacobian(x)`` and ``evaluate(x) -> (speed, jacobian)`` over the varied parameters
+        ``free`` (names, in the order of ``x``); ``values`` holds every parameter (``end_time``
+        instead of ``duration`` when ``use_end``)."""
+        from .problems import PythonSpeedProblem
+
+        return PythonSpeedProblem(self, window, operator, values, free, use_end)
 
     def profile(self, s: np.ndarray, shape: Dict[str, float]) -> np.ndarray:
         """Normalised position profile p(s), s in [0, 1] (clamped outside)."""
@@ -105,12 +118,9 @@ def _from_normalized(t, start_time, duration, amplitude, velocity, acceleration,
 
 
 class _BetaFamily(SpeedModel):
-    """Models whose speed is a Beta density: evaluated with its Jacobian in the Rust core.
-
-    ``kernel_shape`` tells the core's fit problem (``_core.BetaSpeedProblem``) how the shape
-    parameters give (a, b): 0 minimum jerk (3, 3), 1 (order, order), 2 (a, b)."""
-
-    kernel_shape = None
+    """Models whose speed is a Beta density: the speed, its Jacobian and the whole
+    least-squares problem are evaluated in the Rust core (``_core.BetaSpeedProblem``, which
+    knows the family by the model name)."""
 
     def _beta(self, t, start_time, duration, amplitude, a, b, operator):
         t = np.ascontiguousarray(t, dtype=np.float64)
@@ -121,28 +131,16 @@ class _BetaFamily(SpeedModel):
                                         float(a), float(b), operator.sos, operator.central,
                                         operator.pad)
 
+    def speed_problem(self, window, operator, values, free, use_end):
+        from .problems import beta_speed_problem
 
-def _beta_function(t, operator, shape_to_ab, columns):
-    """Fast inner-loop evaluation of a Beta-family model (one Rust call)."""
-    t = np.ascontiguousarray(t, dtype=np.float64)
-    kernel = _core.beta_speed_profile
-    if operator is None:
-        extra = ()
-    else:
-        extra = (operator.sos, operator.central, operator.pad)
-
-    def evaluate(start_time, duration, amplitude, shape):
-        a, b = shape_to_ab(shape)
-        value, jac = kernel(t, start_time, duration, amplitude, a, b, *extra)
-        return value, columns(jac)
-    return evaluate
+        return beta_speed_problem(self.name, window, operator, values, free, use_end)
 
 
 class MinimumJerk(_BetaFamily):
     """``reachplan.minimum_jerk`` rest to rest: p = I_s(3, 3), no shape parameter."""
 
     name = "minimum_jerk"
-    kernel_shape = 0
 
     def peak(self, shape):
         return 0.5, 1.875
@@ -150,9 +148,6 @@ class MinimumJerk(_BetaFamily):
     def speed(self, t, start_time, duration, amplitude, shape, operator=None):
         value, jac = self._beta(t, start_time, duration, amplitude, 3.0, 3.0, operator)
         return value, jac[:, :3]
-
-    def speed_function(self, t, operator=None):
-        return _beta_function(t, operator, lambda shape: (3.0, 3.0), lambda jac: jac[:, :3])
 
     def profile(self, s, shape):
         s = np.clip(s, 0.0, 1.0)
@@ -169,9 +164,13 @@ class MinimumEffort(_BetaFamily):
     p = I_s(n, n)."""
 
     name = "minimum_effort"
-    kernel_shape = 1
     shape_names = ("order",)
     shape_bounds = {"order": (1.0, 20.0)}
+
+    def shape_domain(self):
+        from ..minimum_effort import MAX_ORDER
+
+        return {"order": (1.0, float(MAX_ORDER))}
 
     def shape_guess(self, peak_fraction):
         return {"order": 3.0}
@@ -185,14 +184,6 @@ class MinimumEffort(_BetaFamily):
         value, jac = self._beta(t, start_time, duration, amplitude, n, n, operator)
         return value, np.column_stack([jac[:, :3], jac[:, 3] + jac[:, 4]])
 
-    def speed_function(self, t, operator=None):
-        def columns(jac):
-            out = jac[:, :4].copy()
-            out[:, 3] += jac[:, 4]
-            return out
-        return _beta_function(t, operator, lambda shape: (shape["order"], shape["order"]),
-                              columns)
-
     def profile(self, s, shape):
         n = float(shape["order"])
         return _core.beta_position_profile(np.ascontiguousarray(s, dtype=np.float64), n, n)
@@ -204,13 +195,15 @@ class MinimumEffort(_BetaFamily):
                               start_time=start_time)
 
 
-class Beta(_BetaFamily):
+class BetaProfile(_BetaFamily):
     """``reachplan.beta_profile``, the asymmetric profile I_s(a, b) of eq. 17."""
 
-    name = "beta"
-    kernel_shape = 2
+    name = "beta_profile"
     shape_names = ("a", "b")
     shape_bounds = {"a": (1.0, 50.0), "b": (1.0, 50.0)}
+
+    def shape_domain(self):
+        return {"a": (1.0, math.inf), "b": (1.0, math.inf)}
 
     def shape_guess(self, peak_fraction):
         # mode (a - 1) / (a + b - 2) = peak fraction, with a + b = 6 as for minimum jerk
@@ -229,10 +222,6 @@ class Beta(_BetaFamily):
 
     def speed(self, t, start_time, duration, amplitude, shape, operator=None):
         return self._beta(t, start_time, duration, amplitude, shape["a"], shape["b"], operator)
-
-    def speed_function(self, t, operator=None):
-        return _beta_function(t, operator, lambda shape: (shape["a"], shape["b"]),
-                              lambda jac: jac)
 
     def profile(self, s, shape):
         return _core.beta_position_profile(np.ascontiguousarray(s, dtype=np.float64),
@@ -270,6 +259,9 @@ class Weighted(SpeedModel):
             raise InvalidArgumentError(
                 "model 'weighted' needs reachplan.weighted (weighted boundary conditions), "
                 "which this build of reachplan does not have", "model")
+
+    def shape_domain(self):
+        return {"normalized_weight": (0.0, math.inf)}
 
     def shape_guess(self, peak_fraction):
         return {"normalized_weight": 12.0}
@@ -332,6 +324,11 @@ class MinimumTime(SpeedModel):
                 "model 'minimum_time' needs reachplan.minimum_time, which this build of "
                 "reachplan does not have", "model")
 
+    def shape_domain(self):
+        from ..minimum_time import MAX_ORDER
+
+        return {"order": (1.0, float(MAX_ORDER))}
+
     def shape_guess(self, peak_fraction):
         return {"order": 3}
 
@@ -356,33 +353,24 @@ class MinimumTime(SpeedModel):
 
 
 MODELS: Dict[str, SpeedModel] = {m.name: m for m in
-                                 (MinimumJerk(), MinimumEffort(), Beta(), Weighted(),
+                                 (MinimumJerk(), MinimumEffort(), BetaProfile(), Weighted(),
                                   MinimumTime())}
 """Model name (``model=``) -> adapter."""
 
 
 def get_model(model) -> SpeedModel:
-    """The adapter of a model name (or an adapter instance, returned as is)."""
-    if isinstance(model, SpeedModel):
-        return model
-    if not isinstance(model, str) or model not in MODELS:
+    """The adapter of a model name (``"minimum_jerk"``, ``"minimum_effort"``,
+    ``"beta_profile"``, ``"weighted"``, ``"minimum_time"``)."""
+    if not isinstance(model, str):
+        raise ArgumentTypeError(
+            f"model must be a model name ({', '.join(repr(m) for m in MODELS)}), got "
+            f"{model!r} of type {type(model).__name__}", "model")
+    adapter = MODELS.get(model)
+    if adapter is None:
         raise InvalidArgumentError(
             f"model must be one of {', '.join(repr(m) for m in MODELS)}, got {model!r}", "model")
-    adapter = MODELS[model]
     adapter.available()
     return adapter
-
-
-def core_kernel_shape(model: SpeedModel):
-    """``kernel_shape`` of a Beta-family adapter whose fit can run in the core
-    (``_core.BetaSpeedProblem``), or None: other models, and subclasses that change the speed
-    model (``speed_function``), use the Python callbacks."""
-    shape = getattr(model, "kernel_shape", None)
-    base = {0: MinimumJerk, 1: MinimumEffort, 2: Beta}.get(shape)
-    if base is None or type(model).speed_function is not base.speed_function \
-            or model.discrete:
-        return None
-    return shape
 
 
 def parameter_names(model: SpeedModel) -> Tuple[str, ...]:

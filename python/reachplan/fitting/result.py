@@ -9,6 +9,8 @@ from typing import Any, Mapping, Optional, Tuple
 
 import numpy as np
 
+from ..exceptions import ArgumentTypeError
+
 __all__ = ["FitResult", "FitFailure"]
 
 _MAPPINGS = ("params", "stderr", "bounds", "segment_summary", "initial")
@@ -32,8 +34,8 @@ class FitResult:
     Attributes
     ----------
     model : str
-        Model name (``"minimum_jerk"``, ``"minimum_effort"``, ``"beta"``, ``"weighted"``,
-        ``"minimum_time"``).
+        Model name (``"minimum_jerk"``, ``"minimum_effort"``, ``"beta_profile"``,
+        ``"weighted"``, ``"minimum_time"``).
     params : Mapping[str, float or numpy.ndarray]
         ``start_time`` (s), ``duration`` (s), ``amplitude`` (path length from the speed fit,
         m), ``start``, ``end`` (positions, float for 1-D data, else arrays ``(dims,)``) and
@@ -57,7 +59,7 @@ class FitResult:
         of squares, ``n`` samples and ``k = n_parameters`` free speed-model parameters.
     n_samples, n_parameters : int
     converged : bool
-        The optimizer met a convergence test (scipy status > 0).
+        The optimizer met a convergence test (scipy's status > 0).
     at_bounds : tuple of str
         Free parameters that ended on a bound.
     fixed : tuple of str
@@ -81,7 +83,7 @@ class FitResult:
         ``start_time < peak < end_time`` inside the window; ``stderr["duration"]`` follows
         by the delta method).
     message : str
-        The optimizer's message.
+        The optimizer's message (scipy's ``leastsq`` or ``least_squares``).
     warnings : tuple of str
         Diagnostics (singular Jacobian, parameter at a bound, poor fit, ...).
     movement : object
@@ -128,7 +130,7 @@ class FitResult:
     def trajectory(self):
         """The fitted movement, a normal reachplan Trajectory (built on first access)."""
         spec = self._trajectory
-        if isinstance(spec, _TrajectorySpec):
+        if isinstance(spec, TrajectorySpec):
             object.__setattr__(self, "_trajectory", spec.build())
         return self._trajectory
 
@@ -149,6 +151,11 @@ class FitResult:
     def replace(self, **changes) -> "FitResult":
         """A copy with some fields changed (e.g. ``movement``)."""
         state = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+        unknown = [name for name in changes if name not in state or name.startswith("_")]
+        if unknown:
+            fields = ", ".join(n for n in state if not n.startswith("_"))
+            raise ArgumentTypeError(f"replace() got an unknown field {unknown[0]!r}; a FitResult "
+                                    f"has {fields}", unknown[0])
         for name in _MAPPINGS:
             state[name] = dict(state[name])
         state.update(changes)
@@ -207,6 +214,9 @@ class FitResult:
 
         if figure is None:
             figure = plt.figure(figsize=(6.4, 5.2))
+        elif not callable(getattr(figure, "subplots", None)):
+            raise ArgumentTypeError(f"figure must be a matplotlib Figure or None, got "
+                                    f"{figure!r} of type {type(figure).__name__}", "figure")
         top, bottom = figure.subplots(2, 1, sharex=True)
         dims = self.positions.shape[1]
         names = ("x", "y", "z") if dims <= 3 else [str(i) for i in range(dims)]
@@ -243,7 +253,7 @@ def _flatten(name, value, err):
             for i, (v, e) in enumerate(zip(value, err))]
 
 
-class _TrajectorySpec:
+class TrajectorySpec:
     """What builds a fit's trajectory: the model adapter's name and its arguments."""
 
     __slots__ = ("model", "arguments")
@@ -257,7 +267,7 @@ class _TrajectorySpec:
         return MODELS[self.model].trajectory(*self.arguments)
 
     def __reduce__(self):
-        return (_TrajectorySpec, (self.model, *self.arguments))
+        return (TrajectorySpec, (self.model, *self.arguments))
 
 
 def _rebuild_result(state):
