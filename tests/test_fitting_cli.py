@@ -29,7 +29,7 @@ def files(tmp_path):
 
 def test_fit_command_writes_table_plots_and_summary(files, tmp_path, capsys):
     output, plots = tmp_path / "results.csv", tmp_path / "plots"
-    status = main(["fit", *map(str, files), "--models", "minimum_jerk", "beta",
+    status = main(["fit", *map(str, files), "--models", "minimum_jerk", "beta_profile",
                    "--time-column", "time_ms", "--time-unit", "ms", "--position-columns",
                    "x,y,z", "--length-unit", "mm", "--output", str(output), "--plots",
                    str(plots), "--cutoff", "12", "--threshold", "0.05", "--workers", "1",
@@ -37,7 +37,7 @@ def test_fit_command_writes_table_plots_and_summary(files, tmp_path, capsys):
     assert status == 0
     table = pd.read_csv(output)
     assert len(table) == 6 and (table["status"] == "ok").sum() == 4
-    beta = table[(table["model"] == "beta") & (table["status"] == "ok")]
+    beta = table[(table["model"] == "beta_profile") & (table["status"] == "ok")]
     assert np.allclose(beta["a"], [2.0, 2.5], atol=0.15)
     assert (beta["best_bic"]).all()
     assert np.allclose(beta["end_x"], 0.2, atol=1e-3)  # converted to m

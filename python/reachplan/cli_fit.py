@@ -1,6 +1,6 @@
 """``reachplan fit``: read recordings, segment, fit and compare models, write a table.
 
-    reachplan fit FILES... --models minimum_jerk beta --output results.csv --plots DIR
+    reachplan fit FILES... --models minimum_jerk beta_profile --output results.csv --plots DIR
 
 Reading, preprocessing and segmentation options mirror :func:`reachplan.read_recordings`,
 :func:`reachplan.preprocess` and :func:`reachplan.segment_movements`. A file or trial that
@@ -16,7 +16,7 @@ from pathlib import Path
 
 __all__ = ["add_fit_command"]
 
-_MODELS = ("minimum_jerk", "minimum_effort", "beta", "weighted", "minimum_time")
+_MODELS = ("minimum_jerk", "minimum_effort", "beta_profile", "weighted", "minimum_time")
 
 
 def _column(text: str):
@@ -65,10 +65,11 @@ def add_fit_command(commands) -> None:
                     "movement and write one row per (movement, model).")
     fit.add_argument("files", nargs="+", type=Path, metavar="FILE",
                      help="recordings (CSV/TSV/text or C3D; a folder reads every file in it)")
-    fit.add_argument("--models", nargs="+", default=["minimum_jerk", "minimum_effort", "beta"],
+    fit.add_argument("--models", nargs="+",
+                     default=["minimum_jerk", "minimum_effort", "beta_profile"],
                      choices=_MODELS, metavar="MODEL",
                      help=f"models to fit ({', '.join(_MODELS)}); default minimum_jerk "
-                          "minimum_effort beta")
+                          "minimum_effort beta_profile")
     fit.add_argument("--output", "-o", type=Path, default=None,
                      help="results table, .csv (default: not written)")
     fit.add_argument("--plots", type=Path, default=None, metavar="DIR",
