@@ -1,10 +1,15 @@
-"""Run reading, preprocessing and segmentation over every trial of the shared datasets.
+"""Run reading, preprocessing and segmentation over every trial of the two public datasets.
 
 Usage::
 
-    python examples/survey_shared_data.py [SHARED_DATA_FOLDER] [--cutoff 10] [--threshold 0.05]
+    python examples/survey_shared_data.py [DATA_FOLDER] [--cutoff 10] [--threshold 0.05]
 
-The folder defaults to $REACHPLAN_SHARED_DATA, else ../shared/data next to the repository. For
+The folder holds ``tathum_aiming/`` with the TAT-HUM trial files ``par1_trial_<k>.csv``
+(anywhere below it) and ``kinesis_rtg/rtgData*.txt``; it defaults to $REACHPLAN_SHARED_DATA,
+else to the fixtures shipped in ``tests/data`` (three TAT-HUM trials, three kinesis trials).
+The whole datasets: TAT-HUM (github.com/xywang01/TAT-HUM, commit cccfd6de6d20, folder
+``demo/demo_data/data_3d/trajectory_data/par1/``, 128 trials) and kinesis
+(github.com/ccamp83/kinesis, commit b01db2f74eb2, ``data/rtgData.txt``, 45 trials). For
 each dataset it prints how many trials were read, how many have an accepted movement, the
 reasons of the others, and the median amplitude, duration, peak speed and Vmax*T/L of the first
 accepted movement of each trial (movements under ``--min-amplitude``, default 50 mm, are
@@ -31,22 +36,22 @@ def shared_data_folder(argument: str | None = None) -> Path:
         return Path(argument)
     if os.environ.get("REACHPLAN_SHARED_DATA"):
         return Path(os.environ["REACHPLAN_SHARED_DATA"])
-    return Path(__file__).resolve().parents[2] / "shared" / "data"
+    return Path(__file__).resolve().parents[1] / "tests" / "data"
 
 
 def datasets(folder: Path):
-    """(name, recordings, read errors) for the two shared datasets."""
+    """(name, trials, recordings, read errors) for the two datasets."""
     errors: list = []
-    tathum = sorted(
-        (folder / "tathum_aiming" / "data_3d" / "trajectory_data" / "par1").glob("par1_trial_*.csv"),
-        key=lambda p: int(re.search(r"(\d+)$", p.stem).group(1)),
-    )
+    by_trial = {int(re.search(r"(\d+)$", p.stem).group(1)): p
+                for p in (folder / "tathum_aiming").rglob("par1_trial_*.csv")}
+    tathum = [by_trial[k] for k in sorted(by_trial)]
     recordings = rp.read_recordings(tathum, preset="tathum", skip_bad_trials=True, errors=errors)
     yield "tathum_aiming", len(tathum), recordings, errors
     errors = []
-    recordings = rp.read_recordings(folder / "kinesis_rtg" / "rtgData.txt", preset="kinesis",
-                                    skip_bad_trials=True, errors=errors)
-    yield "kinesis_rtg", 45, recordings, errors
+    recordings = [r for path in sorted((folder / "kinesis_rtg").glob("rtgData*.txt"))
+                  for r in rp.read_recordings(path, preset="kinesis", skip_bad_trials=True,
+                                              errors=errors)]
+    yield "kinesis_rtg", len({r.trial for r in recordings}) + len(errors), recordings, errors
 
 
 def survey(folder: Path, **options):

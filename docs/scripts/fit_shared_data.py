@@ -1,9 +1,17 @@
-"""Fit every trial of the two shared datasets and print what docs/tutorial-fitting.md reports.
+"""Fit every trial of the two public datasets and print what docs/tutorial-fitting.md reports.
 
-    REACHPLAN_SHARED_DATA=/work/shared/data python docs/scripts/fit_shared_data.py
+    python docs/scripts/fit_shared_data.py [FOLDER]
+
+FOLDER (default $REACHPLAN_SHARED_DATA) holds ``tathum_aiming/`` with the TAT-HUM trial files
+``par1_trial_<k>.csv`` (anywhere below it) and ``kinesis_rtg/rtgData*.txt``. Without it the
+script runs on the fixtures shipped in ``tests/data`` (three TAT-HUM trials, three kinesis
+trials). The whole datasets: TAT-HUM (github.com/xywang01/TAT-HUM, commit cccfd6de6d20, folder
+``demo/demo_data/data_3d/trajectory_data/par1/``, 128 trials) and kinesis (github.com/ccamp83/
+kinesis, commit b01db2f74eb2, ``data/rtgData.txt``, 45 trials), both MIT-licensed.
 
 1. All five models on every trial (default preprocessing: 10 Hz cutoff, 5 % threshold).
-2. Stability: beta and minimum_effort refitted with cutoffs 8 / 12 Hz and thresholds 3 / 8 %.
+2. Stability: beta_profile and minimum_effort refitted with cutoffs 8 / 12 Hz, thresholds
+   3 / 8 %, a wider window and without filtering the model.
 """
 
 from __future__ import annotations
@@ -18,16 +26,21 @@ import pandas as pd
 
 import reachplan as rp
 
-ROOT = Path(os.environ.get("REACHPLAN_SHARED_DATA",
-                           Path(__file__).resolve().parents[3] / "shared" / "data"))
-MODELS = ["minimum_jerk", "minimum_effort", "beta", "weighted", "minimum_time"]
+FIXTURES = Path(__file__).resolve().parents[2] / "tests" / "data"
+MODELS = ["minimum_jerk", "minimum_effort", "beta_profile", "weighted", "minimum_time"]
 
 
-def datasets():
+def data_folder(argument=None) -> Path:
+    """The folder of the datasets: the argument, $REACHPLAN_SHARED_DATA, else the fixtures."""
+    folder = argument or os.environ.get("REACHPLAN_SHARED_DATA")
+    return Path(folder) if folder else FIXTURES
+
+
+def datasets(root: Path):
     tathum = []
-    folder = ROOT / "tathum_aiming" / "data_3d" / "trajectory_data" / "par1"
+    trials = {int(p.stem.split("_")[-1]): p for p in (root / "tathum_aiming").rglob("par1_trial_*.csv")}
     unreadable = []
-    for path in sorted(folder.glob("par1_trial_*.csv"), key=lambda p: int(p.stem.split("_")[-1])):
+    for path in (trials[k] for k in sorted(trials)):
         try:
             for recording in rp.read_recordings(path, preset="tathum"):
                 tathum.append({"trial": int(path.stem.split("_")[-1]), "time": recording.time,
@@ -35,12 +48,16 @@ def datasets():
         except rp.DataError as error:
             unreadable.append((path.name, str(error).split(": ")[-1]))
     kinesis = [{"trial": r.trial, "time": r.time, "positions": r.positions}
-               for r in rp.read_recordings(ROOT / "kinesis_rtg" / "rtgData.txt", preset="kinesis")]
+               for path in sorted((root / "kinesis_rtg").glob("rtgData*.txt"))
+               for r in rp.read_recordings(path, preset="kinesis")]
     return {"tathum": tathum, "kinesis": kinesis}, unreadable
 
 
-def main():
-    sets, unreadable = datasets()
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    root = data_folder(argv[0] if argv else None)
+    print(f"datasets in {root}")
+    sets, unreadable = datasets(root)
     print("unreadable files:", unreadable)
     pd.set_option("display.width", 200)
     pd.set_option("display.max_columns", 30)
@@ -57,9 +74,9 @@ def main():
         summary = rp.summarize(table)
         print(summary.to_string(float_format="{:.4g}".format))
         ok = table[table["status"] == "ok"]
-        for model in ("minimum_effort", "beta", "weighted", "minimum_time"):
+        for model in ("minimum_effort", "beta_profile", "weighted", "minimum_time"):
             rows = ok[ok["model"] == model]
-            cols = {"minimum_effort": ["order"], "beta": ["a", "b", "peak_time_fraction"],
+            cols = {"minimum_effort": ["order"], "beta_profile": ["a", "b", "peak_time_fraction"],
                     "weighted": ["normalized_weight"], "minimum_time": ["order"]}[model]
             print(model, rows[cols + ["duration", "r_squared"]].describe().loc[
                 ["count", "mean", "25%", "50%", "75%"]].to_string(float_format="{:.3g}".format))
@@ -75,20 +92,20 @@ def main():
               f"{seg['segment_peak_speed'].median():.3f} m/s, Vmax*T/L "
               f"{seg['segment_vmax_t_over_l'].median():.3f}, peak at "
               f"{seg['segment_peak_time_fraction'].median():.3f} of the segment")
-        beta = ok[ok["model"] == "beta"]
-        print(f"beta: peak speed {beta['peak_speed'].median():.3f} m/s, amplitude "
+        beta = ok[ok["model"] == "beta_profile"]
+        print(f"beta_profile: peak speed {beta['peak_speed'].median():.3f} m/s, amplitude "
               f"{beta['amplitude'].median():.4f} m, Vmax*T/L {beta['vmax_t_over_l'].median():.3f}")
 
-    print("\n=== stability (beta, minimum_effort)")
+    print("\n=== stability (beta_profile, minimum_effort)")
     variants = {"cutoff 8 Hz": dict(cutoff=8.0), "cutoff 12 Hz": dict(cutoff=12.0),
                 "threshold 3 %": dict(threshold=0.03), "threshold 8 %": dict(threshold=0.08),
                 "margin 1.0": dict(margin=1.0), "no model filtering": dict(filter_model=False)}
     for name, movements in sets.items():
         base = tables[name]
-        base = base[(base["status"] == "ok") & base["model"].isin(["beta", "minimum_effort"])]
+        base = base[(base["status"] == "ok") & base["model"].isin(["beta_profile", "minimum_effort"])]
         base = base.set_index(["movement", "model"])
         for label, options in variants.items():
-            table = rp.compare(movements, models=["beta", "minimum_effort"], progress=False,
+            table = rp.compare(movements, models=["beta_profile", "minimum_effort"], progress=False,
                                **options)
             table = table[table["status"] == "ok"].set_index(["movement", "model"])
             common = base.index.intersection(table.index)

@@ -78,8 +78,9 @@ def fit_notes(model: SpeedModel, values: Mapping[str, float], box: Mapping, fixe
     values outside the usual range."""
     notes = []
     for name in at_bounds:
-        notes.append(f"{name} = {values[name]:.4g} is at its bound {box[name]}: the optimum "
-                     "lies beyond it (widen the bound or question the model)")
+        lo, hi = box[name]
+        notes.append(f"{name} = {values[name]:.6g} is at its bound ({lo:.6g}, {hi:.6g}): the "
+                     "optimum lies beyond it (widen the bound or question the model)")
     for name in model.discrete:
         if name not in fixed and values[name] in box[name]:
             notes.append(f"{name} = {values[name]} is at the end of the range tried {box[name]}")
