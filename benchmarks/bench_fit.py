@@ -1,4 +1,4 @@
-"""Fitting benchmark (issue 5): the asymmetric Beta model fitted to 1000 segmented synthetic
+"""Fitting benchmark: the asymmetric Beta profile model fitted to 1000 segmented synthetic
 movements, reachplan vs a straightforward NumPy + scipy least_squares fit
 (benchmarks/baseline_beta_fit.py), plus the batch speed-up from 1 to 2 worker processes.
 
@@ -71,7 +71,7 @@ def main(argv=None):
     # Shared fit windows, starting values and bounds (taken from reachplan's automatic ones).
     setups = []
     for kinematics, segment in prepared:
-        probe = rp.fit_segment(kinematics, segment, model="beta", filter_model=False)
+        probe = rp.fit_segment(kinematics, segment, model="beta_profile", filter_model=False)
         names = ("start_time", "duration", "amplitude", "a", "b")
         x0 = np.array([probe.initial[k] for k in names])
         span = probe.time[-1] - probe.time[0]
@@ -87,7 +87,7 @@ def main(argv=None):
         return out
 
     def run_reachplan(filter_model):
-        return [rp.fit_segment(k, s, model="beta", filter_model=filter_model).params
+        return [rp.fit_segment(k, s, model="beta_profile", filter_model=filter_model).params
                 for k, s in prepared]
 
     # The machine may be shared: every fitter runs --repeat times, interleaved, and the
@@ -119,7 +119,7 @@ def main(argv=None):
     for _ in range(2):
         for workers in (1, 2):
             start = time.perf_counter()
-            out = rp.fit_batch(raw, model="beta", workers=workers, progress=False)
+            out = rp.fit_batch(raw, model="beta_profile", workers=workers, progress=False)
             batch[workers] = min(batch.get(workers, math.inf), time.perf_counter() - start)
             assert all(r.ok for r in out)
     print(f"fit_batch of {len(raw)} raw recordings: 1 worker {batch[1]:.2f} s, 2 workers "

@@ -1,4 +1,4 @@
-"""Fitting the models to recorded reaching movements (issue 5).
+"""Fitting the models to recorded reaching movements.
 
 ``fit`` fits one model to one movement, ``compare`` several models to one or many movements,
 ``fit_batch`` one model to many movements in parallel (any concurrent.futures Executor,

@@ -151,7 +151,7 @@ def check_bounds(model: SpeedModel, bounds, fixed: Mapping[str, Any]) -> Dict[st
         if math.isnan(lo) or math.isnan(hi) or not lo < hi:
             raise InvalidArgumentError(f"{label} must be a pair (low, high) with low < high, got "
                                        f"{_short(value)}", label)
-        if lo < low or hi > high or (open_low and lo < low):
+        if lo < low or hi > high:
             raise InvalidArgumentError(
                 f"{label} must lie inside the domain of {name} "
                 f"({'(' if open_low else '['}{low:g}, {high:g}]), got {_short(value)}", label)
