@@ -159,3 +159,32 @@ def test_speed_problem_errors_name_the_parameter():
     with pytest.raises(InvalidArgumentError, match="sos must be"):
         _core.BetaSpeedProblem("minimum_jerk", np.zeros(3), np.zeros(3), None, np.ones((1, 5)),
                                True, 0, [0.1, 0.9, 1.0], [0], True)
+
+
+def _noisy_beta_speed(seed=5):
+    t = np.linspace(0.0, 1.0, 230)
+    truth = np.array([0.2, 0.8, 0.3, 2.5, 3.5])  # start_time, end_time, amplitude, a, b
+    observed = _core.beta_speed_profile(t, 0.2, 0.6, 0.3, 2.5, 3.5)[0] + \
+        np.random.default_rng(seed).normal(0.0, 0.01, t.size)
+    return t, observed, truth
+
+
+@pytest.mark.parametrize("start, method", [
+    ([0.19, 0.84, 0.28, 2.2, 3.1], "lm"),    # near the optimum: Levenberg-Marquardt suffices
+    ([0.18, 0.85, 0.25, 3.0, 3.0], "trf"),   # LM steps to b < 1 on the way: bounded method
+])
+def test_solve_recovers_known_parameters(start, method):
+    from reachplan.fitting.optimisation import solve
+
+    t, observed, truth = _noisy_beta_speed()
+    problem = _core.BetaSpeedProblem("beta_profile", t, observed, None, None, False, 0,
+                                     list(start), [0, 1, 2, 3, 4], True)
+    lower = np.array([-1.0, 0.3, 0.0, 1.0, 1.0])
+    upper = np.array([0.5, 2.0, np.inf, 50.0, 50.0])
+    solution = solve(problem, np.array(start), lower, upper)
+    assert solution.method == method and solution.status > 0
+    assert np.all(solution.x > lower) and np.all(solution.x < upper)
+    # within a few standard errors of the truth (noise 0.01 m/s on a 0.75 m/s peak)
+    np.testing.assert_allclose(solution.x, truth, rtol=0.08)
+    residual = problem.residual(solution.x)
+    assert residual @ residual < 1.1 * 230 * 0.01 ** 2

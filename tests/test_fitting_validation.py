@@ -311,3 +311,46 @@ def test_no_builtin_exception_escapes_the_public_entries(movement):
     for call in calls:
         with pytest.raises(ReachplanError):
             call()
+
+
+# ------------------------------------------------------------------------------ properties
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+_ANY_FLOAT = st.floats(allow_nan=True, allow_infinity=True, width=64)
+
+
+@settings(derandomize=True, deadline=None, max_examples=200)
+@given(duration=_ANY_FLOAT, a=_ANY_FLOAT, weight=_ANY_FLOAT, order=st.integers(-5, 40))
+def test_fixed_values_are_accepted_exactly_inside_their_domains(duration, a, weight, order):
+    # the documented domains: duration > 0 and finite, a >= 1, normalized_weight >= 0 (all
+    # finite), minimum-time order an integer from 1 to reachplan.minimum_time.MAX_ORDER (30)
+    def accepted(**options):
+        try:
+            FitOptions(**options)
+        except InvalidArgumentError:
+            return False
+        return True
+
+    assert accepted(model="minimum_jerk", fixed={"duration": duration}) == \
+        (math.isfinite(duration) and duration > 0)
+    assert accepted(model="beta_profile", fixed={"a": a}) == (math.isfinite(a) and a >= 1)
+    assert accepted(model="weighted", fixed={"normalized_weight": weight}) == \
+        (math.isfinite(weight) and weight >= 0)
+    assert accepted(model="minimum_time", fixed={"order": order}) == (1 <= order <= 30)
+
+
+@settings(derandomize=True, deadline=None, max_examples=200)
+@given(low=_ANY_FLOAT, high=_ANY_FLOAT)
+def test_bounds_are_accepted_exactly_when_ordered_inside_the_domain(low, high):
+    # bounds of b: low < high inside [1, inf]; of start_time: low < high, any reals
+    def accepted(name):
+        try:
+            FitOptions(model="beta_profile", bounds={name: (low, high)})
+        except InvalidArgumentError:
+            return False
+        return True
+
+    ordered = not (math.isnan(low) or math.isnan(high)) and low < high
+    assert accepted("b") == (ordered and low >= 1)
+    assert accepted("start_time") == ordered
