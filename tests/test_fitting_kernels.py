@@ -181,7 +181,7 @@ def test_solve_recovers_known_parameters(start, method):
                                      list(start), [0, 1, 2, 3, 4], True)
     lower = np.array([-1.0, 0.3, 0.0, 1.0, 1.0])
     upper = np.array([0.5, 2.0, np.inf, 50.0, 50.0])
-    solution = solve(problem, np.array(start), lower, upper)
+    solution = solve(problem, np.array(start), lower, upper, t.size)
     assert solution.method == method and solution.status > 0
     assert np.all(solution.x > lower) and np.all(solution.x < upper)
     # within a few standard errors of the truth (noise 0.01 m/s on a 0.75 m/s peak)

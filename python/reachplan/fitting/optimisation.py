@@ -51,13 +51,14 @@ def _scipy_optimize():
     return leastsq, least_squares
 
 
-def solve(problem, x0: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> Solution:
-    """Minimise ``|problem.residual(x)|^2`` over ``lower < x < upper`` from ``x0`` (strictly
-    inside), as the module docstring describes."""
+def solve(problem, x0: np.ndarray, lower: np.ndarray, upper: np.ndarray,
+          samples: int) -> Solution:
+    """Minimise ``|problem.residual(x)|^2`` (``samples`` residuals) over ``lower < x < upper``
+    from ``x0`` (strictly inside), as the module docstring describes."""
     leastsq, least_squares = _scipy_optimize()
     k = x0.size
     with np.errstate(all="ignore"):
-        if k <= problem.residual(x0).size:
+        if k <= samples:
             try:
                 x, _, _, message, status = leastsq(
                     problem.residual, x0, Dfun=problem.jacobian, full_output=True, ftol=FTOL,
@@ -118,7 +119,7 @@ def fit_speed_model(model: SpeedModel, window: FitWindow, operator, box: Mapping
         try:
             problem = model.speed_problem(window, operator, values, free, use_end)
             if free:
-                solution = solve(problem, x0, lower, upper)
+                solution = solve(problem, x0, lower, upper, window.speed.size)
             else:
                 solution = Solution(x0, 1, "all parameters fixed", np.zeros(0, dtype=int),
                                     "none")
