@@ -133,8 +133,10 @@ struct PyBetaSpeedProblem {
 }
 
 impl PyBetaSpeedProblem {
-    fn evaluated(&mut self, py: Python<'_>, x: &PyReadonlyArray1<'_, f64>) -> PyResult<&BetaSpeedProblem> {
-        let x = values_of(x);
+    fn evaluated(&mut self, py: Python<'_>, x: &Bound<'_, PyArray1<f64>>) -> PyResult<&BetaSpeedProblem> {
+        // a copy of the optimizer's x (called once per evaluation: no borrow bookkeeping for a
+        // copy, unlike a PyReadonlyArray)
+        let x: Vec<f64> = x.to_vec().unwrap_or_else(|_| x.to_owned_array().to_vec());
         guarded(py, || self.problem.evaluate(&x))?;
         Ok(&self.problem)
     }
@@ -169,12 +171,12 @@ impl PyBetaSpeedProblem {
     }
 
     /// Model speed minus observed speed at the usable samples, shape (n,).
-    fn residual<'py>(&mut self, py: Python<'py>, x: PyReadonlyArray1<'py, f64>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn residual<'py>(&mut self, py: Python<'py>, x: Bound<'py, PyArray1<f64>>) -> PyResult<Bound<'py, PyArray1<f64>>> {
         Ok(self.evaluated(py, &x)?.residual().into_pyarray(py))
     }
 
     /// Jacobian of the residual in the varied parameters, shape (n, len(free)).
-    fn jacobian<'py>(&mut self, py: Python<'py>, x: PyReadonlyArray1<'py, f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    fn jacobian<'py>(&mut self, py: Python<'py>, x: Bound<'py, PyArray1<f64>>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let problem = self.evaluated(py, &x)?;
         let shape = [problem.samples(), problem.free_count()];
         Ok(problem.jacobian().to_vec().into_pyarray(py).reshape(shape)?)
@@ -182,7 +184,7 @@ impl PyBetaSpeedProblem {
 
     /// (model speed (n,), Jacobian (n, len(free))) at x.
     #[allow(clippy::type_complexity)]
-    fn evaluate<'py>(&mut self, py: Python<'py>, x: PyReadonlyArray1<'py, f64>) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>)> {
+    fn evaluate<'py>(&mut self, py: Python<'py>, x: Bound<'py, PyArray1<f64>>) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>)> {
         let problem = self.evaluated(py, &x)?;
         let shape = [problem.samples(), problem.free_count()];
         let jacobian = problem.jacobian().to_vec().into_pyarray(py).reshape(shape)?;

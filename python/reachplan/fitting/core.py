@@ -27,6 +27,8 @@ import numpy as np
 
 from .. import _validation
 from ..exceptions import ArgumentTypeError, DataError, InvalidArgumentError
+from ..preprocessing import Kinematics, preprocess
+from ..segmentation import Segment, segment_movements
 from .covariance import hac_lags, parameter_covariance
 from .diagnostics import fit_notes, goodness_of_fit, parameters_at_bounds, segment_summary
 from .model_filter import model_filter
@@ -70,8 +72,6 @@ def _as_recording_arrays(t, positions) -> Tuple[np.ndarray, np.ndarray, bool]:
 
 def check_segment_choice(segment):
     """``segment`` of :func:`fit`: "largest", an integer index or a Segment."""
-    from ..segmentation import Segment
-
     if isinstance(segment, Segment):
         return segment
     if isinstance(segment, str):
@@ -88,8 +88,6 @@ def _segment_distance(kinematics, segment) -> float:
 
 
 def _select_segment(kinematics, segments, segment):
-    from ..segmentation import Segment
-
     if isinstance(segment, Segment):
         return segment
     if segment == "largest":
@@ -191,9 +189,6 @@ def fit_recording(t, positions, options: FitOptions, preprocessing: Preprocessin
                   movement=None) -> FitResult:
     """:func:`fit` with its options already grouped and checked (``segment`` as
     :func:`check_segment_choice` returns it)."""
-    from ..preprocessing import preprocess
-    from ..segmentation import segment_movements
-
     time, pos, scalar = _as_recording_arrays(t, positions)
     kinematics = preprocess(time, pos, **preprocessing.keywords())
     segments = segment_movements(kinematics.time, kinematics.speed, **segmentation.keywords())
@@ -216,9 +211,6 @@ def fit_segment(kinematics, segment, *, model="minimum_jerk", fixed=None, bounds
     (``scalar``: return float positions, default: 1-D positions; ``filter_order``: of the
     preprocessing filter, default ``kinematics.filter_order``).
     """
-    from ..preprocessing import Kinematics
-    from ..segmentation import Segment
-
     options = FitOptions(model=model, fixed=fixed, bounds=bounds, initial=initial,
                          margin=margin, covariance=covariance, filter_model=filter_model)
     if not isinstance(kinematics, Kinematics):

@@ -134,7 +134,7 @@ class _BetaFamily(SpeedModel):
     def speed_problem(self, window, operator, values, free, use_end):
         from .problems import beta_speed_problem
 
-        return beta_speed_problem(self.name, window, operator, values, free, use_end)
+        return beta_speed_problem(self, window, operator, values, free, use_end)
 
 
 class MinimumJerk(_BetaFamily):

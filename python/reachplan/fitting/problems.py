@@ -32,16 +32,14 @@ def _internal_names(model_names: Sequence[str], use_end: bool):
     return tuple("end_time" if (n == "duration" and use_end) else n for n in model_names)
 
 
-def beta_speed_problem(model: str, window: FitWindow, operator, values: Dict[str, float],
-                       free: Sequence[str], use_end: bool):
-    """The core's problem of a Beta-family model named ``model`` (see the module docstring);
-    ``values`` holds every parameter (``end_time`` instead of ``duration`` when ``use_end``),
-    ``free`` the names of the varied ones in the order of ``x``."""
-    from .models import MODELS
-
-    names = _internal_names(parameter_names(MODELS[model]), use_end)
+def beta_speed_problem(model: SpeedModel, window: FitWindow, operator,
+                       values: Dict[str, float], free: Sequence[str], use_end: bool):
+    """The core's problem of a Beta-family ``model`` (see the module docstring); ``values``
+    holds every parameter (``end_time`` instead of ``duration`` when ``use_end``), ``free`` the
+    names of the varied ones in the order of ``x``."""
+    names = _internal_names(parameter_names(model), use_end)
     return _core.BetaSpeedProblem(
-        model, np.ascontiguousarray(window.grid, dtype=np.float64),
+        model.name, np.ascontiguousarray(window.grid, dtype=np.float64),
         np.ascontiguousarray(window.speed, dtype=np.float64),
         None if window.all_usable else np.ascontiguousarray(window.usable),
         None if operator is None else operator.sos,
