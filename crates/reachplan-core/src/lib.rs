@@ -13,7 +13,7 @@ pub mod boundary;
 pub mod bounded_effort;
 pub mod beta_profile;
 pub mod error;
-pub mod fitting_kernels;
+pub mod fitting;
 pub mod minimum_effort;
 pub mod minimum_time;
 pub mod numerics;
