@@ -1,8 +1,8 @@
-"""Argument checks shared by the public functions.
+"""Checks of Python-level arguments (data I/O, preprocessing, fitting options).
 
-Each check returns the canonical form of its argument or raises an exception of
-:mod:`reachplan.exceptions` naming the argument, the requirement and the value. Scalars take a
-fast path without NumPy, so that planning one movement stays cheap.
+The planners' arguments are checked by the Rust core; these are the checks of arguments that
+only the Python layer sees. Each returns the canonical form of its argument or raises an
+exception of :mod:`reachplan.exceptions` naming the argument, the requirement and the value.
 """
 
 from __future__ import annotations
@@ -24,7 +24,9 @@ def _short(value) -> str:
 
 def _reject_boundary_entry(name: str, value) -> None:
     """``natural`` / ``weighted(...)`` where a plain value is required: a ValueError."""
-    if getattr(value, "_reachplan_boundary_entry", False) is True:
+    from . import _core
+
+    if isinstance(value, (_core.Natural, _core.Weighted, _core.WeightedState)):
         raise InvalidArgumentError(
             f"{name} must be a number here, got {value!r}: natural and weighted boundary "
             f"conditions are accepted only by the boundary entries of minimum_effort "
@@ -122,48 +124,6 @@ def position(name: str, value) -> tuple[list[float], bool]:
     if not np.all(np.isfinite(values)):
         raise InvalidArgumentError(f"{name} must be finite, got {_short(values.tolist())}", name)
     return values.tolist(), False
-
-
-def start_and_end(start, end) -> tuple[list[float], list[float], bool]:
-    """Start and end positions with matching axes; scalar means a 1-D movement."""
-    start_values, start_scalar = position("start", start)
-    end_values, end_scalar = position("end", end)
-    if len(start_values) == 1 and start_scalar and not end_scalar:
-        start_values = start_values * len(end_values)
-    elif len(end_values) == 1 and end_scalar and not start_scalar:
-        end_values = end_values * len(start_values)
-    if len(start_values) != len(end_values):
-        raise InvalidArgumentError(
-            f"end must have as many axes as start ({len(start_values)}), got {len(end_values)}",
-            "end",
-        )
-    return start_values, end_values, start_scalar and end_scalar
-
-
-def boundary_vector(name: str, value, dims: int) -> list[float]:
-    """A boundary-state entry: a scalar (broadcast to every axis) or one value per axis."""
-    values, is_scalar = position(name, value)
-    if is_scalar:
-        return values * dims
-    if len(values) != dims:
-        raise InvalidArgumentError(
-            f"{name} must be a scalar or have one value per axis ({dims}), got {len(values)} values",
-            name,
-        )
-    return values
-
-
-def times(name: str, value) -> np.ndarray:
-    """Times as a C-contiguous float64 array (any shape). NaN is allowed."""
-    try:
-        array = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError) as error:
-        raise ArgumentTypeError(
-            f"{name} must be a real number or an array of real numbers, got {_short(value)}", name
-        ) from error
-    if not array.flags.c_contiguous:
-        array = np.ascontiguousarray(array)
-    return array
 
 
 def increasing_times(time: np.ndarray, *, where: str = "") -> np.ndarray:
