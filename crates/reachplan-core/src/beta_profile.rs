@@ -15,9 +15,9 @@
 
 use crate::bernstein::Bernstein;
 use crate::error::{CoreError, Result};
-use crate::numerics::falling_factorial;
+use crate::numerics::{beta_function, falling_factorial, WideFloat};
 use crate::profile::NormalizedProfile;
-use statrs::function::beta::{beta_reg, ln_beta};
+use statrs::function::beta::beta_reg;
 
 /// The largest Beta shape (and real order) within the accuracy contract: positions and
 /// velocities to 1e-12 measured up to here (statrs' continued fraction starts failing near
@@ -44,7 +44,9 @@ pub fn integer_beta_bernstein(a: usize, b: usize) -> Bernstein {
 pub struct BetaProfile {
     a: f64,
     b: f64,
-    ln_beta: f64,
+    /// B(a, b) and 1 / B(a, b), each rounded once from extended range.
+    beta: f64,
+    inverse_beta: f64,
 }
 
 /// Check a shape parameter of the Beta profile: a real number >= 1 (InvalidArgument
@@ -64,7 +66,9 @@ impl BetaProfile {
     pub fn new(a: f64, b: f64) -> Result<Self> {
         require_shape("a", a)?;
         require_shape("b", b)?;
-        Ok(BetaProfile { a, b, ln_beta: ln_beta(a, b) })
+        let beta = beta_function(a, b);
+        let inverse_beta = WideFloat::from_f64(1.0).div(beta).to_f64();
+        Ok(BetaProfile { a, b, beta: beta.to_f64(), inverse_beta })
     }
 
     pub fn a(&self) -> f64 {
@@ -75,14 +79,14 @@ impl BetaProfile {
         self.b
     }
 
-    /// The Beta function B(a, b).
+    /// The Beta function B(a, b) (>= 2.2e-61 for shapes up to [`MAX_SHAPE`]).
     pub fn beta(&self) -> f64 {
-        self.ln_beta.exp()
+        self.beta
     }
 
-    /// ln B(a, b) (statrs).
-    pub fn ln_beta(&self) -> f64 {
-        self.ln_beta
+    /// 1 / B(a, b), the density's normalisation.
+    pub fn inverse_beta(&self) -> f64 {
+        self.inverse_beta
     }
 
     /// The largest velocity `max_s dI_s/ds`: the density at its mode (a - 1) / (a + b - 2)
@@ -95,7 +99,7 @@ impl BetaProfile {
         let mode = p / (p + q);
         // 0 ln 0 = 0 at a mode on an end.
         let term = |power: f64, base: f64| if power == 0.0 { 0.0 } else { power * base.ln() };
-        (term(p, mode) + term(q, 1.0 - mode) - self.ln_beta).exp()
+        (term(p, mode) + term(q, 1.0 - mode)).exp() * self.inverse_beta
     }
 }
 
@@ -138,7 +142,7 @@ impl NormalizedProfile for BetaProfile {
             let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
             total += binomial * left * right * sign * s.powf(p - j as f64) * r.powf(q - k as f64);
         }
-        total * (-self.ln_beta).exp()
+        total * self.inverse_beta
     }
 
     fn derivative_bound(&self, nu: usize) -> Option<f64> {

@@ -265,7 +265,7 @@ pub fn beta(movement: Movement, a: f64, b: f64) -> Result<Trajectory> {
     let shape = BetaProfile::new(a, b)?;
     let cost = WideFloat::from_f64(0.5)
         .mul(movement.wide_squared_distance())
-        .mul(WideFloat::from_f64((-shape.ln_beta()).exp()))
+        .mul(WideFloat::from_f64(shape.inverse_beta()))
         .div(WideFloat::from_f64(movement.duration));
     let profile: Arc<dyn NormalizedProfile> = match (integer_order(a), integer_order(b)) {
         (Some(na), Some(nb)) => Arc::new(integer_beta_bernstein(na, nb)),

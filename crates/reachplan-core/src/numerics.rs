@@ -10,6 +10,10 @@
 //!   ([`binomial_dd`], [`binomial_row`]); [`binomial`] is the same value rounded to float64.
 //! - **Factorials** k! and 1/k! in double-double ([`factorial_dd`]), rounded once to float64
 //!   ([`inverse_factorials`]).
+//! - **Gamma and Beta functions** of real arguments >= 1 in extended range
+//!   ([`gamma_wide`], [`beta_function`]): statrs' `gamma` on [1, 2) times the exact product of
+//!   the recurrence, so that B(100, 100) ~ 2.2e-61 keeps ~5e-15 relative accuracy (the statrs
+//!   `ln_beta` loses ~|ln B| ulps in its exponential).
 //! - **Extended range**: [`WideFloat`], a double-double mantissa with its own binary exponent,
 //!   for products such as the effort cost `L^2 (2n-1)!(2n-2)!/((n-1)!)^2 T^(1-2n)` or the
 //!   derivative scale `L / T^nu`, whose factors overflow or underflow float64 although the
@@ -115,6 +119,33 @@ pub fn inverse_factorials(n: usize) -> Vec<f64> {
 /// The falling factorial x (x - 1) ... (x - k + 1) in float64 (1 for k = 0).
 pub fn falling_factorial(x: f64, k: usize) -> f64 {
     (0..k).fold(1.0, |acc, i| acc * (x - i as f64))
+}
+
+/// Gamma(x) for x >= 1 (finite): Gamma(f) (statrs, f in [1, 2)) times the product
+/// f (f + 1) ... (x - 1) in double-double, in extended range (no overflow up to any x).
+pub fn gamma_wide(x: f64) -> WideFloat {
+    let steps = (x.floor() - 1.0).max(0.0);
+    let f = x - steps; // exact: steps is an integer below x
+    let mut result = WideFloat::from_f64(statrs::function::gamma::gamma(f));
+    let mut k = 0.0;
+    while k < steps {
+        result = result.mul(WideFloat::from_dd(dd(f) + k));
+        k += 1.0;
+    }
+    result
+}
+
+/// The Beta function B(a, b) = Gamma(a) Gamma(b) / Gamma(a + b) for a, b >= 1, in extended
+/// range: three statrs Gamma values on [1, 2) (~2e-15 each), the rest exact products; so
+/// ~5e-15 relative at any shape (the statrs `ln_beta` loses ~|ln B| ulps: 2e-13 at 100).
+pub fn beta_function(a: f64, b: f64) -> WideFloat {
+    // a + b in double-double: exact, so Gamma(a + b) is of the true sum.
+    let sum = dd(a) + b;
+    let whole = f64::from(sum);
+    // Gamma(a + b) = Gamma(a + b - k) prod: with the low part of the sum folded in by one
+    // first-order correction (|lo| <= ulp / 2, Gamma'/Gamma = digamma).
+    let correction = 1.0 + sum.lo() * statrs::function::gamma::digamma(whole);
+    gamma_wide(a).mul(gamma_wide(b)).div(gamma_wide(whole).mul(WideFloat::from_f64(correction)))
 }
 
 /// `x * 2^exponent`, rounded once (only the last of the scaling steps can be inexact: the
@@ -313,6 +344,25 @@ mod tests {
         // 1/7! = 1/5040 rounded to float64 (fractions.Fraction(1, 5040) -> float).
         assert_eq!(inverse_factorial(7), 1.0 / 5040.0);
         assert_eq!(inverse_factorials(3), vec![1.0, 1.0, 0.5, 1.0 / 6.0]);
+    }
+
+    #[test]
+    fn beta_function_keeps_float64_accuracy_far_below_one() {
+        // mpmath.beta at 40 digits, rounded to float64.
+        for (a, b, expected) in [
+            (3.5, 3.5, 0.015339807878856412),
+            (100.0, 100.0, 2.2087606931995024e-61),
+            (57.25, 99.5, 8.648074702823552e-46),
+            (1.0, 100.0, 0.01),
+            (2.5, 7.25, 0.007406949344527435),
+            (1.5, 1.0000000000000002, 0.6666666666666665),
+        ] {
+            let got = beta_function(a, b).to_f64();
+            // statrs' Lanczos gamma on [1, 2) is good to ~2e-15; the products are exact.
+            assert!((got - expected).abs() <= 1e-14 * expected, "{a} {b}: {got} vs {expected}");
+        }
+        // Gamma(200) = 199!, log10 = 372.595858644376 (mpmath), beyond float64.
+        assert!((gamma_wide(200.0).log10() - 372.595858644376).abs() < 1e-9);
     }
 
     #[test]
