@@ -289,6 +289,15 @@ fn first_nonzero(c: &[f64]) -> usize {
 /// result bit for bit with fewer operations (rest-to-rest profiles start with n zeros).
 #[inline(always)]
 fn lanes(c: &[f64], first: usize, t: &[f64; LANES], map: &TimeMap, out: &mut [f64; LANES]) {
+    if map.zero_outside {
+        lanes_as::<true>(c, first, t, map, out)
+    } else {
+        lanes_as::<false>(c, first, t, map, out)
+    }
+}
+
+#[inline(always)]
+fn lanes_as<const ZERO_OUTSIDE: bool>(c: &[f64], first: usize, t: &[f64; LANES], map: &TimeMap, out: &mut [f64; LANES]) {
     let mut s = [0.0; LANES];
     let mut r = [0.0; LANES];
     let mut acc = [0.0; LANES];
@@ -315,7 +324,7 @@ fn lanes(c: &[f64], first: usize, t: &[f64; LANES], map: &TimeMap, out: &mut [f6
         }
     }
     for l in 0..LANES {
-        out[l] = map.output(t[l], acc[l]);
+        out[l] = map.output_as::<ZERO_OUTSIDE>(t[l], acc[l]);
     }
 }
 

@@ -71,6 +71,10 @@ impl Movement<'_> {
     /// Sum over axes of the squared displacement, without overflow: `m^2 sum (L_d / m)^2`
     /// with `m` the largest |L_d|.
     pub fn wide_squared_distance(&self) -> WideFloat {
+        if let ([a], [b]) = (self.start, self.end) {
+            let length = WideFloat::from_f64(b - a);
+            return length.mul(length);
+        }
         let lengths = || self.start.iter().zip(self.end).map(|(a, b)| b - a);
         let largest = lengths().fold(0.0f64, |m, l| m.max(l.abs()));
         if largest == 0.0 {

@@ -14,7 +14,7 @@
 //!   ([`gamma_wide`], [`beta_function`]): statrs' `gamma` on [1, 2) times the exact product of
 //!   the recurrence, so that B(100, 100) ~ 2.2e-61 keeps ~5e-15 relative accuracy (the statrs
 //!   `ln_beta` loses ~|ln B| ulps in its exponential).
-//! - **Extended range**: [`WideFloat`], a double-double mantissa with its own binary exponent,
+//! - **Extended range**: [`WideFloat`], a float64 mantissa with its own binary exponent,
 //!   for products such as the effort cost `L^2 (2n-1)!(2n-2)!/((n-1)!)^2 T^(1-2n)` or the
 //!   derivative scale `L / T^nu`, whose factors overflow or underflow float64 although the
 //!   product may not (docs/accuracy.md, "Numerical contract").
@@ -124,15 +124,27 @@ pub fn falling_factorial(x: f64, k: usize) -> f64 {
 /// Gamma(x) for x >= 1 (finite): Gamma(f) (statrs, f in [1, 2)) times the product
 /// f (f + 1) ... (x - 1) in double-double, in extended range (no overflow up to any x).
 pub fn gamma_wide(x: f64) -> WideFloat {
-    let steps = (x.floor() - 1.0).max(0.0);
-    let f = x - steps; // exact: steps is an integer below x
-    let mut result = WideFloat::from_f64(statrs::function::gamma::gamma(f));
-    let mut k = 0.0;
-    while k < steps {
-        result = result.mul(WideFloat::from_dd(dd(f) + k));
-        k += 1.0;
+    let steps = (x.floor() - 1.0).max(0.0) as usize;
+    let f = x - steps as f64; // exact: steps is an integer below x
+    WideFloat::from_f64(statrs::function::gamma::gamma(f)).mul(wide_product((0..steps).map(|k| dd(f) + k as f64)))
+}
+
+/// The product of double-double factors, accumulated in double-double (renormalised by
+/// exact powers of two, so it never overflows) and rounded once.
+pub fn wide_product(factors: impl Iterator<Item = TwoFloat>) -> WideFloat {
+    let mut mantissa = dd(1.0);
+    let mut exponent = 0i64;
+    for factor in factors {
+        mantissa = mantissa * factor;
+        let hi = mantissa.hi();
+        if hi == 0.0 || !hi.is_finite() {
+            return WideFloat::from_f64(hi);
+        }
+        let (_, e) = split_exponent(hi);
+        mantissa = mantissa * scale_by_power_of_two(1.0, -e);
+        exponent += e;
     }
-    result
+    WideFloat::normalized(mantissa.hi(), exponent)
 }
 
 /// The Beta function B(a, b) = Gamma(a) Gamma(b) / Gamma(a + b) for a, b >= 1, in extended
@@ -170,132 +182,165 @@ pub fn scale_by_power_of_two(x: f64, exponent: i64) -> f64 {
     x * power(e)
 }
 
-/// The binary exponent of a finite non-zero float: `x = m 2^e` with `|m|` in [1, 2).
-fn exponent_of(x: f64) -> i64 {
+/// `x = m 2^e` with `|m|` in [1, 2) for a finite non-zero x (subnormals included).
+#[inline]
+fn split_exponent(x: f64) -> (f64, i64) {
+    const EXPONENT_MASK: u64 = 0x7ff << 52;
     let bits = x.to_bits();
-    let biased = ((bits >> 52) & 0x7ff) as i64;
+    let biased = ((bits & EXPONENT_MASK) >> 52) as i64;
     if biased == 0 {
-        // Subnormal: normalise first.
-        exponent_of(x * 2f64.powi(64)) - 64
-    } else {
-        biased - 1023
+        // Subnormal: normalise first (exact).
+        let (m, e) = split_exponent(x * 18446744073709551616.0); // 2^64
+        return (m, e - 64);
     }
+    (f64::from_bits((bits & !EXPONENT_MASK) | (1023u64 << 52)), biased - 1023)
 }
 
-/// A number `mantissa * 2^exponent` with a double-double mantissa (`|mantissa.hi|` in
-/// [1, 2), or 0, or not finite) and an unbounded binary exponent: products and powers that
-/// leave float64's range on the way, rounded to float64 once at the end.
+/// A number `mantissa * 2^exponent` with a float64 mantissa and an unbounded binary
+/// exponent: float64 arithmetic (each operation rounded once, to half an ulp) whose products
+/// and powers cannot overflow or underflow on the way; rounded to float64 once at the end.
+/// The mantissa is 0, not finite, or of magnitude in [2^-500, 2^500]: it is rescaled by a
+/// power of two (exactly) only when a result leaves that range, so that in-range arithmetic
+/// costs what float64 costs and gives the same bits. `powi(p)` by binary powering is good to
+/// ~|p| ulps.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WideFloat {
-    mantissa: TwoFloat,
+    mantissa: f64,
     exponent: i64,
 }
 
 impl WideFloat {
     /// Not a number (e.g. the cost of a trajectory whose model minimises nothing).
-    pub const NAN: WideFloat = WideFloat { mantissa: TwoFloat::NAN, exponent: 0 };
+    pub const NAN: WideFloat = WideFloat { mantissa: f64::NAN, exponent: 0 };
 
-    /// A double-double value, normalised.
-    pub fn from_dd(x: TwoFloat) -> WideFloat {
-        let hi = x.hi();
-        if hi == 0.0 || !hi.is_finite() {
-            return WideFloat { mantissa: x, exponent: 0 };
+    const ONE: WideFloat = WideFloat { mantissa: 1.0, exponent: 0 };
+
+    /// `mantissa * 2^exponent`, the mantissa rescaled into [2^-500, 2^500] when it is not.
+    #[inline]
+    fn normalized(mantissa: f64, exponent: i64) -> WideFloat {
+        const LOW: f64 = 3.054936363499605e-151; // 2^-500
+        const HIGH: f64 = 3.273390607896142e150; // 2^500
+        let magnitude = mantissa.abs();
+        if (LOW..=HIGH).contains(&magnitude) {
+            return WideFloat { mantissa, exponent };
         }
-        let e = exponent_of(hi);
-        // Scaling both parts by the same power of two is exact (unless lo is subnormal).
-        let (hi, lo) = (scale_by_power_of_two(hi, -e), scale_by_power_of_two(x.lo(), -e));
-        let mantissa = TwoFloat::try_from((hi, lo)).unwrap_or_else(|_| dd(hi));
-        WideFloat { mantissa, exponent: e }
+        if mantissa == 0.0 || !mantissa.is_finite() {
+            return WideFloat { mantissa, exponent: 0 };
+        }
+        let (m, e) = split_exponent(mantissa);
+        WideFloat { mantissa: m, exponent: exponent + e }
+    }
+
+    /// The same number with `|mantissa|` in [1, 2) (for alignment in sums).
+    fn fully_normalized(self) -> WideFloat {
+        if self.mantissa == 0.0 || !self.mantissa.is_finite() {
+            return self;
+        }
+        let (m, e) = split_exponent(self.mantissa);
+        WideFloat { mantissa: m, exponent: self.exponent + e }
     }
 
     /// A float64 value (exact).
+    #[inline]
     pub fn from_f64(x: f64) -> WideFloat {
-        WideFloat::from_dd(dd(x))
+        WideFloat::normalized(x, 0)
     }
 
-    /// The product, rounded to ~1e-32 relative.
+    /// A double-double value rounded to a float64 mantissa (`hi`, the nearest).
+    pub fn from_dd(x: TwoFloat) -> WideFloat {
+        WideFloat::from_f64(x.hi())
+    }
+
+    /// The product (one rounding).
+    #[inline]
     pub fn mul(self, other: WideFloat) -> WideFloat {
-        let product = WideFloat::from_dd(self.mantissa * other.mantissa);
-        WideFloat { mantissa: product.mantissa, exponent: product.exponent + self.exponent + other.exponent }
+        WideFloat::normalized(self.mantissa * other.mantissa, self.exponent + other.exponent)
     }
 
-    /// The sum, rounded to ~1e-32 of the larger term.
+    /// The quotient (one rounding).
+    #[inline]
+    pub fn div(self, other: WideFloat) -> WideFloat {
+        WideFloat::normalized(self.mantissa / other.mantissa, self.exponent - other.exponent)
+    }
+
+    /// The sum (one rounding; a term below 2^-1100 of the other is dropped).
     pub fn add(self, other: WideFloat) -> WideFloat {
-        let (a, b) = if self.exponent >= other.exponent { (self, other) } else { (other, self) };
-        if b.mantissa.hi() == 0.0 {
+        let (x, y) = (self.fully_normalized(), other.fully_normalized());
+        let (a, b) = if x.exponent >= y.exponent { (x, y) } else { (y, x) };
+        if b.mantissa == 0.0 {
             return a;
         }
-        if a.mantissa.hi() == 0.0 {
+        if a.mantissa == 0.0 {
             return b;
         }
-        let shift = b.exponent - a.exponent;
-        let (hi, lo) = (scale_by_power_of_two(b.mantissa.hi(), shift), scale_by_power_of_two(b.mantissa.lo(), shift));
-        let aligned = TwoFloat::new_add(hi, lo);
-        let sum = WideFloat::from_dd(a.mantissa + aligned);
-        WideFloat { mantissa: sum.mantissa, exponent: sum.exponent + a.exponent }
+        let aligned = scale_by_power_of_two(b.mantissa, (b.exponent - a.exponent).max(-1100));
+        WideFloat::normalized(a.mantissa + aligned, a.exponent)
     }
 
-    /// The quotient, rounded to ~1e-32 relative.
-    pub fn div(self, other: WideFloat) -> WideFloat {
-        let quotient = WideFloat::from_dd(dd_divide(self.mantissa, other.mantissa));
-        WideFloat { mantissa: quotient.mantissa, exponent: quotient.exponent + self.exponent - other.exponent }
-    }
-
-    /// `self^p` for any integer p, by binary powering (relative error ~1e-32 |p|).
+    /// `self^p` for any integer p, by binary powering (~|p| ulps; a reciprocal at the end
+    /// for p < 0).
+    #[inline]
     pub fn powi(self, p: i64) -> WideFloat {
-        let mut result = WideFloat::from_f64(1.0);
+        let mut result = WideFloat::ONE;
         let mut base = self;
         let mut remaining = p.unsigned_abs();
         while remaining > 0 {
             if remaining & 1 == 1 {
                 result = result.mul(base);
             }
-            base = base.mul(base);
             remaining >>= 1;
+            if remaining > 0 {
+                base = base.mul(base);
+            }
         }
         if p < 0 {
-            WideFloat::from_f64(1.0).div(result)
+            WideFloat::ONE.div(result)
         } else {
             result
         }
     }
 
-    /// The product of the integers `from..to` (1 for an empty range), exact to ~1e-32.
+    /// The product of the integers `from..to` (1 for an empty range), in double-double and
+    /// rounded once.
     pub fn product_of_integers(from: usize, to: usize) -> WideFloat {
-        (from..to).fold(WideFloat::from_f64(1.0), |acc, k| acc.mul(WideFloat::from_f64(k as f64)))
+        wide_product((from..to).map(|k| dd(k as f64)))
     }
 
     /// Rounded to float64: infinity above `f64::MAX`, gradual underflow below
-    /// `f64::MIN_POSITIVE` (see [`WideFloat::to_normal_f64`] for a checked conversion).
+    /// `f64::MIN_POSITIVE`.
+    #[inline]
     pub fn to_f64(self) -> f64 {
-        let hi = self.mantissa.hi();
-        if hi == 0.0 || !hi.is_finite() {
-            return hi;
+        if self.exponent == 0 || self.mantissa == 0.0 || !self.mantissa.is_finite() {
+            return self.mantissa;
         }
-        scale_by_power_of_two(hi, self.exponent)
+        if (-1022..=1023).contains(&self.exponent) {
+            // 2^exponent is a normal float64: one product, rounded once.
+            return self.mantissa * f64::from_bits(((self.exponent + 1023) as u64) << 52);
+        }
+        let full = self.fully_normalized();
+        scale_by_power_of_two(full.mantissa, full.exponent)
     }
 
     /// Rounded to float64 when the result is a normal float64 (or zero, or NaN as given),
     /// None when it overflows or is non-zero below `f64::MIN_POSITIVE` (where float64 keeps
     /// fewer than 53 bits).
+    #[inline]
     pub fn to_normal_f64(self) -> Option<f64> {
-        let value = self.to_f64();
-        let hi = self.mantissa.hi();
-        if hi == 0.0 || hi.is_nan() {
-            return Some(value);
+        if self.mantissa == 0.0 || self.mantissa.is_nan() {
+            return Some(self.mantissa);
         }
+        let value = self.to_f64();
         (value.is_finite() && value.abs() >= f64::MIN_POSITIVE).then_some(value)
     }
 
     /// The decimal logarithm (approximate, for messages), -inf for 0.
     pub fn log10(self) -> f64 {
-        let hi = self.mantissa.hi();
-        hi.abs().log10() + self.exponent as f64 * std::f64::consts::LOG10_2
+        self.mantissa.abs().log10() + self.exponent as f64 * std::f64::consts::LOG10_2
     }
 
     /// Whether the value is NaN.
     pub fn is_nan(self) -> bool {
-        self.mantissa.hi().is_nan()
+        self.mantissa.is_nan()
     }
 }
 
@@ -381,6 +426,9 @@ mod tests {
         assert_eq!(scale_by_power_of_two(1.5, -1074), 5e-324 * 2.0);
         let sum = WideFloat::from_f64(1e300).powi(2).add(WideFloat::from_f64(3e299).mul(WideFloat::from_f64(1e300)));
         assert!((sum.log10() - 600.1139433523068).abs() < 1e-9, "{}", sum.log10());
+        // 199 squarings and products: within 199 ulps of 0.001^-199 = 1e597 (exact decimal).
+        let power = WideFloat::from_f64(1e-3).powi(-199).mul(WideFloat::from_f64(1e-300)).mul(WideFloat::from_f64(1e-290));
+        assert!((power.to_f64() / 1e7 - 1.0).abs() < 199.0 * f64::EPSILON, "{:?}", power);
         assert_eq!(WideFloat::from_f64(0.25).add(WideFloat::from_f64(0.5)).to_f64(), 0.75);
     }
 }

@@ -75,9 +75,24 @@ impl TimeMap {
     /// zero is +0.0 (the offset is never -0.0).
     #[inline(always)]
     pub fn output(&self, t: f64, p: f64) -> f64 {
+        if self.zero_outside {
+            self.output_as::<true>(t, p)
+        } else {
+            self.output_as::<false>(t, p)
+        }
+    }
+
+    /// [`TimeMap::output`] with `zero_outside` known at compile time (`ZERO_OUTSIDE` must
+    /// equal it): the kernels hoist the test out of their loops.
+    #[inline(always)]
+    pub fn output_as<const ZERO_OUTSIDE: bool>(&self, t: f64, p: f64) -> f64 {
         let value = self.scale * p + self.offset;
-        let outside = (t < self.start) | (t > self.end);
-        if self.zero_outside & outside { 0.0 } else { value }
+        if ZERO_OUTSIDE {
+            let outside = (t < self.start) | (t > self.end);
+            if outside { 0.0 } else { value }
+        } else {
+            value
+        }
     }
 
     /// The output of an axis that does not move (or a derivative that is identically
@@ -99,8 +114,8 @@ fn ulp(x: f64) -> f64 {
 
 /// Check the time map of a movement: `start_time` finite, `duration` a positive normal
 /// float64 with a finite end time, and `duration >= 2^20 ulp(|start_time| + duration)`.
-/// Returns (end_time, 1 / (end_time - start_time)), the interval as float64 represents it.
-pub fn check_time_map(start_time: f64, duration: f64) -> Result<(f64, f64)> {
+/// Returns end_time.
+pub fn check_time_map(start_time: f64, duration: f64) -> Result<f64> {
     require_finite("start_time", start_time)?;
     require_positive("duration", duration)?;
     if duration < f64::MIN_POSITIVE {
@@ -128,7 +143,7 @@ pub fn check_time_map(start_time: f64, duration: f64) -> Result<(f64, f64)> {
             "float64 times near start_time = {start_time:?} cannot resolve a shorter movement (end_time would be {end_time:?})"
         )));
     }
-    Ok((end_time, 1.0 / (end_time - start_time)))
+    Ok(end_time)
 }
 
 /// The largest magnitude of a derivative the kernels produce: a margin of 4 below
@@ -200,12 +215,18 @@ struct AxisMap {
 pub struct Trajectory {
     start_time: f64,
     duration: f64,
-    end_time: f64,
-    inverse_duration: f64,
     profiles: Profiles,
     axes: Axes,
-    cost: WideFloat,
+    /// Rounded to float64 (+inf when it overflows).
+    cost: f64,
+    /// The checked scale of the velocities of every axis (0.0: constant), found when the
+    /// trajectory is built, which is when positions and velocities are checked. (Kept small:
+    /// a trajectory of at most 128 bytes moves without a call to memcpy.)
+    velocity_scales: SmallVec<[f64; 1]>,
 }
+
+/// The maps of a trajectory's axes for one derivative order: inline for a 1-D movement.
+type Maps = SmallVec<[AxisMap; 1]>;
 
 /// Samples per block of the multi-axis path (the block lives in L1 cache).
 const BLOCK: usize = 512;
@@ -239,7 +260,7 @@ impl Trajectory {
         axes: Axes,
         cost: WideFloat,
     ) -> Result<Self> {
-        let (end_time, inverse_duration) = check_time_map(start_time, duration)?;
+        let end_time = check_time_map(start_time, duration)?;
         if axes.is_empty() {
             return Err(CoreError::invalid("start", "a position with at least one axis", "none"));
         }
@@ -256,11 +277,25 @@ impl Trajectory {
             // No output is -0.0: the offset is added last.
             axis.offset += 0.0;
         }
-        let trajectory = Trajectory { start_time, duration, end_time, inverse_duration, profiles, axes, cost };
-        trajectory.axis_maps(0).map_err(|e| relabel(e, "end", "such that the positions are normal float64 numbers"))?;
-        trajectory
-            .axis_maps(1)
-            .map_err(|e| relabel(e, "duration", "long enough that the velocities' scale is a normal float64"))?;
+        let mut trajectory = Trajectory {
+            start_time,
+            duration,
+            profiles,
+            axes,
+            cost: cost.to_f64(),
+            velocity_scales: SmallVec::new(),
+        };
+        debug_assert_eq!(trajectory.end_time(), end_time);
+        let mut inverse = None;
+        for axis in &trajectory.axes {
+            trajectory
+                .axis_scale(axis, 0, &mut None)
+                .map_err(|e| relabel(e, "end", "such that the positions are normal float64 numbers"))?;
+            let velocity = trajectory
+                .axis_scale(axis, 1, &mut inverse)
+                .map_err(|e| relabel(e, "duration", "long enough that the velocities' scale is a normal float64"))?;
+            trajectory.velocity_scales.push(velocity.unwrap_or(0.0));
+        }
         Ok(trajectory)
     }
 
@@ -313,7 +348,12 @@ impl Trajectory {
 
     /// start_time + duration, rounded.
     pub fn end_time(&self) -> f64 {
-        self.end_time
+        self.start_time + self.duration
+    }
+
+    /// `1 / (end_time - start_time)`: the interval as float64 represents it.
+    fn inverse_duration(&self) -> f64 {
+        1.0 / (self.end_time() - self.start_time)
     }
 
     pub fn dims(&self) -> usize {
@@ -332,19 +372,19 @@ impl Trajectory {
     /// minimises nothing, +inf above `f64::MAX` ([`Trajectory::checked_cost`] refuses it),
     /// gradual underflow (subnormal or 0) below `f64::MIN_POSITIVE`.
     pub fn cost(&self) -> f64 {
-        self.cost.to_f64()
+        self.cost
     }
 
     /// The criterion's value (physical units) as [`Trajectory::cost`], or an IllConditioned
     /// error (argument `duration`) when it overflows float64. NaN where the model minimises
     /// nothing.
     pub fn checked_cost(&self) -> Result<f64> {
-        let cost = self.cost.to_f64();
+        let cost = self.cost;
         if cost.is_infinite() {
             return Err(CoreError::ill_conditioned(
                 "duration",
                 "such that the criterion's value (cost) is at most 1.8e308 (float64)",
-                format!("{:?} (cost {})", self.duration, describe_magnitude(self.cost)),
+                format!("{:?} (the cost overflows)", self.duration),
             )
             .with_detail("plan in other units (a longer duration or a smaller distance) to compare such costs"));
         }
@@ -356,65 +396,96 @@ impl Trajectory {
     /// a non-polynomial profile's [`NormalizedProfile::max_derivative`] or its scale is not
     /// a normal float64.
     pub fn check_derivative(&self, nu: usize) -> Result<()> {
-        self.axis_maps(nu).map(|_| ())
+        self.with_maps(nu, |_| ())
     }
 
-    /// The map of every axis for the nu-th derivative, checked.
-    fn axis_maps(&self, nu: usize) -> Result<SmallVec<[AxisMap; 1]>> {
-        let mut maps = SmallVec::with_capacity(self.axes.len());
+    /// Run `f` with the checked maps of the nu-th derivative (from the scales kept for
+    /// nu = 0, 1; checked now for the others).
+    #[inline]
+    fn with_maps<T>(&self, nu: usize, f: impl FnOnce(&[AxisMap]) -> T) -> Result<T> {
+        let mut maps = Maps::new();
         let mut time_power = None;
-        for axis in &self.axes {
-            let profile = &self.profiles[axis.profile];
-            let bound = profile.derivative_bound(nu);
-            let identically_zero = bound == Some(0.0);
-            if let Some(max) = profile.max_derivative() {
-                if nu > max && !identically_zero {
-                    return Err(CoreError::ill_conditioned(
-                        "nu",
-                        format!("at most {max} for a profile that is not a polynomial (real order or Beta shapes)"),
-                        nu,
-                    )
-                    .with_detail("float64 cannot meet the accuracy contract beyond (docs/accuracy.md); integer orders and shapes take any nu"));
-                }
-            }
-            let mut map = TimeMap {
-                start: self.start_time,
-                end: self.end_time,
-                inverse_duration: self.inverse_duration,
-                scale: 0.0,
-                offset: if nu == 0 { axis.offset } else { 0.0 },
-                zero_outside: nu > 0,
-                stream: false,
+        let inverse_duration = self.inverse_duration();
+        for (axis, velocity) in self.axes.iter().zip(&self.velocity_scales) {
+            let scale = match nu {
+                // Checked when built; constant when the axis does not move or the profile is 0.
+                0 => Some(axis.scale).filter(|s| *s != 0.0 && self.profiles[axis.profile].derivative_bound(0) != Some(0.0)),
+                1 => Some(*velocity).filter(|s| *s != 0.0),
+                _ => self.axis_scale(axis, nu, &mut time_power)?,
             };
-            if axis.scale == 0.0 || identically_zero {
-                maps.push(AxisMap { map, constant: true });
-                continue;
-            }
-            let factor = if nu == 0 {
-                WideFloat::from_f64(axis.scale)
-            } else {
-                let power = *time_power
-                    .get_or_insert_with(|| WideFloat::from_f64(self.duration).powi(-(nu as i64)));
-                WideFloat::from_f64(axis.scale).mul(power)
-            };
-            let magnitude = factor.mul(WideFloat::from_f64(bound.unwrap_or(1.0)));
-            let scale = factor.to_normal_f64();
-            let largest = magnitude.to_normal_f64();
-            match (scale, largest) {
-                (Some(scale), Some(largest)) if largest.abs() <= MAX_DERIVATIVE_SCALE => map.scale = scale,
-                _ => return Err(scale_error(nu, magnitude)),
-            }
-            maps.push(AxisMap { map, constant: false });
+            maps.push(self.axis_map(axis, nu, scale, inverse_duration));
         }
-        Ok(maps)
+        Ok(f(&maps))
+    }
+
+    /// The map of one axis for the nu-th derivative with its checked scale (None: constant).
+    #[inline]
+    fn axis_map(&self, axis: &Axis, nu: usize, scale: Option<f64>, inverse_duration: f64) -> AxisMap {
+        let map = TimeMap {
+            start: self.start_time,
+            end: self.end_time(),
+            inverse_duration,
+            scale: scale.unwrap_or(0.0),
+            offset: if nu == 0 { axis.offset } else { 0.0 },
+            zero_outside: nu > 0,
+            stream: false,
+        };
+        AxisMap { map, constant: scale.is_none() }
+    }
+
+    /// The checked scale `axis.scale / T^nu` of one axis' nu-th derivative, or None when the
+    /// output is constant (the axis does not move, or the derivative is identically zero).
+    /// `time_power` caches `T^-nu` between the axes.
+    fn axis_scale(&self, axis: &Axis, nu: usize, time_power: &mut Option<WideFloat>) -> Result<Option<f64>> {
+        let profile = &self.profiles[axis.profile];
+        let bound = profile.derivative_bound(nu);
+        let identically_zero = bound == Some(0.0);
+        if let Some(max) = profile.max_derivative() {
+            if nu > max && !identically_zero {
+                return Err(CoreError::ill_conditioned(
+                    "nu",
+                    format!("at most {max} for a profile that is not a polynomial (real order or Beta shapes)"),
+                    nu,
+                )
+                .with_detail("float64 cannot meet the accuracy contract beyond (docs/accuracy.md); integer orders and shapes take any nu"));
+            }
+        }
+        if axis.scale == 0.0 || identically_zero {
+            return Ok(None);
+        }
+        let bound = bound.unwrap_or(1.0);
+        let in_range = |largest: f64| (f64::MIN_POSITIVE..=MAX_DERIVATIVE_SCALE).contains(&largest.abs());
+        let checked = if nu == 0 {
+            // No power of the duration: float64 itself (the same roundings as below).
+            in_range(axis.scale * bound).then_some(axis.scale)
+        } else if nu == 1 && time_power.is_none() && (1.0 / self.duration).is_normal() {
+            // In float64 (the same two roundings as the extended-range product when every
+            // intermediate is a normal float64, which is checked).
+            let factor = axis.scale * (1.0 / self.duration);
+            (factor.is_normal() && in_range(factor * bound)).then_some(factor)
+        } else {
+            let power = *time_power.get_or_insert_with(|| WideFloat::from_f64(self.duration).powi(-(nu as i64)));
+            let factor = WideFloat::from_f64(axis.scale).mul(power);
+            let largest = factor.mul(WideFloat::from_f64(bound)).to_normal_f64();
+            match (factor.to_normal_f64(), largest) {
+                (Some(scale), Some(largest)) if largest.abs() <= MAX_DERIVATIVE_SCALE => Some(scale),
+                _ => None,
+            }
+        };
+        match checked {
+            Some(scale) => Ok(Some(scale)),
+            None => {
+                let power = WideFloat::from_f64(self.duration).powi(-(nu as i64));
+                let magnitude = WideFloat::from_f64(axis.scale).mul(power).mul(WideFloat::from_f64(bound));
+                Err(scale_error(nu, magnitude))
+            }
+        }
     }
 
     /// The nu-th derivative of every axis at one time, into `out` (length dims).
     pub fn evaluate_at(&self, t: f64, nu: usize, out: &mut [f64]) -> Result<()> {
         self.check_output(1, out.len())?;
-        let maps = self.axis_maps(nu)?;
-        self.evaluate_serial(&[t], nu, &maps, out, false);
-        Ok(())
+        self.with_maps(nu, |maps| self.evaluate_serial(&[t], nu, maps, out, false))
     }
 
     /// The nu-th derivative at every time of `t` into `out`, laid out row-major as
@@ -443,18 +514,18 @@ impl Trajectory {
 
     fn evaluate_with(&self, t: &[f64], nu: usize, out: &mut [f64], fresh: bool) -> Result<()> {
         self.check_output(t.len(), out.len())?;
-        let maps = self.axis_maps(nu)?;
         let dims = self.dims();
         let stream = fresh && out.len() >= STREAM_THRESHOLD;
-        if t.len() >= PARALLEL_THRESHOLD {
-            let chunk = BLOCK * 16;
-            t.par_chunks(chunk)
-                .zip(out.par_chunks_mut(chunk * dims))
-                .for_each(|(tc, oc)| self.evaluate_serial(tc, nu, &maps, oc, stream));
-        } else {
-            self.evaluate_serial(t, nu, &maps, out, stream);
-        }
-        Ok(())
+        self.with_maps(nu, |maps| {
+            if t.len() >= PARALLEL_THRESHOLD {
+                let chunk = BLOCK * 16;
+                t.par_chunks(chunk)
+                    .zip(out.par_chunks_mut(chunk * dims))
+                    .for_each(|(tc, oc)| self.evaluate_serial(tc, nu, maps, oc, stream));
+            } else {
+                self.evaluate_serial(t, nu, maps, out, stream);
+            }
+        })
     }
 
     /// One pass over `t`: a 1-D trajectory straight through its profile's fused kernel; more
@@ -476,8 +547,8 @@ impl Trajectory {
         }
         let identity = TimeMap {
             start: self.start_time,
-            end: self.end_time,
-            inverse_duration: self.inverse_duration,
+            end: self.end_time(),
+            inverse_duration: maps[0].map.inverse_duration,
             ..TimeMap::NORMALIZED
         };
         let mut values = [0.0; BLOCK];

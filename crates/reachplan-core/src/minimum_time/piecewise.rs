@@ -395,8 +395,14 @@ fn evaluate_mapped_generic(table: &SegmentTable, degree: usize, nu: usize, t: &[
                 acc[l] = horner(&coefficients[k * width..(k + 1) * width], degree, s[l] - table.centres[k]);
             }
         }
-        for l in 0..LANES {
-            oc[l] = map.output(tc[l], acc[l]);
+        if map.zero_outside {
+            for l in 0..LANES {
+                oc[l] = map.output_as::<true>(tc[l], acc[l]);
+            }
+        } else {
+            for l in 0..LANES {
+                oc[l] = map.output_as::<false>(tc[l], acc[l]);
+            }
         }
     }
     for (x, o) in t_chunks.remainder().iter().zip(out_chunks.into_remainder()) {
