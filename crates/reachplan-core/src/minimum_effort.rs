@@ -71,6 +71,10 @@ impl Movement<'_> {
     /// Sum over axes of the squared displacement, without overflow: `m^2 sum (L_d / m)^2`
     /// with `m` the largest |L_d|.
     pub fn wide_squared_distance(&self) -> WideFloat {
+        if let ([a], [b]) = (self.start, self.end) {
+            let length = WideFloat::from_f64(b - a);
+            return length.mul(length);
+        }
         let lengths = || self.start.iter().zip(self.end).map(|(a, b)| b - a);
         let largest = lengths().fold(0.0f64, |m, l| m.max(l.abs()));
         if largest == 0.0 {
@@ -265,7 +269,7 @@ pub fn beta(movement: Movement, a: f64, b: f64) -> Result<Trajectory> {
     let shape = BetaProfile::new(a, b)?;
     let cost = WideFloat::from_f64(0.5)
         .mul(movement.wide_squared_distance())
-        .mul(WideFloat::from_f64((-shape.ln_beta()).exp()))
+        .mul(WideFloat::from_f64(shape.inverse_beta()))
         .div(WideFloat::from_f64(movement.duration));
     let profile: Arc<dyn NormalizedProfile> = match (integer_order(a), integer_order(b)) {
         (Some(na), Some(nb)) => Arc::new(integer_beta_bernstein(na, nb)),

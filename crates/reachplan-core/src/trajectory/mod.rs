@@ -18,118 +18,16 @@
 //! profile's largest nu-th derivative is not a normal float64 (checked for positions and
 //! velocities when the trajectory is built, for other `nu` when they are evaluated).
 
-use crate::error::{require_finite, require_positive, CoreError, Result};
+mod time_map;
+
+pub use time_map::{check_time_map, TimeMap, MIN_DURATION_ULPS};
+
+use crate::error::{require_finite, CoreError, Result};
 use crate::numerics::{describe_magnitude, WideFloat};
 use crate::profile::NormalizedProfile;
 use rayon::prelude::*;
 use smallvec::{smallvec, SmallVec};
 use std::sync::Arc;
-
-/// The affine time map of an evaluation kernel: `s = clamp((t - start) * inverse_duration,
-/// 0, 1)` and `out = scale * P(s) + offset`; with `zero_outside`, a time outside
-/// `[start, end]` gives 0.0 (the derivatives of a trajectory holding its boundary state).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct TimeMap {
-    pub start: f64,
-    pub end: f64,
-    /// 1 / (end - start).
-    pub inverse_duration: f64,
-    pub scale: f64,
-    /// Never -0.0 (so that no output is -0.0).
-    pub offset: f64,
-    pub zero_outside: bool,
-    /// Write the output with non-temporal (streaming) stores: for outputs much larger than
-    /// the caches, which then are not read for ownership nor evicted into (a hint; kernels
-    /// without streaming stores ignore it).
-    pub stream: bool,
-}
-
-impl TimeMap {
-    /// The identity map on normalised time s (no clamping effect inside [0, 1]).
-    pub const NORMALIZED: TimeMap = TimeMap {
-        start: 0.0,
-        end: 1.0,
-        inverse_duration: 1.0,
-        scale: 1.0,
-        offset: 0.0,
-        zero_outside: false,
-        stream: false,
-    };
-
-    /// The normalised time of `t`: `(t - start) * inverse_duration` clamped to [0, 1), and
-    /// exactly 1 for `t >= end` (so the final boundary state is returned exactly, and a time
-    /// before the end never lands on s = 1, where a Beta profile's derivatives can be
-    /// singular). NaN fails every comparison and stays NaN; +-inf go to 1 and 0.
-    #[inline(always)]
-    pub fn normalize(&self, t: f64) -> f64 {
-        const BELOW_ONE: f64 = 1.0 - f64::EPSILON / 2.0;
-        let s = (t - self.start) * self.inverse_duration;
-        let s = if s < 0.0 { 0.0 } else { s };
-        let s = if s > BELOW_ONE { BELOW_ONE } else { s };
-        if t >= self.end { 1.0 } else { s }
-    }
-
-    /// The output at time `t` for the profile value `p = P^(nu)(normalize(t))`:
-    /// `scale * p + offset` (two roundings, no fused multiply-add, so every processor gives
-    /// the same bits), or 0.0 outside `[start, end]` with `zero_outside`. NaN stays NaN; a
-    /// zero is +0.0 (the offset is never -0.0).
-    #[inline(always)]
-    pub fn output(&self, t: f64, p: f64) -> f64 {
-        let value = self.scale * p + self.offset;
-        let outside = (t < self.start) | (t > self.end);
-        if self.zero_outside & outside { 0.0 } else { value }
-    }
-
-    /// The output of an axis that does not move (or a derivative that is identically
-    /// zero): the offset, or 0.0 outside, or NaN for a NaN time, whatever the profile.
-    #[inline(always)]
-    pub fn constant(&self, t: f64) -> f64 {
-        self.output(t, 0.0 * self.normalize(t))
-    }
-}
-
-/// How many ulps of `|start_time| + duration` a duration must span at least: then float64
-/// times resolve the movement in 2^20 (about 10^6) steps.
-pub const MIN_DURATION_ULPS: f64 = 1048576.0;
-
-/// The unit in the last place of a positive finite float.
-fn ulp(x: f64) -> f64 {
-    f64::from_bits(x.to_bits() + 1) - x
-}
-
-/// Check the time map of a movement: `start_time` finite, `duration` a positive normal
-/// float64 with a finite end time, and `duration >= 2^20 ulp(|start_time| + duration)`.
-/// Returns (end_time, 1 / (end_time - start_time)), the interval as float64 represents it.
-pub fn check_time_map(start_time: f64, duration: f64) -> Result<(f64, f64)> {
-    require_finite("start_time", start_time)?;
-    require_positive("duration", duration)?;
-    if duration < f64::MIN_POSITIVE {
-        return Err(CoreError::ill_conditioned(
-            "duration",
-            format!("a normal float64 (at least {:e} s)", f64::MIN_POSITIVE),
-            format!("{duration:?}"),
-        )
-        .with_detail("1 / duration would overflow"));
-    }
-    let end_time = start_time + duration;
-    if !end_time.is_finite() {
-        return Err(CoreError::invalid("duration", "such that start_time + duration is finite", format!("{duration:?}"))
-            .with_detail(format!("start_time is {start_time:?}")));
-    }
-    let reach = start_time.abs() + duration;
-    let resolution = MIN_DURATION_ULPS * ulp(reach);
-    if !(duration >= resolution) {
-        return Err(CoreError::ill_conditioned(
-            "duration",
-            format!("at least 2^20 ulp(|start_time| + duration) = {resolution:?} s"),
-            format!("{duration:?}"),
-        )
-        .with_detail(format!(
-            "float64 times near start_time = {start_time:?} cannot resolve a shorter movement (end_time would be {end_time:?})"
-        )));
-    }
-    Ok((end_time, 1.0 / (end_time - start_time)))
-}
 
 /// The largest magnitude of a derivative the kernels produce: a margin of 4 below
 /// `f64::MAX` absorbs the rounding of the Horner sums.
@@ -200,12 +98,18 @@ struct AxisMap {
 pub struct Trajectory {
     start_time: f64,
     duration: f64,
-    end_time: f64,
-    inverse_duration: f64,
     profiles: Profiles,
     axes: Axes,
-    cost: WideFloat,
+    /// Rounded to float64 (+inf when it overflows).
+    cost: f64,
+    /// The checked scale of the velocities of every axis (0.0: constant), found when the
+    /// trajectory is built, which is when positions and velocities are checked. (Kept small:
+    /// a trajectory of at most 128 bytes moves without a call to memcpy.)
+    velocity_scales: SmallVec<[f64; 1]>,
 }
+
+/// The maps of a trajectory's axes for one derivative order: inline for a 1-D movement.
+type Maps = SmallVec<[AxisMap; 1]>;
 
 /// Samples per block of the multi-axis path (the block lives in L1 cache).
 const BLOCK: usize = 512;
@@ -239,7 +143,7 @@ impl Trajectory {
         axes: Axes,
         cost: WideFloat,
     ) -> Result<Self> {
-        let (end_time, inverse_duration) = check_time_map(start_time, duration)?;
+        let end_time = check_time_map(start_time, duration)?;
         if axes.is_empty() {
             return Err(CoreError::invalid("start", "a position with at least one axis", "none"));
         }
@@ -256,11 +160,25 @@ impl Trajectory {
             // No output is -0.0: the offset is added last.
             axis.offset += 0.0;
         }
-        let trajectory = Trajectory { start_time, duration, end_time, inverse_duration, profiles, axes, cost };
-        trajectory.axis_maps(0).map_err(|e| relabel(e, "end", "such that the positions are normal float64 numbers"))?;
-        trajectory
-            .axis_maps(1)
-            .map_err(|e| relabel(e, "duration", "long enough that the velocities' scale is a normal float64"))?;
+        let mut trajectory = Trajectory {
+            start_time,
+            duration,
+            profiles,
+            axes,
+            cost: cost.to_f64(),
+            velocity_scales: SmallVec::new(),
+        };
+        debug_assert_eq!(trajectory.end_time(), end_time);
+        let mut inverse = None;
+        for axis in &trajectory.axes {
+            trajectory
+                .axis_scale(axis, 0, &mut None)
+                .map_err(|e| relabel(e, "end", "such that the positions are normal float64 numbers"))?;
+            let velocity = trajectory
+                .axis_scale(axis, 1, &mut inverse)
+                .map_err(|e| relabel(e, "duration", "long enough that the velocities' scale is a normal float64"))?;
+            trajectory.velocity_scales.push(velocity.unwrap_or(0.0));
+        }
         Ok(trajectory)
     }
 
@@ -313,7 +231,12 @@ impl Trajectory {
 
     /// start_time + duration, rounded.
     pub fn end_time(&self) -> f64 {
-        self.end_time
+        self.start_time + self.duration
+    }
+
+    /// `1 / (end_time - start_time)`: the interval as float64 represents it.
+    fn inverse_duration(&self) -> f64 {
+        1.0 / (self.end_time() - self.start_time)
     }
 
     pub fn dims(&self) -> usize {
@@ -332,19 +255,19 @@ impl Trajectory {
     /// minimises nothing, +inf above `f64::MAX` ([`Trajectory::checked_cost`] refuses it),
     /// gradual underflow (subnormal or 0) below `f64::MIN_POSITIVE`.
     pub fn cost(&self) -> f64 {
-        self.cost.to_f64()
+        self.cost
     }
 
     /// The criterion's value (physical units) as [`Trajectory::cost`], or an IllConditioned
     /// error (argument `duration`) when it overflows float64. NaN where the model minimises
     /// nothing.
     pub fn checked_cost(&self) -> Result<f64> {
-        let cost = self.cost.to_f64();
+        let cost = self.cost;
         if cost.is_infinite() {
             return Err(CoreError::ill_conditioned(
                 "duration",
                 "such that the criterion's value (cost) is at most 1.8e308 (float64)",
-                format!("{:?} (cost {})", self.duration, describe_magnitude(self.cost)),
+                format!("{:?} (the cost overflows)", self.duration),
             )
             .with_detail("plan in other units (a longer duration or a smaller distance) to compare such costs"));
         }
@@ -356,65 +279,96 @@ impl Trajectory {
     /// a non-polynomial profile's [`NormalizedProfile::max_derivative`] or its scale is not
     /// a normal float64.
     pub fn check_derivative(&self, nu: usize) -> Result<()> {
-        self.axis_maps(nu).map(|_| ())
+        self.with_maps(nu, |_| ())
     }
 
-    /// The map of every axis for the nu-th derivative, checked.
-    fn axis_maps(&self, nu: usize) -> Result<SmallVec<[AxisMap; 1]>> {
-        let mut maps = SmallVec::with_capacity(self.axes.len());
+    /// Run `f` with the checked maps of the nu-th derivative (from the scales kept for
+    /// nu = 0, 1; checked now for the others).
+    #[inline]
+    fn with_maps<T>(&self, nu: usize, f: impl FnOnce(&[AxisMap]) -> T) -> Result<T> {
+        let mut maps = Maps::new();
         let mut time_power = None;
-        for axis in &self.axes {
-            let profile = &self.profiles[axis.profile];
-            let bound = profile.derivative_bound(nu);
-            let identically_zero = bound == Some(0.0);
-            if let Some(max) = profile.max_derivative() {
-                if nu > max && !identically_zero {
-                    return Err(CoreError::ill_conditioned(
-                        "nu",
-                        format!("at most {max} for a profile that is not a polynomial (real order or Beta shapes)"),
-                        nu,
-                    )
-                    .with_detail("float64 cannot meet the accuracy contract beyond (docs/accuracy.md); integer orders and shapes take any nu"));
-                }
-            }
-            let mut map = TimeMap {
-                start: self.start_time,
-                end: self.end_time,
-                inverse_duration: self.inverse_duration,
-                scale: 0.0,
-                offset: if nu == 0 { axis.offset } else { 0.0 },
-                zero_outside: nu > 0,
-                stream: false,
+        let inverse_duration = self.inverse_duration();
+        for (axis, velocity) in self.axes.iter().zip(&self.velocity_scales) {
+            let scale = match nu {
+                // Checked when built; constant when the axis does not move or the profile is 0.
+                0 => Some(axis.scale).filter(|s| *s != 0.0 && self.profiles[axis.profile].derivative_bound(0) != Some(0.0)),
+                1 => Some(*velocity).filter(|s| *s != 0.0),
+                _ => self.axis_scale(axis, nu, &mut time_power)?,
             };
-            if axis.scale == 0.0 || identically_zero {
-                maps.push(AxisMap { map, constant: true });
-                continue;
-            }
-            let factor = if nu == 0 {
-                WideFloat::from_f64(axis.scale)
-            } else {
-                let power = *time_power
-                    .get_or_insert_with(|| WideFloat::from_f64(self.duration).powi(-(nu as i64)));
-                WideFloat::from_f64(axis.scale).mul(power)
-            };
-            let magnitude = factor.mul(WideFloat::from_f64(bound.unwrap_or(1.0)));
-            let scale = factor.to_normal_f64();
-            let largest = magnitude.to_normal_f64();
-            match (scale, largest) {
-                (Some(scale), Some(largest)) if largest.abs() <= MAX_DERIVATIVE_SCALE => map.scale = scale,
-                _ => return Err(scale_error(nu, magnitude)),
-            }
-            maps.push(AxisMap { map, constant: false });
+            maps.push(self.axis_map(axis, nu, scale, inverse_duration));
         }
-        Ok(maps)
+        Ok(f(&maps))
+    }
+
+    /// The map of one axis for the nu-th derivative with its checked scale (None: constant).
+    #[inline]
+    fn axis_map(&self, axis: &Axis, nu: usize, scale: Option<f64>, inverse_duration: f64) -> AxisMap {
+        let map = TimeMap {
+            start: self.start_time,
+            end: self.end_time(),
+            inverse_duration,
+            scale: scale.unwrap_or(0.0),
+            offset: if nu == 0 { axis.offset } else { 0.0 },
+            zero_outside: nu > 0,
+            stream: false,
+        };
+        AxisMap { map, constant: scale.is_none() }
+    }
+
+    /// The checked scale `axis.scale / T^nu` of one axis' nu-th derivative, or None when the
+    /// output is constant (the axis does not move, or the derivative is identically zero).
+    /// `time_power` caches `T^-nu` between the axes.
+    fn axis_scale(&self, axis: &Axis, nu: usize, time_power: &mut Option<WideFloat>) -> Result<Option<f64>> {
+        let profile = &self.profiles[axis.profile];
+        let bound = profile.derivative_bound(nu);
+        let identically_zero = bound == Some(0.0);
+        if let Some(max) = profile.max_derivative() {
+            if nu > max && !identically_zero {
+                return Err(CoreError::ill_conditioned(
+                    "nu",
+                    format!("at most {max} for a profile that is not a polynomial (real order or Beta shapes)"),
+                    nu,
+                )
+                .with_detail("float64 cannot meet the accuracy contract beyond (docs/accuracy.md); integer orders and shapes take any nu"));
+            }
+        }
+        if axis.scale == 0.0 || identically_zero {
+            return Ok(None);
+        }
+        let bound = bound.unwrap_or(1.0);
+        let in_range = |largest: f64| (f64::MIN_POSITIVE..=MAX_DERIVATIVE_SCALE).contains(&largest.abs());
+        let checked = if nu == 0 {
+            // No power of the duration: float64 itself (the same roundings as below).
+            in_range(axis.scale * bound).then_some(axis.scale)
+        } else if nu == 1 && time_power.is_none() && (1.0 / self.duration).is_normal() {
+            // In float64 (the same two roundings as the extended-range product when every
+            // intermediate is a normal float64, which is checked).
+            let factor = axis.scale * (1.0 / self.duration);
+            (factor.is_normal() && in_range(factor * bound)).then_some(factor)
+        } else {
+            let power = *time_power.get_or_insert_with(|| WideFloat::from_f64(self.duration).powi(-(nu as i64)));
+            let factor = WideFloat::from_f64(axis.scale).mul(power);
+            let largest = factor.mul(WideFloat::from_f64(bound)).to_normal_f64();
+            match (factor.to_normal_f64(), largest) {
+                (Some(scale), Some(largest)) if largest.abs() <= MAX_DERIVATIVE_SCALE => Some(scale),
+                _ => None,
+            }
+        };
+        match checked {
+            Some(scale) => Ok(Some(scale)),
+            None => {
+                let power = WideFloat::from_f64(self.duration).powi(-(nu as i64));
+                let magnitude = WideFloat::from_f64(axis.scale).mul(power).mul(WideFloat::from_f64(bound));
+                Err(scale_error(nu, magnitude))
+            }
+        }
     }
 
     /// The nu-th derivative of every axis at one time, into `out` (length dims).
     pub fn evaluate_at(&self, t: f64, nu: usize, out: &mut [f64]) -> Result<()> {
         self.check_output(1, out.len())?;
-        let maps = self.axis_maps(nu)?;
-        self.evaluate_serial(&[t], nu, &maps, out, false);
-        Ok(())
+        self.with_maps(nu, |maps| self.evaluate_serial(&[t], nu, maps, out, false))
     }
 
     /// The nu-th derivative at every time of `t` into `out`, laid out row-major as
@@ -443,18 +397,18 @@ impl Trajectory {
 
     fn evaluate_with(&self, t: &[f64], nu: usize, out: &mut [f64], fresh: bool) -> Result<()> {
         self.check_output(t.len(), out.len())?;
-        let maps = self.axis_maps(nu)?;
         let dims = self.dims();
         let stream = fresh && out.len() >= STREAM_THRESHOLD;
-        if t.len() >= PARALLEL_THRESHOLD {
-            let chunk = BLOCK * 16;
-            t.par_chunks(chunk)
-                .zip(out.par_chunks_mut(chunk * dims))
-                .for_each(|(tc, oc)| self.evaluate_serial(tc, nu, &maps, oc, stream));
-        } else {
-            self.evaluate_serial(t, nu, &maps, out, stream);
-        }
-        Ok(())
+        self.with_maps(nu, |maps| {
+            if t.len() >= PARALLEL_THRESHOLD {
+                let chunk = BLOCK * 16;
+                t.par_chunks(chunk)
+                    .zip(out.par_chunks_mut(chunk * dims))
+                    .for_each(|(tc, oc)| self.evaluate_serial(tc, nu, maps, oc, stream));
+            } else {
+                self.evaluate_serial(t, nu, maps, out, stream);
+            }
+        })
     }
 
     /// One pass over `t`: a 1-D trajectory straight through its profile's fused kernel; more
@@ -476,8 +430,8 @@ impl Trajectory {
         }
         let identity = TimeMap {
             start: self.start_time,
-            end: self.end_time,
-            inverse_duration: self.inverse_duration,
+            end: self.end_time(),
+            inverse_duration: maps[0].map.inverse_duration,
             ..TimeMap::NORMALIZED
         };
         let mut values = [0.0; BLOCK];
