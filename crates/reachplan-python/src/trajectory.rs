@@ -14,8 +14,9 @@ use reachplan_core::{CoreError, Trajectory};
 use smallvec::SmallVec;
 use std::sync::OnceLock;
 
-/// Largest derivative order accepted by evaluation (the core bounds it further per profile).
-pub const MAX_DERIVATIVE: usize = 1 << 20;
+/// Largest derivative order a Python int converts to (the core bounds it per profile:
+/// polynomials take any order, other profiles a documented maximum).
+pub const MAX_DERIVATIVE: usize = usize::MAX;
 
 /// The model-specific data of a trajectory and its canonical request.
 #[derive(Clone, Debug, PartialEq)]
@@ -224,7 +225,7 @@ fn readonly(array: Bound<'_, PyAny>) -> PyResult<PyObject> {
     Ok(array.unbind())
 }
 
-/// A derivative order argument: an integer from 0 to [`MAX_DERIVATIVE`] (None is refused).
+/// A derivative order argument: an integer >= 0 that fits `usize` (None is refused).
 pub struct Derivative(pub usize);
 
 impl<'py> FromPyObject<'py> for Derivative {
@@ -672,6 +673,5 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyBoundaryTrajectory>()?;
     m.add_class::<PyMinimumTimeTrajectory>()?;
     m.add_function(wrap_pyfunction!(sample_times, m)?)?;
-    m.add("MAX_DERIVATIVE", MAX_DERIVATIVE)?;
     Ok(())
 }
