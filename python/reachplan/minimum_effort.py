@@ -30,76 +30,14 @@ MAX_BOUNDARY_STATE_ORDER: int = _core.MAX_BOUNDARY_STATE_ORDER
 :func:`minimum_effort` raises :class:`~reachplan.exceptions.IllConditionedError` (see
 docs/accuracy.md)."""
 
-_plan = _core.minimum_effort
 _plan_beta = _core.beta_profile
 
 
-def minimum_effort(start, end, duration, *, order=3, initial=None, final=None, start_time=0.0):
-    """Plan the movement minimising the integral of the squared ``order``-th derivative.
-
-    Parameters
-    ----------
-    start, end : float, array_like of shape (dims,), natural or weighted
-        Positions at ``start_time`` and ``start_time + duration`` (any length unit, m below).
-        Scalars give a 1-D movement; vectors a straight line with the same normalised profile
-        on every axis (unless boundary states say otherwise). ``reachplan.natural`` or
-        ``reachplan.weighted(target, weight)`` make the position free or soft (Section III).
-    duration : float
-        Movement time T > 0, s.
-    order : int or float, optional
-        Order n of the criterion: 1 constant velocity, 2 minimum acceleration, 3 minimum jerk
-        (default), 4 minimum snap, ... up to ``MAX_ORDER``. A non-integer order >= 1 gives
-        the fractional profile ``I_s(n, n)`` (rest to rest only).
-    initial, final : sequence, optional
-        Time derivatives 1..order-1 at the start and at the end: ``[velocity, acceleration,
-        ...]`` in m/s, m/s**2, ...; each entry a scalar (every axis) or one value per axis.
-        Omitted trailing entries are zero; ``None`` means at rest. Non-rest states need an
-        integer order up to ``MAX_BOUNDARY_STATE_ORDER`` (20; above it IllConditionedError).
-        Any entry may be ``reachplan.natural`` (free, settled by the optimisation) or
-        ``reachplan.weighted(target, weight)`` (soft, criterion 26); a
-        ``reachplan.weighted_state(...)`` gives a matrix weight over several orders. Then the
-        result is a :class:`~reachplan.BoundaryTrajectory`: ``cost()`` is the full criterion
-        (26) and ``boundary_weights`` the normalised weights ``wbar_i = w_i T^(2n-1-2i)``
-        (docs/boundary-conditions.md).
-    start_time : float, optional
-        Time of the start, s (default 0).
-
-    Returns
-    -------
-    Trajectory or BoundaryTrajectory
-        ``cost()`` is ``1/2 int (x^(n))^2 dt`` summed over axes (integer order), or the
-        weighted-velocity criterion ``1/2 int xdot^2 / (s (1-s))^(n-1) dt`` that a fractional
-        profile minimises.
-
-    Raises
-    ------
-    InvalidArgumentError, IllPosedProblemError, IllConditionedError, ArgumentTypeError
-        For bad input, naming the argument, the requirement and the value.
-    """
-    return _plan("minimum_effort", start, end, duration, order, initial, final, start_time)
-
-
-def minimum_jerk(start, end, duration, *, initial=None, final=None, start_time=0.0):
-    """The minimum-jerk movement (Flash and Hogan): :func:`minimum_effort` with order 3.
-
-    Parameters
-    ----------
-    start, end : float or array_like of shape (dims,)
-        Positions at ``start_time`` and ``start_time + duration``.
-    duration : float
-        Movement time T > 0, s.
-    initial, final : sequence, optional
-        ``[velocity, acceleration]`` at the two ends (m/s, m/s**2; default: at rest); each
-        entry a scalar or one value per axis (or natural / weighted entries).
-    start_time : float, optional
-        Time of the start, s (default 0).
-
-    Returns
-    -------
-    Trajectory
-        ``cost()`` is ``1/2 int (d^3 x / dt^3)^2 dt``.
-    """
-    return _plan("minimum_jerk", start, end, duration, 3, initial, final, start_time)
+# The planners are the binding's functions themselves (their signatures and docstrings are
+# declared with them in crates/reachplan-python/src/minimum_effort.rs): one call from Python to
+# the core, which checks every argument.
+minimum_effort = _core.minimum_effort
+minimum_jerk = _core.minimum_jerk
 
 
 def beta_profile(start, end, duration, *, a, b, start_time=0.0):

@@ -41,42 +41,8 @@ def switch_fractions(order) -> np.ndarray:
 
 MinimumTimeTrajectory = _core.MinimumTimeTrajectory
 
-_plan = _core.minimum_time
 
 
-def minimum_time(start, end, *, order=3, max_control=None, duration=None, start_time=0.0):
-    """Plan the rest-to-rest minimum-time movement with ``|d^n x / dt^n| <= max_control``.
-
-    Parameters
-    ----------
-    start, end : float or array_like of shape (dims,)
-        Positions at the start and at the end (any length unit, m below); they must differ.
-        Vectors give a straight line synchronised to the slowest axis: every axis follows the
-        same normalised profile, the bound is met on the limiting axis and respected on the
-        others.
-    order : int, optional
-        Order n of the integrator (1 velocity, 2 acceleration, 3 jerk (default), 4 snap, ...),
-        1..``MAX_ORDER`` (30).
-    max_control : float or array_like of shape (dims,), optional
-        Bound U on ``|x^(n)|``, m/s**n: a scalar (every axis) or one per axis.
-    duration : float, optional
-        Movement time T, s, instead of ``max_control``: gives the smallest bound achieving it
-        (per axis, ``2^(2(n-1)) (n-1)! |L_d| / T^n``). Exactly one of the two is required.
-    start_time : float, optional
-        Time of the start, s (default 0).
-
-    Returns
-    -------
-    MinimumTimeTrajectory
-        ``cost()`` is the duration (criterion (31)); ``switch_times``, ``control_signs``,
-        ``max_control`` and ``control_magnitude`` describe the bang-bang control.
-
-    Raises
-    ------
-    InvalidArgumentError
-        Bad bound or duration, both or neither given, order < 1 or not an integer,
-        start == end (a zero-length movement takes no time: there is no trajectory).
-    IllConditionedError
-        ``order`` above ``MAX_ORDER``.
-    """
-    return _plan(start, end, order, max_control, duration, start_time)
+# The planner is the binding's function itself (signature and docstring declared with it in
+# crates/reachplan-python/src/minimum_time.rs).
+minimum_time = _core.minimum_time

@@ -2,9 +2,8 @@
 
 use crate::convert;
 use crate::errors::guarded_without_gil;
-use crate::trajectory::{Details, PyTrajectory};
+use crate::trajectory::{Arguments, Details, PyTrajectory};
 use pyo3::prelude::*;
-use pyo3::types::PyTuple;
 use reachplan_core::bounded_effort::{self, BoundedEffortRequest};
 use reachplan_core::request;
 
@@ -53,7 +52,8 @@ fn plan_bounded_effort(
         criterion: format!("1/2 int_0^T (d^{m} x / dt^{m})^2 dt subject to |d^{n} x / dt^{n}| <= max_control"),
         key: format!("{:?}", (&start_values, &end_values, duration_value, n, m, &bounds, start_time_value, intervals_value)),
     };
-    let arguments = PyTuple::new(py, [start, end, duration, order, cost_order, max_control, start_time, intervals])?;
+    let own = |value: &Bound<'_, PyAny>| value.clone().unbind();
+    let arguments: Arguments = smallvec::smallvec![own(start), own(end), own(duration), own(order), own(cost_order), own(max_control), own(start_time), own(intervals)];
     PyTrajectory::create(py, planned.trajectory, scalar, details, "bounded_effort", NAMES, arguments)
 }
 

@@ -3,9 +3,10 @@
 
 use crate::convert;
 use crate::errors::guarded;
-use crate::trajectory::{Details, PyTrajectory};
+use crate::trajectory::{Arguments, Details, Given, PyTrajectory};
 use pyo3::prelude::*;
-use pyo3::types::PyTuple;
+use pyo3::types::PyFloat;
+use smallvec::smallvec;
 use reachplan_core::minimum_effort::{self as core_effort, Movement};
 use reachplan_core::request::{self, EffortRequest};
 
@@ -13,40 +14,140 @@ const EFFORT: &[&str] = &["start", "end", "duration", "order", "initial", "final
 const JERK: &[&str] = &["start", "end", "duration", "initial", "final", "start_time"];
 const BETA: &[&str] = &["start", "end", "duration", "a", "b", "start_time"];
 
-/// `reachplan.minimum_effort(start, end, duration, order=..., initial=..., final=...,
-/// start_time=...)` (`model` "minimum_effort"), or `reachplan.minimum_jerk(...)` (`model`
-/// "minimum_jerk", order 3).
-#[pyfunction]
-#[pyo3(name = "minimum_effort")]
+fn zero(py: Python<'_>) -> Bound<'_, PyAny> {
+    PyFloat::new(py, 0.0).into_any()
+}
+
 #[allow(clippy::too_many_arguments)]
-fn plan_minimum_effort(
-    py: Python<'_>,
-    model: &str,
-    start: &Bound<'_, PyAny>,
-    end: &Bound<'_, PyAny>,
-    duration: &Bound<'_, PyAny>,
-    order: &Bound<'_, PyAny>,
-    initial: &Bound<'_, PyAny>,
-    final_: &Bound<'_, PyAny>,
-    start_time: &Bound<'_, PyAny>,
+fn effort<'py>(
+    py: Python<'py>,
+    jerk: bool,
+    start: &Bound<'py, PyAny>,
+    end: &Bound<'py, PyAny>,
+    duration: &Bound<'py, PyAny>,
+    order: Bound<'py, PyAny>,
+    initial: &Bound<'py, PyAny>,
+    final_: &Bound<'py, PyAny>,
+    start_time: Bound<'py, PyAny>,
 ) -> PyResult<PyObject> {
     let request = EffortRequest {
         start: convert::entry("start", start)?,
         end: convert::entry("end", end)?,
         duration: convert::real("duration", duration)?,
-        order: convert::order("order", order)?,
+        order: convert::order("order", &order)?,
         initial: convert::state("initial", Some(initial))?,
         final_: convert::state("final", Some(final_))?,
-        start_time: convert::real("start_time", start_time)?,
+        start_time: convert::real("start_time", &start_time)?,
     };
     let plan = guarded(py, || request::plan_minimum_effort(&request))?;
-    let (name, names, arguments) = if model == "minimum_jerk" {
-        ("minimum_jerk", JERK, PyTuple::new(py, [start, end, duration, initial, final_, start_time])?)
+    let own = |value: &Bound<'py, PyAny>| value.clone().unbind();
+    let (name, names, arguments): (_, _, Arguments) = if jerk {
+        ("minimum_jerk", JERK, smallvec![own(start), own(end), own(duration), own(initial), own(final_), start_time.unbind()])
     } else {
-        ("minimum_effort", EFFORT, PyTuple::new(py, [start, end, duration, order, initial, final_, start_time])?)
+        ("minimum_effort", EFFORT, smallvec![own(start), own(end), own(duration), order.unbind(), own(initial), own(final_), start_time.unbind()])
     };
     let details = Details::Effort { request, order: plan.order, kind: plan.kind };
     PyTrajectory::create(py, plan.trajectory, plan.scalar, details, name, names, arguments)
+}
+
+/// Plan the movement minimising the integral of the squared ``order``-th derivative.
+///
+/// Parameters
+/// ----------
+/// start, end : float, array_like of shape (dims,), natural or weighted
+///     Positions at ``start_time`` and ``start_time + duration`` (any length unit, m below).
+///     Scalars give a 1-D movement; vectors a straight line with the same normalised profile
+///     on every axis (unless boundary states say otherwise). ``reachplan.natural`` or
+///     ``reachplan.weighted(target, weight)`` make the position free or soft (Section III).
+/// duration : float
+///     Movement time T > 0, s.
+/// order : int or float, optional
+///     Order n of the criterion: 1 constant velocity, 2 minimum acceleration, 3 minimum jerk
+///     (default), 4 minimum snap, ... up to ``MAX_ORDER``. A non-integer order >= 1 gives
+///     the fractional profile ``I_s(n, n)`` (rest to rest only).
+/// initial, final : sequence, optional
+///     Time derivatives 1..order-1 at the start and at the end: ``[velocity, acceleration,
+///     ...]`` in m/s, m/s**2, ...; each entry a scalar (every axis) or one value per axis.
+///     Omitted trailing entries are zero; ``None`` means at rest. Non-rest states need an
+///     integer order up to ``MAX_BOUNDARY_STATE_ORDER`` (20; above it IllConditionedError).
+///     Any entry may be ``reachplan.natural`` (free, settled by the optimisation) or
+///     ``reachplan.weighted(target, weight)`` (soft, criterion 26); a
+///     ``reachplan.weighted_state(...)`` gives a matrix weight over several orders. Then the
+///     result is a :class:`~reachplan.BoundaryTrajectory`: ``cost()`` is the full criterion
+///     (26) and ``boundary_weights`` the normalised weights ``wbar_i = w_i T^(2n-1-2i)``
+///     (docs/boundary-conditions.md).
+/// start_time : float, optional
+///     Time of the start, s (default 0).
+///
+/// Returns
+/// -------
+/// Trajectory or BoundaryTrajectory
+///     ``cost()`` is ``1/2 int (x^(n))^2 dt`` summed over axes (integer order), or the
+///     weighted-velocity criterion ``1/2 int xdot^2 / (s (1-s))^(n-1) dt`` that a fractional
+///     profile minimises.
+///
+/// Raises
+/// ------
+/// InvalidArgumentError, IllPosedProblemError, IllConditionedError, ArgumentTypeError
+///     For bad input, naming the argument, the requirement and the value.
+#[pyfunction]
+#[pyo3(
+    signature = (start, end, duration, *, order = Given::Missing, initial = None, r#final = None, start_time = Given::Missing),
+    text_signature = "(start, end, duration, *, order=3, initial=None, final=None, start_time=0.0)"
+)]
+#[allow(clippy::too_many_arguments)]
+fn minimum_effort<'py>(
+    py: Python<'py>,
+    start: &Bound<'py, PyAny>,
+    end: &Bound<'py, PyAny>,
+    duration: &Bound<'py, PyAny>,
+    order: Given<'py>,
+    initial: Option<&Bound<'py, PyAny>>,
+    r#final: Option<&Bound<'py, PyAny>>,
+    start_time: Given<'py>,
+) -> PyResult<PyObject> {
+    let none = py.None().into_bound(py);
+    let order = order.or_else(|| 3i64.into_pyobject(py).expect("an int").into_any());
+    let start_time = start_time.or_else(|| zero(py));
+    effort(py, false, start, end, duration, order, initial.unwrap_or(&none), r#final.unwrap_or(&none), start_time)
+}
+
+/// The minimum-jerk movement (Flash and Hogan): :func:`minimum_effort` with order 3.
+///
+/// Parameters
+/// ----------
+/// start, end : float or array_like of shape (dims,)
+///     Positions at ``start_time`` and ``start_time + duration``.
+/// duration : float
+///     Movement time T > 0, s.
+/// initial, final : sequence, optional
+///     ``[velocity, acceleration]`` at the two ends (m/s, m/s**2; default: at rest); each
+///     entry a scalar or one value per axis (or natural / weighted entries).
+/// start_time : float, optional
+///     Time of the start, s (default 0).
+///
+/// Returns
+/// -------
+/// Trajectory
+///     ``cost()`` is ``1/2 int (d^3 x / dt^3)^2 dt``.
+#[pyfunction]
+#[pyo3(
+    signature = (start, end, duration, *, initial = None, r#final = None, start_time = Given::Missing),
+    text_signature = "(start, end, duration, *, initial=None, final=None, start_time=0.0)"
+)]
+fn minimum_jerk<'py>(
+    py: Python<'py>,
+    start: &Bound<'py, PyAny>,
+    end: &Bound<'py, PyAny>,
+    duration: &Bound<'py, PyAny>,
+    initial: Option<&Bound<'py, PyAny>>,
+    r#final: Option<&Bound<'py, PyAny>>,
+    start_time: Given<'py>,
+) -> PyResult<PyObject> {
+    let none = py.None().into_bound(py);
+    let order = 3i64.into_pyobject(py)?.into_any();
+    let start_time = start_time.or_else(|| zero(py));
+    effort(py, true, start, end, duration, order, initial.unwrap_or(&none), r#final.unwrap_or(&none), start_time)
 }
 
 /// `reachplan.beta_profile(start, end, duration, a, b, start_time)`.
@@ -77,12 +178,14 @@ fn plan_beta_profile(
         b: b_value,
         start_time: start_time_value,
     };
-    let arguments = PyTuple::new(py, [start, end, duration, a, b, start_time])?;
+    let own = |value: &Bound<'_, PyAny>| value.clone().unbind();
+    let arguments: Arguments = smallvec![own(start), own(end), own(duration), own(a), own(b), own(start_time)];
     PyTrajectory::create(py, trajectory, scalar, details, "beta_profile", BETA, arguments)
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(plan_minimum_effort, m)?)?;
+    m.add_function(wrap_pyfunction!(minimum_effort, m)?)?;
+    m.add_function(wrap_pyfunction!(minimum_jerk, m)?)?;
     m.add_function(wrap_pyfunction!(plan_beta_profile, m)?)?;
     m.add("MAX_ORDER", core_effort::MAX_ORDER)?;
     m.add("MAX_BOUNDARY_STATE_ORDER", core_effort::MAX_BOUNDARY_STATE_ORDER)?;

@@ -2,27 +2,65 @@
 
 use crate::convert;
 use crate::errors::guarded;
-use crate::trajectory::{Details, PyTrajectory};
+use crate::trajectory::{Arguments, Details, Given, PyTrajectory};
 use pyo3::prelude::*;
-use pyo3::types::PyTuple;
-use reachplan_core::minimum_time;
+use reachplan_core::minimum_time as core_minimum_time;
 use reachplan_core::request;
 
 const NAMES: &[&str] = &["start", "end", "order", "max_control", "duration", "start_time"];
 
-/// `reachplan.minimum_time(start, end, order, max_control, duration, start_time)`: exactly one of
-/// `max_control` and `duration` is not None.
+/// Plan the rest-to-rest minimum-time movement with ``|d^n x / dt^n| <= max_control``.
+///
+/// Parameters
+/// ----------
+/// start, end : float or array_like of shape (dims,)
+///     Positions at the start and at the end (any length unit, m below); they must differ.
+///     Vectors give a straight line synchronised to the slowest axis: every axis follows the
+///     same normalised profile, the bound is met on the limiting axis and respected on the
+///     others.
+/// order : int, optional
+///     Order n of the integrator (1 velocity, 2 acceleration, 3 jerk (default), 4 snap, ...),
+///     1..``MAX_ORDER`` (30).
+/// max_control : float or array_like of shape (dims,), optional
+///     Bound U on ``|x^(n)|``, m/s**n: a scalar (every axis) or one per axis.
+/// duration : float, optional
+///     Movement time T, s, instead of ``max_control``: gives the smallest bound achieving it
+///     (per axis, ``2^(2(n-1)) (n-1)! |L_d| / T^n``). Exactly one of the two is required.
+/// start_time : float, optional
+///     Time of the start, s (default 0).
+///
+/// Returns
+/// -------
+/// MinimumTimeTrajectory
+///     ``cost()`` is the duration (criterion (31)); ``switch_times``, ``control_signs``,
+///     ``max_control`` and ``control_magnitude`` describe the bang-bang control.
+///
+/// Raises
+/// ------
+/// InvalidArgumentError
+///     Bad bound or duration, both or neither given, order < 1 or not an integer,
+///     start == end (a zero-length movement takes no time: there is no trajectory).
+/// IllConditionedError
+///     ``order`` above ``MAX_ORDER``.
 #[pyfunction]
-#[pyo3(name = "minimum_time")]
-fn plan_minimum_time(
-    py: Python<'_>,
-    start: &Bound<'_, PyAny>,
-    end: &Bound<'_, PyAny>,
-    order: &Bound<'_, PyAny>,
-    max_control: &Bound<'_, PyAny>,
-    duration: &Bound<'_, PyAny>,
-    start_time: &Bound<'_, PyAny>,
+#[pyo3(
+    signature = (start, end, *, order = Given::Missing, max_control = None, duration = None, start_time = Given::Missing),
+    text_signature = "(start, end, *, order=3, max_control=None, duration=None, start_time=0.0)"
+)]
+fn minimum_time<'py>(
+    py: Python<'py>,
+    start: &Bound<'py, PyAny>,
+    end: &Bound<'py, PyAny>,
+    order: Given<'py>,
+    max_control: Option<&Bound<'py, PyAny>>,
+    duration: Option<&Bound<'py, PyAny>>,
+    start_time: Given<'py>,
 ) -> PyResult<PyObject> {
+    let none = py.None().into_bound(py);
+    let order = order.or_else(|| 3i64.into_pyobject(py).expect("an int").into_any());
+    let start_time = start_time.or_else(|| pyo3::types::PyFloat::new(py, 0.0).into_any());
+    let (order, start_time) = (&order, &start_time);
+    let (max_control, duration) = (max_control.unwrap_or(&none), duration.unwrap_or(&none));
     let (start_values, end_values) = (convert::values("start", start)?, convert::values("end", end)?);
     let order_value = convert::order("order", order)?;
     let start_time_value = convert::real("start_time", start_time)?;
@@ -41,7 +79,8 @@ fn plan_minimum_time(
         max_control: planned.max_control,
         control_magnitude: planned.control_magnitude,
     };
-    let arguments = PyTuple::new(py, [start, end, order, max_control, duration, start_time])?;
+    let own = |value: &Bound<'_, PyAny>| value.clone().unbind();
+    let arguments: Arguments = smallvec::smallvec![own(start), own(end), own(order), own(max_control), own(duration), own(start_time)];
     PyTrajectory::create(py, planned.trajectory, planned.scalar, details, "minimum_time", NAMES, arguments)
 }
 
@@ -49,26 +88,26 @@ fn plan_minimum_time(
 #[pyfunction]
 fn minimum_time_switch_fractions(py: Python<'_>, order: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
     let order = convert::order("order", order)?;
-    guarded(py, || minimum_time::switch_fractions(request::integer_order(order, "minimum-time")?))
+    guarded(py, || core_minimum_time::switch_fractions(request::integer_order(order, "minimum-time")?))
 }
 
 /// The minimal duration of eq. 42 for a distance and a bound.
 #[pyfunction]
 fn minimum_time_duration(order: usize, distance: f64, max_control: f64) -> f64 {
-    minimum_time::minimum_duration(order, distance, max_control)
+    core_minimum_time::minimum_duration(order, distance, max_control)
 }
 
 /// The normalised control magnitude 2^(2(n-1)) (n-1)!.
 #[pyfunction]
 fn minimum_time_normalized_control(order: usize) -> f64 {
-    minimum_time::normalized_control(order)
+    core_minimum_time::normalized_control(order)
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(plan_minimum_time, m)?)?;
+    m.add_function(wrap_pyfunction!(minimum_time, m)?)?;
     m.add_function(wrap_pyfunction!(minimum_time_switch_fractions, m)?)?;
     m.add_function(wrap_pyfunction!(minimum_time_duration, m)?)?;
     m.add_function(wrap_pyfunction!(minimum_time_normalized_control, m)?)?;
-    m.add("MINIMUM_TIME_MAX_ORDER", minimum_time::MAX_ORDER)?;
+    m.add("MINIMUM_TIME_MAX_ORDER", core_minimum_time::MAX_ORDER)?;
     Ok(())
 }

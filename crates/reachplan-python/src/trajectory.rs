@@ -61,11 +61,36 @@ pub enum Details {
 pub struct PyTrajectory {
     pub inner: Trajectory,
     pub scalar: bool,
-    pub details: Details,
+    pub details: Box<Details>,
     model: &'static str,
     names: &'static [&'static str],
-    arguments: Py<PyTuple>,
+    arguments: Arguments,
     peak: OnceLock<(f64, f64)>,
+}
+
+/// The arguments of a model call, as given (defaults filled in).
+pub type Arguments = SmallVec<[Py<PyAny>; 8]>;
+
+/// An optional argument as given, or missing (told apart from an explicit None).
+pub enum Given<'py> {
+    Missing,
+    Value(Bound<'py, PyAny>),
+}
+
+impl<'py> FromPyObject<'py> for Given<'py> {
+    fn extract_bound(value: &Bound<'py, PyAny>) -> PyResult<Self> {
+        Ok(Given::Value(value.clone()))
+    }
+}
+
+impl<'py> Given<'py> {
+    /// The value given, or `default()` when missing.
+    pub fn or_else(self, default: impl FnOnce() -> Bound<'py, PyAny>) -> Bound<'py, PyAny> {
+        match self {
+            Given::Value(value) => value,
+            Given::Missing => default(),
+        }
+    }
 }
 
 /// A trajectory planned with natural or weighted boundary conditions.
@@ -85,11 +110,11 @@ impl PyTrajectory {
         details: Details,
         model: &'static str,
         names: &'static [&'static str],
-        arguments: Bound<'_, PyTuple>,
+        arguments: Arguments,
     ) -> PyResult<PyObject> {
-        let boundary = matches!(details, Details::Effort { kind: EffortKind::Conditions { .. }, .. });
-        let minimum_time = matches!(details, Details::MinimumTime { .. });
-        let base = PyTrajectory { inner, scalar, details, model, names, arguments: arguments.unbind(), peak: OnceLock::new() };
+        let boundary = matches!(&details, Details::Effort { kind: EffortKind::Conditions { .. }, .. });
+        let minimum_time = matches!(&details, Details::MinimumTime { .. });
+        let base = PyTrajectory { inner, scalar, details: Box::new(details), model, names, arguments, peak: OnceLock::new() };
         if boundary {
             return Ok(Py::new(py, PyClassInitializer::from(base).add_subclass(PyBoundaryTrajectory))?.into_any());
         }
@@ -168,14 +193,14 @@ impl PyTrajectory {
 
     fn kwargs<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let dict = PyDict::new(py);
-        for (name, value) in self.names.iter().zip(self.arguments.bind(py).iter()) {
-            dict.set_item(*name, value)?;
+        for (name, value) in self.names.iter().zip(self.arguments.iter()) {
+            dict.set_item(*name, value.bind(py))?;
         }
         Ok(dict)
     }
 
     fn criterion_text(&self) -> String {
-        match &self.details {
+        match self.details.as_ref() {
             Details::Effort { order: Order::Real(a), .. } => {
                 format!("1/2 int_0^T xdot^2 / (s (1 - s))^{} dt, s = t/T (the criterion I_s({a}, {a}) minimises)", a - 1.0)
             }
@@ -197,7 +222,7 @@ impl PyTrajectory {
         if let Some(peak) = self.peak.get() {
             return Ok(*peak);
         }
-        let peak = match &self.details {
+        let peak = match self.details.as_ref() {
             // The symmetric bang-bang movement's speed rises on [0, T/2] (every order checked).
             Details::MinimumTime { .. } => {
                 let middle = self.inner.start_time() + 0.5 * self.inner.duration();
@@ -510,8 +535,8 @@ impl PyTrajectory {
         let py = slf.py();
         let this = slf.get();
         let mut shown = Vec::with_capacity(this.names.len());
-        for (name, value) in this.names.iter().zip(this.arguments.bind(py).iter()) {
-            shown.push(format!("{name}={}", value.repr()?));
+        for (name, value) in this.names.iter().zip(this.arguments.iter()) {
+            shown.push(format!("{name}={}", value.bind(py).repr()?));
         }
         Ok(format!("<{} {}({})>", slf.get_type().name()?, this.model, shown.join(", ")))
     }
@@ -525,7 +550,7 @@ impl PyBoundaryTrajectory {
     #[getter]
     fn boundary_weights<'py>(slf: PyRef<'py, Self>, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let dict = PyDict::new(py);
-        if let Details::Effort { kind: EffortKind::Conditions { weights, .. }, .. } = &slf.as_super().details {
+        if let Details::Effort { kind: EffortKind::Conditions { weights, .. }, .. } = slf.as_super().details.as_ref() {
             for (name, weight) in weights {
                 match weight {
                     NormalizedWeight::Entry(w) => dict.set_item(name, *w)?,
@@ -543,7 +568,7 @@ impl PyBoundaryTrajectory {
     /// (start state and Legendre coefficients of the control as unknowns).
     #[getter]
     fn formulation(slf: PyRef<'_, Self>) -> &'static str {
-        match &slf.as_super().details {
+        match slf.as_super().details.as_ref() {
             Details::Effort { kind: EffortKind::Conditions { formulation, .. }, .. } => formulation.name(),
             _ => "",
         }
@@ -552,7 +577,7 @@ impl PyBoundaryTrajectory {
     /// Condition estimate of the least-squares problem that was solved (<= CONDITION_LIMIT).
     #[getter]
     fn condition(slf: PyRef<'_, Self>) -> f64 {
-        match &slf.as_super().details {
+        match slf.as_super().details.as_ref() {
             Details::Effort { kind: EffortKind::Conditions { condition, .. }, .. } => *condition,
             _ => f64::NAN,
         }
@@ -561,7 +586,7 @@ impl PyBoundaryTrajectory {
 
 impl PyMinimumTimeTrajectory {
     fn data(slf: &PyRef<'_, Self>) -> (usize, SmallVec<[f64; 3]>, SmallVec<[f64; 3]>) {
-        match &slf.as_super().details {
+        match slf.as_super().details.as_ref() {
             Details::MinimumTime { order, max_control, control_magnitude, .. } => (*order, max_control.clone(), control_magnitude.clone()),
             _ => (0, SmallVec::new(), SmallVec::new()),
         }
