@@ -3,9 +3,8 @@
 
 use crate::convert;
 use crate::errors::guarded;
-use crate::trajectory::{Arguments, Details, Given, PyTrajectory};
+use crate::trajectory::{zero, Arguments, Details, Given, PyTrajectory};
 use pyo3::prelude::*;
-use pyo3::types::PyFloat;
 use smallvec::smallvec;
 use reachplan_core::minimum_effort::{self as core_effort, Movement};
 use reachplan_core::request::{self, EffortRequest};
@@ -13,10 +12,6 @@ use reachplan_core::request::{self, EffortRequest};
 const EFFORT: &[&str] = &["start", "end", "duration", "order", "initial", "final", "start_time"];
 const JERK: &[&str] = &["start", "end", "duration", "initial", "final", "start_time"];
 const BETA: &[&str] = &["start", "end", "duration", "a", "b", "start_time"];
-
-fn zero(py: Python<'_>) -> Bound<'_, PyAny> {
-    PyFloat::new(py, 0.0).into_any()
-}
 
 #[allow(clippy::too_many_arguments)]
 fn effort<'py>(

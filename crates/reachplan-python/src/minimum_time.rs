@@ -58,7 +58,7 @@ fn minimum_time<'py>(
 ) -> PyResult<PyObject> {
     let none = py.None().into_bound(py);
     let order = order.or_else(|| 3i64.into_pyobject(py).expect("an int").into_any());
-    let start_time = start_time.or_else(|| pyo3::types::PyFloat::new(py, 0.0).into_any());
+    let start_time = start_time.or_else(|| crate::trajectory::zero(py));
     let (order, start_time) = (&order, &start_time);
     let (max_control, duration) = (max_control.unwrap_or(&none), duration.unwrap_or(&none));
     let (start_values, end_values) = (convert::values("start", start)?, convert::values("end", end)?);

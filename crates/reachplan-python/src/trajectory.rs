@@ -59,7 +59,7 @@ pub enum Details {
 /// hash accordingly, copy as themselves and pickle by re-planning from their parameters.
 #[pyclass(frozen, subclass, name = "Trajectory", module = "reachplan")]
 pub struct PyTrajectory {
-    pub inner: Trajectory,
+    pub inner: Box<Trajectory>,
     pub scalar: bool,
     pub details: Box<Details>,
     model: &'static str,
@@ -81,6 +81,12 @@ impl<'py> FromPyObject<'py> for Given<'py> {
     fn extract_bound(value: &Bound<'py, PyAny>) -> PyResult<Self> {
         Ok(Given::Value(value.clone()))
     }
+}
+
+/// The float 0.0 (the default start time), one shared object.
+pub fn zero(py: Python<'_>) -> Bound<'_, PyAny> {
+    static ZERO: GILOnceCell<Py<PyAny>> = GILOnceCell::new();
+    ZERO.get_or_init(py, || PyFloat::new(py, 0.0).into_any().unbind()).bind(py).clone()
 }
 
 impl<'py> Given<'py> {
@@ -114,7 +120,7 @@ impl PyTrajectory {
     ) -> PyResult<PyObject> {
         let boundary = matches!(&details, Details::Effort { kind: EffortKind::Conditions { .. }, .. });
         let minimum_time = matches!(&details, Details::MinimumTime { .. });
-        let base = PyTrajectory { inner, scalar, details: Box::new(details), model, names, arguments, peak: OnceLock::new() };
+        let base = PyTrajectory { inner: Box::new(inner), scalar, details: Box::new(details), model, names, arguments, peak: OnceLock::new() };
         if boundary {
             return Ok(Py::new(py, PyClassInitializer::from(base).add_subclass(PyBoundaryTrajectory))?.into_any());
         }
@@ -230,7 +236,7 @@ impl PyTrajectory {
                 guarded(py, || self.inner.evaluate_at(middle, 1, &mut velocity))?;
                 (middle, velocity.iter().map(|v| v * v).sum::<f64>().sqrt())
             }
-            _ => guarded(py, || reachplan_core::peak::peak_speed(&self.inner))?,
+            _ => guarded(py, || reachplan_core::peak::peak_speed(self.inner.as_ref()))?,
         };
         Ok(*self.peak.get_or_init(|| peak))
     }
