@@ -1,4 +1,4 @@
-"""Benchmark: weighted boundary conditions (issue 3), reachplan vs CasADi + IPOPT and NumPy.
+"""Benchmark: weighted boundary conditions, reachplan vs CasADi + IPOPT and NumPy.
 
 Run:  python benchmarks/bench_boundary.py [--plans 100000]
 

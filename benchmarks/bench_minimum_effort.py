@@ -1,4 +1,4 @@
-"""Minimum-effort evaluation and planning against NumPy and Ruckig (issue 2).
+"""Minimum-effort evaluation and planning against NumPy and Ruckig.
 
 Run from the repository root (after ``pip install .[bench]`` or ``maturin develop --release``):
 

@@ -309,6 +309,18 @@ pub fn plan_minimum_effort(request: &EffortRequest) -> Result<EffortPlan> {
     require_positive("duration", request.duration)?;
     require_finite("start_time", request.start_time)?;
     let order = request.order.canonical()?;
+    if let (Entry::Value(a), Entry::Value(b), State::AtRest, State::AtRest) =
+        (&request.start, &request.end, &request.initial, &request.final_)
+    {
+        // Rest to rest with positions only (the common call): the same checks, fewer steps.
+        let (start, end, scalar) = positions(a, b)?;
+        let movement = Movement { start: &start, end: &end, start_time: request.start_time, duration: request.duration };
+        let (trajectory, kind) = match order {
+            Order::Integer(n) => (minimum_effort::rest_to_rest(movement, n)?, EffortKind::RestToRest),
+            Order::Real(x) => (minimum_effort::fractional(movement, x)?, EffortKind::Fractional),
+        };
+        return Ok(EffortPlan { trajectory, scalar, order, kind });
+    }
     let axes = axes_of(request)?;
     let scalar = axes.is_none();
     let dims = axes.unwrap_or(1);

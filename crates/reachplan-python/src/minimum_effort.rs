@@ -41,7 +41,7 @@ fn effort<'py>(
     } else {
         ("minimum_effort", EFFORT, smallvec![own(start), own(end), own(duration), order.unbind(), own(initial), own(final_), start_time.unbind()])
     };
-    let details = Details::Effort { request, order: plan.order, kind: plan.kind };
+    let details = Details::Effort { order: plan.order, kind: plan.kind };
     PyTrajectory::create(py, plan.trajectory, plan.scalar, details, name, names, arguments)
 }
 
@@ -165,14 +165,7 @@ fn plan_beta_profile(
         let movement = Movement { start: &from, end: &to, start_time: start_time_value, duration: duration_value };
         Ok((core_effort::beta(movement, a_value, b_value)?, scalar))
     })?;
-    let details = Details::Beta {
-        start: start_values,
-        end: end_values,
-        duration: duration_value,
-        a: a_value,
-        b: b_value,
-        start_time: start_time_value,
-    };
+    let details = Details::Beta { a: a_value, b: b_value };
     let own = |value: &Bound<'_, PyAny>| value.clone().unbind();
     let arguments: Arguments = smallvec![own(start), own(end), own(duration), own(a), own(b), own(start_time)];
     PyTrajectory::create(py, trajectory, scalar, details, "beta_profile", BETA, arguments)

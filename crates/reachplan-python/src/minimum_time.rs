@@ -70,11 +70,6 @@ fn minimum_time<'py>(
         request::plan_minimum_time(&start_values, &end_values, order_value, bound.as_ref(), duration_value, start_time_value)
     })?;
     let details = Details::MinimumTime {
-        start: start_values,
-        end: end_values,
-        bound,
-        duration: duration_value,
-        start_time: start_time_value,
         order: planned.order,
         max_control: planned.max_control,
         control_magnitude: planned.control_magnitude,

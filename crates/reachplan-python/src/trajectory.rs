@@ -9,7 +9,7 @@ use numpy::{PyArray1, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyUntyped
 use pyo3::prelude::*;
 use pyo3::sync::GILOnceCell;
 use pyo3::types::{PyBool, PyBytes, PyComplex, PyDict, PyFloat, PyInt, PyString, PyTuple};
-use reachplan_core::request::{EffortKind, EffortRequest, NormalizedWeight, Order, Values};
+use reachplan_core::request::{EffortKind, EffortRequest, NormalizedWeight, Order};
 use reachplan_core::{CoreError, Trajectory};
 use smallvec::SmallVec;
 use std::sync::OnceLock;
@@ -18,24 +18,15 @@ use std::sync::OnceLock;
 /// polynomials take any order, other profiles a documented maximum).
 pub const MAX_DERIVATIVE: usize = usize::MAX;
 
-/// The model-specific data of a trajectory and its canonical request.
+/// The model-specific data of a trajectory.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Details {
     /// `minimum_effort` / `minimum_jerk`.
-    Effort { request: EffortRequest, order: Order, kind: EffortKind },
+    Effort { order: Order, kind: EffortKind },
     /// `beta_profile(a, b)`.
-    Beta { start: Values, end: Values, duration: f64, a: f64, b: f64, start_time: f64 },
+    Beta { a: f64, b: f64 },
     /// `minimum_time`.
-    MinimumTime {
-        start: Values,
-        end: Values,
-        bound: Option<Values>,
-        duration: Option<f64>,
-        start_time: f64,
-        order: usize,
-        max_control: SmallVec<[f64; 3]>,
-        control_magnitude: SmallVec<[f64; 3]>,
-    },
+    MinimumTime { order: usize, max_control: SmallVec<[f64; 3]>, control_magnitude: SmallVec<[f64; 3]> },
     /// A model described by its criterion only (`bounded_effort`), with its canonical
     /// arguments as text for equality.
     Plain { criterion: String, key: String },
@@ -59,9 +50,9 @@ pub enum Details {
 /// hash accordingly, copy as themselves and pickle by re-planning from their parameters.
 #[pyclass(frozen, subclass, name = "Trajectory", module = "reachplan")]
 pub struct PyTrajectory {
-    pub inner: Box<Trajectory>,
+    pub inner: Trajectory,
     pub scalar: bool,
-    pub details: Box<Details>,
+    pub details: Details,
     model: &'static str,
     names: &'static [&'static str],
     arguments: Arguments,
@@ -120,7 +111,7 @@ impl PyTrajectory {
     ) -> PyResult<PyObject> {
         let boundary = matches!(&details, Details::Effort { kind: EffortKind::Conditions { .. }, .. });
         let minimum_time = matches!(&details, Details::MinimumTime { .. });
-        let base = PyTrajectory { inner: Box::new(inner), scalar, details: Box::new(details), model, names, arguments, peak: OnceLock::new() };
+        let base = PyTrajectory { inner, scalar, details, model, names, arguments, peak: OnceLock::new() };
         if boundary {
             return Ok(Py::new(py, PyClassInitializer::from(base).add_subclass(PyBoundaryTrajectory))?.into_any());
         }
@@ -197,6 +188,50 @@ impl PyTrajectory {
         Ok(out.clone().unbind())
     }
 
+    /// The canonical form of the call (the core's request, as text): what equality and the
+    /// hash compare. Rebuilt from the arguments as given when needed (not on the planning path).
+    fn canonical(&self, py: Python<'_>) -> PyResult<String> {
+        let argument = |name: &str| -> Bound<'_, PyAny> {
+            let index = self.names.iter().position(|n| *n == name).expect("a parameter of the model");
+            self.arguments[index].bind(py).clone()
+        };
+        let optional = |name: &str, convert: &dyn Fn(&Bound<'_, PyAny>) -> PyResult<String>| -> PyResult<String> {
+            let value = argument(name);
+            if value.is_none() { Ok("None".into()) } else { convert(&value) }
+        };
+        let key = match self.model {
+            "minimum_effort" | "minimum_jerk" => {
+                let order = if self.model == "minimum_jerk" { Order::Integer(3) } else { convert::order("order", &argument("order"))? };
+                let request = EffortRequest {
+                    start: convert::entry("start", &argument("start"))?,
+                    end: convert::entry("end", &argument("end"))?,
+                    duration: convert::real("duration", &argument("duration"))?,
+                    order: order.canonical().unwrap_or(order),
+                    initial: convert::state("initial", Some(&argument("initial")))?,
+                    final_: convert::state("final", Some(&argument("final")))?,
+                    start_time: convert::real("start_time", &argument("start_time"))?,
+                };
+                format!("{request:?}")
+            }
+            "beta_profile" | "minimum_time" => {
+                let mut parts = Vec::new();
+                for name in self.names {
+                    parts.push(match *name {
+                        "start" | "end" | "max_control" => optional(name, &|v| Ok(format!("{:?}", convert::values(name, v)?)))?,
+                        "order" => format!("{:?}", convert::order(name, &argument(name))?),
+                        _ => optional(name, &|v| Ok(format!("{:?}", convert::real(name, v)?)))?,
+                    });
+                }
+                parts.join(";")
+            }
+            _ => match &self.details {
+                Details::Plain { key, .. } => key.clone(),
+                other => format!("{other:?}"),
+            },
+        };
+        Ok(key.replace("-0.0", "0.0"))
+    }
+
     fn kwargs<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let dict = PyDict::new(py);
         for (name, value) in self.names.iter().zip(self.arguments.iter()) {
@@ -206,7 +241,7 @@ impl PyTrajectory {
     }
 
     fn criterion_text(&self) -> String {
-        match self.details.as_ref() {
+        match &self.details {
             Details::Effort { order: Order::Real(a), .. } => {
                 format!("1/2 int_0^T xdot^2 / (s (1 - s))^{} dt, s = t/T (the criterion I_s({a}, {a}) minimises)", a - 1.0)
             }
@@ -214,7 +249,7 @@ impl PyTrajectory {
                 "1/2 int_0^T (d^{n} x / dt^{n})^2 dt + 1/2 sum of the boundary penalties w_i (x^(i) - target_i)^2 (eq. 26)"
             ),
             Details::Effort { order: Order::Integer(n), .. } => format!("1/2 int_0^T (d^{n} x / dt^{n})^2 dt"),
-            Details::Beta { a, b, .. } => format!(
+            Details::Beta { a, b } => format!(
                 "1/2 int_0^T xdot^2 / (s^{} (1 - s)^{}) dt, s = t/T (the criterion I_s({a}, {b}) minimises)",
                 a - 1.0,
                 b - 1.0
@@ -228,7 +263,7 @@ impl PyTrajectory {
         if let Some(peak) = self.peak.get() {
             return Ok(*peak);
         }
-        let peak = match self.details.as_ref() {
+        let peak = match &self.details {
             // The symmetric bang-bang movement's speed rises on [0, T/2] (every order checked).
             Details::MinimumTime { .. } => {
                 let middle = self.inner.start_time() + 0.5 * self.inner.duration();
@@ -236,7 +271,7 @@ impl PyTrajectory {
                 guarded(py, || self.inner.evaluate_at(middle, 1, &mut velocity))?;
                 (middle, velocity.iter().map(|v| v * v).sum::<f64>().sqrt())
             }
-            _ => guarded(py, || reachplan_core::peak::peak_speed(self.inner.as_ref()))?,
+            _ => guarded(py, || reachplan_core::peak::peak_speed(&self.inner))?,
         };
         Ok(*self.peak.get_or_init(|| peak))
     }
@@ -504,22 +539,22 @@ impl PyTrajectory {
         plotting.getattr("plot_trajectories")?.call((vec![slf.clone()],), kwargs)
     }
 
-    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+    fn __eq__(&self, py: Python<'_>, other: &Bound<'_, PyAny>) -> PyResult<bool> {
         match other.downcast::<PyTrajectory>() {
             Ok(other) => {
                 let other = other.get();
-                self.model == other.model && self.details == other.details
+                Ok(self.model == other.model && self.canonical(py)? == other.canonical(py)?)
             }
-            Err(_) => false,
+            Err(_) => Ok(false),
         }
     }
 
-    fn __hash__(&self) -> u64 {
+    fn __hash__(&self, py: Python<'_>) -> PyResult<u64> {
         use std::hash::{Hash, Hasher};
         let mut hasher = std::collections::hash_map::DefaultHasher::new();
         self.model.hash(&mut hasher);
-        format!("{:?}", self.details).replace("-0.0", "0.0").hash(&mut hasher);
-        hasher.finish()
+        self.canonical(py)?.hash(&mut hasher);
+        Ok(hasher.finish())
     }
 
     /// Pickled as the model function and its arguments (re-planned when unpickled).
@@ -556,7 +591,7 @@ impl PyBoundaryTrajectory {
     #[getter]
     fn boundary_weights<'py>(slf: PyRef<'py, Self>, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let dict = PyDict::new(py);
-        if let Details::Effort { kind: EffortKind::Conditions { weights, .. }, .. } = slf.as_super().details.as_ref() {
+        if let Details::Effort { kind: EffortKind::Conditions { weights, .. }, .. } = &slf.as_super().details {
             for (name, weight) in weights {
                 match weight {
                     NormalizedWeight::Entry(w) => dict.set_item(name, *w)?,
@@ -574,7 +609,7 @@ impl PyBoundaryTrajectory {
     /// (start state and Legendre coefficients of the control as unknowns).
     #[getter]
     fn formulation(slf: PyRef<'_, Self>) -> &'static str {
-        match slf.as_super().details.as_ref() {
+        match &slf.as_super().details {
             Details::Effort { kind: EffortKind::Conditions { formulation, .. }, .. } => formulation.name(),
             _ => "",
         }
@@ -583,7 +618,7 @@ impl PyBoundaryTrajectory {
     /// Condition estimate of the least-squares problem that was solved (<= CONDITION_LIMIT).
     #[getter]
     fn condition(slf: PyRef<'_, Self>) -> f64 {
-        match slf.as_super().details.as_ref() {
+        match &slf.as_super().details {
             Details::Effort { kind: EffortKind::Conditions { condition, .. }, .. } => *condition,
             _ => f64::NAN,
         }
@@ -592,7 +627,7 @@ impl PyBoundaryTrajectory {
 
 impl PyMinimumTimeTrajectory {
     fn data(slf: &PyRef<'_, Self>) -> (usize, SmallVec<[f64; 3]>, SmallVec<[f64; 3]>) {
-        match slf.as_super().details.as_ref() {
+        match &slf.as_super().details {
             Details::MinimumTime { order, max_control, control_magnitude, .. } => (*order, max_control.clone(), control_magnitude.clone()),
             _ => (0, SmallVec::new(), SmallVec::new()),
         }

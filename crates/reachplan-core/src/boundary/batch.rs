@@ -229,7 +229,7 @@ pub(super) fn structure_key(ends: &[EndData]) -> Vec<u8> {
         .collect()
 }
 
-/// The fast path of [`plan_batch`]: one structure (taken from plan 0), allocation-free
+/// The cached-kernel solve of [`plan_batch`]: one structure (taken from plan 0), allocation-free
 /// kernel per plan; plans that do not fit (another structure, a failed estimate) go through
 /// the general path. Returns None when the structure is not handled by the kernel.
 pub(super) fn plan_batch_lean(input: &BatchInput, n: usize) -> Result<Option<BatchOutput>> {

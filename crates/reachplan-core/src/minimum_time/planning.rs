@@ -12,7 +12,7 @@ use crate::profile::NormalizedProfile;
 use crate::trajectory::{Axis, Trajectory};
 use std::sync::Arc;
 
-/// The 1-D rest-to-rest minimum-time movement with the bound `max_control` (the fast path
+/// The 1-D rest-to-rest minimum-time movement with the bound `max_control` (the one-axis case
 /// of [`plan`], same checks). The trajectory refers to the cached profile of its order.
 pub fn plan_scalar(start: f64, end: f64, start_time: f64, order: usize, max_control: f64) -> Result<Trajectory> {
     require_finite("start", start)?;
