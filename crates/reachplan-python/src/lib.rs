@@ -12,6 +12,7 @@ mod errors;
 mod fitting;
 mod minimum_effort;
 mod minimum_time;
+mod model_trajectories;
 mod trajectory;
 
 use pyo3::prelude::*;
