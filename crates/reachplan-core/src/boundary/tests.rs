@@ -21,7 +21,7 @@ fn equation_30() {
             let s = i as f64 / 10.0;
             let exact = s * s * (30.0 + 10.0 * w * s - 15.0 * (2.0 + w) * s * s + 6.0 * (2.0 + w) * s * s * s) / (12.0 + w);
             let mut out = [0.0];
-            plan.trajectory.evaluate_at(s, 0, &mut out);
+            plan.trajectory.evaluate_at(s, 0, &mut out).unwrap();
             assert!((out[0] - exact).abs() < 1e-13, "w={w} s={s}: {} vs {exact}", out[0]);
         }
         let cost = 360.0 * (w + 2.0) / (w + 12.0);
@@ -37,9 +37,9 @@ fn notes_counter_example() {
         let stop = end(vec![Condition::Weighted(w), Condition::Fixed], vec![1.0, 0.0]);
         let plan = plan(2, 0.0, 1.0, &start, &stop).unwrap();
         let mut out = [0.0];
-        plan.trajectory.evaluate_at(0.0, 0, &mut out);
+        plan.trajectory.evaluate_at(0.0, 0, &mut out).unwrap();
         assert!((out[0] - 12.0 / (w + 24.0)).abs() < 1e-13);
-        plan.trajectory.evaluate_at(1.0, 0, &mut out);
+        plan.trajectory.evaluate_at(1.0, 0, &mut out).unwrap();
         assert!((out[0] - (w + 12.0) / (w + 24.0)).abs() < 1e-13);
     }
 }
@@ -56,7 +56,7 @@ fn ill_posed_is_an_error() {
     let stop = end(vec![Condition::Fixed, Condition::Fixed, Condition::Natural, Condition::Natural], vec![1.0, 0.0, 0.0, 0.0]);
     let plan = plan(4, 0.0, 1.0, &start, &stop).unwrap();
     let mut out = [0.0];
-    plan.trajectory.evaluate_at(0.3, 0, &mut out);
+    plan.trajectory.evaluate_at(0.3, 0, &mut out).unwrap();
     assert!((out[0] - (3.0 * 0.09 - 2.0 * 0.027)).abs() < 1e-13);
 }
 

@@ -119,7 +119,7 @@ fn trajectory_cost_is_the_cost_of_the_discrete_optimum() {
         let mut out = [0.0];
         for (k, v) in u.iter().enumerate() {
             let t = start_time + duration * 0.5 * (breakpoints[k] + breakpoints[k + 1]);
-            planned.trajectory.evaluate_at(t, n, &mut out);
+            planned.trajectory.evaluate_at(t, n, &mut out).unwrap();
             assert!((out[0] - v * scale).abs() <= 1e-12 * bound, "piece {k}");
         }
     }
@@ -201,7 +201,7 @@ fn order_two_is_the_trapezoidal_velocity_profile() {
         let mut out = [0.0];
         for i in 0..200 {
             let t = duration * (i as f64 + 0.5) / 200.0;
-            planned.trajectory.evaluate_at(t, 2, &mut out);
+            planned.trajectory.evaluate_at(t, 2, &mut out).unwrap();
             // The discrete optimum rings after each junction, decaying by ~3.7 per piece:
             // below 1e-10 U from 30 pieces on.
             let h = duration / 1000.0;
@@ -242,9 +242,9 @@ fn at_the_minimum_time_it_is_the_bang_bang_movement() {
                 let mut ours = vec![0.0; s.len()];
                 let mut theirs = vec![0.0; s.len()];
                 let t: Vec<f64> = s.iter().map(|s| s * duration).collect();
-                planned.trajectory.evaluate(&t, nu, &mut ours);
+                planned.trajectory.evaluate(&t, nu, &mut ours).unwrap();
                 let t: Vec<f64> = s.iter().map(|s| s * reference.trajectory.duration()).collect();
-                reference.trajectory.evaluate(&t, nu, &mut theirs);
+                reference.trajectory.evaluate(&t, nu, &mut theirs).unwrap();
                 let scale = theirs.iter().fold(0.0f64, |a, v| a.max(v.abs()));
                 for (a, b) in ours.iter().zip(&theirs) {
                     assert!((a - b).abs() <= 1e-12 * scale, "n={n} nu={nu}: {a} vs {b}");
@@ -258,11 +258,11 @@ fn at_the_minimum_time_it_is_the_bang_bang_movement() {
 fn axes_are_planned_on_their_own() {
     let planned = plan(&request(&[0.0, 1.0, 2.0], &[0.5, 1.0, 1.0], 3.0, &[1.0, 1.0, 2.0])).unwrap();
     let mut out = [0.0; 3];
-    planned.trajectory.evaluate_at(3.0, 0, &mut out);
+    planned.trajectory.evaluate_at(3.0, 0, &mut out).unwrap();
     for (x, e) in out.iter().zip([0.5, 1.0, 1.0]) {
         assert!((x - e).abs() <= 1e-14, "{out:?}");
     }
-    planned.trajectory.evaluate_at(1.3, 0, &mut out);
+    planned.trajectory.evaluate_at(1.3, 0, &mut out).unwrap();
     assert_eq!(out[1], 1.0);
     assert_eq!(planned.minimum_times[1], 0.0);
     let first = plan(&request(&[0.0], &[0.5], 3.0, &[1.0])).unwrap();
@@ -341,10 +341,10 @@ proptest! {
         if let Ok(planned) = result {
             let trajectory = &planned.trajectory;
             let mut out = [0.0];
-            trajectory.evaluate_at(trajectory.end_time(), 0, &mut out);
+            trajectory.evaluate_at(trajectory.end_time(), 0, &mut out).unwrap();
             prop_assert!((out[0] - (1.0 + length)).abs() <= 1e-12 * (1.0 + length.abs()));
             for i in 0..=50 {
-                trajectory.evaluate_at(trajectory.duration() * (i as f64 + 0.5) / 51.0, order, &mut out);
+                trajectory.evaluate_at(trajectory.duration() * (i as f64 + 0.5) / 51.0, order, &mut out).unwrap();
                 prop_assert!(out[0].abs() <= bound * (1.0 + 1e-12), "{} > {bound}", out[0]);
             }
         }
