@@ -126,21 +126,30 @@ pub fn show(value: f64) -> String {
 }
 
 /// Check that `value` is finite.
+#[inline]
 pub fn require_finite(argument: &str, value: f64) -> Result<f64> {
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(CoreError::invalid(argument, "finite", show(value)))
+        Err(failed(argument, "finite", value))
     }
 }
 
 /// Check that `value` is finite and strictly positive.
+#[inline]
 pub fn require_positive(argument: &str, value: f64) -> Result<f64> {
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
-        Err(CoreError::invalid(argument, "positive and finite", show(value)))
+        Err(failed(argument, "positive and finite", value))
     }
+}
+
+/// The error of a failed number check (kept out of line: checks pass on the hot paths).
+#[cold]
+#[inline(never)]
+fn failed(argument: &str, requirement: &str, value: f64) -> CoreError {
+    CoreError::invalid(argument, requirement, show(value))
 }
 
 #[cfg(test)]

@@ -45,7 +45,17 @@ impl Values {
         }
     }
 
+    #[inline]
     fn check(&self, argument: &str, what: &str) -> Result<()> {
+        if !self.values.is_empty() && self.values.iter().all(|v| v.is_finite()) {
+            return Ok(());
+        }
+        self.failure(argument, what)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn failure(&self, argument: &str, what: &str) -> Result<()> {
         if self.values.is_empty() {
             return Err(CoreError::invalid(argument, "a number or a non-empty vector of numbers", "an empty vector"));
         }
@@ -502,6 +512,11 @@ fn matrix_weights(side: Side, state: &WeightedState, n: usize, duration: f64) ->
 pub fn positions(start: &Values, end: &Values) -> Result<(SmallVec<[f64; 3]>, SmallVec<[f64; 3]>, bool)> {
     start.check("start", "position")?;
     end.check("end", "position")?;
+    if start.broadcast && end.broadcast {
+        // A 1-D movement given by two numbers (the common call).
+        let one = |v: &Values| SmallVec::from_buf_and_len([v.values[0], 0.0, 0.0], 1);
+        return Ok((one(start), one(end), true));
+    }
     let dims = match (start.broadcast, end.broadcast) {
         (true, true) => 1,
         (false, true) => start.values.len(),
