@@ -331,6 +331,12 @@ pub fn plan_minimum_effort(request: &EffortRequest) -> Result<EffortPlan> {
         };
         return Ok(EffortPlan { trajectory, scalar, order, kind });
     }
+    plan_general(request, order)
+}
+
+/// Every request that is not rest to rest with positions only.
+#[inline(never)]
+fn plan_general(request: &EffortRequest, order: Order) -> Result<EffortPlan> {
     let axes = axes_of(request)?;
     let scalar = axes.is_none();
     let dims = axes.unwrap_or(1);
@@ -382,6 +388,7 @@ pub fn plan_minimum_effort(request: &EffortRequest) -> Result<EffortPlan> {
 }
 
 /// The boundary-condition path: natural, weighted and matrix-weighted entries (criterion 26).
+#[inline(never)]
 fn plan_conditions(request: &EffortRequest, n: usize, dims: usize, scalar: bool) -> Result<EffortPlan> {
     let duration = request.duration;
     let mut weights = Vec::new();
