@@ -66,7 +66,8 @@ impl Bases {
             binomial(deg, i) * binomial(deg, j) / ((2 * deg + 1) as f64 * binomial(2 * deg, i + j))
         });
         let bernstein_energy = gram.cholesky().map(|ch| ch.l().transpose() * &d);
-        // Control form.
+        // Control form. Its entries are ratios of factorials up to (2n - 1)!, which overflow
+        // (and their reciprocals underflow) float64 beyond n ~ 85: formed in log space.
         let ln_factorial = |k: usize| ln_gamma(k as f64 + 1.0);
         let p = DMatrix::from_fn(n, n, |i, j| if j >= i { (-ln_factorial(j - i)).exp() } else { 0.0 });
         let q = DMatrix::from_fn(n, n, |i, j| {

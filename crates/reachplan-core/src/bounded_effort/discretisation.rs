@@ -39,7 +39,7 @@ pub(super) fn equalities(order: usize, h: &[f64]) -> (Vec<(usize, usize, f64)>, 
     let n = order;
     let pieces = h.len();
     let rows = 2 * n + (n - 1) * pieces;
-    let inverse_factorial = inverse_factorials(n);
+    let inverse_factorial = crate::numerics::inverse_factorials(n);
     let mut triplets = Vec::with_capacity(2 * n + pieces * (n - 1) * (n + 2));
     for i in 0..n {
         triplets.push((i, i, 1.0));
@@ -75,7 +75,7 @@ pub(super) fn equalities(order: usize, h: &[f64]) -> (Vec<(usize, usize, f64)>, 
 pub(super) fn cost_blocks(order: usize, cost_order: usize, h: &[f64]) -> (Vec<f64>, Vec<usize>) {
     let (n, m) = (order, cost_order);
     let size = n - m + 1;
-    let inverse_factorial = inverse_factorials(size);
+    let inverse_factorial = crate::numerics::inverse_factorials(size);
     let mut blocks = Vec::with_capacity(h.len() * size * size);
     let mut local = Vec::with_capacity(h.len() * size);
     let mut q = vec![0.0; size * size];
@@ -157,20 +157,7 @@ pub(super) fn end_state(order: usize, moments: &[TwoFloat], controls: &[f64]) ->
 
 /// k! as a float (exact for the orders used here).
 fn factorial(k: usize) -> f64 {
-    (2..=k).fold(1.0, |acc, i| acc * i as f64)
-}
-
-/// 1 / k! for k = 0..=order.
-fn inverse_factorials(order: usize) -> Vec<f64> {
-    let mut out = Vec::with_capacity(order + 1);
-    let mut factorial = 1.0f64;
-    for k in 0..=order {
-        if k > 0 {
-            factorial *= k as f64;
-        }
-        out.push(1.0 / factorial);
-    }
-    out
+    f64::from(crate::numerics::factorial_dd(k))
 }
 
 #[cfg(test)]
