@@ -70,7 +70,7 @@ class BoundaryBatch:
                                  for name, values in self._core.boundary_weights})
 
     def __len__(self) -> int:
-        return int(self._core.duration.shape[0])
+        return self._core.plans
 
     def __call__(self, t, nu=0) -> np.ndarray:
         times = _core.as_real_array("t", t)
@@ -101,11 +101,12 @@ class BoundaryBatch:
             return float(np.broadcast_to(np.asarray(value, dtype=float), (count,))[index])
 
         arguments = self._arguments
+        duration, start_time = self._core.duration, self._core.start_time
         return {"start": pick(arguments["start"]), "end": pick(arguments["end"]),
-                "duration": float(self._core.duration[index]), "order": self.order,
+                "duration": float(duration[index]), "order": self.order,
                 "initial": [pick(v) for v in arguments["initial"]],
                 "final": [pick(v) for v in arguments["final"]],
-                "start_time": float(self._core.start_time[index])}
+                "start_time": float(start_time[index])}
 
     def trajectory(self, index: int):
         """Plan ``index`` as a :class:`~reachplan.Trajectory` (re-planned by

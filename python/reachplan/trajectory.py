@@ -28,9 +28,6 @@ Trajectory = _core.Trajectory
 MAX_SAMPLES: int = _core.MAX_SAMPLES
 """Largest number of samples one evaluation or sampling call makes (TooLargeError beyond)."""
 
-_DERIVATIVE_NAMES = ("position", "velocity", "acceleration", "jerk", "snap", "crackle", "pop")
-
-
-def derivative_name(nu: int) -> str:
-    """``position``, ``velocity``, ... for nu = 0, 1, ...; ``derivative_<nu>`` beyond."""
-    return _DERIVATIVE_NAMES[nu] if nu < len(_DERIVATIVE_NAMES) else f"derivative_{nu}"
+derivative_name = _core.derivative_name
+"""``derivative_name(nu)``: ``position``, ``velocity``, ... for nu = 0, 1, ...;
+``derivative_<nu>`` beyond (the column names of ``sample`` and ``to_dataframe``)."""

@@ -389,6 +389,12 @@ impl PyBatch {
         self.plan.order
     }
 
+    /// The number of plans.
+    #[getter]
+    fn plans(&self) -> usize {
+        self.plan.durations.len()
+    }
+
     /// Bernstein coefficients, (plans, 2 order).
     #[getter]
     fn coefficients<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {

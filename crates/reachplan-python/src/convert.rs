@@ -54,7 +54,7 @@ pub fn real(name: &str, value: &Bound<'_, PyAny>) -> PyResult<f64> {
         return Ok(integer_as_float(value));
     }
     let is_real = value.is_instance(numbers_real(value.py())?)? && !value.hasattr("dtype").unwrap_or(false)
-        || value.hasattr("dtype").unwrap_or(false) && is_numpy_real_scalar(value)
+        || is_numpy_real_scalar(value)
         || zero_dimensional_real(value);
     if is_real {
         if let Ok(number) = value.call_method0("__float__").and_then(|f| f.extract::<f64>()) {
@@ -64,12 +64,16 @@ pub fn real(name: &str, value: &Bound<'_, PyAny>) -> PyResult<f64> {
     Err(type_error(name, "a real number", &format!("{} of type {}", short(value), type_name(value))))
 }
 
+/// The dtype kind (`'i'`, `'u'`, `'f'`, ...) of a NumPy scalar, or None for anything else.
+fn numpy_scalar_kind(value: &Bound<'_, PyAny>) -> Option<char> {
+    let kind: String = value.getattr("dtype").ok()?.getattr("kind").ok()?.extract().ok()?;
+    let scalar = value.getattr("ndim").ok()?.extract::<usize>().ok()? == 0;
+    if scalar { kind.chars().next() } else { None }
+}
+
 /// A NumPy scalar of an integer or floating dtype (not bool, complex or datetime).
 fn is_numpy_real_scalar(value: &Bound<'_, PyAny>) -> bool {
-    let Ok(dtype) = value.getattr("dtype") else { return false };
-    let Ok(kind) = dtype.getattr("kind").and_then(|k| k.extract::<String>()) else { return false };
-    let scalar = value.getattr("ndim").and_then(|d| d.extract::<usize>()).map(|d| d == 0).unwrap_or(false);
-    scalar && matches!(kind.as_str(), "i" | "u" | "f")
+    matches!(numpy_scalar_kind(value), Some('i' | 'u' | 'f'))
 }
 
 fn integer_as_float(value: &Bound<'_, PyAny>) -> f64 {
@@ -93,9 +97,7 @@ fn integer_as_float(value: &Bound<'_, PyAny>) -> f64 {
 /// errors; values outside `i128` saturate (the core reports the range).
 pub fn integer(name: &str, value: &Bound<'_, PyAny>) -> PyResult<i128> {
     let integral = value.is_instance_of::<PyInt>() && !value.is_instance_of::<PyBool>()
-        || value.hasattr("dtype").unwrap_or(false)
-            && value.getattr("dtype").and_then(|d| d.getattr("kind")).and_then(|k| k.extract::<String>()).map(|k| k == "i" || k == "u").unwrap_or(false)
-            && value.getattr("ndim").and_then(|d| d.extract::<usize>()).map(|d| d == 0).unwrap_or(false);
+        || matches!(numpy_scalar_kind(value), Some('i' | 'u'));
     if !integral {
         return Err(type_error(name, "an integer", &format!("{} of type {}", short(value), type_name(value))));
     }

@@ -86,23 +86,9 @@ fn minimum_time_switch_fractions(py: Python<'_>, order: &Bound<'_, PyAny>) -> Py
     guarded(py, || core_minimum_time::switch_fractions(request::integer_order(order, "minimum-time")?))
 }
 
-/// The minimal duration of eq. 42 for a distance and a bound.
-#[pyfunction]
-fn minimum_time_duration(order: usize, distance: f64, max_control: f64) -> f64 {
-    core_minimum_time::minimum_duration(order, distance, max_control)
-}
-
-/// The normalised control magnitude 2^(2(n-1)) (n-1)!.
-#[pyfunction]
-fn minimum_time_normalized_control(order: usize) -> f64 {
-    core_minimum_time::normalized_control(order)
-}
-
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(minimum_time, m)?)?;
     m.add_function(wrap_pyfunction!(minimum_time_switch_fractions, m)?)?;
-    m.add_function(wrap_pyfunction!(minimum_time_duration, m)?)?;
-    m.add_function(wrap_pyfunction!(minimum_time_normalized_control, m)?)?;
     m.add("MINIMUM_TIME_MAX_ORDER", core_minimum_time::MAX_ORDER)?;
     Ok(())
 }

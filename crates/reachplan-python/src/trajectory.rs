@@ -577,16 +577,10 @@ impl PyTrajectory {
 }
 
 /// `position`, `velocity`, ... for nu = 0, 1, ...; `derivative_<nu>` beyond.
+#[pyfunction]
 pub fn derivative_name(nu: usize) -> String {
     const NAMES: [&str; 7] = ["position", "velocity", "acceleration", "jerk", "snap", "crackle", "pop"];
     NAMES.get(nu).map(|s| s.to_string()).unwrap_or_else(|| format!("derivative_{nu}"))
-}
-
-/// Times from `start_time` to `start_time + duration` at `rate` Hz, ending exactly at the end.
-#[pyfunction]
-fn sample_times(py: Python<'_>, start_time: f64, duration: f64, rate: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
-    let rate = convert::real("rate", rate)?;
-    guarded(py, || reachplan_core::sampling::sample_times(start_time, duration, rate))
 }
 
 /// `value` as a C-contiguous float64 array of real numbers (ArgumentTypeError naming `name`
@@ -601,6 +595,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(as_real_array, m)?)?;
     m.add_class::<crate::model_trajectories::PyBoundaryTrajectory>()?;
     m.add_class::<crate::model_trajectories::PyMinimumTimeTrajectory>()?;
-    m.add_function(wrap_pyfunction!(sample_times, m)?)?;
+    m.add_function(wrap_pyfunction!(derivative_name, m)?)?;
     Ok(())
 }

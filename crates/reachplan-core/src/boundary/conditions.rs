@@ -147,20 +147,26 @@ pub fn require_weight(argument: &str, weight: f64) -> Result<f64> {
 /// Check a matrix weight for `side` of a problem of order `order`; returns it symmetrised
 /// with tiny negative eigenvalues (rounding) clipped.
 pub fn check_matrix_weight(side: Side, matrix: &MatrixWeight, order: usize) -> Result<MatrixWeight> {
-    let name = format!("{}.weight_matrix", side.state_name());
-    let orders_name = format!("{}.orders", side.state_name());
+    if matrix.orders.iter().any(|&o| o >= order) {
+        return Err(CoreError::invalid(
+            &format!("{}.orders", side.state_name()),
+            format!("derivative orders from 0 to order - 1 = {}", order - 1),
+            format!("{:?}", matrix.orders),
+        ));
+    }
+    checked_matrix(&format!("{}.", side.state_name()), matrix)
+}
+
+/// The checks of a matrix weight that need no order (its arguments named `{prefix}orders` and
+/// `{prefix}weight_matrix`): distinct orders, k x k, finite, symmetric, positive semi-definite.
+fn checked_matrix(prefix: &str, matrix: &MatrixWeight) -> Result<MatrixWeight> {
+    let name = format!("{prefix}weight_matrix");
+    let orders_name = format!("{prefix}orders");
     let k = matrix.orders.len();
     if k == 0 {
         return Err(CoreError::invalid(&orders_name, "a non-empty list of derivative orders", "[]"));
     }
     for (r, &o) in matrix.orders.iter().enumerate() {
-        if o >= order {
-            return Err(CoreError::invalid(
-                &orders_name,
-                &format!("derivative orders from 0 to order - 1 = {}", order - 1),
-                format!("{:?}", matrix.orders),
-            ));
-        }
         if matrix.orders[..r].contains(&o) {
             return Err(CoreError::invalid(&orders_name, "distinct derivative orders", format!("{:?}", matrix.orders)));
         }
@@ -242,16 +248,7 @@ pub fn check_weighted_state(state: &crate::request::WeightedState) -> Result<()>
     if state.targets.iter().any(|t| t.values.len() != width || t.broadcast != state.targets[0].broadcast) {
         return Err(CoreError::invalid("targets", "rows of equal length (k,) or (k, dims)", "ragged rows"));
     }
-    let limit = state.orders.iter().max().copied().unwrap_or(0) + 1;
-    check_matrix_weight(Side::Start, &MatrixWeight { orders: state.orders.clone(), weight: state.matrix.clone() }, limit)
-        .map(|_| ())
-        .map_err(|mut e| {
-            e.argument = e.argument.replace("initial.", "");
-            if e.argument == "orders" && e.requirement.starts_with("derivative orders from 0") {
-                e.requirement = "distinct derivative orders >= 0".into();
-            }
-            e
-        })
+    checked_matrix("", &MatrixWeight { orders: state.orders.clone(), weight: state.matrix.clone() }).map(|_| ())
 }
 
 /// Normalised weights `wbar = w T^(2n-1-2i)` of physical ones (or physical of normalised,
