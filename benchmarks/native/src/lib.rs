@@ -1,0 +1,1 @@
+//! Native benchmarks of reachplan-core: see benches/ and docs/performance.md.
