@@ -154,14 +154,34 @@ pub unsafe extern "C" fn reachplan_minimum_effort(
         let out = output("trajectory", trajectory)?;
         *out = std::ptr::null_mut();
         let options = optional(options).unwrap_or_else(|| reachplan_minimum_effort_options_default());
-        let effort = EffortRequest {
-            start: entry(&|| "start_condition".into(), options.start_condition, &|| position("start", start, dims), options.start_weight)?,
-            end: entry(&|| "end_condition".into(), options.end_condition, &|| position("end", end, dims), options.end_weight)?,
-            duration,
-            order: Order::Real(options.order),
-            initial: state("initial", options.initial_entries, options.initial_count, dims)?,
-            final_: state("final", options.final_entries, options.final_count, dims)?,
-            start_time: options.start_time,
+        let fixed = reachplan_condition::REACHPLAN_FIXED as i32;
+        let rest_to_rest = options.initial_count == 0
+            && options.final_count == 0
+            && options.start_condition == fixed
+            && options.end_condition == fixed
+            && options.via.is_null()
+            && options.via_times.is_null();
+        let effort = if rest_to_rest {
+            // The common call, converted without the entry decoding (benchmarks/c_api).
+            EffortRequest {
+                start: Entry::Value(position("start", start, dims)?),
+                end: Entry::Value(position("end", end, dims)?),
+                duration,
+                order: Order::Real(options.order),
+                initial: State::AtRest,
+                final_: State::AtRest,
+                start_time: options.start_time,
+            }
+        } else {
+            EffortRequest {
+                start: entry(&|| "start_condition".into(), options.start_condition, &|| position("start", start, dims), options.start_weight)?,
+                end: entry(&|| "end_condition".into(), options.end_condition, &|| position("end", end, dims), options.end_weight)?,
+                duration,
+                order: Order::Real(options.order),
+                initial: state("initial", options.initial_entries, options.initial_count, dims)?,
+                final_: state("final", options.final_entries, options.final_count, dims)?,
+                start_time: options.start_time,
+            }
         };
         if options.via.is_null() && options.via_times.is_null() {
             let plan = request::plan_minimum_effort(&effort)?;

@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# A planning call plus one sample through the C API (linked shared and static) against the same
+# through the core's Rust API, same loop and clock, run back to back in rounds; prints the best
+# time of each (ns per plan + sample) and the ratios C / Rust. Builds into cargo's target dir.
+#   bash benchmarks/c_api/run.sh
+set -euo pipefail
+
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+root="$(cd "$here/../.." && pwd)"
+target="${CARGO_TARGET_DIR:-$root/target}"
+out="$target/c_api_benchmark"
+mkdir -p "$out"
+
+cd "$root"
+cargo build --release --package reachplan-c --example c_api_rust_baseline
+lib="$target/release"
+cc -std=c11 -O2 -I"$root/crates/reachplan-c/include" "$here/plan_and_sample.c" -L"$lib" -lreachplan \
+    -Wl,-rpath,"$lib" -o "$out/c_shared"
+cc -std=c11 -O2 -I"$root/crates/reachplan-c/include" "$here/plan_and_sample.c" "$lib/libreachplan.a" \
+    -lpthread -ldl -lm -o "$out/c_static"
+
+rounds=3
+: > "$out/times.txt"
+for round in $(seq "$rounds"); do
+    "$target/release/examples/c_api_rust_baseline" | sed 's/^/rust /' >> "$out/times.txt"
+    "$out/c_shared" | sed 's/^/c_shared /' >> "$out/times.txt"
+    "$out/c_static" | sed 's/^/c_static /' >> "$out/times.txt"
+done
+
+# Best of the rounds per (program, case), then the ratios.
+awk '
+    { key = $1 " " $2; if (!(key in best) || $3 < best[key]) best[key] = $3; cases[$2] = 1 }
+    END {
+        printf "%-26s %12s %12s %12s %14s %14s\n", "case (ns per plan + sample)", "Rust API", "C shared", "C static", "shared / Rust", "static / Rust"
+        for (c in cases) {
+            r = best["rust " c]; s = best["c_shared " c]; t = best["c_static " c]
+            printf "%-26s %12.1f %12.1f %12.1f %14.2f %14.2f\n", c, r, s, t, s / r, t / r
+        }
+    }' "$out/times.txt" | sort
