@@ -9,7 +9,7 @@
 
 #include "reachplan.h"
 
-#define REPEATS 15
+#define REPEATS 5
 
 static double now(void) {
     struct timespec t;

@@ -9,7 +9,7 @@ use reachplan_core::request::{self, EffortRequest, Entry, Order, State, Values};
 use std::hint::black_box;
 use std::time::Instant;
 
-const REPEATS: usize = 15;
+const REPEATS: usize = 5;
 
 /// Plan and sample one movement of case `which` (as the C program).
 fn plan_and_sample(which: usize, i: usize) -> f64 {

@@ -2,7 +2,7 @@
 # A planning call plus one sample through the C API (linked shared and static) against the same
 # through the core's Rust API, same loop and clock, run back to back in rounds; prints the best
 # time of each (ns per plan + sample) and the ratios C / Rust. Builds into cargo's target dir.
-#   bash benchmarks/c_api/run.sh
+#   bash benchmarks/c_api/run.sh            (ROUNDS=8 by default)
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -19,12 +19,17 @@ cc -std=c11 -O2 -I"$root/crates/reachplan-c/include" "$here/plan_and_sample.c" -
 cc -std=c11 -O2 -I"$root/crates/reachplan-c/include" "$here/plan_and_sample.c" "$lib/libreachplan.a" \
     -lpthread -ldl -lm -o "$out/c_static"
 
-rounds=3
+# Rounds of short runs, the three programs alternating case by case, so that a change of load
+# hits all three alike; each run is itself the best of its repeats.
+rounds="${ROUNDS:-8}"
+iterations=100000
 : > "$out/times.txt"
 for round in $(seq "$rounds"); do
-    "$target/release/examples/c_api_rust_baseline" | sed 's/^/rust /' >> "$out/times.txt"
-    "$out/c_shared" | sed 's/^/c_shared /' >> "$out/times.txt"
-    "$out/c_static" | sed 's/^/c_static /' >> "$out/times.txt"
+    for case in minimum_jerk_1d minimum_jerk_3d minimum_time_order_3_1d; do
+        "$target/release/examples/c_api_rust_baseline" "$case" "$iterations" | sed 's/^/rust /' >> "$out/times.txt"
+        "$out/c_shared" "$case" "$iterations" | sed 's/^/c_shared /' >> "$out/times.txt"
+        "$out/c_static" "$case" "$iterations" | sed 's/^/c_static /' >> "$out/times.txt"
+    done
 done
 
 # Best of the rounds per (program, case), then the ratios.

@@ -24,3 +24,14 @@ cmake --install "$work/library"
 cmake -S "$crate/tests" -B "$work/consumer" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$work/prefix"
 cmake --build "$work/consumer"
 ctest --test-dir "$work/consumer" --output-on-failure
+
+# The pkg-config file of the same installation (where pkg-config is installed).
+if command -v pkg-config > /dev/null; then
+    flags="$(PKG_CONFIG_PATH="$work/prefix/lib/pkgconfig" pkg-config --cflags --libs reachplan)"
+    # shellcheck disable=SC2086
+    cc -std=c11 "$crate/examples/plan.c" $flags -Wl,-rpath,"$work/prefix/lib" -o "$work/plan_pkg_config"
+    "$work/plan_pkg_config" > /dev/null
+    echo "pkg-config: the C example builds and runs"
+else
+    echo "pkg-config not installed: its check is skipped"
+fi
