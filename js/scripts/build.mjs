@@ -1,0 +1,36 @@
+// npm run build: compile crates/reachplan-wasm for wasm32-unknown-unknown (cargo, release) and
+// generate the JavaScript glue with wasm-bindgen --target web into js/pkg/ (git-ignored).
+// The wasm-bindgen CLI must match the wasm-bindgen crate of Cargo.lock; when `wasm-bindgen
+// --version` is another version (or missing), it is installed with cargo install first.
+
+import { execFileSync, spawnSync } from "node:child_process";
+import { fileURLToPath } from "node:url";
+import path from "node:path";
+
+const WASM_BINDGEN_VERSION = "0.2.130";
+const here = path.dirname(fileURLToPath(import.meta.url));
+const root = path.resolve(here, "..", "..");
+const out = path.resolve(here, "..", "pkg");
+
+function run(command, args) {
+  console.log(`> ${command} ${args.join(" ")}`);
+  const result = spawnSync(command, args, { cwd: root, stdio: "inherit" });
+  if (result.error) throw result.error;
+  if (result.status !== 0) process.exit(result.status ?? 1);
+}
+
+function bindgenVersion() {
+  const result = spawnSync("wasm-bindgen", ["--version"], { encoding: "utf8" });
+  return result.status === 0 ? result.stdout.trim().split(/\s+/)[1] : null;
+}
+
+const found = bindgenVersion();
+if (found !== WASM_BINDGEN_VERSION) {
+  console.log(`wasm-bindgen ${found ?? "(not found)"} is not ${WASM_BINDGEN_VERSION}: installing it`);
+  run("cargo", ["install", "wasm-bindgen-cli", "--version", WASM_BINDGEN_VERSION]);
+}
+
+run("cargo", ["build", "--release", "--target", "wasm32-unknown-unknown", "-p", "reachplan-wasm"]);
+const metadata = JSON.parse(execFileSync("cargo", ["metadata", "--format-version", "1", "--no-deps"], { cwd: root, encoding: "utf8" }));
+const wasm = path.join(metadata.target_directory, "wasm32-unknown-unknown", "release", "reachplan_wasm.wasm");
+run("wasm-bindgen", ["--target", "web", "--out-dir", out, wasm]);
