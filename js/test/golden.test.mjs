@@ -7,7 +7,8 @@
 // differently from the native libm that wrote the golden file, so the cases whose numbers pass
 // through them (the incomplete Beta function of fractional orders, the solver of natural and
 // weighted boundary conditions) differ by a few ulps: up to 1.8e-15 relative, measured. They
-// are compared to WASM_LIBM_RELATIVE (about 18 ulps) instead, with the same floor rule; every
+// are compared to WASM_LIBM_RELATIVE (about 18 ulps) instead, in the relative part and in the
+// floor (WASM_LIBM_RELATIVE times the largest magnitude, for the samples near zero); every
 // other case matches to 1e-15 (most exactly).
 
 import { test } from "node:test";
@@ -54,8 +55,8 @@ function close(actual, expected, floor, what) {
   assert.ok(Math.abs(actual - expected) <= tolerance, `${what}: ${actual} != ${expected} (tolerance ${tolerance})`);
 }
 
-/** The absolute floor of a list: RELATIVE times its largest magnitude. */
-const floorOf = (list) => RELATIVE * Math.max(0, ...list.map(Math.abs));
+/** The absolute floor of a list: the relative tolerance times its largest magnitude. */
+const floorOf = (list) => relative * Math.max(0, ...list.map(Math.abs));
 
 function closeList(actual, expected, what, floor = floorOf(expected)) {
   assert.equal(actual.length, expected.length, `${what}: length`);
