@@ -1,5 +1,7 @@
 // npm run build: compile crates/reachplan-wasm for wasm32-unknown-unknown (cargo, release) and
 // generate the JavaScript glue with wasm-bindgen --target web into js/pkg/ (git-ignored).
+// The wasm is compiled with the simd128 target feature (128-bit SIMD, in every current browser
+// and in Node >= 16): the core's evaluation kernels vectorise to two lanes.
 // The wasm-bindgen CLI must match the wasm-bindgen crate of Cargo.lock; when `wasm-bindgen
 // --version` is another version (or missing), it is installed with cargo install first.
 
@@ -12,9 +14,13 @@ const here = path.dirname(fileURLToPath(import.meta.url));
 const root = path.resolve(here, "..", "..");
 const out = path.resolve(here, "..", "pkg");
 
+const SIMD = "-C target-feature=+simd128";
+const FLAGS = "CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS";
+const environment = { ...process.env, [FLAGS]: [process.env[FLAGS], SIMD].filter(Boolean).join(" ") };
+
 function run(command, args) {
   console.log(`> ${command} ${args.join(" ")}`);
-  const result = spawnSync(command, args, { cwd: root, stdio: "inherit" });
+  const result = spawnSync(command, args, { cwd: root, stdio: "inherit", env: environment });
   if (result.error) throw result.error;
   if (result.status !== 0) process.exit(result.status ?? 1);
 }

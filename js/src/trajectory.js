@@ -4,6 +4,7 @@
 import * as wasm from "../pkg/reachplan_wasm.js";
 import { call, ReachplanTypeError, typeError } from "./errors.js";
 import { integer, reals } from "./convert.js";
+import { memory } from "./load.js";
 
 const CREATE = Symbol("create");
 
@@ -15,6 +16,62 @@ function derivative(nu) {
 function times(value) {
   if (value instanceof Float64Array) return value;
   return reals("times", value);
+}
+
+/**
+ * Samples per crossing: the times and values of one block stay in the processor's cache
+ * between the copy in, the core's kernel and the copy out.
+ */
+const BLOCK = 16384;
+const scratch = { times: null, values: null, timesAddress: 0, valuesAddress: 0, dims: 0 };
+
+/** The reused wasm buffers, with room for one block of `dims` axes. */
+function buffers(dims) {
+  if (scratch.times === null) {
+    scratch.times = new wasm.Buffer();
+    scratch.values = new wasm.Buffer();
+    scratch.timesAddress = call(() => scratch.times.reserve(BLOCK));
+  }
+  if (scratch.dims < dims) {
+    scratch.valuesAddress = call(() => scratch.values.reserve(BLOCK * dims));
+    scratch.dims = dims;
+  }
+  return scratch;
+}
+
+/**
+ * Evaluate `samples` (a Float64Array) into `out` (or a new Float64Array of length
+ * samples.length * dims) block by block through the reused wasm buffers: one copy in, the
+ * core's kernel, one copy out. The core checks the sample count and the length of `out`.
+ */
+function evaluateBuffered(plan, samples, nu, dims, out) {
+  const count = samples.length;
+  const length = out === undefined ? count * dims : out.length;
+  if (length !== count * dims || count === 0) {
+    // The core's error for a wrong length (or nothing to evaluate): one call over all of it.
+    const times = new wasm.Buffer();
+    const values = new wasm.Buffer();
+    try {
+      call(() => times.reserve(count));
+      call(() => values.reserve(length));
+      call(() => plan.evaluate_buffer(times, count, nu, values, length));
+    } finally {
+      times.free();
+      values.free();
+    }
+    return out ?? new Float64Array(0);
+  }
+  const { times, values, timesAddress, valuesAddress } = buffers(dims);
+  if (out === undefined) call(() => wasm.require_samples(length));
+  const target = out ?? new Float64Array(length);
+  for (let first = 0; first < count; first += BLOCK) {
+    const block = Math.min(BLOCK, count - first);
+    const buffer = memory.buffer;
+    new Float64Array(buffer, timesAddress, block).set(samples.subarray(first, first + block));
+    call(() => plan.evaluate_buffer(times, block, nu, values, block * dims));
+    target.set(new Float64Array(memory.buffer, valuesAddress, block * dims), first * dims);
+  }
+  return target;
 }
 
 /** A planned movement (made by the planning functions, not directly). */
@@ -68,10 +125,9 @@ export class Trajectory {
     const order = derivative(nu);
     if (typeof t === "number") {
       if (this.dims === 1) return call(() => plan.value_at(t, order));
-      return call(() => plan.evaluate(Float64Array.of(t), order));
+      return evaluateBuffered(plan, Float64Array.of(t), order, this.dims);
     }
-    const samples = times(t);
-    return call(() => plan.evaluate(samples, order));
+    return evaluateBuffered(plan, times(t), order, this.dims);
   }
 
   /** evaluate(t, nu) written into `out` (a Float64Array of length t.length * dims); returns out. */
@@ -80,8 +136,7 @@ export class Trajectory {
     const order = derivative(nu);
     if (!(out instanceof Float64Array)) throw typeError("out", "a Float64Array", out);
     const samples = typeof t === "number" ? Float64Array.of(t) : times(t);
-    call(() => plan.evaluate_into(samples, order, out));
-    return out;
+    return evaluateBuffered(plan, samples, order, this.dims, out);
   }
 
   /** The criterion's value (NaN where the model has none, as for a superposition). */

@@ -5,7 +5,8 @@
 //! wrapper checks JavaScript types and encodes boundary entries as flat `Float64Array`s
 //! (`convert`), every value check and every canonical form is the core's, and a core error
 //! becomes a [`errors::CoreFailure`] (kind, argument, requirement, value, message) that the
-//! wrapper turns into its error classes. Evaluation runs over whole arrays in one call.
+//! wrapper turns into its error classes. Evaluation runs over whole arrays in one call, the
+//! times and values in reused buffers of the wasm memory ([`Buffer`]: one copy each way).
 //! A panic (a bug) cannot unwind on wasm32: the panic hook records its message, the trap
 //! reaches JavaScript as a `WebAssembly.RuntimeError`, and the wrapper reports it with that
 //! message ([`last_panic`]).
@@ -19,7 +20,7 @@ use std::sync::Mutex;
 use wasm_bindgen::prelude::*;
 
 pub use errors::CoreFailure;
-pub use trajectory::Plan;
+pub use trajectory::{Buffer, Plan};
 
 /// The message of the last panic (empty when none happened).
 static LAST_PANIC: Mutex<String> = Mutex::new(String::new());
@@ -38,6 +39,14 @@ pub fn start() {
 #[wasm_bindgen]
 pub fn last_panic() -> String {
     LAST_PANIC.lock().map(|last| last.clone()).unwrap_or_default()
+}
+
+/// Check that an evaluation of `count` numbers is within the core's sample limit (a
+/// TooLarge failure naming `times` otherwise), before the wrapper allocates its result.
+#[wasm_bindgen]
+pub fn require_samples(count: f64) -> Result<(), CoreFailure> {
+    reachplan_core::error::require_sample_count("times", count)?;
+    Ok(())
 }
 
 /// The largest number of samples one evaluation returns.

@@ -149,19 +149,43 @@ impl Plan {
         Ok(value[0])
     }
 
-    /// The nu-th derivative at every time of `times` (s), row-major (time, then axis).
-    pub fn evaluate(&self, times: &[f64], nu: f64) -> Result<Vec<f64>> {
+    /// The nu-th derivative at the first `count` times of `times` (s) into the first `length`
+    /// numbers of `out`, row-major (time, then axis); the core checks that `length` is
+    /// `count * dims`.
+    pub fn evaluate_buffer(&self, times: &Buffer, count: usize, nu: f64, out: &mut Buffer, length: usize) -> Result<()> {
         let nu = convert::count("nu", nu)?;
-        let count = reachplan_core::error::require_sample_count("times", times.len() as f64 * self.trajectory.dims() as f64)?;
-        let mut out = vec![0.0; count];
-        self.trajectory.evaluate_new(times, nu, &mut out)?;
-        Ok(out)
+        if count > times.values.len() || length > out.values.len() {
+            return Err(CoreFailure::internal("times", "more samples than the buffers hold"));
+        }
+        Ok(self.trajectory.evaluate(&times.values[..count], nu, &mut out.values[..length])?)
+    }
+}
+
+/// Numbers in the wasm memory that JavaScript writes and reads in place (the times and the
+/// values of an evaluation: one copy in, one copy out). Kept and reused between calls.
+#[wasm_bindgen]
+#[derive(Default)]
+pub struct Buffer {
+    values: Vec<f64>,
+}
+
+#[wasm_bindgen]
+impl Buffer {
+    /// An empty buffer.
+    #[wasm_bindgen(constructor)]
+    pub fn new() -> Buffer {
+        Buffer::default()
     }
 
-    /// [`Plan::evaluate`] into `out` (length `times.length * dims`).
-    pub fn evaluate_into(&self, times: &[f64], nu: f64, out: &mut [f64]) -> Result<()> {
-        let nu = convert::count("nu", nu)?;
-        Ok(self.trajectory.evaluate(times, nu, out)?)
+    /// Make room for `length` numbers (at most the core's sample limit, argument `times`) and
+    /// return their address (a byte offset into the wasm memory; valid until the next call
+    /// that allocates).
+    pub fn reserve(&mut self, length: f64) -> Result<usize> {
+        let length = reachplan_core::error::require_sample_count("times", length)?;
+        if self.values.len() < length {
+            self.values.resize(length, 0.0);
+        }
+        Ok(self.values.as_ptr() as usize)
     }
 }
 
