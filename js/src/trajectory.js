@@ -1,8 +1,8 @@
 // The immutable trajectory every planner returns: a JavaScript face of the wasm crate's Plan.
-// Evaluation crosses into the wasm module once per call, over the whole array of times.
+// Evaluation crosses into the wasm module once per block of samples (not per sample).
 
 import * as wasm from "../pkg/reachplan_wasm.js";
-import { call, ReachplanTypeError, typeError } from "./errors.js";
+import { call, ReachplanError, ReachplanTypeError, typeError } from "./errors.js";
 import { integer, reals } from "./convert.js";
 import { memory } from "./load.js";
 
@@ -64,12 +64,18 @@ function evaluateBuffered(plan, samples, nu, dims, out) {
   const { times, values, timesAddress, valuesAddress } = buffers(dims);
   if (out === undefined) call(() => wasm.require_samples(length));
   const target = out ?? new Float64Array(length);
-  for (let first = 0; first < count; first += BLOCK) {
-    const block = Math.min(BLOCK, count - first);
-    const buffer = memory.buffer;
-    new Float64Array(buffer, timesAddress, block).set(samples.subarray(first, first + block));
-    call(() => plan.evaluate_buffer(times, block, nu, values, block * dims));
-    target.set(new Float64Array(memory.buffer, valuesAddress, block * dims), first * dims);
+  try {
+    for (let first = 0; first < count; first += BLOCK) {
+      const block = Math.min(BLOCK, count - first);
+      new Float64Array(memory.buffer, timesAddress, block).set(samples.subarray(first, first + block));
+      call(() => plan.evaluate_buffer(times, block, nu, values, block * dims));
+      // A fresh view: the call may have grown the memory (the buffer's address stays).
+      target.set(new Float64Array(memory.buffer, valuesAddress, block * dims), first * dims);
+    }
+  } catch (error) {
+    // After a trap (a panic of the core) the buffers stay borrowed: leave them, take new ones.
+    if (error instanceof ReachplanError && error.kind === "Internal") Object.assign(scratch, { times: null, values: null, dims: 0 });
+    throw error;
   }
   return target;
 }
