@@ -30,6 +30,12 @@ function bindgenVersion() {
   return result.status === 0 ? result.stdout.trim().split(/\s+/)[1] : null;
 }
 
+const installed = spawnSync("rustup", ["target", "list", "--installed"], { encoding: "utf8" });
+if (installed.status === 0 && !installed.stdout.split("\n").includes("wasm32-unknown-unknown")) {
+  console.error("the Rust target wasm32-unknown-unknown is not installed: rustup target add wasm32-unknown-unknown");
+  process.exit(1);
+}
+
 const found = bindgenVersion();
 if (found !== WASM_BINDGEN_VERSION) {
   console.log(`wasm-bindgen ${found ?? "(not found)"} is not ${WASM_BINDGEN_VERSION}: installing it`);
