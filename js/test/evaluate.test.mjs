@@ -171,3 +171,20 @@ test("property: velocity agrees with a central difference of the position (seede
     assert.ok(Math.abs(difference - reach.evaluate(t, 1)) <= 1e-6 * (Math.abs(reach.peakSpeed) + 1e-12), `model ${k % 3}`);
   }
 });
+
+test("switch times and arcs: one list for minimum time, one per axis for bounded effort of several axes", () => {
+  const fastest = rp.minimumTime({ start: [0, 0], end: [0.3, 0.1], order: 3, maxControl: 40 });
+  assert.ok(fastest.switchTimes instanceof Float64Array);
+  assert.equal(fastest.switchTimes.length, 4);
+  assert.equal(fastest.arcKinds, null);
+  const bounded = rp.boundedEffort({ start: [0, 0], end: [0.3, 0.1], duration: 0.75, order: 3, maxControl: 40 });
+  const [times, kinds] = [bounded.switchTimes, bounded.arcKinds];
+  assert.equal(times.length, 2);
+  assert.equal(kinds.length, 2);
+  times.forEach((axis, d) => {
+    assert.ok(axis instanceof Float64Array);
+    assert.equal(axis[0], bounded.startTime);
+    assert.equal(axis[axis.length - 1], bounded.endTime);
+    assert.equal(kinds[d].length, axis.length - 1);
+  });
+});
