@@ -188,3 +188,22 @@ test("switch times and arcs: one list for minimum time, one per axis for bounded
     assert.equal(kinds[d].length, axis.length - 1);
   });
 });
+
+test("a physical weight w and its normalised form w T^(2n-1-2i) plan the same movement", () => {
+  // Order 3, the velocity (i = 1) at both ends, T = 0.5 s: wbar = w T^3.
+  const duration = 0.5;
+  const physical = rp.minimumEffort({ start: 0, end: 0.3, duration, initial: [rp.weighted(0.1, { weight: 96 })], final: [rp.weighted(0, { weight: 96 })] });
+  const normalized = rp.minimumEffort({
+    start: 0, end: 0.3, duration,
+    initial: [rp.weighted(0.1, { normalizedWeight: 96 * duration ** 3 })],
+    final: [rp.weighted(0, { normalizedWeight: 96 * duration ** 3 })],
+  });
+  const times = Float64Array.from({ length: 21 }, (_, i) => (i * duration) / 20);
+  for (let nu = 0; nu <= 2; nu++) {
+    const [a, b] = [physical.evaluate(times, nu), normalized.evaluate(times, nu)];
+    const scale = Math.max(...b.map(Math.abs));
+    a.forEach((value, i) => assert.ok(Math.abs(value - b[i]) <= 1e-13 * scale, `nu ${nu} sample ${i}`));
+  }
+  assert.ok(Math.abs(physical.cost - normalized.cost) <= 1e-13 * normalized.cost);
+  assert.ok(Math.abs(physical.evaluate(0, 1)) > 0, "a soft initial velocity is not the rest state");
+});
