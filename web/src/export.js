@@ -5,6 +5,11 @@ import { DERIVATIVES, SAMPLE_COUNT } from "./plan.js";
 
 const AXES = ["x", "y", "z"];
 
+/** The shortest text reading back to `value` (keeps the sign of -0). */
+function numberText(value) {
+  return Object.is(value, -0) ? "-0" : String(value);
+}
+
 /** CSV of samples `{ dims, times, values }`: a header line, then one row per time. */
 export function samplesCsv(samples) {
   const { dims, times, values } = samples;
@@ -14,9 +19,9 @@ export function samplesCsv(samples) {
   }
   const lines = [header.join(",")];
   for (let i = 0; i < times.length; i += 1) {
-    const row = [String(times[i])];
+    const row = [numberText(times[i])];
     for (const column of values) {
-      for (let axis = 0; axis < dims; axis += 1) row.push(String(column[i * dims + axis]));
+      for (let axis = 0; axis < dims; axis += 1) row.push(numberText(column[i * dims + axis]));
     }
     lines.push(row.join(","));
   }
@@ -48,7 +53,7 @@ function pythonNumber(value) {
   if (Number.isNaN(value)) return "math.nan";
   if (value === Infinity) return "math.inf";
   if (value === -Infinity) return "-math.inf";
-  return String(value);
+  return Object.is(value, -0) ? "-0.0" : String(value);
 }
 
 function pythonValue(value) {
@@ -95,7 +100,7 @@ function jsValue(value) {
       return `weighted(${jsValue(target)}, { normalizedWeight: ${jsValue(normalizedWeight)} })`;
     }
   }
-  return Object.is(value, -0) ? "-0" : String(value);
+  return numberText(value);
 }
 
 function usesEntry(call, key) {

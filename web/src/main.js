@@ -344,5 +344,13 @@ window.explorer = {
   code: (language) => explorer.code(language),
   benchmark: (frames) => benchmark(explorer, frames),
   presets: () => Object.keys(PRESETS),
+  /** Viewport position (CSS pixels) of a path handle, for dragging it in tests. */
+  handlePosition: (id) => {
+    const handle = explorer.pathView.handles.find((h) => h.id === id);
+    if (!handle) return null;
+    const rect = byId("path").getBoundingClientRect();
+    const [x, y] = explorer.pathView.toScreen(handle.x, handle.y);
+    return { x: rect.left + x, y: rect.top + y };
+  },
 };
 document.body.dataset.ready = "true";
