@@ -23,6 +23,7 @@ class Explorer {
     this.preset = null;
     this.language = "python";
     this.error = null;
+    this.note = "";
     this.curves = [];          // [{ label, call, summary, samples, style }]
     this.plots = DERIVATIVES.map((name, nu) => new LinePlot(byId(`plot-${name}`),
       { title: name, yLabel: UNITS[nu] }));
@@ -159,7 +160,21 @@ class Explorer {
       return false;
     }
     this.curves = curves;
+    this.note = this.model === "boundedEffort" ? this.minimumTimeNote() : "";
     return true;
+  }
+
+  /** Bounded effort needs T >= T_min: the minimum time of the same order and bound. */
+  minimumTimeNote() {
+    const { start, end, order, maxControl } = this.params.boundedEffort;
+    try {
+      const fastest = reachplan.minimumTime({ start, end, order, maxControl });
+      const text = `T_min = ${Number(fastest.duration.toPrecision(6))} s (minimum time with this order and U)`;
+      fastest.free();
+      return text;
+    } catch {
+      return "";
+    }
   }
 
   update() {
@@ -183,6 +198,10 @@ class Explorer {
     const markPeaks = this.preset !== null && PRESETS[this.preset].markPeaks;
     const main = this.mainCurve();
     const vlines = main ? [...(main.summary.switchTimes ?? []), ...(main.summary.viaTimes ?? [])] : [];
+    if (this.model === "targetJump") {
+      const { jumpTime, delay } = this.params.targetJump;
+      vlines.push(jumpTime, jumpTime + delay);
+    }
     this.plots.forEach((plot, nu) => {
       const series = [];
       this.curves.forEach((curve, k) => {
@@ -238,7 +257,8 @@ class Explorer {
     });
     const head = ["", "duration (s)", "cost", "peak speed (m/s)", "switch times (s)", "via times (s)", "arcs"]
       .map((text) => element("th", { text }));
-    byId("summary").replaceChildren(element("table", {}, element("tr", {}, ...head), ...rows));
+    byId("summary").replaceChildren(element("table", {}, element("tr", {}, ...head), ...rows),
+                                    ...(this.note ? [element("div", { class: "note", text: this.note })] : []));
   }
 
   showError() {
