@@ -218,7 +218,8 @@ class Explorer {
         ? this.curves.map((curve, k) => ({ x: curve.summary.peakSpeedTime, y: curve.summary.peakSpeed,
                                            color: PALETTE[k % PALETTE.length] }))
         : [];
-      plot.draw({ series, vlines: family ? [] : vlines, points, legend: family || dims > 1 });
+      // A family's legend is the summary table (colour swatches); x and y are labelled here.
+      plot.draw({ series, vlines: family ? [] : vlines, points, legend: !family && dims > 1 ? "top" : false });
     });
     this.drawPath();
   }
@@ -244,18 +245,25 @@ class Explorer {
   }
 
   showSummary() {
-    const format = (v) => (v === null || v === undefined ? "–"
-      : Number.isFinite(v) ? Number(v.toPrecision(6)).toString() : String(v));
+    const format = (v) => {
+      if (v === null || v === undefined) return "–";
+      if (!Number.isFinite(v)) return String(v);
+      const size = Math.abs(v);
+      return size !== 0 && (size >= 1e6 || size < 1e-4) ? v.toExponential(5) : String(Number(v.toPrecision(6)));
+    };
+    const family = this.curves.length > 1;
     const list = (values) => (values && values.length ? values.map(format).join(", ") : "–");
-    const rows = this.curves.map((curve) => {
+    const rows = this.curves.map((curve, k) => {
       const s = curve.summary;
+      const swatch = element("td", {}, family ? element("span", {
+        class: "swatch", style: `border-top: ${Math.max(2, curve.style.width)}px ${curve.style.dash.length ? "dashed" : "solid"} ${PALETTE[k % PALETTE.length]}` }) : null);
       const cells = [curve.label || s.model, format(s.duration), format(s.cost),
                      `${format(s.peakSpeed)} at ${format(s.peakSpeedTime)} s`,
                      list(s.switchTimes), list(s.viaTimes), list(s.arcKinds)];
-      return element("tr", { class: curve.main ? "main" : "" },
+      return element("tr", { class: curve.main ? "main" : "" }, swatch,
         ...cells.map((text) => element("td", { text })));
     });
-    const head = ["", "duration (s)", "cost", "peak speed (m/s)", "switch times (s)", "via times (s)", "arcs"]
+    const head = ["", "", "duration (s)", "cost", "peak speed (m/s)", "switch times (s)", "via times (s)", "arcs"]
       .map((text) => element("th", { text }));
     byId("summary").replaceChildren(element("table", {}, element("tr", {}, ...head), ...rows),
                                     ...(this.note ? [element("div", { class: "note", text: this.note })] : []));

@@ -39,7 +39,8 @@ function seriesRange(series, range) {
 }
 
 /**
- * A plot on one canvas. `draw({ series, vlines, points, xLabel })` with series
+ * A plot on one canvas. `draw({ series, vlines, points, xLabel, legend })` (legend: false, "top" or "bottom"
+ * right corner) with series
  * `{ x, y, stride, offset, color, width, dash, label }` (y read at offset + i * stride).
  */
 export class LinePlot {
@@ -164,12 +165,17 @@ export class LinePlot {
 
     if (legend) {
       const labelled = series.filter((s) => s.label);
+      const columns = Math.ceil(labelled.length / 6);
+      const rows = Math.min(6, labelled.length);
+      const top = legend === "bottom" ? box.bottom - rows * 14 - 8 : box.top + 2;
+      g.fillStyle = "rgba(255, 255, 255, 0.7)";
+      g.fillRect(box.right - 4 - columns * 120, top, columns * 120, rows * 14 + 4);
       g.font = "11px system-ui, sans-serif";
       g.textAlign = "left";
       g.textBaseline = "middle";
       labelled.forEach((s, k) => {
         const column = Math.floor(k / 6);
-        const y = box.top + 10 + (k % 6) * 14;
+        const y = top + 8 + (k % 6) * 14;
         const x = box.right - 118 - column * 120;
         g.strokeStyle = s.color;
         g.lineWidth = s.width ?? 1.6;
