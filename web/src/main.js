@@ -219,7 +219,7 @@ class Explorer {
                                            color: PALETTE[k % PALETTE.length] }))
         : [];
       // A family's legend is the summary table (colour swatches); x and y are labelled here.
-      plot.draw({ series, vlines: family ? [] : vlines, points, legend: !family && dims > 1 ? "top" : false });
+      plot.draw({ series, vlines: family ? [] : vlines, points, legend: !family && dims > 1 });
     });
     this.drawPath();
   }

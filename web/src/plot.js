@@ -39,8 +39,8 @@ function seriesRange(series, range) {
 }
 
 /**
- * A plot on one canvas. `draw({ series, vlines, points, xLabel, legend })` (legend: false, "top" or "bottom"
- * right corner) with series
+ * A plot on one canvas. `draw({ series, vlines, points, xLabel, legend })` (legend: whether to label the
+ * series above the plot) with series
  * `{ x, y, stride, offset, color, width, dash, label }` (y read at offset + i * stride).
  */
 export class LinePlot {
@@ -164,27 +164,21 @@ export class LinePlot {
     g.restore();
 
     if (legend) {
-      const labelled = series.filter((s) => s.label);
-      const columns = Math.ceil(labelled.length / 6);
-      const rows = Math.min(6, labelled.length);
-      const top = legend === "bottom" ? box.bottom - rows * 14 - 8 : box.top + 2;
-      g.fillStyle = "rgba(255, 255, 255, 0.7)";
-      g.fillRect(box.right - 4 - columns * 120, top, columns * 120, rows * 14 + 4);
+      // One row in the strip above the plot, after the title: no curve is hidden.
       g.font = "11px system-ui, sans-serif";
       g.textAlign = "left";
       g.textBaseline = "middle";
-      labelled.forEach((s, k) => {
-        const column = Math.floor(k / 6);
-        const y = top + 8 + (k % 6) * 14;
-        const x = box.right - 118 - column * 120;
+      let x = box.left + g.measureText(this.title).width + 40;
+      for (const s of series.filter((item) => item.label)) {
         g.strokeStyle = s.color;
         g.lineWidth = s.width ?? 1.6;
         g.setLineDash(s.dash ?? []);
-        g.beginPath(); g.moveTo(x, y); g.lineTo(x + 16, y); g.stroke();
+        g.beginPath(); g.moveTo(x, 11); g.lineTo(x + 16, 11); g.stroke();
         g.setLineDash([]);
         g.fillStyle = "#333";
-        g.fillText(s.label, x + 20, y);
-      });
+        g.fillText(s.label, x + 20, 11);
+        x += 28 + g.measureText(s.label).width;
+      }
     }
   }
 }
