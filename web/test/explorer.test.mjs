@@ -7,6 +7,7 @@ import { after, before, test } from "node:test";
 import assert from "node:assert/strict";
 import { execFileSync, spawnSync } from "node:child_process";
 import { mkdirSync, readFileSync, writeFileSync } from "node:fs";
+import { cpus, loadavg } from "node:os";
 import { fileURLToPath } from "node:url";
 import * as rp from "reachplan";
 import { openBrowser, openPage } from "./browser.mjs";
@@ -328,13 +329,16 @@ test("errors of the core are shown with their argument highlighted, never thrown
 
 test("redraw timing: re-plan, sample and draw four plots of 1,000 samples (printed, not asserted)", async (t) => {
   const page = await freshPage(t);
-  for (const model of ["minimumEffort", "viaPoints"]) {
-    await page.selectOption("#model", model);
+  const cases = [["#model", "minimumEffort"], ["#model", "viaPoints"], ["#model", "boundedEffort"],
+                 ["#preset", "figure1"]];
+  console.log(`# load average ${loadavg().map((v) => v.toFixed(2)).join(" ")}, ${cpus().length} cores, ${await browser.context.browser()?.version() ?? "chromium"}`);
+  for (const [menu, name] of cases) {
+    await page.selectOption(menu, name);
     const timing = await page.evaluate(() => window.explorer.benchmark(120));
     assert.equal(timing.error, null);
     assert.equal(timing.samplesPerCurve, SAMPLES);
     const f = (v) => v.toFixed(2);
-    console.log(`# explorer redraw (${model}, ${timing.frames} frames): mean ${f(timing.meanMs)} ms `
+    console.log(`# explorer redraw (${name}, ${timing.curves} curve(s), ${timing.frames} frames): mean ${f(timing.meanMs)} ms `
       + `(plan+sample ${f(timing.computeMeanMs)} ms, draw ${f(timing.drawMeanMs)} ms), p50 ${f(timing.p50Ms)} ms, `
       + `p95 ${f(timing.p95Ms)} ms, max ${f(timing.maxMs)} ms, ${timing.framesPerSecond.toFixed(1)} frames/s`);
   }
