@@ -9,7 +9,9 @@ const web = fileURLToPath(new URL("..", import.meta.url));
 function packageLoads() {
   const probe = spawnSync(process.execPath, ["--input-type=module", "-e", 'await import("reachplan")'],
                           { cwd: web, encoding: "utf8" });
-  return probe.status === 0 ? null : probe.stderr.trim().split("\n").slice(-3).join("\n");
+  if (probe.status === 0) return null;
+  const lines = probe.stderr.trim().split("\n");
+  return lines.find((line) => /Error/.test(line)) ?? lines[lines.length - 1];
 }
 
 let problem = packageLoads();
