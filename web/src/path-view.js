@@ -1,7 +1,7 @@
 // The 2-D path on a canvas with draggable handles (start, end, targets, via points), equal
 // scales on both axes. The view's bounds are frozen while a handle is dragged.
 
-import { formatTick, niceTicks } from "./plot.js";
+import { formatTick, niceTicks, segment, strokePolyline } from "./plot.js";
 
 const HANDLE_RADIUS = 7;
 const GRAB_DISTANCE = 12;
@@ -143,12 +143,12 @@ export class PathView {
     g.textBaseline = "top";
     for (const t of niceTicks(wx0, wx1, 8)) {
       const [x] = this.toScreen(t, 0);
-      g.beginPath(); g.moveTo(x, 0); g.lineTo(x, height); g.stroke();
+      segment(g, x, 0, x, height);
       g.fillText(formatTick(t), x + 2, height - 14);
     }
     for (const t of niceTicks(wy0, wy1, 6)) {
       const [, y] = this.toScreen(0, t);
-      g.beginPath(); g.moveTo(0, y); g.lineTo(width, y); g.stroke();
+      segment(g, 0, y, width, y);
       if (y > 24) g.fillText(formatTick(t), 2, y + 2);
     }
     g.fillStyle = "#333";
@@ -156,20 +156,10 @@ export class PathView {
     g.fillText("path (m) — drag the handles", 8, 6);
 
     for (const p of paths) {
-      g.strokeStyle = p.color;
-      g.lineWidth = p.width ?? 2;
-      g.setLineDash(p.dash ?? []);
-      g.beginPath();
-      let open = false;
-      for (let i = 0; i + 1 < p.xy.length; i += 2) {
-        const x = p.xy[i]; const y = p.xy[i + 1];
-        if (!Number.isFinite(x) || !Number.isFinite(y)) { open = false; continue; }
-        const [X, Y] = this.toScreen(x, y);
-        if (open) g.lineTo(X, Y); else { g.moveTo(X, Y); open = true; }
-      }
-      g.stroke();
+      const v = this.view;
+      strokePolyline(g, p.xy.length / 2, (i) => v.originX + (p.xy[2 * i] - v.x0) * v.scale,
+                     (i) => v.originY - (p.xy[2 * i + 1] - v.y0) * v.scale, p);
     }
-    g.setLineDash([]);
     g.font = "11px system-ui, sans-serif";
     for (const h of handles) {
       const [X, Y] = this.toScreen(h.x, h.y);

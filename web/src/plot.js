@@ -26,6 +26,31 @@ export function formatTick(value) {
   return String(Number(value.toPrecision(4)));
 }
 
+/** A straight segment. */
+export function segment(g, x0, y0, x1, y1) {
+  g.beginPath(); g.moveTo(x0, y0); g.lineTo(x1, y1); g.stroke();
+}
+
+/**
+ * Stroke the polyline through the screen points (`screenX(i)`, `screenY(i)`), i < count, in
+ * `style` ({ color, width, dash }); a non-finite coordinate breaks the line.
+ */
+export function strokePolyline(g, count, screenX, screenY, style) {
+  g.strokeStyle = style.color;
+  g.lineWidth = style.width ?? 1.6;
+  g.setLineDash(style.dash ?? []);
+  g.beginPath();
+  let open = false;
+  for (let i = 0; i < count; i += 1) {
+    const X = screenX(i);
+    const Y = screenY(i);
+    if (!Number.isFinite(X) || !Number.isFinite(Y)) { open = false; continue; }
+    if (open) g.lineTo(X, Y); else { g.moveTo(X, Y); open = true; }
+  }
+  g.stroke();
+  g.setLineDash([]);
+}
+
 /** The finite range [low, high] of the `stride`-spaced values of a series (null if none). */
 function seriesRange(series, range) {
   const { y, stride = 1, offset = 0 } = series;
@@ -103,20 +128,20 @@ export class LinePlot {
     g.textBaseline = "top";
     for (const t of niceTicks(xRange[0], xRange[1], 6)) {
       const x = px(t);
-      g.beginPath(); g.moveTo(x, box.top); g.lineTo(x, box.bottom); g.stroke();
+      segment(g, x, box.top, x, box.bottom);
       g.fillText(formatTick(t), x, box.bottom + 4);
     }
     g.textAlign = "right";
     g.textBaseline = "middle";
     for (const t of niceTicks(yLow, yHigh, 5)) {
       const y = py(t);
-      g.beginPath(); g.moveTo(box.left, y); g.lineTo(box.right, y); g.stroke();
+      segment(g, box.left, y, box.right, y);
       g.fillText(formatTick(t), box.left - 4, y);
     }
     g.strokeStyle = "#888";
     g.strokeRect(box.left, box.top, box.right - box.left, box.bottom - box.top);
     if (yLow < 0 && yHigh > 0) {
-      g.beginPath(); g.moveTo(box.left, py(0)); g.lineTo(box.right, py(0)); g.stroke();
+      segment(g, box.left, py(0), box.right, py(0));
     }
     g.textAlign = "left";
     g.textBaseline = "alphabetic";
@@ -137,26 +162,13 @@ export class LinePlot {
     g.setLineDash([4, 3]);
     for (const t of vlines) {
       if (!Number.isFinite(t)) continue;
-      g.beginPath(); g.moveTo(px(t), box.top); g.lineTo(px(t), box.bottom); g.stroke();
+      segment(g, px(t), box.top, px(t), box.bottom);
     }
     g.setLineDash([]);
     for (const s of series) {
       const { x, y, stride = 1, offset = 0 } = s;
-      g.strokeStyle = s.color;
-      g.lineWidth = s.width ?? 1.6;
-      g.setLineDash(s.dash ?? []);
-      g.beginPath();
-      let open = false;
-      for (let i = 0; i < x.length; i += 1) {
-        const v = y[offset + i * stride];
-        if (!Number.isFinite(v)) { open = false; continue; }
-        const X = px(x[i]);
-        const Y = py(v);
-        if (open) g.lineTo(X, Y); else { g.moveTo(X, Y); open = true; }
-      }
-      g.stroke();
+      strokePolyline(g, x.length, (i) => px(x[i]), (i) => py(y[offset + i * stride]), s);
     }
-    g.setLineDash([]);
     for (const p of points) {
       g.fillStyle = p.color;
       g.beginPath(); g.arc(px(p.x), py(p.y), 3.5, 0, 2 * Math.PI); g.fill();
@@ -173,7 +185,7 @@ export class LinePlot {
         g.strokeStyle = s.color;
         g.lineWidth = s.width ?? 1.6;
         g.setLineDash(s.dash ?? []);
-        g.beginPath(); g.moveTo(x, 11); g.lineTo(x + 16, 11); g.stroke();
+        segment(g, x, 11, x + 16, 11);
         g.setLineDash([]);
         g.fillStyle = "#333";
         g.fillText(s.label, x + 20, 11);
