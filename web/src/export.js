@@ -1,4 +1,4 @@
-// Exports: the samples as CSV, the call as Python, JavaScript (and C, see c-export.js) code.
+// Exports: the samples as CSV, the call as Python and JavaScript code (C: c-export.js).
 // Numbers are written in the shortest form that reads back to the same double.
 
 import { DERIVATIVES, SAMPLE_COUNT } from "./plan.js";

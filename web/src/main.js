@@ -10,7 +10,7 @@ import { PRESETS } from "./presets.js";
 import { buildPanel } from "./panel.js";
 import { argumentKey, element } from "./controls.js";
 import { javascriptCode, pythonCode, samplesCsv } from "./export.js";
-import { C_API_AVAILABLE, cCode } from "./c-export.js";
+import { cCode } from "./c-export.js";
 import { benchmark } from "./benchmark.js";
 
 const UNITS = ["m", "m/s", "m/s²", "m/s³"];
@@ -50,7 +50,6 @@ class Explorer {
     preset.addEventListener("change", () => (preset.value ? this.applyPreset(preset.value) : this.leavePreset()));
     byId("download-csv").addEventListener("click", () => this.downloadCsv());
     for (const tab of document.querySelectorAll(".code-tab")) {
-      if (tab.dataset.language === "c" && !C_API_AVAILABLE) { tab.hidden = true; continue; }
       tab.addEventListener("click", () => { this.language = tab.dataset.language; this.showCode(); });
     }
     byId("copy-code").addEventListener("click", () => this.copyCode());
@@ -288,8 +287,8 @@ class Explorer {
     const call = callOf(this.model, this.params[this.model]);
     if (language === "python") return pythonCode(call);
     if (language === "javascript") return javascriptCode(call);
-    if (language === "c" && C_API_AVAILABLE) return cCode(call);
-    return "";
+    if (language === "c") return cCode(call);
+    throw new Error(`no code export for ${language}`);
   }
 
   showCode() {

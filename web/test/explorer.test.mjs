@@ -6,7 +6,7 @@
 import { after, before, test } from "node:test";
 import assert from "node:assert/strict";
 import { execFileSync, spawnSync } from "node:child_process";
-import { mkdirSync, readFileSync, writeFileSync } from "node:fs";
+import { existsSync, mkdirSync, readFileSync, writeFileSync } from "node:fs";
 import { cpus, loadavg } from "node:os";
 import { fileURLToPath } from "node:url";
 import * as rp from "reachplan";
@@ -252,6 +252,70 @@ test("the exported Python code plans the same movement (if reachplan is importab
   const [peak, cost] = JSON.parse(run.stdout.trim().split("\n").pop());
   near(peak, s.curves[3].summary.peakSpeed, 1e-14, "python peak speed");
   near(cost, s.curves[3].summary.cost, 1e-14, "python cost");
+});
+
+/** The C header: REACHPLAN_C_INCLUDE (a folder), else the repository's crates/reachplan-c/include. */
+function cHeaderFolder() {
+  const folder = process.env.REACHPLAN_C_INCLUDE ?? fileURLToPath(new URL("../../crates/reachplan-c/include", import.meta.url));
+  return existsSync(`${folder}/reachplan.h`) ? folder : null;
+}
+
+/** The folder of libreachplan.so: REACHPLAN_C_LIB_DIR, else cargo's target/release. */
+function cLibraryFolder() {
+  const target = process.env.CARGO_TARGET_DIR ?? fileURLToPath(new URL("../../target", import.meta.url));
+  const folder = process.env.REACHPLAN_C_LIB_DIR ?? `${target}/release`;
+  return existsSync(`${folder}/libreachplan.so`) ? folder : null;
+}
+
+test("the exported C code carries the parameters and compiles against the C header", async (t) => {
+  const page = await freshPage(t);
+  await page.selectOption("#final-acceleration-kind", "weighted");
+  await page.fill("#final-acceleration-weight-number", "12");
+  const weighted = await page.evaluate(() => window.explorer.code("c"));
+  assert.match(weighted, /reachplan_minimum_effort\(1, start, end, 0\.5, &options, &trajectory\)/);
+  assert.match(weighted, /\{REACHPLAN_NORMALIZED_WEIGHTED, \(const double\[\]\)\{0\.0\}, 12\.0\}/);
+  assert.match(weighted, /options\.order = 3\.0;/);
+  const programs = { weighted };
+  for (const model of ["minimumJerk", "betaProfile", "minimumTime", "boundedEffort", "targetJump", "viaPoints"]) {
+    programs[model] = await page.evaluate((name) => { window.explorer.setModel(name); return window.explorer.code("c"); }, model);
+  }
+  await page.selectOption("#preset", "figure4");
+  programs.figure4 = await page.evaluate(() => window.explorer.code("c"));
+  const figure4 = (await state(page)).curves[3];
+  await page.selectOption("#preset", "figure5");
+  programs.figure5 = await page.evaluate(() => window.explorer.code("c"));
+  assert.match(programs.targetJump, /reachplan_target_jump\(2, start, first_target, second_target, 0\.5, 0\.1, &options, &trajectory\)/);
+  assert.match(programs.viaPoints, /const double via\[2\] = \{0\.15, 0\.1\};/);
+  assert.match(programs.minimumTime, /const double max_control\[1\] = \{40\.0\};/);
+
+  const include = cHeaderFolder();
+  const compiler = process.env.CC ?? "cc";
+  if (include === null || spawnSync(compiler, ["--version"]).status !== 0) {
+    t.skip("no C header (crates/reachplan-c/include/reachplan.h or REACHPLAN_C_INCLUDE) or no C compiler");
+    return;
+  }
+  const library = cLibraryFolder();
+  for (const [name, code] of Object.entries(programs)) {
+    const source = `${results}exported-${name}.c`;
+    writeFileSync(source, code);
+    const flags = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", `-I${include}`, source];
+    const build = library === null
+      ? spawnSync(compiler, [...flags, "-fsyntax-only"], { encoding: "utf8" })
+      : spawnSync(compiler, [...flags, `-L${library}`, `-Wl,-rpath,${library}`, "-lreachplan", "-lm",
+                             "-o", `${results}exported-${name}`], { encoding: "utf8" });
+    assert.equal(build.status, 0, `${name}: ${build.stderr}`);
+  }
+  if (library === null) {
+    t.diagnostic("libreachplan.so not built (cargo build --release -p reachplan-c): compiled with -fsyntax-only, not run");
+    return;
+  }
+  // Run the Fig. 4 program (w = 12): the C library gives the page's cost and middle velocity.
+  const run = spawnSync(`${results}exported-figure4`, { encoding: "utf8" });
+  assert.equal(run.status, 0, run.stderr);
+  const [, cost, time, velocity] = /cost (\S+), velocity at t = (\S+): (\S+)/.exec(run.stdout).map(Number);
+  near(cost, figure4.summary.cost, 1e-13, "C cost");
+  assert.equal(time, figure4.times[SAMPLES / 2]);
+  near(velocity, figure4.values[1][SAMPLES / 2], 1e-13, "C velocity");
 });
 
 test("CSV export downloads the plotted samples", async (t) => {
