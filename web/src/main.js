@@ -24,7 +24,8 @@ class Explorer {
     this.language = "python";
     this.error = null;
     this.note = "";
-    this.curves = [];          // [{ label, call, summary, samples, style }]
+    this.curves = [];          // [{ label, call, summary, samples, style, main }]
+    this.spare = [];           // sample buffers free for the next recompute
     this.plots = DERIVATIVES.map((name, nu) => new LinePlot(byId(`plot-${name}`),
       { title: name, yLabel: UNITS[nu] }));
     this.pathView = new PathView(byId("path"), {
@@ -137,9 +138,14 @@ class Explorer {
     return [{ label: "", params: this.params[this.model], style: { width: 2, dash: [] }, main: true }];
   }
 
-  /** Plan and sample every drawn curve; on an error keep the message and draw nothing new. */
+  /**
+   * Plan and sample every drawn curve; on an error keep the message and the last curves.
+   * Samples go into the buffers of the curves before the last ones (`spare`), never into
+   * the ones shown.
+   */
   recompute() {
     const previous = this.curves;
+    const spare = this.spare;
     const curves = [];
     this.error = null;
     try {
@@ -149,7 +155,7 @@ class Explorer {
         try {
           curves.push({ label: member.label, call, main: member.main, style: member.style,
                         summary: summary(trajectory),
-                        samples: sampleTrajectory(trajectory, previous[k]?.samples ?? null) });
+                        samples: sampleTrajectory(trajectory, spare[k] ?? null) });
         } finally {
           trajectory.free();
         }
@@ -158,6 +164,7 @@ class Explorer {
       this.error = describeError(error);
       return false;
     }
+    this.spare = previous.map((curve) => curve.samples);
     this.curves = curves;
     this.note = this.model === "boundedEffort" ? this.minimumTimeNote() : "";
     return true;

@@ -267,15 +267,11 @@ function cLibraryFolder() {
   return existsSync(`${folder}/libreachplan.so`) ? folder : null;
 }
 
-test("the exported C code carries the parameters and compiles against the C header", async (t) => {
-  const page = await freshPage(t);
+/** The C programs the page exports for every model, a weighted state and Figs. 4 and 5. */
+async function exportedPrograms(page) {
   await page.selectOption("#final-acceleration-kind", "weighted");
   await page.fill("#final-acceleration-weight-number", "12");
-  const weighted = await page.evaluate(() => window.explorer.code("c"));
-  assert.match(weighted, /reachplan_minimum_effort\(1, start, end, 0\.5, &options, &trajectory\)/);
-  assert.match(weighted, /\{REACHPLAN_NORMALIZED_WEIGHTED, \(const double\[\]\)\{0\.0\}, 12\.0\}/);
-  assert.match(weighted, /options\.order = 3\.0;/);
-  const programs = { weighted };
+  const programs = { weighted: await page.evaluate(() => window.explorer.code("c")) };
   for (const model of ["minimumJerk", "betaProfile", "minimumTime", "boundedEffort", "targetJump", "viaPoints"]) {
     programs[model] = await page.evaluate((name) => { window.explorer.setModel(name); return window.explorer.code("c"); }, model);
   }
@@ -284,16 +280,31 @@ test("the exported C code carries the parameters and compiles against the C head
   const figure4 = (await state(page)).curves[3];
   await page.selectOption("#preset", "figure5");
   programs.figure5 = await page.evaluate(() => window.explorer.code("c"));
+  return { programs, figure4 };
+}
+
+test("the exported C code carries the parameters", async (t) => {
+  const page = await freshPage(t);
+  const { programs } = await exportedPrograms(page);
+  assert.match(programs.weighted, /reachplan_minimum_effort\(1, start, end, 0\.5, &options, &trajectory\)/);
+  assert.match(programs.weighted, /\{REACHPLAN_NORMALIZED_WEIGHTED, \(const double\[\]\)\{0\.0\}, 12\.0\}/);
+  assert.match(programs.weighted, /options\.order = 3\.0;/);
   assert.match(programs.targetJump, /reachplan_target_jump\(2, start, first_target, second_target, 0\.5, 0\.1, &options, &trajectory\)/);
   assert.match(programs.viaPoints, /const double via\[2\] = \{0\.15, 0\.1\};/);
   assert.match(programs.minimumTime, /const double max_control\[1\] = \{40\.0\};/);
+  assert.match(programs.figure5, /const double duration = 1\.0;\n    options\.duration = &duration;/);
+  assert.match(programs.figure5, /options\.order = 3\.0;/);
+});
 
+test("the exported C programs compile against the C header (and run where libreachplan is built)", async (t) => {
   const include = cHeaderFolder();
   const compiler = process.env.CC ?? "cc";
   if (include === null || spawnSync(compiler, ["--version"]).status !== 0) {
     t.skip("no C header (crates/reachplan-c/include/reachplan.h or REACHPLAN_C_INCLUDE) or no C compiler");
     return;
   }
+  const page = await freshPage(t);
+  const { programs, figure4 } = await exportedPrograms(page);
   const library = cLibraryFolder();
   for (const [name, code] of Object.entries(programs)) {
     const source = `${results}exported-${name}.c`;
