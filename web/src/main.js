@@ -187,6 +187,7 @@ class Explorer {
     const ok = this.recompute();
     this.showError();
     byId("plots").classList.toggle("stale", !ok);
+    byId("summary").classList.toggle("stale", !ok);
     if (ok) {
       this.draw();
       this.showSummary();
