@@ -375,6 +375,35 @@ test("dragging a via point re-plans through the new point", async (t) => {
   await page.screenshot({ path: `${results}via-points.png` });
 });
 
+test("a second via point (button and double click), and a target jump with its own second duration", async (t) => {
+  const page = await freshPage(t);
+  await page.selectOption("#model", "viaPoints");
+  await page.click("#add-via");
+  let s = await state(page);
+  assert.equal(s.params.via.length, 2);
+  assertCurveIs(s.curves[0], rp.minimumEffort({ start: [0, 0], end: [0.3, 0], duration: 0.8, order: 3, via: s.params.via }), "two via points");
+  assert.equal(s.curves[0].summary.viaTimes.length, 2);
+  const box = await page.locator("#path").boundingBox();
+  await page.mouse.dblclick(box.x + 20, box.y + box.height - 20);
+  s = await state(page);
+  assert.equal(s.params.via.length, 3);
+  assert.equal(s.call.options.via.length, 3);
+  await page.click("#via0-remove");
+  s = await state(page);
+  assert.equal(s.params.via.length, 2);
+
+  await page.selectOption("#model", "targetJump");
+  await page.check("#secondDuration-given");
+  await page.fill("#secondDuration-number", "0.3");
+  await page.fill("#jumpTime-number", "0.15");
+  s = await state(page);
+  const jump = rp.targetJump({ start: [0, 0], firstTarget: [0.2, 0], secondTarget: [0.2, 0.15], duration: 0.5,
+                               jumpTime: 0.15, delay: 0.1, order: 3, secondDuration: 0.3 });
+  assertCurveIs(s.curves[0], jump, "second duration");
+  assert.equal(s.curves[0].summary.endTime, 0.55);
+  assert.ok(Number.isNaN(s.curves[0].summary.cost), "a target jump has no cost");
+});
+
 test("errors of the core are shown with their argument highlighted, never thrown", async (t) => {
   const page = await freshPage(t);
   await page.fill("#duration-number", "-1");
