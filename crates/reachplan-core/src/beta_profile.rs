@@ -63,6 +63,8 @@ pub fn require_shape(argument: &str, value: f64) -> Result<f64> {
 }
 
 impl BetaProfile {
+    /// The profile I_s(a, b) for shapes `a`, `b` in [1, [`MAX_SHAPE`]] (see
+    /// [`require_shape`] for the errors).
     pub fn new(a: f64, b: f64) -> Result<Self> {
         require_shape("a", a)?;
         require_shape("b", b)?;
@@ -71,10 +73,12 @@ impl BetaProfile {
         Ok(BetaProfile { a, b, beta: beta.to_f64(), inverse_beta })
     }
 
+    /// The shape a (the order of contact at s = 0).
     pub fn a(&self) -> f64 {
         self.a
     }
 
+    /// The shape b (the order of contact at s = 1).
     pub fn b(&self) -> f64 {
         self.b
     }

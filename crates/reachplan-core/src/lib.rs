@@ -8,6 +8,8 @@
 //! Notation: s = (t - start_time) / duration is normalised time, n the order of the
 //! integrator x^(n) = u, N = 2n - 1 the degree of the minimum-effort polynomial.
 
+#![deny(missing_docs)]
+
 pub mod bernstein;
 pub mod boundary;
 pub mod bounded_effort;

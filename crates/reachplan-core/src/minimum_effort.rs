@@ -27,9 +27,13 @@ pub const MAX_BOUNDARY_STATE_ORDER: usize = 20;
 /// time and duration (s).
 #[derive(Clone, Copy, Debug)]
 pub struct Movement<'a> {
+    /// Position at the start, one value per axis (at least one axis).
     pub start: &'a [f64],
+    /// Position at the end, as many axes as `start`.
     pub end: &'a [f64],
+    /// Time of the start, s (finite).
     pub start_time: f64,
+    /// Movement time T, s (positive and finite).
     pub duration: f64,
 }
 

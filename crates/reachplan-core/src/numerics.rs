@@ -19,7 +19,7 @@
 //!   derivative scale `L / T^nu`, whose factors overflow or underflow float64 although the
 //!   product may not (docs/accuracy.md, "Numerical contract").
 
-pub mod banded;
+pub(crate) mod banded;
 
 use std::borrow::Cow;
 use std::sync::OnceLock;

@@ -127,7 +127,12 @@ pub enum Entry {
     /// Free, settled by the optimisation.
     Natural,
     /// The soft penalty `1/2 weight (x^(i) - target)^2` of criterion (26).
-    Weighted { target: Values, weight: Weight },
+    Weighted {
+        /// The value the penalty pulls the derivative towards.
+        target: Values,
+        /// The weight (>= 0; 0 is natural, +inf is fixed).
+        weight: Weight,
+    },
 }
 
 /// A matrix weight over several orders at one end: penalty
@@ -158,7 +163,10 @@ pub enum State {
 /// The order of the criterion: an integer, or a real number (the fractional profile).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Order {
+    /// An integer order n >= 1 (n = 3: minimum jerk).
     Integer(usize),
+    /// A real order a >= 1: the fractional profile `I_s(a, a)` (an integral value is the
+    /// integer order).
     Real(f64),
 }
 
@@ -189,12 +197,17 @@ impl Order {
 /// `minimum_effort(start, end, duration, order, initial, final, start_time)` as plain values.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EffortRequest {
+    /// The position at the start: a value, natural, or weighted.
     pub start: Entry,
+    /// The position at the end: a value, natural, or weighted.
     pub end: Entry,
     /// Movement time T, s.
     pub duration: f64,
+    /// The order n of the criterion `1/2 int (x^(n))^2 dt`, integer or real.
     pub order: Order,
+    /// The derivatives 1..n-1 at the start.
     pub initial: State,
+    /// The derivatives 1..n-1 at the end.
     pub final_: State,
     /// Time of the start, s.
     pub start_time: f64,
@@ -206,7 +219,12 @@ pub enum NormalizedWeight {
     /// `wbar_i` of one entry.
     Entry(f64),
     /// `Wbar` of a matrix weight, row-major k x k.
-    Matrix { size: usize, values: Vec<f64> },
+    Matrix {
+        /// The number k of orders of the matrix.
+        size: usize,
+        /// Row-major k x k values.
+        values: Vec<f64>,
+    },
 }
 
 /// Which model a minimum-effort plan is.
@@ -220,7 +238,9 @@ pub enum EffortKind {
     Fractional,
     /// Natural or weighted entries: criterion (26).
     Conditions {
+        /// The least-squares formulation that solved the plan.
         formulation: Formulation,
+        /// Its condition estimate (at most [`boundary::CONDITION_LIMIT`]).
         condition: f64,
         /// Normalised weights by entry name (`"initial[1]"`, `"final.weight_matrix"`, ...).
         weights: Vec<(String, NormalizedWeight)>,
@@ -230,11 +250,15 @@ pub enum EffortKind {
 /// A planned minimum-effort movement.
 #[derive(Clone, Debug)]
 pub struct EffortPlan {
+    /// The planned movement; its cost is the criterion's value in physical units (effort
+    /// plus penalties; for a fractional order the weighted-velocity criterion that
+    /// `I_s(a, a)` minimises, see [`minimum_effort::fractional`]).
     pub trajectory: Trajectory,
     /// Whether every position was given as a number (a 1-D movement with scalar outputs).
     pub scalar: bool,
     /// The canonical order.
     pub order: Order,
+    /// Which model planned it, with the model's data.
     pub kind: EffortKind,
 }
 
@@ -596,10 +620,16 @@ pub fn per_axis(argument: &str, values: &Values, dims: usize) -> Result<SmallVec
 /// magnitude per axis (the switching fractions follow from the order).
 #[derive(Clone, Debug)]
 pub struct MinimumTimePlan {
+    /// The planned movement (its cost is NaN: the model minimises the duration).
     pub trajectory: Trajectory,
+    /// Whether both positions were given as numbers (a 1-D movement with scalar outputs).
     pub scalar: bool,
+    /// The integer order n (the bound is on |x^(n)|).
     pub order: usize,
+    /// The bound U of each axis, units/s^n: the given one, or the smallest achieving the
+    /// given duration.
     pub max_control: SmallVec<[f64; 3]>,
+    /// |x^(n)| of each axis on every interval (equal to `max_control` on the slowest axis).
     pub control_magnitude: SmallVec<[f64; 3]>,
 }
 

@@ -7,16 +7,22 @@ use super::*;
 /// The kind of an entry in a batch (its weight varies per plan).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kind {
+    /// A hard condition: the derivative equals its value.
     Fixed,
+    /// Free, settled by the optimisation.
     Natural,
+    /// The soft penalty `1/2 w (x^(i) - target)^2` with a weight per plan.
     Weighted,
 }
 
 /// Many 1-D plans of one structure: `values[side][i][k]` (value or target of order i of plan
 /// k, physical), `weights[side][i][k]` (physical; read for weighted entries only).
 pub struct BatchInput<'a> {
+    /// The order n of the criterion, 1..=[`MAX_ORDER`](crate::minimum_effort::MAX_ORDER).
     pub order: usize,
+    /// Per end (start, end): the kind of each derivative order 0..n-1 (n entries each).
     pub kinds: [&'a [Kind]; 2],
+    /// Movement time T of each plan, s (the number of plans is its length).
     pub durations: &'a [f64],
     /// Per end and derivative order: one value per plan, or a single value for every plan.
     pub values: [&'a [&'a [f64]]; 2],
@@ -38,8 +44,11 @@ pub(super) fn per_plan(values: &[f64], k: usize) -> f64 {
 /// position (physical position units, s in [0, 1]), the criterion (26) per plan (physical),
 /// and the condition estimate per plan.
 pub struct BatchOutput {
+    /// Row-major `(plans, 2n)`: the Bernstein coefficients of each plan's position over s.
     pub coefficients: Vec<f64>,
+    /// The value of criterion (26) of each plan, physical units.
     pub cost: Vec<f64>,
+    /// The condition estimate of each plan's least-squares problem.
     pub condition: Vec<f64>,
 }
 
@@ -402,7 +411,14 @@ pub enum BatchEntry<'a> {
     /// Free.
     Natural,
     /// Soft: targets and weights (physical, or normalised `wbar` when `normalized`).
-    Weighted { target: &'a [f64], weight: &'a [f64], normalized: bool },
+    Weighted {
+        /// The target of the penalty, one per plan or a single one.
+        target: &'a [f64],
+        /// The weight (>= 0; 0 = natural, inf = fixed), one per plan or a single one.
+        weight: &'a [f64],
+        /// Whether `weight` is the normalised `wbar_i = w_i T^(2n-1-2i)`.
+        normalized: bool,
+    },
 }
 
 /// `plan_batch(start, end, duration, order, initial, final, start_time)` as plain values.
@@ -410,19 +426,29 @@ pub enum BatchEntry<'a> {
 /// derivatives are fixed at 0.
 #[derive(Clone, Debug)]
 pub struct BatchRequest<'a> {
+    /// The integer order n of the criterion, 1..=[`MAX_ORDER`](crate::minimum_effort::MAX_ORDER).
     pub order: usize,
+    /// Movement time T, s: one per plan or a single one.
     pub durations: &'a [f64],
+    /// Time of the start, s: one per plan or a single one.
     pub start_times: &'a [f64],
+    /// Per end (start, end): the position entry and then derivatives 1, 2, ... (at most n).
     pub entries: [Vec<BatchEntry<'a>>; 2],
 }
 
 /// A planned batch: the solutions, the per-plan durations and start times (broadcast), and the
 /// normalised weights per soft entry name (one per plan).
 pub struct BatchPlan {
+    /// The order n of the criterion.
     pub order: usize,
+    /// The coefficients, costs and condition estimates of every plan.
     pub output: BatchOutput,
+    /// Movement time T of each plan, s (broadcast to one per plan).
     pub durations: Vec<f64>,
+    /// Time of the start of each plan, s (broadcast to one per plan).
     pub start_times: Vec<f64>,
+    /// The normalised weights `wbar` of each soft entry by name (`"initial[1]"`, ...), one per
+    /// plan.
     pub weights: Vec<(String, Vec<f64>)>,
 }
 

@@ -18,7 +18,9 @@ pub enum Condition {
 /// The two ends of the movement.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Side {
+    /// The start of the movement (s = 0): position `start`, derivatives `initial`.
     Start,
+    /// The end of the movement (s = 1): position `end`, derivatives `final`.
     End,
 }
 
@@ -70,7 +72,9 @@ pub struct MatrixWeight {
 /// weight (its penalty adds to the per-order conditions).
 #[derive(Clone, Debug, PartialEq)]
 pub struct EndConditions {
+    /// The condition of each derivative order 0..n-1 (n entries).
     pub conditions: Vec<Condition>,
+    /// The matrix weight of this end, if any.
     pub matrix: Option<MatrixWeight>,
 }
 
@@ -85,6 +89,7 @@ pub enum Formulation {
 }
 
 impl Formulation {
+    /// The formulation's name as the public API reports it: `"bernstein"` or `"control"`.
     pub fn name(self) -> &'static str {
         match self {
             Formulation::Bernstein => "bernstein",

@@ -7,7 +7,7 @@ use super::*;
 
 /// The order-dependent matrices of both formulations (computed once per order).
 #[derive(Clone, Debug)]
-pub struct Bases {
+pub(crate) struct Bases {
     n: usize,
     /// z = zb b: boundary derivatives (s-derivatives 0..n-1 at s = 0, then at s = 1) of the
     /// Bernstein coefficients b of degree N = 2n - 1.
@@ -23,7 +23,7 @@ pub struct Bases {
 }
 
 impl Bases {
-    pub fn new(n: usize) -> Bases {
+    pub(crate) fn new(n: usize) -> Bases {
         let big_n = 2 * n - 1;
         // Hermite map M: z -> Bernstein coefficients (columns = images of unit vectors).
         let mut m = DMatrix::zeros(2 * n, 2 * n);

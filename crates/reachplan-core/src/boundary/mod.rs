@@ -35,9 +35,13 @@
 //! strictly convex iff no nonzero polynomial of degree < n vanishes in every constrained order
 //! (fixed, weighted with w > 0, or in the range of a matrix weight) at both ends.
 //!
-//! Modules: [`conditions`] (the entries and their canonical form), [`uniqueness`],
-//! [`formulations`], [`solver`] (one structure, physical plans), [`lean`] (the cached kernel of
-//! small orders) and [`batch`] (many plans of one structure).
+//! Modules: [`conditions`] (the entries and their canonical form), `uniqueness`,
+//! `formulations`, [`solver`] (one structure, physical plans; its limits are public), `lean`
+//! (the cached kernel of small orders) and [`batch`] (many plans of one structure).
+//!
+//! Plans with natural or weighted entries are made by
+//! [`request::plan_minimum_effort`](crate::request::plan_minimum_effort) (one plan) and
+//! [`plan_batch_request`] (many 1-D plans of one structure).
 
 
 use crate::bernstein::{binomial, Bernstein};
@@ -56,16 +60,16 @@ use std::sync::{Arc, Mutex};
 
 pub mod batch;
 pub mod conditions;
-pub mod formulations;
-pub mod lean;
+mod formulations;
+mod lean;
 pub mod solver;
-pub mod uniqueness;
+mod uniqueness;
 #[cfg(test)]
 mod tests;
 
 pub use batch::*;
 pub use conditions::*;
-pub use formulations::*;
+pub(crate) use formulations::*;
 use lean::*;
 pub use solver::*;
-pub use uniqueness::*;
+pub(crate) use uniqueness::*;

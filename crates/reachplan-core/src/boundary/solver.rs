@@ -29,7 +29,7 @@ pub(super) struct Factorized {
 
 /// The optimum of one axis in normalised units.
 #[derive(Clone, Debug)]
-pub struct Solution {
+pub(crate) struct Solution {
     /// Bernstein coefficients of the position over s in [0, 1] (degree 2n - 1).
     pub coefficients: Vec<f64>,
     pub formulation: Formulation,
@@ -42,7 +42,7 @@ pub struct Solution {
 /// A factorised normalised problem: maps its data (fixed values, targets) to the Bernstein
 /// coefficients of the optimum. Shared by every axis.
 #[derive(Clone, Debug)]
-pub struct Solver {
+pub(crate) struct Solver {
     n: usize,
     /// The better-conditioned formulation first.
     candidates: Vec<Factorized>,
@@ -90,7 +90,7 @@ pub(super) fn ill_conditioned(n: usize, description: &str, estimate: f64) -> Cor
 impl Solver {
     /// Factorise the normalised problem of order n (conditions with normalised weights).
     /// Checks uniqueness (IllPosed) and conditioning (IllConditioned).
-    pub fn new(n: usize, start: &EndConditions, end: &EndConditions) -> Result<Solver> {
+    pub(crate) fn new(n: usize, start: &EndConditions, end: &EndConditions) -> Result<Solver> {
         check_unique(n, start, end)?;
         let bases = bases_cache(n);
         let mut fixed = Vec::new();
@@ -159,13 +159,9 @@ impl Solver {
         Ok(Solver { n, candidates, fixed, weighted, matrices, description })
     }
 
-    /// Formulation and condition estimate of the preferred factorisation.
-    pub fn formulation(&self) -> Formulation {
+    /// The formulation of the preferred (better-conditioned) factorisation.
+    pub(crate) fn formulation(&self) -> Formulation {
         self.candidates[0].formulation
-    }
-
-    pub fn condition(&self) -> f64 {
-        self.candidates[0].condition
     }
 
     /// Optimal normalised Bernstein coefficients (length 2n) for fixed values `f` (one per
@@ -174,7 +170,7 @@ impl Solver {
     /// Returns (coefficients, formulation used, error estimate). Fixed positions are
     /// reproduced exactly. A formulation whose a-posteriori error estimate (condition x
     /// cancellation in forming b) exceeds the limit is not used.
-    pub fn solve(&self, f: &[f64], t: &[f64]) -> Result<Solution> {
+    pub(crate) fn solve(&self, f: &[f64], t: &[f64]) -> Result<Solution> {
         let size = 2 * self.n;
         let mut worst = 0.0_f64;
         for candidate in &self.candidates {
@@ -268,7 +264,7 @@ impl Solver {
 
 /// The data of one end for a plan with `dims` axes, physical units.
 #[derive(Clone, Debug)]
-pub struct EndData {
+pub(crate) struct EndData {
     pub conditions: EndConditions,
     /// `values[i][d]`: the value (fixed) or target (weighted) of order i on axis d; ignored
     /// for natural entries.
@@ -279,12 +275,10 @@ pub struct EndData {
 
 /// A solved plan.
 #[derive(Clone, Debug)]
-pub struct Plan {
+pub(crate) struct Plan {
     pub trajectory: Trajectory,
     pub formulation: Formulation,
     pub condition: f64,
-    /// Normalised Bernstein coefficients per axis (positions, s in [0, 1]).
-    pub coefficients: Vec<Vec<f64>>,
 }
 
 pub(super) fn normalize_end(end: &EndConditions, n: usize, duration: f64) -> EndConditions {
@@ -430,7 +424,6 @@ pub(super) fn plan_cached(n: usize, start_time: f64, duration: f64, start: &EndD
     let size = 2 * n;
     let mut tri = vec![0.0; size * size];
     let mut profiles: Vec<Arc<dyn NormalizedProfile>> = Vec::with_capacity(dims);
-    let mut coefficients = Vec::with_capacity(dims);
     let mut axes = Vec::with_capacity(dims);
     let mut cost = 0.0;
     let mut condition = 0.0_f64;
@@ -449,19 +442,17 @@ pub(super) fn plan_cached(n: usize, start_time: f64, duration: f64, start: &EndD
         let Some((value, estimate)) = lean.solve(&input, 0, &mut out, &mut tri, GOOD_CONDITION) else { return Ok(None) };
         cost += value;
         condition = condition.max(estimate);
-        let profile = Bernstein::new(out);
-        coefficients.push(profile.coefficients().to_vec());
-        profiles.push(Arc::new(profile));
+        profiles.push(Arc::new(Bernstein::new(out)));
         axes.push(Axis { profile: d, offset: 0.0, scale: 1.0 });
     }
     let trajectory = Trajectory::new(start_time, duration, profiles, axes, cost)?;
-    Ok(Some(Plan { trajectory, formulation: Formulation::Control, condition, coefficients }))
+    Ok(Some(Plan { trajectory, formulation: Formulation::Control, condition }))
 }
 
 /// One 1-D plan without matrix weights from flat arrays (the fast entry of the Python
 /// binding): `kinds[e * n + i]`, physical `weights` (read for weighted entries) and
 /// `values` (value or target; ignored for natural entries), start orders then end orders.
-pub fn plan_scalar(order: usize, start_time: f64, duration: f64, kinds: &[Kind], weights: &[f64], values: &[f64]) -> Result<Plan> {
+pub(crate) fn plan_scalar(order: usize, start_time: f64, duration: f64, kinds: &[Kind], weights: &[f64], values: &[f64]) -> Result<Plan> {
     let n = require_order(order)?;
     crate::error::require_finite("start_time", start_time)?;
     crate::error::require_positive("duration", duration)?;
@@ -546,9 +537,8 @@ pub fn plan_scalar(order: usize, start_time: f64, duration: f64, kinds: &[Kind],
             let mut tri = [0.0; LEAN_SIZE * LEAN_SIZE];
             if let Some((cost, estimate)) = lean.solve(&input, 0, &mut out, &mut tri, GOOD_CONDITION) {
                 let profile = Bernstein::new(out);
-                let coefficients = vec![profile.coefficients().to_vec()];
                 let trajectory = Trajectory::new(start_time, duration, vec![Arc::new(profile)], vec![Axis { profile: 0, offset: 0.0, scale: 1.0 }], cost)?;
-                return Ok(Plan { trajectory, formulation: Formulation::Control, condition: estimate, coefficients });
+                return Ok(Plan { trajectory, formulation: Formulation::Control, condition: estimate });
             }
         }
     }
@@ -572,7 +562,7 @@ pub fn plan_scalar(order: usize, start_time: f64, duration: f64, kinds: &[Kind],
 
 /// Plan the movement minimising criterion (26) with the given boundary conditions.
 /// Values are physical (derivative i in unit/s^i); weights physical (docs/corrections.md, point 3).
-pub fn plan(order: usize, start_time: f64, duration: f64, start: &EndData, end: &EndData) -> Result<Plan> {
+pub(crate) fn plan(order: usize, start_time: f64, duration: f64, start: &EndData, end: &EndData) -> Result<Plan> {
     require_order(order)?;
     crate::error::require_finite("start_time", start_time)?;
     crate::error::require_positive("duration", duration)?;
@@ -598,7 +588,6 @@ pub fn plan(order: usize, start_time: f64, duration: f64, start: &EndData, end: 
     let mut f = Vec::new();
     let mut t = Vec::new();
     let mut profiles: Vec<Arc<dyn NormalizedProfile>> = Vec::with_capacity(dims);
-    let mut coefficients = Vec::with_capacity(dims);
     let mut axes = Vec::with_capacity(dims);
     let mut normalized_cost = 0.0;
     let mut formulation = solver.formulation();
@@ -609,12 +598,10 @@ pub fn plan(order: usize, start_time: f64, duration: f64, start: &EndData, end: 
         formulation = solution.formulation;
         condition = condition.max(solution.estimate);
         normalized_cost += solution.cost;
-        let profile = Bernstein::new(solution.coefficients);
-        coefficients.push(profile.coefficients().to_vec());
-        profiles.push(Arc::new(profile));
+        profiles.push(Arc::new(Bernstein::new(solution.coefficients)));
         axes.push(Axis { profile: d, offset: 0.0, scale: 1.0 });
     }
     let cost = normalized_cost * duration.powi(1 - 2 * n as i32);
     let trajectory = Trajectory::new(start_time, duration, profiles, axes, cost)?;
-    Ok(Plan { trajectory, formulation, condition, coefficients })
+    Ok(Plan { trajectory, formulation, condition })
 }

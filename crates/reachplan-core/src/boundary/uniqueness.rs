@@ -246,7 +246,7 @@ pub(super) fn bases_cache(n: usize) -> Arc<Bases> {
 }
 
 /// Check uniqueness exactly (cached for problems without matrix weights).
-pub fn check_unique(n: usize, start: &EndConditions, end: &EndConditions) -> Result<()> {
+pub(crate) fn check_unique(n: usize, start: &EndConditions, end: &EndConditions) -> Result<()> {
     let masks = [constrained(start), constrained(end)];
     let matrices = [start.matrix.as_ref(), end.matrix.as_ref()];
     let unique = if matrices.iter().all(|m| m.is_none()) {
@@ -274,7 +274,7 @@ pub fn check_unique(n: usize, start: &EndConditions, end: &EndConditions) -> Res
 /// distinct interior normalised times `points` (via points): unique iff no nonzero polynomial
 /// of degree < n vanishes at every point and in every constrained order at both ends (with n
 /// or more points, always).
-pub fn check_unique_through(n: usize, start: &EndConditions, end: &EndConditions, points: &[f64]) -> Result<()> {
+pub(crate) fn check_unique_through(n: usize, start: &EndConditions, end: &EndConditions, points: &[f64]) -> Result<()> {
     if points.len() >= n {
         return Ok(());
     }

@@ -9,7 +9,7 @@
 //! - at T = T_min it is trivially true for every n: the time-optimal control of the normal
 //!   linear system is unique, so the feasible set is a single point, the bang-bang control of
 //!   the minimum-time model, whatever the criterion. This case is returned exactly (the
-//!   minimum-time profile, [`AxisControl::MinimumTime`]), without a solver;
+//!   minimum-time profile, [`AxisControl::MinimumTime`](crate::minimum_time::AxisControl::MinimumTime)), without a solver;
 //! - for T > T_min it is false: the optimum has singular arcs on which u is strictly inside
 //!   the bounds (n = 3, m = 2: jerk +U, then a constant -c, then +U).
 //!
@@ -17,11 +17,11 @@
 //! Each axis is planned on its own, in normalised units (s = t / T, position 0 -> 1,
 //! |u| <= Ubar / theta^n with theta = T_axis / T). Pontryagin's principle gives, for the
 //! cost order m = n - 1, bang arcs u = +-U and singular arcs on which u = r(t), one
-//! polynomial of degree n - 3 ([`arcs`]). The arc structure comes from the large-duration
+//! polynomial of degree n - 3 (`arcs`). The arc structure comes from the large-duration
 //! limit (bang, singular, bang) or, where that fails, from the discretised QP (Clarabel,
-//! [`solve`]); the junction conditions are then solved by Newton's method ([`exact`]) and
+//! `solve`); the junction conditions are then solved by Newton's method (`exact`) and
 //! the result is accepted only when the optimality conditions hold (sufficient: the problem
-//! is convex). The trajectory is the exact piecewise polynomial of the arcs ([`profile`]);
+//! is convex). The trajectory is the exact piecewise polynomial of the arcs ([`ArcProfile`]);
 //! its cost is the closed-form integral over the arcs.
 //!
 //! Cost orders m < n - 1 are rejected: their singular arcs have order n - m >= 2, and for
@@ -94,7 +94,9 @@ pub struct BoundedEffortRequest<'a> {
 /// of each arc.
 #[derive(Clone, Debug, PartialEq)]
 pub struct AxisArcs {
+    /// The arc boundaries t_0 = start_time < ... < t_K = end time, s (K + 1 values).
     pub switch_times: Vec<f64>,
+    /// The kind of each arc (K values): u = +U, u = -U, or singular.
     pub kinds: Vec<ArcKind>,
 }
 

@@ -5,19 +5,23 @@ use crate::error::{CoreError, Result};
 
 /// The preprocessing of recorded speeds as a linear operator on model velocities along a
 /// uniform time grid: optionally the central difference (as Simpson's rule on velocities,
-/// (v[i-1] + 4 v[i] + v[i+1]) / 6, exact to O(h^4)), then a zero-phase forward-backward pass of a
+/// `(v[i-1] + 4 v[i] + v[i+1]) / 6`, exact to O(h^4)), then a zero-phase forward-backward pass of a
 /// cascade of second-order sections (the Butterworth low-pass, coefficients from scipy) with
 /// zero initial state and `pad` zeros after the end: for a signal that is zero before the
 /// window this equals the convolution with the filter's impulse response.
 #[derive(Clone, Debug)]
 pub struct SpeedOperator {
+    /// Whether the speed is first taken by the central (Simpson-weighted) difference.
     pub central: bool,
     /// Sections [b0, b1, b2, a0, a1, a2] with a0 = 1.
     pub sections: Vec<[f64; 6]>,
+    /// Zeros appended after the window before the backward pass (samples).
     pub pad: usize,
 }
 
 impl SpeedOperator {
+    /// An operator from finite second-order sections normalised to a0 = 1 (InvalidArgument,
+    /// argument `sos`, otherwise).
     pub fn new(central: bool, sections: Vec<[f64; 6]>, pad: usize) -> Result<Self> {
         for section in &sections {
             if let Some(bad) = section.iter().find(|c| !c.is_finite()) {

@@ -15,7 +15,7 @@
 //!   dr_j/dtheta_l = (I - P) phi'_l C_{k+1, j} - (Phi^+)^T e_{k+1} (phi'_l . r_j),
 //!
 //! phi'_l the derivative of Phi's column k + 1 in theta_l (the rows of
-//! [`Superposition::kernel_columns`]). Phi^+ comes from nalgebra's thin SVD; singular values
+//! `Superposition::kernel_columns`). Phi^+ comes from nalgebra's thin SVD; singular values
 //! below [`RANK_TOLERANCE`] times the largest are dropped (the minimum-norm solution: a
 //! submovement pushed out of the samples, whose column is then zero or constant, leaves the
 //! residual continuous instead of failing the optimizer). Its contract: residual and Jacobian
@@ -45,9 +45,9 @@ pub const RANK_TOLERANCE: f64 = 1e-10;
 /// Limits of the displacement components and the weight of their penalty rows.
 #[derive(Clone, Copy, Debug)]
 pub struct DisplacementLimits<'a> {
-    /// |D_kj| <= limit[j], one positive limit per axis.
+    /// `|D_kj| <= limit[j]`, one positive limit per axis.
     pub limit: &'a [f64],
-    /// Weight w of a penalty row w (|D_kj| - limit[j]); 0 counts the violations only.
+    /// Weight w of a penalty row `w (|D_kj| - limit[j])`; 0 counts the violations only.
     pub weight: f64,
 }
 

@@ -85,8 +85,11 @@ impl SubmovementKernel {
 /// The layout of a superposition's parameter vector.
 #[derive(Clone, Copy, Debug)]
 pub struct Superposition {
+    /// The kernel (shape family) of every submovement.
     pub kernel: SubmovementKernel,
+    /// The number of coordinates of each displacement (>= 1).
     pub dims: usize,
+    /// The number of submovements (>= 1).
     pub count: usize,
 }
 

@@ -193,7 +193,7 @@ impl PiecewiseControl {
     }
 
     /// The profile of the piecewise-constant control `controls[k]` on
-    /// [breakpoints[k], breakpoints[k+1]], starting at rest at position 0, integrated exactly
+    /// `[breakpoints[k], breakpoints[k+1]]`, starting at rest at position 0, integrated exactly
     /// (Taylor shifts in double-double). `breakpoints` must increase strictly from 0 to 1.
     pub fn from_controls(order: usize, breakpoints: &[f64], controls: &[f64]) -> Result<Self> {
         if !(1..=MAX_CONTROL_ORDER).contains(&order) {
@@ -249,6 +249,7 @@ impl PiecewiseControl {
         Ok(PiecewiseControl::from_states(n, breakpoints.to_vec(), controls.to_vec(), states, false))
     }
 
+    /// The order n of the integrator whose n-th derivative is the control.
     pub fn order(&self) -> usize {
         self.order
     }

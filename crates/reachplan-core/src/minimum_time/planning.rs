@@ -57,13 +57,16 @@ fn minimal_duration_context(error: CoreError, duration: f64) -> CoreError {
 /// per axis), or the duration (then the smallest bound achieving it is computed).
 #[derive(Clone, Copy, Debug)]
 pub enum Limit<'a> {
+    /// The bound U on |x^(n)|, units/s^n: one value for every axis, or one per axis.
     MaxControl(&'a [f64]),
+    /// The movement time T, s.
     Duration(f64),
 }
 
 /// A planned minimum-time movement and its bang-bang data.
 #[derive(Clone, Debug)]
 pub struct MinimumTime {
+    /// The trajectory; its cost is NaN (a minimum-time plan minimises the duration).
     pub trajectory: Trajectory,
     /// Normalised switching fractions tau_0 = 0 .. tau_n = 1.
     pub switch_fractions: Vec<f64>,
@@ -176,7 +179,12 @@ pub fn plan(start: &[f64], end: &[f64], start_time: f64, order: usize, limit: Li
 #[derive(Clone, Debug)]
 pub enum AxisControl {
     /// Normalised piecewise-constant control `controls` on normalised `breakpoints` (0..1).
-    Piecewise { breakpoints: Vec<f64>, controls: Vec<f64> },
+    Piecewise {
+        /// Normalised breakpoints 0 = s_0 < ... < s_K = 1 (K + 1 values).
+        breakpoints: Vec<f64>,
+        /// The normalised control on each of the K intervals.
+        controls: Vec<f64>,
+    },
     /// The normalised minimum-time profile of the trajectory's order (the bang-bang control
     /// with the exact switchings; used when the duration equals the minimum time).
     MinimumTime,

@@ -39,7 +39,9 @@ const MAX_DERIVATIVE_SCALE: f64 = f64::MAX / 4.0;
 /// largest cost after the arithmetic).
 #[derive(Clone, Debug)]
 pub enum ProfileRef {
+    /// A profile shared by reference count.
     Shared(Arc<dyn NormalizedProfile>),
+    /// A cached profile that lives as long as the program.
     Static(&'static dyn NormalizedProfile),
 }
 
@@ -80,8 +82,11 @@ type Axes = SmallVec<[Axis; 1]>;
 /// One axis: which profile, and the affine map to physical units.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Axis {
+    /// Index of the axis' profile in the trajectory's profiles.
     pub profile: usize,
+    /// The offset added to the scaled profile (the start position for a straight line).
     pub offset: f64,
+    /// The factor of the profile (the distance `end - start` for a straight line).
     pub scale: f64,
 }
 
@@ -102,7 +107,12 @@ pub enum Cost {
     /// Rounded to float64 (+inf when it overflows; NaN where the model minimises nothing).
     Known(f64),
     /// Computed when asked, in extended range, and rounded to float64.
-    Deferred { compute: fn(&Trajectory, u32) -> WideFloat, parameter: u32 },
+    Deferred {
+        /// The function computing the cost of a trajectory in extended range.
+        compute: fn(&Trajectory, u32) -> WideFloat,
+        /// The model's parameter passed to `compute` (the order, say).
+        parameter: u32,
+    },
 }
 
 impl From<f64> for Cost {
@@ -235,10 +245,12 @@ impl Trajectory {
         Trajectory::from_parts(start_time, duration, smallvec![ProfileRef::Static(profile)], axes, cost.into())
     }
 
+    /// Time of the start, s.
     pub fn start_time(&self) -> f64 {
         self.start_time
     }
 
+    /// Movement time T, s (a positive normal float64).
     pub fn duration(&self) -> f64 {
         self.duration
     }
@@ -253,14 +265,17 @@ impl Trajectory {
         1.0 / (self.end_time() - self.start_time)
     }
 
+    /// The number of axes (at least 1); each evaluated time gives `dims` outputs.
     pub fn dims(&self) -> usize {
         self.axes.len()
     }
 
+    /// The affine map of each axis (`dims` entries).
     pub fn axes(&self) -> &[Axis] {
         &self.axes
     }
 
+    /// The normalised profiles the axes refer to.
     pub fn profiles(&self) -> &[ProfileRef] {
         &self.profiles
     }

@@ -9,13 +9,18 @@ use crate::error::{require_finite, require_positive, CoreError, Result};
 /// `[start, end]` gives 0.0 (the derivatives of a trajectory holding its boundary state).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TimeMap {
+    /// Time of the start, s.
     pub start: f64,
+    /// Time of the end, s.
     pub end: f64,
     /// 1 / (end - start).
     pub inverse_duration: f64,
+    /// The factor of the profile value.
     pub scale: f64,
     /// Never -0.0 (so that no output is -0.0).
     pub offset: f64,
+    /// Whether a time outside `[start, end]` gives 0.0 (derivatives) instead of the value at
+    /// the nearest end (positions).
     pub zero_outside: bool,
     /// Write the output with non-temporal (streaming) stores: for outputs much larger than
     /// the caches, which then are not read for ownership nor evicted into (a hint; kernels

@@ -18,9 +18,7 @@ use std::sync::{Arc, Mutex, OnceLock};
 
 /// The exact segment matrices of one order, rounded to float64.
 #[derive(Debug)]
-pub struct Segment {
-    /// Order n.
-    pub order: usize,
+pub(crate) struct Segment {
     /// `K`, 2n x 2n row-major; the data are ordered (start 0..n-1, end 0..n-1).
     pub stiffness: Vec<f64>,
     /// `l`, 2n entries: the constant (2n-1)-th derivative of the polynomial with unit data.
@@ -112,11 +110,11 @@ impl Segment {
                 to_f64(&(sum * BigRational::from_integer(n_factorial.clone())))
             })
             .collect();
-        Segment { order: n, stiffness, top }
+        Segment { stiffness, top }
     }
 
     /// The cached matrices of order n.
-    pub fn of_order(n: usize) -> Arc<Segment> {
+    pub(crate) fn of_order(n: usize) -> Arc<Segment> {
         static CACHE: OnceLock<Mutex<HashMap<usize, Arc<Segment>>>> = OnceLock::new();
         let cache = CACHE.get_or_init(|| Mutex::new(HashMap::new()));
         if let Some(segment) = cache.lock().expect("the cache lock").get(&n) {

@@ -12,17 +12,17 @@
 //!
 //! **Computation** ([`solve`]): the unknowns are the free derivatives 0..n-1 at the knots in
 //! Hermite form (the continuity of the orders n..2n-2 then follows from optimality), the
-//! criterion is a sum of exact per-segment quadratic forms ([`hermite`]), and the normal
+//! criterion is a sum of exact per-segment quadratic forms (`hermite`), and the normal
 //! equations are one block-tridiagonal SPD band system. The profile of each axis is a
-//! [`profile::PiecewiseBernstein`].
+//! `PiecewiseBernstein` (module `profile`).
 //!
 //! **Optimal passage times** ([`passage_times`]): the criterion's derivative with respect to a
 //! passage time is the jump of the segment Hamiltonian,
 //! `dJ/dt_k = (-1)^(n-1) x'(t_k) [x^(2n-1)(t_k+) - x^(2n-1)(t_k-)]` (n >= 2), minimised by L-BFGS.
 
-pub mod hermite;
+pub(crate) mod hermite;
 pub mod passage_times;
-pub mod profile;
+pub(crate) mod profile;
 pub mod solve;
 
 use crate::boundary::{self, Condition, EndConditions, EndData};
@@ -44,6 +44,8 @@ pub const MAX_VIA_POINTS: usize = 10_000;
 /// `minimum_effort(..., via, via_times)` as plain values.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ViaRequest {
+    /// The movement without via points: positions, boundary states, duration, order
+    /// (an integer from 1 to [`MAX_VIA_ORDER`]), start time.
     pub effort: EffortRequest,
     /// The positions to pass through (a number for every axis, or one per axis); `None`
     /// when not given.
@@ -55,10 +57,13 @@ pub struct ViaRequest {
 /// A planned via-point movement.
 #[derive(Clone, Debug)]
 pub struct ViaPlan {
+    /// The planned movement; its cost is the criterion (effort plus penalties).
     pub trajectory: Trajectory,
+    /// Whether every position was given as a number (a 1-D movement with scalar outputs).
     pub scalar: bool,
+    /// The integer order n.
     pub order: usize,
-    /// via[k][d].
+    /// The via positions, `via[k][d]` for point k on axis d.
     pub via: Vec<Vec<f64>>,
     /// Absolute passage times, s (as given, or the optimal ones).
     pub via_times: Vec<f64>,

@@ -1,6 +1,6 @@
 //! Optimal passage times (Flash and Hogan 1985): the normalised times s_1 < ... < s_m that
 //! minimise the criterion of the optimum through the via points. The criterion is smooth in
-//! the times and its gradient has a closed form ([`Solution::cost_and_gradient`]); the
+//! the times and its gradient has a closed form (`Solution::cost_and_gradient`); the
 //! minimisation is argmin's L-BFGS with a More-Thuente line search over unconstrained
 //! parameters theta (the segment widths are `softmax(theta)`, so every iterate keeps the
 //! times ordered inside (0, 1)).
@@ -104,7 +104,7 @@ impl Gradient for Criterion<'_> {
 /// (positive, summing to 1), with the optimum there. The run stops when the relative gradient
 /// is below [`GRADIENT_TOLERANCE`] or when the line search can make no more progress (the
 /// criterion is then at its float64 resolution); the best iterate is used.
-pub fn optimise(problem: &Problem, initial: &[f64]) -> Result<Solution> {
+pub(crate) fn optimise(problem: &Problem, initial: &[f64]) -> Result<Solution> {
     let last = initial[initial.len() - 1].max(2.0 * FLOOR).ln();
     let theta0: Vec<f64> = initial[..initial.len() - 1].iter().map(|w| w.max(2.0 * FLOOR).ln() - last).collect();
     let (_, knots, _) = knots_of(&theta0);

@@ -15,7 +15,7 @@ const BLOCK: usize = 256;
 /// 2n - 2 of a via-point optimum are continuous there, the (2n-1)-th jumps); at s = 1, the
 /// last piece.
 #[derive(Clone, Debug)]
-pub struct PiecewiseBernstein {
+pub(crate) struct PiecewiseBernstein {
     /// 0 = s_0 < s_1 < ... < s_K = 1.
     breakpoints: Vec<f64>,
     /// 1 / (s_(k+1) - s_k).
@@ -28,7 +28,7 @@ pub struct PiecewiseBernstein {
 impl PiecewiseBernstein {
     /// A profile from its breakpoints (strictly increasing from 0 to 1, checked by the caller)
     /// and one polynomial per piece in local time.
-    pub fn new(breakpoints: Vec<f64>, pieces: Vec<Bernstein>) -> Self {
+    pub(crate) fn new(breakpoints: Vec<f64>, pieces: Vec<Bernstein>) -> Self {
         debug_assert_eq!(breakpoints.len(), pieces.len() + 1);
         let inverse_widths: Vec<f64> = breakpoints.windows(2).map(|w| 1.0 / (w[1] - w[0])).collect();
         let degree = pieces.iter().map(|p| p.degree()).max().unwrap_or(0);
@@ -42,11 +42,6 @@ impl PiecewiseBernstein {
             })
             .collect();
         PiecewiseBernstein { breakpoints, inverse_widths, pieces, bounds }
-    }
-
-    /// The breakpoints s_0 = 0, ..., s_K = 1.
-    pub fn breakpoints(&self) -> &[f64] {
-        &self.breakpoints
     }
 
     /// The piece of s (NaN: the first).

@@ -1,9 +1,9 @@
 //! The optimality system of a via-point movement with given passage times: unknowns are the
 //! free derivatives at the knots (1..n-1 at every via point, the free or weighted boundary
 //! entries at the two ends), the criterion is a sum of per-segment quadratic forms (the
-//! exact stiffness of [`super::hermite`]) plus the boundary penalties, and its normal
+//! exact stiffness of `super::hermite`) plus the boundary penalties, and its normal
 //! equations are block tridiagonal by knot: one symmetric positive definite band system,
-//! equilibrated (Jacobi) and solved by the band LU of [`crate::numerics::banded`] with one
+//! equilibrated (Jacobi) and solved by the band LU of `crate::numerics::banded` with one
 //! step of iterative refinement.
 //!
 //! Scaling: the unknown of order i at knot k is `c_k^i X^(i)(s_k)` with `c_k` the shorter of
@@ -21,7 +21,7 @@ pub const CONDITION_LIMIT: f64 = 1e12;
 
 /// One boundary entry in normalised units (derivative X^(i) = T^i x^(i)).
 #[derive(Clone, Debug, PartialEq)]
-pub enum EndEntry {
+pub(crate) enum EndEntry {
     /// A hard condition: the value on each axis.
     Fixed(Vec<f64>),
     /// Free.
@@ -32,7 +32,7 @@ pub enum EndEntry {
 
 /// A normalised matrix weight over some orders of one end, one target row per order.
 #[derive(Clone, Debug, PartialEq)]
-pub struct EndMatrix {
+pub(crate) struct EndMatrix {
     pub orders: Vec<usize>,
     /// Row-major k x k.
     pub weight: Vec<f64>,
@@ -42,7 +42,7 @@ pub struct EndMatrix {
 
 /// The two ends of the movement in normalised units.
 #[derive(Clone, Debug, PartialEq)]
-pub struct End {
+pub(crate) struct End {
     /// One entry per order 0..n-1.
     pub entries: Vec<EndEntry>,
     pub matrix: Option<EndMatrix>,
@@ -50,7 +50,7 @@ pub struct End {
 
 /// The problem without its passage times.
 #[derive(Clone, Debug)]
-pub struct Problem {
+pub(crate) struct Problem {
     pub order: usize,
     pub dims: usize,
     pub ends: [End; 2],
@@ -61,7 +61,7 @@ pub struct Problem {
 
 /// The optimum for given knots.
 #[derive(Clone, Debug)]
-pub struct Solution {
+pub(crate) struct Solution {
     /// 0 = s_0 < s_1 < ... < s_(m+1) = 1.
     pub knots: Vec<f64>,
     /// `data[(k * n + i) * dims + d] = X_d^(i)(s_k)`, normalised derivatives.
@@ -143,7 +143,7 @@ impl Problem {
 
     /// The optimum through the via points at the normalised passage times `knots` (0 and 1
     /// included, strictly increasing: checked by the caller).
-    pub fn solve(&self, knots: &[f64]) -> Result<Solution> {
+    pub(crate) fn solve(&self, knots: &[f64]) -> Result<Solution> {
         let n = self.order;
         let dims = self.dims;
         let count = knots.len();
@@ -276,12 +276,12 @@ impl Problem {
 
 impl Solution {
     /// `X_d^(i)(s_k)`.
-    pub fn value(&self, n: usize, dims: usize, knot: usize, order: usize, d: usize) -> f64 {
+    pub(crate) fn value(&self, n: usize, dims: usize, knot: usize, order: usize, d: usize) -> f64 {
         self.data[(knot * n + order) * dims + d]
     }
 
     /// The scaled Hermite data of segment j on axis d: `(w^i X^(i)(s_j), w^i X^(i)(s_(j+1)))`.
-    pub fn segment_data(&self, n: usize, dims: usize, j: usize, d: usize) -> (Vec<f64>, Vec<f64>) {
+    pub(crate) fn segment_data(&self, n: usize, dims: usize, j: usize, d: usize) -> (Vec<f64>, Vec<f64>) {
         let w = self.knots[j + 1] - self.knots[j];
         let side = |k: usize| (0..n).map(|i| w.powi(i as i32) * self.value(n, dims, k, i, d)).collect();
         (side(j), side(j + 1))
@@ -291,7 +291,7 @@ impl Solution {
     /// its gradient with respect to the interior knots: for n >= 2,
     /// `dJ/ds_k = (-1)^(n-1) sum_d X_d'(s_k) [X_d^(2n-1)(s_k+) - X_d^(2n-1)(s_k-)]`, for n = 1
     /// `1/2 sum_d (X_d'(s_k+)^2 - X_d'(s_k-)^2)` (docs/via-points.md).
-    pub fn cost_and_gradient(&self, problem: &Problem) -> (f64, Vec<f64>) {
+    pub(crate) fn cost_and_gradient(&self, problem: &Problem) -> (f64, Vec<f64>) {
         let n = problem.order;
         let dims = problem.dims;
         let segment = &problem.segment;
@@ -334,7 +334,7 @@ impl Solution {
 }
 
 /// The boundary penalties of a solution (normalised units).
-pub fn penalties(problem: &Problem, solution: &Solution) -> f64 {
+pub(crate) fn penalties(problem: &Problem, solution: &Solution) -> f64 {
     let n = problem.order;
     let dims = problem.dims;
     let count = solution.knots.len();
