@@ -292,9 +292,11 @@ fn difference(b: &[TwoFloat]) -> Vec<TwoFloat> {
     b.windows(2).map(|w| (w[1] - w[0]) * m).collect()
 }
 
-/// `sum_j c_j s^j (1 - s)^(M - j)` for scaled coefficients c (M = c.len() - 1).
+/// `sum_j c_j s^j (1 - s)^(M - j)` for scaled coefficients c (M = c.len() - 1; no
+/// coefficient is the zero polynomial).
 #[inline(always)]
 pub fn scaled_horner(c: &[f64], s: f64) -> f64 {
+    let c = or_zero(c);
     if c.len() == 1 {
         // A constant: still NaN for a NaN s.
         return c[0] + 0.0 * s;
@@ -310,6 +312,12 @@ pub fn scaled_horner(c: &[f64], s: f64) -> f64 {
 }
 
 const LANES: usize = 8;
+
+/// The coefficients, or those of the zero polynomial when there are none.
+#[inline(always)]
+fn or_zero(c: &[f64]) -> &[f64] {
+    if c.is_empty() { &[0.0] } else { c }
+}
 
 /// Index of the first nonzero coefficient, or 0 when all are zero (then the full sum runs,
 /// so that NaN times still give NaN).
@@ -442,8 +450,10 @@ unsafe fn piece_slice_avx2(c: &[f64], t: &[f64], outer: &TimeMap, local: &TimeMa
 /// `out[i] = outer.output(t_i, local.output(s_i, p(local.normalize(s_i))))` with
 /// `s_i = outer.normalize(t_i)` (`outer` the movement's time map, `local` the piece's, which
 /// must not be `zero_outside`), in one pass; AVX2 when the processor has it (the same bits).
+/// Evaluates as many samples as both `t` and `out` hold (like `zip`).
 pub fn scaled_horner_piece_slice(c: &[f64], t: &[f64], outer: &TimeMap, local: &TimeMap, out: &mut [f64]) {
-    debug_assert_eq!(t.len(), out.len());
+    let samples = t.len().min(out.len());
+    let (c, t, out) = (or_zero(c), &t[..samples], &mut out[..samples]);
     #[cfg(target_arch = "x86_64")]
     {
         if std::is_x86_feature_detected!("avx2") {
@@ -514,9 +524,11 @@ unsafe fn affine_slice_avx2_stream(c: &[f64], t: &[f64], map: &TimeMap, out: &mu
 
 /// The fused evaluation kernel: `out[i] = map.output(t_i, p(map.normalize(t_i)))` for the
 /// scaled coefficients `c` of a polynomial, in one pass; compiled for AVX2 when the
-/// processor has it (detected at run time; the same bits either way).
+/// processor has it (detected at run time; the same bits either way). Evaluates as many
+/// samples as both `t` and `out` hold (like `zip`).
 pub fn scaled_horner_affine_slice(c: &[f64], t: &[f64], map: &TimeMap, out: &mut [f64]) {
-    debug_assert_eq!(t.len(), out.len());
+    let samples = t.len().min(out.len());
+    let (c, t, out) = (or_zero(c), &t[..samples], &mut out[..samples]);
     #[cfg(target_arch = "x86_64")]
     {
         if std::is_x86_feature_detected!("avx2") {
@@ -535,7 +547,8 @@ pub fn scaled_horner_affine_slice(c: &[f64], t: &[f64], map: &TimeMap, out: &mut
 }
 
 /// Evaluate the scaled Horner sum at every normalised time s (in [0, 1], or NaN) into out
-/// (same length); the kernel of [`scaled_horner_affine_slice`] with the identity map.
+/// (as many samples as both slices hold); the kernel of [`scaled_horner_affine_slice`] with
+/// the identity map.
 pub fn scaled_horner_slice(c: &[f64], s: &[f64], out: &mut [f64]) {
     scaled_horner_affine_slice(c, s, &TimeMap::NORMALIZED, out)
 }
@@ -543,6 +556,31 @@ pub fn scaled_horner_slice(c: &[f64], s: &[f64], out: &mut [f64]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Inputs that panicked (found by tests/no_panics.rs): no coefficients, and outputs
+    /// shorter or longer than the times. As many samples as both slices hold are evaluated.
+    #[test]
+    fn kernels_take_empty_coefficients_and_outputs_of_any_length() {
+        assert_eq!(scaled_horner(&[], 0.5), 0.0);
+        assert!(scaled_horner(&[], f64::NAN).is_nan());
+        let s = [0.0, 0.25, 0.5, 0.75, 1.0, 0.1, 0.2, 0.3, 0.4, 0.6, 0.7];
+        let mut empty = [7.0; 3];
+        scaled_horner_slice(&[], &s, &mut empty);
+        assert_eq!(empty, [0.0; 3]);
+        let p = Bernstein::new(vec![0.0, 0.0, 1.0, 1.0]);
+        let mut full = [0.0; 11];
+        p.evaluate_slice(&s, 1, &mut full);
+        for length in [0, 3, 9, 11, 14] {
+            let mut out = vec![-1.0; length];
+            p.evaluate_slice(&s, 1, &mut out);
+            let written = length.min(s.len());
+            assert_eq!(&out[..written], &full[..written], "length {length}");
+            assert!(out[written..].iter().all(|v| *v == -1.0));
+            let mut piece = vec![-1.0; length];
+            scaled_horner_piece_slice(p.scaled_derivative(1).unwrap(), &s, &TimeMap::NORMALIZED, &TimeMap::NORMALIZED, &mut piece);
+            assert_eq!(&piece[..written], &full[..written], "length {length}");
+        }
+    }
 
     /// The derivative table as first written (a new vector per difference and per binomial
     /// row, rows in separate vectors): the flat, cached implementation must equal it bit for

@@ -375,9 +375,17 @@ pub fn plan_batch(input: &BatchInput) -> Result<BatchOutput> {
 /// coefficients over s in [0, 1], durations per plan) at normalised times `s` (in [0, 1]):
 /// row-major `(plans, s.len())`.
 pub fn evaluate_batch(coefficients: &[f64], degree: usize, durations: &[f64], s: &[f64], nu: usize) -> Result<Vec<f64>> {
-    let width = degree + 1;
-    if coefficients.len() != durations.len() * width {
+    let width = degree.saturating_add(1);
+    if durations.len().checked_mul(width) != Some(coefficients.len()) {
         return Err(CoreError::invalid("coefficients", &format!("{} x {width} values", durations.len()), coefficients.len()));
+    }
+    if durations.len().checked_mul(s.len()).filter(|total| *total <= crate::error::MAX_SAMPLES).is_none() {
+        return Err(CoreError::new(
+            ErrorKind::TooLarge,
+            "fraction",
+            format!("at most {} samples in all (plans x fractions)", crate::error::MAX_SAMPLES),
+            format!("{} x {}", durations.len(), s.len()),
+        ));
     }
     for x in s {
         if !(*x >= 0.0 && *x <= 1.0) {
@@ -566,10 +574,29 @@ pub const MAX_BATCH_PLANS: usize = 1 << 26;
 
 /// The nu-th time derivative of every plan of a batch at the times `t` (s, absolute), with the
 /// convention of every trajectory (the boundary state outside each plan's movement, NaN at NaN
-/// times): row-major `(plans, t.len())`.
+/// times): row-major `(plans, t.len())`. A plan whose parts disagree (its fields are public:
+/// an order outside 1..=[`MAX_ORDER`](crate::minimum_effort::MAX_ORDER), or not one start
+/// time, one cost and 2n coefficients per duration) is an InvalidArgument error (argument
+/// `plan`).
 pub fn evaluate_batch_at(plan: &BatchPlan, t: &[f64], nu: usize) -> Result<Vec<f64>> {
-    let width = 2 * plan.order;
     let count = plan.durations.len();
+    require_order(plan.order).map_err(|e| e.within("plan."))?;
+    let width = 2 * plan.order;
+    let consistent = plan.start_times.len() == count
+        && plan.output.cost.len() == count
+        && count.checked_mul(width) == Some(plan.output.coefficients.len());
+    if !consistent {
+        return Err(CoreError::invalid(
+            "plan",
+            format!("a plan with one start time, one cost and 2n = {width} coefficients per duration ({count})"),
+            format!(
+                "{} start times, {} costs and {} coefficients",
+                plan.start_times.len(),
+                plan.output.cost.len(),
+                plan.output.coefficients.len()
+            ),
+        ));
+    }
     let total = count.checked_mul(t.len()).filter(|v| *v <= crate::error::MAX_SAMPLES);
     let Some(total) = total else {
         return Err(CoreError::new(

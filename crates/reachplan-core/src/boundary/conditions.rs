@@ -101,8 +101,10 @@ impl Formulation {
 // ------------------------------------------------------------------------------ normalisation
 
 /// Exponent of the duration in the normalised weight of orders (i, j): 2n - 1 - i - j.
+/// (Orders beyond any model's range saturate instead of overflowing.)
 pub(super) fn weight_exponent(order: usize, i: usize, j: usize) -> i32 {
-    2 * order as i32 - 1 - i as i32 - j as i32
+    let wide = |x: usize| i64::try_from(x).unwrap_or(i64::MAX / 4).min(i64::MAX / 4);
+    (2 * wide(order) - 1 - wide(i) - wide(j)).clamp(i32::MIN as i64, i32::MAX as i64) as i32
 }
 
 /// `wbar = w T^(2n-1-2i)` for the entry of derivative order `derivative` (docs/corrections.md, point 3).
@@ -122,8 +124,9 @@ pub fn physical_weight(normalized: f64, order: usize, derivative: usize, duratio
     normalized * duration.powi(-weight_exponent(order, derivative, derivative))
 }
 
-/// `Wbar_ij = W_ij T^(2n-1-i-j)` (a congruence: symmetry and semi-definiteness are kept).
-pub fn normalized_matrix_weight(matrix: &MatrixWeight, order: usize, duration: f64) -> MatrixWeight {
+/// `Wbar_ij = W_ij T^(2n-1-i-j)` (a congruence: symmetry and semi-definiteness are kept) of
+/// a matrix weight checked by [`check_matrix_weight`] (k orders, k x k values).
+pub(crate) fn normalized_matrix_weight(matrix: &MatrixWeight, order: usize, duration: f64) -> MatrixWeight {
     let k = matrix.orders.len();
     let mut weight = matrix.weight.clone();
     for r in 0..k {
@@ -152,6 +155,7 @@ pub fn require_weight(argument: &str, weight: f64) -> Result<f64> {
 /// Check a matrix weight for `side` of a problem of order `order`; returns it symmetrised
 /// with tiny negative eigenvalues (rounding) clipped.
 pub fn check_matrix_weight(side: Side, matrix: &MatrixWeight, order: usize) -> Result<MatrixWeight> {
+    require_order(order)?;
     if matrix.orders.iter().any(|&o| o >= order) {
         return Err(CoreError::invalid(
             &format!("{}.orders", side.state_name()),

@@ -134,3 +134,23 @@ fn rejects_bad_weights() {
     let start = end(vec![Condition::Fixed, Condition::Fixed, Condition::Weighted(f64::NAN)], vec![0.0; 3]);
     assert!(plan(3, 0.0, 1.0, &start, &stop).is_err());
 }
+
+/// Inputs that panicked (found by tests/no_panics.rs): a batch plan assembled by hand whose
+/// parts disagree, a degree whose coefficient count overflows, a matrix weight checked against
+/// order 0.
+#[test]
+fn malformed_batch_plans_and_orders_are_errors() {
+    let plan = BatchPlan {
+        order: 2,
+        output: BatchOutput { coefficients: vec![0.0, 0.0, 1.0, 1.0], cost: vec![], condition: vec![1.0] },
+        durations: vec![1.0],
+        start_times: vec![],
+        weights: vec![],
+    };
+    assert_eq!(evaluate_batch_at(&plan, &[0.5], 0).unwrap_err().argument, "plan");
+    let plan = BatchPlan { order: 0, ..plan };
+    assert_eq!(evaluate_batch_at(&plan, &[0.5], 0).unwrap_err().argument, "plan.order");
+    assert_eq!(evaluate_batch(&[], usize::MAX, &[1.0], &[0.5], 0).unwrap_err().argument, "coefficients");
+    let matrix = MatrixWeight { orders: vec![0], weight: vec![1.0] };
+    assert_eq!(check_matrix_weight(Side::Start, &matrix, 0).unwrap_err().argument, "order");
+}

@@ -135,7 +135,8 @@ pub fn beta_speed_processed(
     Ok(())
 }
 
-/// Split rows [value, jacobian...] into the value column and the row-major Jacobian.
+/// Split rows `[value, jacobian...]` (of [`BETA_SPEED_ROW`] numbers) into the value column and
+/// the row-major Jacobian, for as many rows as `rows`, `value` and `jacobian` all hold.
 pub fn split_rows(rows: &[f64], value: &mut [f64], jacobian: &mut [f64]) {
     for ((row, v), j) in rows
         .chunks_exact(BETA_SPEED_ROW)

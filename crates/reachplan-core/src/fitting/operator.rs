@@ -70,6 +70,9 @@ impl SpeedOperator {
     }
 
     /// Apply to every column of a row-major (n, m) array in place.
+    ///
+    /// # Panics
+    /// When `values` holds fewer than `n * m` numbers.
     pub fn apply(&self, values: &mut [f64], n: usize, m: usize) {
         if n == 0 || m == 0 {
             return;
@@ -85,6 +88,9 @@ impl SpeedOperator {
 
     /// [`SpeedOperator::apply`] on a buffer of (n + pad, m) rows whose last `pad` rows are
     /// zero: the result is in its first n rows.
+    ///
+    /// # Panics
+    /// When `buffer` holds fewer than `(n + pad) * m` numbers.
     pub fn apply_padded(&self, buffer: &mut [f64], n: usize, m: usize) {
         if n == 0 || m == 0 {
             return;
@@ -111,6 +117,9 @@ impl SpeedOperator {
 
     /// |speed| in column 0 of the first n rows, flipping the Jacobian row's sign where the
     /// processed model velocity is negative.
+    ///
+    /// # Panics
+    /// When `values` holds fewer than `n * m` numbers.
     pub fn flip_negative_speed(&self, values: &mut [f64], n: usize, m: usize) {
         for row in values[..n * m].chunks_exact_mut(m) {
             if row[0] < 0.0 {
@@ -121,6 +130,9 @@ impl SpeedOperator {
 
     /// Apply to a speed column 0 and its Jacobian columns 1..m, then take |speed| (flipping
     /// the Jacobian row's sign where the processed model velocity is negative).
+    ///
+    /// # Panics
+    /// When `values` holds fewer than `n * m` numbers.
     pub fn apply_to_speed(&self, values: &mut [f64], n: usize, m: usize) {
         self.apply(values, n, m);
         self.flip_negative_speed(values, n, m);
@@ -131,6 +143,9 @@ impl SpeedOperator {
     /// `pad + 2` rows on each side (so that nothing spills): the zero-phase filter (its own
     /// adjoint) then, for speeds, the central difference 0.5 (x[i+1] - x[i-1]) (zero in the
     /// first and last rows). Returns the (n + 2 pad + 4, m) result, row-major.
+    ///
+    /// # Panics
+    /// When `matrix` holds fewer than `n * m` numbers.
     pub fn noise_adjoint(&self, matrix: &[f64], n: usize, m: usize, central: bool) -> Vec<f64> {
         let margin = self.pad + 2;
         let rows = n + 2 * margin;

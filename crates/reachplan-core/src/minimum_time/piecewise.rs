@@ -265,6 +265,9 @@ impl PiecewiseControl {
     }
 
     /// The state (derivatives 0..n-1) at the stored node k.
+    ///
+    /// # Panics
+    /// When `k` is not below `nodes().len()` (like slice indexing).
     pub fn state(&self, k: usize) -> &[f64] {
         &self.states[k * self.order..(k + 1) * self.order]
     }

@@ -282,6 +282,9 @@ impl Trajectory {
 
     /// The 1-D trajectory of axis `d` (`d < dims`): the same profile, time map and checked
     /// scales; its cost is NaN (a criterion belongs to the whole movement).
+    ///
+    /// # Panics
+    /// When `d >= dims()` (like slice indexing).
     pub fn axis_trajectory(&self, d: usize) -> Trajectory {
         let axis = self.axes[d];
         Trajectory {
