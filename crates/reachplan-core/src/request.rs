@@ -352,7 +352,15 @@ fn state_rows(name: &str, state: &State, order_limit: usize, dims: usize) -> Res
         .collect()
 }
 
-/// Plan a minimum-effort movement: every check, every canonical form, the dispatch.
+/// Plan a minimum-effort movement: every check, every canonical form, the dispatch (see the
+/// module documentation).
+///
+/// Errors name the argument as the public API spells it (`"duration"`, `"initial[1].weight"`,
+/// ...): InvalidArgument for a value outside its documented range (a duration that is not
+/// positive and finite, an order outside 1..=[`MAX_ORDER`], axes that disagree, a fractional
+/// order with boundary states or conditions), IllPosed for natural and weighted entries that
+/// leave the optimum undetermined (docs/corrections.md, point 2), IllConditioned where float64
+/// cannot meet the accuracy contract (docs/accuracy.md).
 #[inline]
 pub fn plan_minimum_effort(request: &EffortRequest) -> Result<EffortPlan> {
     require_positive("duration", request.duration)?;
@@ -638,7 +646,12 @@ pub struct MinimumTimePlan {
 }
 
 /// `minimum_time(start, end, order, max_control, duration, start_time)`: exactly one of the
-/// bound and the duration is given.
+/// bound and the duration is given (the other is `None`). Positions in any unit, the bound in
+/// that unit per s^n (one number for every axis or one per axis), times in s.
+///
+/// Errors: InvalidArgument for both or neither of `max_control` and `duration`, a
+/// non-integer or zero order, positions that are not finite or do not move; IllConditioned
+/// for orders above [`minimum_time::MAX_ORDER`](crate::minimum_time::MAX_ORDER).
 pub fn plan_minimum_time(
     start: &Values,
     end: &Values,

@@ -42,6 +42,11 @@ fn no_panic<T>(what: &str, call: impl FnOnce() -> T) -> std::result::Result<T, T
     catch_unwind(AssertUnwindSafe(call)).map_err(|_| TestCaseError::fail(format!("{what} panicked")))
 }
 
+/// Keep a result, so that the optimiser cannot drop a call whose result is unused.
+fn keep<T>(value: T) {
+    std::hint::black_box(value);
+}
+
 /// Any float64, with the special values and the edges of the range drawn often.
 fn raw() -> impl Strategy<Value = f64> {
     prop_oneof![
@@ -134,21 +139,21 @@ fn exercise(trajectory: &Trajectory, times: &[f64], nu: usize, wrong: usize) -> 
     let dims = trajectory.dims();
     no_panic("evaluation", || {
         let mut out = vec![0.0; times.len() * dims];
-        let _ = trajectory.evaluate(times, nu, &mut out);
-        let _ = trajectory.evaluate_new(times, nu, &mut out);
-        let _ = trajectory.evaluate(times, nu.min(3), &mut out);
+        keep(trajectory.evaluate(times, nu, &mut out));
+        keep(trajectory.evaluate_new(times, nu, &mut out));
+        keep(trajectory.evaluate(times, nu.min(3), &mut out));
         let mut bad = vec![0.0; wrong];
-        let _ = trajectory.evaluate(times, nu, &mut bad);
-        let _ = trajectory.evaluate_new(times, nu, &mut bad);
-        let _ = trajectory.evaluate_at(times.first().copied().unwrap_or(0.5), nu, &mut bad);
+        keep(trajectory.evaluate(times, nu, &mut bad));
+        keep(trajectory.evaluate_new(times, nu, &mut bad));
+        keep(trajectory.evaluate_at(times.first().copied().unwrap_or(0.5), nu, &mut bad));
         let mut one = vec![0.0; dims];
         for t in times.iter().chain(&[trajectory.start_time(), trajectory.end_time(), f64::NAN]) {
-            let _ = trajectory.evaluate_at(*t, nu, &mut one);
+            keep(trajectory.evaluate_at(*t, nu, &mut one));
         }
-        let _ = trajectory.check_derivative(nu);
-        let _ = (trajectory.cost(), trajectory.checked_cost());
+        keep(trajectory.check_derivative(nu));
+        keep((trajectory.cost(), trajectory.checked_cost()));
         for d in 0..dims {
-            let _ = trajectory.axis_trajectory(d).evaluate_at(trajectory.start_time(), nu, &mut one[..1]);
+            keep(trajectory.axis_trajectory(d).evaluate_at(trajectory.start_time(), nu, &mut one[..1]));
         }
     })?;
     // The normalised profiles themselves, at any s (also outside [0, 1]) and any time map,
@@ -164,9 +169,9 @@ fn exercise(trajectory: &Trajectory, times: &[f64], nu: usize, wrong: usize) -> 
             stream: wrong % 3 == 0,
         };
         for profile in trajectory.profiles() {
-            let _ = (profile.derivative_bound(nu), profile.max_derivative());
+            keep((profile.derivative_bound(nu), profile.max_derivative()));
             for s in times {
-                let _ = profile.evaluate(*s, nu);
+                keep(profile.evaluate(*s, nu));
             }
             for length in [times.len(), wrong, times.len() + wrong] {
                 let mut out = vec![0.0; length];
@@ -186,7 +191,7 @@ fn peak_of(trajectory: &Trajectory) -> std::result::Result<(), TestCaseError> {
 }
 
 proptest! {
-    #![proptest_config(seeded(160, 0x0_5AFE_0001))]
+    #![proptest_config(seeded(256, 0x0_5AFE_0001))]
 
     #[test]
     fn minimum_effort_requests_never_panic(
@@ -220,17 +225,17 @@ proptest! {
             exercise(trajectory, &times, nu, 1)?;
         }
         no_panic("profiles and checks", || {
-            let _ = minimum_effort::rest_to_rest_profile(order);
-            let _ = minimum_effort::require_order(order);
-            let _ = minimum_effort::integer_order(real);
-            let _ = (movement.check(), movement.squared_distance());
+            keep(minimum_effort::rest_to_rest_profile(order));
+            keep(minimum_effort::require_order(order));
+            keep(minimum_effort::integer_order(real));
+            keep((movement.check(), movement.squared_distance()));
             if let Ok(profile) = BetaProfile::new(a, b) {
-                let _ = (profile.peak_density(), profile.beta());
+                keep((profile.peak_density(), profile.beta()));
                 let mut out = vec![0.0; times.len()];
                 profile.evaluate_slice(&times, nu, &mut out);
-                let _ = profile.evaluate(a, nu);
+                keep(profile.evaluate(a, nu));
             }
-            let _ = sampling::sample_times(start_time, duration, real);
+            keep(sampling::sample_times(start_time, duration, real));
         })?;
     }
 
@@ -276,25 +281,25 @@ proptest! {
             }
         }
         no_panic("minimum-time kernels", || {
-            let _ = minimum_time::switch_fractions(order);
-            let _ = minimum_time::minimum_time_profile(order);
-            let _ = minimum_time::require_minimum_time_order(order);
-            let _ = minimum_time::minimum_duration(order, real, start_time);
-            let _ = minimum_time::smallest_bound(order, real, start_time);
-            let _ = minimum_time::normalized_control(order);
+            keep(minimum_time::switch_fractions(order));
+            keep(minimum_time::minimum_time_profile(order));
+            keep(minimum_time::require_minimum_time_order(order));
+            keep(minimum_time::minimum_duration(order, real, start_time));
+            keep(minimum_time::smallest_bound(order, real, start_time));
+            keep(minimum_time::normalized_control(order));
             if let Ok(control) = PiecewiseControl::from_controls(order, &breakpoints, &controls) {
-                let _ = control.integral_of_squared_derivative(cost_order);
+                keep(control.integral_of_squared_derivative(cost_order));
                 let mut out = vec![0.0; times.len()];
                 control.evaluate_slice(&times, nu, &mut out);
             }
             let axes = vec![minimum_time::AxisControl::Piecewise { breakpoints: breakpoints.clone(), controls: controls.clone() }];
-            let _ = minimum_time::piecewise_control_trajectory(&[0.0], &[1.0], 0.0, 1.0, order, &axes, cost_order);
+            keep(minimum_time::piecewise_control_trajectory(&[0.0], &[1.0], 0.0, 1.0, order, &axes, cost_order));
         })?;
     }
 }
 
 proptest! {
-    #![proptest_config(seeded(48, 0x0_5AFE_0002))]
+    #![proptest_config(seeded(96, 0x0_5AFE_0002))]
 
     #[test]
     fn bounded_effort_never_panics(
@@ -334,7 +339,7 @@ fn batch_entry<'a>(values: &'a [f64], weights: &'a [f64], kind: u8, normalized: 
 }
 
 proptest! {
-    #![proptest_config(seeded(96, 0x0_5AFE_0003))]
+    #![proptest_config(seeded(192, 0x0_5AFE_0003))]
 
     #[test]
     fn batches_never_panic(
@@ -376,13 +381,13 @@ proptest! {
         };
         no_panic("plan_batch", || boundary::plan_batch(&input).map(|_| ()))?.ok();
         no_panic("weight checks", || {
-            let _ = boundary::convert_weights(&coefficients, order, degree, &durations, nu % 2 == 0);
+            keep(boundary::convert_weights(&coefficients, order, degree, &durations, nu % 2 == 0));
             let matrix = MatrixWeight { orders: (0..split).map(|i| i * degree.min(3)).collect(), weight: coefficients.clone() };
-            let _ = boundary::check_matrix_weight(Side::Start, &matrix, order);
-            let _ = boundary::normalized_weight(fractions.first().copied().unwrap_or(1.0), order, degree, 1.0);
-            let _ = boundary::physical_weight(fractions.first().copied().unwrap_or(1.0), order, degree, 1.0);
+            keep(boundary::check_matrix_weight(Side::Start, &matrix, order));
+            keep(boundary::normalized_weight(fractions.first().copied().unwrap_or(1.0), order, degree, 1.0));
+            keep(boundary::physical_weight(fractions.first().copied().unwrap_or(1.0), order, degree, 1.0));
             let state = WeightedState { orders: matrix.orders.clone(), targets: vec![Values::scalar(0.0); split], matrix: coefficients.clone(), normalized: false };
-            let _ = boundary::check_weighted_state(&state);
+            keep(boundary::check_weighted_state(&state));
         })?;
     }
 
@@ -418,36 +423,36 @@ proptest! {
         values in numbers(6), amplitude in value(), duration in positive(), limit in numbers(3),
     ) {
         no_panic("fitting kernels", || {
-            let _ = SubmovementKernel::from_name(kernel);
+            keep(SubmovementKernel::from_name(kernel));
             if let Ok(kernel) = SubmovementKernel::from_name(kernel) {
                 if let Ok(layout) = Superposition::new(kernel, dims, count) {
-                    let _ = layout.evaluate(&time, &params, nu);
+                    keep(layout.evaluate(&time, &params, nu));
                     let (mut value, mut jacobian) = (vec![0.0; time.len() * dims], vec![0.0; params.len() * time.len() * dims]);
-                    let _ = layout.position_jacobian(&time, &params, &mut value, &mut jacobian);
-                    let _ = layout.position_jacobian(&time, &params, &mut value[..0], &mut jacobian);
-                    let _ = layout.peaks(&params);
-                    let _ = layout.full_parameters(&params, &values);
+                    keep(layout.position_jacobian(&time, &params, &mut value, &mut jacobian));
+                    keep(layout.position_jacobian(&time, &params, &mut value[..0], &mut jacobian));
+                    keep(layout.peaks(&params));
+                    keep(layout.full_parameters(&params, &values));
                     let limits = DisplacementLimits { limit: &limit, weight: amplitude };
-                    let _ = layout.project(&time, &values, &params, Some(limits));
-                    let _ = layout.project(&time, &values, &params, None);
+                    keep(layout.project(&time, &values, &params, Some(limits)));
+                    keep(layout.project(&time, &values, &params, None));
                 }
             }
             let mut out = vec![0.0; s.len()];
-            let _ = fitting::beta_position_profile(&s, a, b, &mut out);
-            let _ = fitting::beta_position_profile(&s, a, b, &mut out[..0]);
+            keep(fitting::beta_position_profile(&s, a, b, &mut out));
+            keep(fitting::beta_position_profile(&s, a, b, &mut out[..0]));
             let operator = SpeedOperator::from_rows(pad % 2 == 0, &sos, columns, pad).ok();
             let mut buffer = Vec::new();
-            let _ = fitting::beta_speed_processed(&time, a, duration, amplitude, 1.0 + a.abs() % 5.0, b, operator.as_ref(), &mut buffer);
+            keep(fitting::beta_speed_processed(&time, a, duration, amplitude, 1.0 + a.abs() % 5.0, b, operator.as_ref(), &mut buffer));
             let (mut value, mut jacobian) = (vec![0.0; time.len()], vec![0.0; 5 * time.len()]);
-            let _ = fitting::beta_speed_profile(&time, a, duration, amplitude, 2.0, 3.0, &mut value, &mut jacobian);
-            let _ = fitting::beta_speed_profile(&time, a, duration, amplitude, 2.0, 3.0, &mut value[..0], &mut jacobian);
+            keep(fitting::beta_speed_profile(&time, a, duration, amplitude, 2.0, 3.0, &mut value, &mut jacobian));
+            keep(fitting::beta_speed_profile(&time, a, duration, amplitude, 2.0, 3.0, &mut value[..0], &mut jacobian));
             let shape = fitting::BetaShape::from_model("beta");
             if let Ok(shape) = shape {
                 let free: Vec<usize> = (0..columns.min(shape.parameter_count())).collect();
                 let problem = fitting::BetaSpeedProblem::new(time.clone(), values.clone(), None, operator.clone(), params.clone(), free, shape, pad == 0);
                 if let Ok(mut problem) = problem {
-                    let _ = problem.evaluate(&s);
-                    let _ = (problem.residual(), problem.jacobian().len());
+                    keep(problem.evaluate(&s));
+                    keep((problem.residual(), problem.jacobian().len()));
                 }
             }
         })?;
@@ -455,7 +460,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(seeded(128, 0x0_5AFE_0004))]
+    #![proptest_config(seeded(256, 0x0_5AFE_0004))]
 
     /// The public polynomial kernels, with any coefficients (none included), any s and
     /// outputs of any length.
@@ -473,10 +478,10 @@ proptest! {
                 Bernstein::from_endpoint_derivatives(&initial, &final_),
                 beta_profile::integer_beta_bernstein(a, b),
             ] {
-                let _ = (p.degree(), p.derivative_coefficients(nu), p.derivative_bound(nu), p.scaled_derivative(nu));
-                let _ = (p.integral_of_squared_derivative(nu.min(40)), p.integral_of_squared_derivative_float(nu.min(40)));
+                keep((p.degree(), p.derivative_coefficients(nu), p.derivative_bound(nu), p.scaled_derivative(nu)));
+                keep((p.integral_of_squared_derivative(nu.min(40)), p.integral_of_squared_derivative_float(nu.min(40))));
                 for x in &s {
-                    let _ = p.evaluate(*x, nu);
+                    keep(p.evaluate(*x, nu));
                 }
                 let mut out = vec![0.0; length];
                 p.evaluate_slice(&s, nu, &mut out);
@@ -484,7 +489,7 @@ proptest! {
             }
             let mut out = vec![0.0; length];
             for x in &s {
-                let _ = bernstein::scaled_horner(&coefficients, *x);
+                keep(bernstein::scaled_horner(&coefficients, *x));
             }
             bernstein::scaled_horner_slice(&coefficients, &s, &mut out);
             bernstein::scaled_horner_affine_slice(&coefficients, &s, &map, &mut out);

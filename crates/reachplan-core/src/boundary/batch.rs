@@ -400,7 +400,7 @@ pub fn evaluate_batch(coefficients: &[f64], degree: usize, durations: &[f64], s:
         .for_each(|((o, c), duration)| {
             let p = Bernstein::new(c.to_vec());
             p.evaluate_slice(s, nu, o);
-            let scale = duration.powi(-(nu as i32));
+            let scale = duration.powi(-i32::try_from(nu).unwrap_or(i32::MAX));
             if nu > 0 {
                 for v in o.iter_mut() {
                     *v *= scale;

@@ -104,7 +104,7 @@ impl Formulation {
 /// (Orders beyond any model's range saturate instead of overflowing.)
 pub(super) fn weight_exponent(order: usize, i: usize, j: usize) -> i32 {
     let wide = |x: usize| i64::try_from(x).unwrap_or(i64::MAX / 4).min(i64::MAX / 4);
-    (2 * wide(order) - 1 - wide(i) - wide(j)).clamp(i32::MIN as i64, i32::MAX as i64) as i32
+    (2 * wide(order) - 1 - wide(i) - wide(j)).clamp(-(i32::MAX as i64), i32::MAX as i64) as i32
 }
 
 /// `wbar = w T^(2n-1-2i)` for the entry of derivative order `derivative` (docs/corrections.md, point 3).

@@ -153,4 +153,8 @@ fn malformed_batch_plans_and_orders_are_errors() {
     assert_eq!(evaluate_batch(&[], usize::MAX, &[1.0], &[0.5], 0).unwrap_err().argument, "coefficients");
     let matrix = MatrixWeight { orders: vec![0], weight: vec![1.0] };
     assert_eq!(check_matrix_weight(Side::Start, &matrix, 0).unwrap_err().argument, "order");
+    // The duration's exponent of orders beyond i32 saturates (its negation overflowed).
+    assert_eq!(physical_weight(1.0, usize::MAX, 0, 2.0), 0.0);
+    assert_eq!(normalized_weight(1.0, usize::MAX, 0, 2.0), f64::INFINITY);
+    assert!(evaluate_batch(&[0.0, 1.0], 1, &[1.0], &[0.5], 1 << 31).is_ok());
 }

@@ -67,10 +67,23 @@ pub fn switch_fractions(order: usize) -> Result<Vec<f64>> {
     Ok(switch_fractions_dd(order).into_iter().map(f64::from).collect())
 }
 
-/// The normalised control magnitude Ubar = 2^(2(n-1)) (n-1)! = U T^n / L (any order >= 1).
+/// The normalised control magnitude Ubar = 2^(2(n-1)) (n-1)! = U T^n / L (any order >= 1;
+/// +inf from order 135 on, where it overflows float64).
 pub fn normalized_control(order: usize) -> f64 {
-    let power = 4f64.powi(order as i32 - 1);
-    (1..order).fold(power, |acc, k| acc * k as f64)
+    let mut value = 4f64.powi(saturating_i32(order).saturating_sub(1));
+    for k in 1..order {
+        if value.is_infinite() {
+            break;
+        }
+        value *= k as f64;
+    }
+    value
+}
+
+/// An order as the exponent of `powi` (orders beyond i32 saturate; their powers are 0 or
+/// infinite anyway).
+fn saturating_i32(order: usize) -> i32 {
+    i32::try_from(order).unwrap_or(i32::MAX)
 }
 
 /// normalized_control(order)^(1/order), computed once per order (planning is a hot path).
@@ -126,13 +139,13 @@ pub fn minimum_duration(order: usize, distance: f64, max_control: f64) -> f64 {
 
 /// The smallest bound U that moves a distance L in the duration T: Ubar L / T^n.
 pub fn smallest_bound(order: usize, distance: f64, duration: f64) -> f64 {
-    let direct = normalized_control(order) * distance / duration.powi(order as i32);
+    let direct = normalized_control(order) * distance / duration.powi(saturating_i32(order));
     if direct.is_finite() && (direct.is_normal() || distance == 0.0) {
         return direct;
     }
     // Overflow or underflow of the intermediate powers: scale first.
     let scaled = normalized_control(order).powf(1.0 / order as f64) / duration;
-    distance * scaled.powi(order as i32)
+    distance * scaled.powi(saturating_i32(order))
 }
 
 impl PiecewiseControl {
@@ -201,6 +214,20 @@ pub(super) fn cached_profile(order: usize) -> Result<&'static Arc<PiecewiseContr
 mod tests {
     use super::*;
     use crate::profile::NormalizedProfile;
+
+    /// Orders far beyond the model (found by tests/no_panics.rs): 2^40 multiplications, and an
+    /// exponent that overflowed i32, are now an immediate +inf (or 0).
+    #[test]
+    fn huge_orders_give_infinities_at_once() {
+        assert_eq!(normalized_control(1 << 40), f64::INFINITY);
+        assert_eq!(normalized_control(usize::MAX), f64::INFINITY);
+        // 4^(n-1) (n-1)! first exceeds f64::MAX at n = 135 (log10 308.98).
+        assert!(normalized_control(134).is_finite());
+        assert_eq!(normalized_control(135), f64::INFINITY);
+        assert!(!smallest_bound(1 << 40, 1.0, 2.0).is_finite());
+        assert_eq!(minimum_duration(usize::MAX, 1.0, 1.0), f64::INFINITY);
+        assert!(require_minimum_time_order(1 << 40).is_err());
+    }
 
     #[test]
     fn switch_fractions_are_sin_squared() {

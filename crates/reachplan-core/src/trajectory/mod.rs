@@ -420,14 +420,25 @@ impl Trajectory {
         scale_error(nu, magnitude)
     }
 
-    /// The nu-th derivative of every axis at one time, into `out` (length dims).
+    /// The nu-th derivative (units per s^nu) of every axis at the time `t` (s), into `out`
+    /// (length `dims`), by the rule of the module documentation (the boundary state outside
+    /// the movement, NaN at a NaN time). The same bits as `t` inside an array given to
+    /// [`Trajectory::evaluate`].
+    ///
+    /// Errors: InvalidArgument (argument `out`) for an `out` of another length;
+    /// IllConditioned (argument `nu`) as [`Trajectory::check_derivative`].
     pub fn evaluate_at(&self, t: f64, nu: usize, out: &mut [f64]) -> Result<()> {
         self.check_output(1, out.len())?;
         self.with_maps(nu, |maps| self.evaluate_serial(&[t], nu, maps, out, false))
     }
 
-    /// The nu-th derivative at every time of `t` into `out`, laid out row-major as
-    /// `(t.len(), dims)`. Large arrays are evaluated in parallel.
+    /// The nu-th derivative (units per s^nu) at every time of `t` (s) into `out`, laid out
+    /// row-major as `(t.len(), dims)`: `out[i * dims + d]` is axis d at `t[i]`. Any `nu` of a
+    /// polynomial profile (0.0 beyond its degree); large arrays are evaluated in parallel
+    /// (rayon), with the same bits.
+    ///
+    /// Errors: InvalidArgument (argument `out`) when `out.len() != t.len() * dims`;
+    /// IllConditioned (argument `nu`) as [`Trajectory::check_derivative`].
     pub fn evaluate(&self, t: &[f64], nu: usize, out: &mut [f64]) -> Result<()> {
         self.evaluate_with(t, nu, out, false)
     }

@@ -229,6 +229,13 @@ fn chord_widths(problem: &Problem) -> Vec<f64> {
 
 /// Plan a via-point movement: every check, the canonical form, the solve (and the passage
 /// times' optimisation when they are not given).
+///
+/// `via_times`, when given, are one absolute time per via point, strictly increasing and
+/// strictly inside the movement. Errors: InvalidArgument (`via`, `via_times`, or the
+/// [`EffortRequest`]'s arguments) for values outside their ranges, IllPosed where the entries
+/// leave the optimum undetermined, IllConditioned for orders above [`MAX_VIA_ORDER`] or an
+/// optimality system whose condition estimate exceeds [`solve::CONDITION_LIMIT`],
+/// TooLarge for more than [`MAX_VIA_POINTS`] via points.
 pub fn plan_via_points(request: &ViaRequest) -> Result<ViaPlan> {
     let effort = &request.effort;
     let Some(via) = &request.via else {
