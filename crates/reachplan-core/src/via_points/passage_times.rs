@@ -77,6 +77,11 @@ impl Criterion<'_> {
         let mean: f64 = softmax.iter().zip(&by_width).map(|(p, g)| p * g).sum();
         let gradient: Vec<f64> = softmax[..m].iter().zip(&by_width).map(|(p, g)| stretch * p * (g - mean) / self.scale).collect();
         let value = cost / self.scale;
+        if !(value.is_finite() && gradient.iter().all(|g| g.is_finite())) {
+            // A criterion or gradient float64 cannot represent: as unsolvable (a NaN would
+            // keep the line search from ever bracketing a step).
+            return Ok((f64::MAX, vec![0.0; theta.len()]));
+        }
         *self.last.borrow_mut() = Some((theta.to_vec(), value, gradient.clone()));
         Ok((value, gradient))
     }
@@ -110,8 +115,20 @@ pub(crate) fn optimise(problem: &Problem, initial: &[f64]) -> Result<Solution> {
     let (_, knots, _) = knots_of(&theta0);
     let start = problem.solve(&knots)?;
     let (cost0, _) = start.cost_and_gradient(problem);
-    if problem.via.is_empty() || !(cost0 > 0.0) {
+    if problem.via.is_empty() || cost0 == 0.0 {
         return Ok(start);
+    }
+    if !(cost0.is_finite() && cost0 > 0.0) {
+        // Relative tolerances need a finite, positive scale (an infinite one made the line
+        // search run without end).
+        return Err(CoreError::ill_conditioned(
+            "via_times",
+            "None (optimal passage times) for a problem whose criterion is a finite float64",
+            "None",
+        )
+        .with_detail(format!(
+            "the criterion at the starting passage times is {cost0:e}: give via_times, or plan in units of moderate size"
+        )));
     }
     let criterion = Criterion { problem, scale: cost0, last: RefCell::new(None) };
     let failed = |detail: String| {

@@ -177,3 +177,20 @@ fn fifty_via_points_up_to_order_twelve() {
     }
 }
 
+
+/// An input that ran without end (found by tests/no_panics.rs): via points so far apart
+/// that the criterion overflows float64 made the passage-time optimisation's scale infinite
+/// and its line search never stop. Now an IllConditioned error naming `via_times`, at once;
+/// given passage times still plan.
+#[test]
+fn an_overflowing_criterion_stops_the_passage_time_optimisation() {
+    let mut far = request(-0.6410656013211367, 1.5356138346108141, 1.9008581514045142, 1, &[1.939317665850936, -f64::MAX, 1.7676561043892947], None);
+    far.effort.end = Entry::Weighted { target: Values::vector(&[1.5356138346108141]), weight: crate::request::Weight::Physical(1.246420809596861) };
+    far.effort.start_time = -1.0326102130930124;
+    let error = plan_via_points(&far).unwrap_err();
+    assert_eq!((error.kind, error.argument.as_str()), (ErrorKind::IllConditioned, "via_times"));
+    let error = plan_via_points(&request(0.0, 1.0, 1.0, 3, &[0.5, -f64::MAX, 0.5], None)).unwrap_err();
+    assert_eq!(error.argument, "via_times");
+    let given = plan_via_points(&request(0.0, 1.0, 1.0, 1, &[0.5, -1e100, 0.5], Some(&[0.75, 1.0, 1.25])));
+    assert!(given.is_ok(), "{:?}", given.unwrap_err().message());
+}
