@@ -7,16 +7,22 @@ use super::*;
 /// The kind of an entry in a batch (its weight varies per plan).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kind {
+    /// A hard condition: the derivative equals its value.
     Fixed,
+    /// Free, settled by the optimisation.
     Natural,
+    /// The soft penalty `1/2 w (x^(i) - target)^2` with a weight per plan.
     Weighted,
 }
 
 /// Many 1-D plans of one structure: `values[side][i][k]` (value or target of order i of plan
 /// k, physical), `weights[side][i][k]` (physical; read for weighted entries only).
 pub struct BatchInput<'a> {
+    /// The order n of the criterion, 1..=[`MAX_ORDER`](crate::minimum_effort::MAX_ORDER).
     pub order: usize,
+    /// Per end (start, end): the kind of each derivative order 0..n-1 (n entries each).
     pub kinds: [&'a [Kind]; 2],
+    /// Movement time T of each plan, s (the number of plans is its length).
     pub durations: &'a [f64],
     /// Per end and derivative order: one value per plan, or a single value for every plan.
     pub values: [&'a [&'a [f64]]; 2],
@@ -38,8 +44,11 @@ pub(super) fn per_plan(values: &[f64], k: usize) -> f64 {
 /// position (physical position units, s in [0, 1]), the criterion (26) per plan (physical),
 /// and the condition estimate per plan.
 pub struct BatchOutput {
+    /// Row-major `(plans, 2n)`: the Bernstein coefficients of each plan's position over s.
     pub coefficients: Vec<f64>,
+    /// The value of criterion (26) of each plan, physical units.
     pub cost: Vec<f64>,
+    /// The condition estimate of each plan's least-squares problem.
     pub condition: Vec<f64>,
 }
 
@@ -366,9 +375,17 @@ pub fn plan_batch(input: &BatchInput) -> Result<BatchOutput> {
 /// coefficients over s in [0, 1], durations per plan) at normalised times `s` (in [0, 1]):
 /// row-major `(plans, s.len())`.
 pub fn evaluate_batch(coefficients: &[f64], degree: usize, durations: &[f64], s: &[f64], nu: usize) -> Result<Vec<f64>> {
-    let width = degree + 1;
-    if coefficients.len() != durations.len() * width {
+    let width = degree.saturating_add(1);
+    if durations.len().checked_mul(width) != Some(coefficients.len()) {
         return Err(CoreError::invalid("coefficients", &format!("{} x {width} values", durations.len()), coefficients.len()));
+    }
+    if durations.len().checked_mul(s.len()).filter(|total| *total <= crate::error::MAX_SAMPLES).is_none() {
+        return Err(CoreError::new(
+            ErrorKind::TooLarge,
+            "fraction",
+            format!("at most {} samples in all (plans x fractions)", crate::error::MAX_SAMPLES),
+            format!("{} x {}", durations.len(), s.len()),
+        ));
     }
     for x in s {
         if !(*x >= 0.0 && *x <= 1.0) {
@@ -383,7 +400,7 @@ pub fn evaluate_batch(coefficients: &[f64], degree: usize, durations: &[f64], s:
         .for_each(|((o, c), duration)| {
             let p = Bernstein::new(c.to_vec());
             p.evaluate_slice(s, nu, o);
-            let scale = duration.powi(-(nu as i32));
+            let scale = duration.powi(-i32::try_from(nu).unwrap_or(i32::MAX));
             if nu > 0 {
                 for v in o.iter_mut() {
                     *v *= scale;
@@ -402,7 +419,14 @@ pub enum BatchEntry<'a> {
     /// Free.
     Natural,
     /// Soft: targets and weights (physical, or normalised `wbar` when `normalized`).
-    Weighted { target: &'a [f64], weight: &'a [f64], normalized: bool },
+    Weighted {
+        /// The target of the penalty, one per plan or a single one.
+        target: &'a [f64],
+        /// The weight (>= 0; 0 = natural, inf = fixed), one per plan or a single one.
+        weight: &'a [f64],
+        /// Whether `weight` is the normalised `wbar_i = w_i T^(2n-1-2i)`.
+        normalized: bool,
+    },
 }
 
 /// `plan_batch(start, end, duration, order, initial, final, start_time)` as plain values.
@@ -410,19 +434,29 @@ pub enum BatchEntry<'a> {
 /// derivatives are fixed at 0.
 #[derive(Clone, Debug)]
 pub struct BatchRequest<'a> {
+    /// The integer order n of the criterion, 1..=[`MAX_ORDER`](crate::minimum_effort::MAX_ORDER).
     pub order: usize,
+    /// Movement time T, s: one per plan or a single one.
     pub durations: &'a [f64],
+    /// Time of the start, s: one per plan or a single one.
     pub start_times: &'a [f64],
+    /// Per end (start, end): the position entry and then derivatives 1, 2, ... (at most n).
     pub entries: [Vec<BatchEntry<'a>>; 2],
 }
 
 /// A planned batch: the solutions, the per-plan durations and start times (broadcast), and the
 /// normalised weights per soft entry name (one per plan).
 pub struct BatchPlan {
+    /// The order n of the criterion.
     pub order: usize,
+    /// The coefficients, costs and condition estimates of every plan.
     pub output: BatchOutput,
+    /// Movement time T of each plan, s (broadcast to one per plan).
     pub durations: Vec<f64>,
+    /// Time of the start of each plan, s (broadcast to one per plan).
     pub start_times: Vec<f64>,
+    /// The normalised weights `wbar` of each soft entry by name (`"initial[1]"`, ...), one per
+    /// plan.
     pub weights: Vec<(String, Vec<f64>)>,
 }
 
@@ -540,10 +574,29 @@ pub const MAX_BATCH_PLANS: usize = 1 << 26;
 
 /// The nu-th time derivative of every plan of a batch at the times `t` (s, absolute), with the
 /// convention of every trajectory (the boundary state outside each plan's movement, NaN at NaN
-/// times): row-major `(plans, t.len())`.
+/// times): row-major `(plans, t.len())`. A plan whose parts disagree (its fields are public:
+/// an order outside 1..=[`MAX_ORDER`](crate::minimum_effort::MAX_ORDER), or not one start
+/// time, one cost and 2n coefficients per duration) is an InvalidArgument error (argument
+/// `plan`).
 pub fn evaluate_batch_at(plan: &BatchPlan, t: &[f64], nu: usize) -> Result<Vec<f64>> {
-    let width = 2 * plan.order;
     let count = plan.durations.len();
+    require_order(plan.order).map_err(|e| e.within("plan."))?;
+    let width = 2 * plan.order;
+    let consistent = plan.start_times.len() == count
+        && plan.output.cost.len() == count
+        && count.checked_mul(width) == Some(plan.output.coefficients.len());
+    if !consistent {
+        return Err(CoreError::invalid(
+            "plan",
+            format!("a plan with one start time, one cost and 2n = {width} coefficients per duration ({count})"),
+            format!(
+                "{} start times, {} costs and {} coefficients",
+                plan.start_times.len(),
+                plan.output.cost.len(),
+                plan.output.coefficients.len()
+            ),
+        ));
+    }
     let total = count.checked_mul(t.len()).filter(|v| *v <= crate::error::MAX_SAMPLES);
     let Some(total) = total else {
         return Err(CoreError::new(

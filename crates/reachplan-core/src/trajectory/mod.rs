@@ -39,7 +39,9 @@ const MAX_DERIVATIVE_SCALE: f64 = f64::MAX / 4.0;
 /// largest cost after the arithmetic).
 #[derive(Clone, Debug)]
 pub enum ProfileRef {
+    /// A profile shared by reference count.
     Shared(Arc<dyn NormalizedProfile>),
+    /// A cached profile that lives as long as the program.
     Static(&'static dyn NormalizedProfile),
 }
 
@@ -80,8 +82,11 @@ type Axes = SmallVec<[Axis; 1]>;
 /// One axis: which profile, and the affine map to physical units.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Axis {
+    /// Index of the axis' profile in the trajectory's profiles.
     pub profile: usize,
+    /// The offset added to the scaled profile (the start position for a straight line).
     pub offset: f64,
+    /// The factor of the profile (the distance `end - start` for a straight line).
     pub scale: f64,
 }
 
@@ -102,7 +107,12 @@ pub enum Cost {
     /// Rounded to float64 (+inf when it overflows; NaN where the model minimises nothing).
     Known(f64),
     /// Computed when asked, in extended range, and rounded to float64.
-    Deferred { compute: fn(&Trajectory, u32) -> WideFloat, parameter: u32 },
+    Deferred {
+        /// The function computing the cost of a trajectory in extended range.
+        compute: fn(&Trajectory, u32) -> WideFloat,
+        /// The model's parameter passed to `compute` (the order, say).
+        parameter: u32,
+    },
 }
 
 impl From<f64> for Cost {
@@ -235,10 +245,12 @@ impl Trajectory {
         Trajectory::from_parts(start_time, duration, smallvec![ProfileRef::Static(profile)], axes, cost.into())
     }
 
+    /// Time of the start, s.
     pub fn start_time(&self) -> f64 {
         self.start_time
     }
 
+    /// Movement time T, s (a positive normal float64).
     pub fn duration(&self) -> f64 {
         self.duration
     }
@@ -253,20 +265,26 @@ impl Trajectory {
         1.0 / (self.end_time() - self.start_time)
     }
 
+    /// The number of axes (at least 1); each evaluated time gives `dims` outputs.
     pub fn dims(&self) -> usize {
         self.axes.len()
     }
 
+    /// The affine map of each axis (`dims` entries).
     pub fn axes(&self) -> &[Axis] {
         &self.axes
     }
 
+    /// The normalised profiles the axes refer to.
     pub fn profiles(&self) -> &[ProfileRef] {
         &self.profiles
     }
 
     /// The 1-D trajectory of axis `d` (`d < dims`): the same profile, time map and checked
     /// scales; its cost is NaN (a criterion belongs to the whole movement).
+    ///
+    /// # Panics
+    /// When `d >= dims()` (like slice indexing).
     pub fn axis_trajectory(&self, d: usize) -> Trajectory {
         let axis = self.axes[d];
         Trajectory {
@@ -402,14 +420,25 @@ impl Trajectory {
         scale_error(nu, magnitude)
     }
 
-    /// The nu-th derivative of every axis at one time, into `out` (length dims).
+    /// The nu-th derivative (units per s^nu) of every axis at the time `t` (s), into `out`
+    /// (length `dims`), by the rule of the module documentation (the boundary state outside
+    /// the movement, NaN at a NaN time). The same bits as `t` inside an array given to
+    /// [`Trajectory::evaluate`].
+    ///
+    /// Errors: InvalidArgument (argument `out`) for an `out` of another length;
+    /// IllConditioned (argument `nu`) as [`Trajectory::check_derivative`].
     pub fn evaluate_at(&self, t: f64, nu: usize, out: &mut [f64]) -> Result<()> {
         self.check_output(1, out.len())?;
         self.with_maps(nu, |maps| self.evaluate_serial(&[t], nu, maps, out, false))
     }
 
-    /// The nu-th derivative at every time of `t` into `out`, laid out row-major as
-    /// `(t.len(), dims)`. Large arrays are evaluated in parallel.
+    /// The nu-th derivative (units per s^nu) at every time of `t` (s) into `out`, laid out
+    /// row-major as `(t.len(), dims)`: `out[i * dims + d]` is axis d at `t[i]`. Any `nu` of a
+    /// polynomial profile (0.0 beyond its degree); large arrays are evaluated in parallel
+    /// (rayon), with the same bits.
+    ///
+    /// Errors: InvalidArgument (argument `out`) when `out.len() != t.len() * dims`;
+    /// IllConditioned (argument `nu`) as [`Trajectory::check_derivative`].
     pub fn evaluate(&self, t: &[f64], nu: usize, out: &mut [f64]) -> Result<()> {
         self.evaluate_with(t, nu, out, false)
     }

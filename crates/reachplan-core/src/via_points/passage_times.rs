@@ -1,6 +1,6 @@
 //! Optimal passage times (Flash and Hogan 1985): the normalised times s_1 < ... < s_m that
 //! minimise the criterion of the optimum through the via points. The criterion is smooth in
-//! the times and its gradient has a closed form ([`Solution::cost_and_gradient`]); the
+//! the times and its gradient has a closed form (`Solution::cost_and_gradient`); the
 //! minimisation is argmin's L-BFGS with a More-Thuente line search over unconstrained
 //! parameters theta (the segment widths are `softmax(theta)`, so every iterate keeps the
 //! times ordered inside (0, 1)).
@@ -77,6 +77,11 @@ impl Criterion<'_> {
         let mean: f64 = softmax.iter().zip(&by_width).map(|(p, g)| p * g).sum();
         let gradient: Vec<f64> = softmax[..m].iter().zip(&by_width).map(|(p, g)| stretch * p * (g - mean) / self.scale).collect();
         let value = cost / self.scale;
+        if !(value.is_finite() && gradient.iter().all(|g| g.is_finite())) {
+            // A criterion or gradient float64 cannot represent: as unsolvable (a NaN would
+            // keep the line search from ever bracketing a step).
+            return Ok((f64::MAX, vec![0.0; theta.len()]));
+        }
         *self.last.borrow_mut() = Some((theta.to_vec(), value, gradient.clone()));
         Ok((value, gradient))
     }
@@ -104,14 +109,26 @@ impl Gradient for Criterion<'_> {
 /// (positive, summing to 1), with the optimum there. The run stops when the relative gradient
 /// is below [`GRADIENT_TOLERANCE`] or when the line search can make no more progress (the
 /// criterion is then at its float64 resolution); the best iterate is used.
-pub fn optimise(problem: &Problem, initial: &[f64]) -> Result<Solution> {
+pub(crate) fn optimise(problem: &Problem, initial: &[f64]) -> Result<Solution> {
     let last = initial[initial.len() - 1].max(2.0 * FLOOR).ln();
     let theta0: Vec<f64> = initial[..initial.len() - 1].iter().map(|w| w.max(2.0 * FLOOR).ln() - last).collect();
     let (_, knots, _) = knots_of(&theta0);
     let start = problem.solve(&knots)?;
     let (cost0, _) = start.cost_and_gradient(problem);
-    if problem.via.is_empty() || !(cost0 > 0.0) {
+    if problem.via.is_empty() || cost0 == 0.0 {
         return Ok(start);
+    }
+    if !(cost0.is_finite() && cost0 > 0.0) {
+        // Relative tolerances need a finite, positive scale (an infinite one made the line
+        // search run without end).
+        return Err(CoreError::ill_conditioned(
+            "via_times",
+            "None (optimal passage times) for a problem whose criterion is a finite float64",
+            "None",
+        )
+        .with_detail(format!(
+            "the criterion at the starting passage times is {cost0:e}: give via_times, or plan in units of moderate size"
+        )));
     }
     let criterion = Criterion { problem, scale: cost0, last: RefCell::new(None) };
     let failed = |detail: String| {
