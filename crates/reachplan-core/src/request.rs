@@ -334,6 +334,19 @@ pub fn plan_minimum_effort(request: &EffortRequest) -> Result<EffortPlan> {
         (&request.start, &request.end, &request.initial, &request.final_)
     {
         // Rest to rest with positions only (the common call): the same checks, fewer steps.
+        if a.broadcast && b.broadcast {
+            // Two numbers: a 1-D movement, positions checked as by `positions`, no copies.
+            a.check("start", "position")?;
+            b.check("end", "position")?;
+            let (start, end) = (&a.values[..1], &b.values[..1]);
+            let movement = Movement { start, end, start_time: request.start_time, duration: request.duration };
+            let trajectory = match order {
+                Order::Integer(n) => minimum_effort::rest_to_rest(movement, n)?,
+                Order::Real(x) => minimum_effort::fractional(movement, x)?,
+            };
+            let kind = if matches!(order, Order::Integer(_)) { EffortKind::RestToRest } else { EffortKind::Fractional };
+            return Ok(EffortPlan { trajectory, scalar: true, order, kind });
+        }
         let (start, end, scalar) = positions(a, b)?;
         let movement = Movement { start: &start, end: &end, start_time: request.start_time, duration: request.duration };
         let (trajectory, kind) = match order {
