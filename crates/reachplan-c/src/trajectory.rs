@@ -144,14 +144,7 @@ pub unsafe extern "C" fn reachplan_trajectory_switch_times(
         match &handle.details {
             Details::MinimumTime { order } => {
                 let trajectory = &handle.trajectory;
-                let (start, duration) = (trajectory.start_time(), trajectory.duration());
-                let mut times = reachplan_core::minimum_time::switch_fractions(*order)?;
-                for time in times.iter_mut() {
-                    *time = start + duration * *time;
-                }
-                let last = times.len() - 1;
-                times[0] = start;
-                times[last] = trajectory.end_time();
+                let times = reachplan_core::minimum_time::switch_times(*order, trajectory.start_time(), trajectory.duration())?;
                 copy_out(&times, out, capacity, length)
             }
             Details::Arcs(arcs) => copy_out(&arcs[axis], out, capacity, length),

@@ -141,14 +141,8 @@ impl PyMinimumTimeTrajectory {
     fn switch_times(slf: PyRef<'_, Self>, py: Python<'_>) -> PyResult<PyObject> {
         let order = Self::data(&slf).0;
         let base = slf.as_super();
-        let (start, duration, end) = (base.inner.start_time(), base.inner.duration(), base.inner.end_time());
-        let mut values = guarded(py, || reachplan_core::minimum_time::switch_fractions(order))?;
-        for v in values.iter_mut() {
-            *v = start + duration * *v;
-        }
-        let last = values.len() - 1;
-        values[0] = start;
-        values[last] = end;
+        let (start, duration) = (base.inner.start_time(), base.inner.duration());
+        let values = guarded(py, || reachplan_core::minimum_time::switch_times(order, start, duration))?;
         readonly(PyArray1::from_vec(py, values).into_any())
     }
 

@@ -110,15 +110,8 @@ impl Plan {
     pub fn switch_times(&self, axis: usize) -> Result<Vec<f64>> {
         match &self.details {
             Details::MinimumTime { order } => {
-                let (start, duration, end) = (self.trajectory.start_time(), self.trajectory.duration(), self.trajectory.end_time());
-                let mut values = reachplan_core::minimum_time::switch_fractions(*order)?;
-                for v in values.iter_mut() {
-                    *v = start + duration * *v;
-                }
-                let last = values.len() - 1;
-                values[0] = start;
-                values[last] = end;
-                Ok(values)
+                let (start, duration) = (self.trajectory.start_time(), self.trajectory.duration());
+                Ok(reachplan_core::minimum_time::switch_times(*order, start, duration)?)
             }
             Details::BoundedEffort { arcs, .. } if axis < arcs.len() => Ok(arcs[axis].switch_times.clone()),
             _ => Err(CoreFailure::internal("axis", "no switch times on this axis")),

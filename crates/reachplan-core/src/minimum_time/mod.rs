@@ -46,7 +46,7 @@ pub mod planning;
 
 pub use model::{
     minimum_duration, minimum_time_profile, normalized_control, require_minimum_time_order, smallest_bound,
-    switch_fractions,
+    switch_fractions, switch_times,
 };
 pub use piecewise::PiecewiseControl;
 pub use planning::{piecewise_control_trajectory, plan, plan_scalar, AxisControl, Limit, MinimumTime};

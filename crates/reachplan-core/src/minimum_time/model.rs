@@ -67,6 +67,20 @@ pub fn switch_fractions(order: usize) -> Result<Vec<f64>> {
     Ok(switch_fractions_dd(order).into_iter().map(f64::from).collect())
 }
 
+/// The switch times (s) of a minimum-time movement of `order` that starts at `start_time` and
+/// lasts `duration`: `start_time + duration tau_i`, i = 0..n (eq. 43), with the first exactly
+/// `start_time` and the last exactly `start_time + duration` (the trajectory's end time).
+pub fn switch_times(order: usize, start_time: f64, duration: f64) -> Result<Vec<f64>> {
+    let mut times = switch_fractions(order)?;
+    for time in times.iter_mut() {
+        *time = start_time + duration * *time;
+    }
+    let last = times.len() - 1;
+    times[0] = start_time;
+    times[last] = start_time + duration;
+    Ok(times)
+}
+
 /// The normalised control magnitude Ubar = 2^(2(n-1)) (n-1)! = U T^n / L (any order >= 1).
 pub fn normalized_control(order: usize) -> f64 {
     let power = 4f64.powi(order as i32 - 1);
