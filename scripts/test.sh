@@ -3,7 +3,7 @@
 # explorer page in Chromium. The README's test command and .ci/run run exactly this.
 #
 # It installs what the tests need and is missing: the Python package with its test extra, the
-# wasm32 target of the Rust toolchain, wasm-bindgen's command line (js/scripts/build.sh), npm
+# wasm32 target of the Rust toolchain, wasm-bindgen's command line (js/scripts/build.mjs), npm
 # packages from the committed lock files, and Debian's chromium (as root, or through sudo).
 set -euo pipefail
 cd "$(dirname "$0")/.."

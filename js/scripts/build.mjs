@@ -2,8 +2,9 @@
 // generate the JavaScript glue with wasm-bindgen --target web into js/pkg/ (git-ignored).
 // The wasm is compiled with the simd128 target feature (128-bit SIMD, in every current browser
 // and in Node >= 16): the core's evaluation kernels vectorise to two lanes.
-// The wasm-bindgen CLI must match the wasm-bindgen crate of Cargo.lock; when `wasm-bindgen
-// --version` is another version (or missing), it is installed with cargo install first.
+// The wasm-bindgen CLI must match the wasm-bindgen crate of Cargo.lock: the one on PATH is used
+// when `wasm-bindgen --version` says so; otherwise that version is installed once with
+// `cargo install --root <cargo target dir>/tools` and used from there.
 
 import { execFileSync, spawnSync } from "node:child_process";
 import { fileURLToPath } from "node:url";
@@ -25,8 +26,8 @@ function run(command, args) {
   if (result.status !== 0) process.exit(result.status ?? 1);
 }
 
-function bindgenVersion() {
-  const result = spawnSync("wasm-bindgen", ["--version"], { encoding: "utf8" });
+function bindgenVersion(program) {
+  const result = spawnSync(program, ["--version"], { encoding: "utf8" });
   return result.status === 0 ? result.stdout.trim().split(/\s+/)[1] : null;
 }
 
@@ -36,13 +37,19 @@ if (installed.status === 0 && !installed.stdout.split("\n").includes("wasm32-unk
   process.exit(1);
 }
 
-const found = bindgenVersion();
-if (found !== WASM_BINDGEN_VERSION) {
-  console.log(`wasm-bindgen ${found ?? "(not found)"} is not ${WASM_BINDGEN_VERSION}: installing it`);
-  run("cargo", ["install", "wasm-bindgen-cli", "--version", WASM_BINDGEN_VERSION]);
+const metadata = JSON.parse(execFileSync("cargo", ["metadata", "--format-version", "1", "--no-deps"], { cwd: root, encoding: "utf8" }));
+const tools = path.join(metadata.target_directory, "tools");
+const local = path.join(tools, "bin", "wasm-bindgen");
+let bindgen = "wasm-bindgen";
+if (bindgenVersion(bindgen) !== WASM_BINDGEN_VERSION) {
+  bindgen = local;
+  const found = bindgenVersion(local);
+  if (found !== WASM_BINDGEN_VERSION) {
+    console.log(`wasm-bindgen ${found ?? "(not found)"} is not ${WASM_BINDGEN_VERSION}: installing it into ${tools}`);
+    run("cargo", ["install", "--force", "--root", tools, "wasm-bindgen-cli", "--version", WASM_BINDGEN_VERSION]);
+  }
 }
 
 run("cargo", ["build", "--release", "--target", "wasm32-unknown-unknown", "-p", "reachplan-wasm"]);
-const metadata = JSON.parse(execFileSync("cargo", ["metadata", "--format-version", "1", "--no-deps"], { cwd: root, encoding: "utf8" }));
 const wasm = path.join(metadata.target_directory, "wasm32-unknown-unknown", "release", "reachplan_wasm.wasm");
-run("wasm-bindgen", ["--target", "web", "--out-dir", out, wasm]);
+run(bindgen, ["--target", "web", "--out-dir", out, wasm]);
