@@ -12,7 +12,7 @@ out="$target/c_api_benchmark"
 mkdir -p "$out"
 
 cd "$root"
-cargo build --release --package reachplan-c --example c_api_rust_baseline
+cargo build --release --package reachplan-c --lib --example c_api_rust_baseline
 lib="$target/release"
 cc -std=c11 -O2 -I"$root/crates/reachplan-c/include" "$here/plan_and_sample.c" -L"$lib" -lreachplan \
     -Wl,-rpath,"$lib" -o "$out/c_shared"
