@@ -38,10 +38,9 @@ impl Values {
 
     /// The value on axis `d` (the single value when broadcast).
     ///
-    /// # Panics
-    /// When there is no such value (like slice indexing): no number at all, or `d` beyond
-    /// the numbers of a vector. The planners check [`Values`] before they read them.
-    pub fn on_axis(&self, d: usize) -> f64 {
+    /// (Crate-private: indexes like a slice; the planners check [`Values`] before they read
+    /// them.)
+    pub(crate) fn on_axis(&self, d: usize) -> f64 {
         if self.broadcast {
             self.values[0]
         } else {

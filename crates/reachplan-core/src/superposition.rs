@@ -130,7 +130,7 @@ pub fn superpose(parts: &[Trajectory]) -> Result<Trajectory> {
         let mut views = Vec::with_capacity(parts.len());
         let mut starts = Vec::with_capacity(parts.len());
         for part in parts {
-            let view = part.axis_trajectory(d);
+            let view = part.axis_trajectory(d)?;
             let mut at = [0.0];
             view.evaluate_at(view.start_time(), 0, &mut at)?;
             views.push(view);

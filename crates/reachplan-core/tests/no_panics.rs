@@ -153,7 +153,7 @@ fn exercise(trajectory: &Trajectory, times: &[f64], nu: usize, wrong: usize) -> 
         keep(trajectory.check_derivative(nu));
         keep((trajectory.cost(), trajectory.checked_cost()));
         for d in 0..dims {
-            keep(trajectory.axis_trajectory(d).evaluate_at(trajectory.start_time(), nu, &mut one[..1]));
+            keep(trajectory.axis_trajectory(d).and_then(|axis| axis.evaluate_at(trajectory.start_time(), nu, &mut one[..1])));
         }
     })?;
     // The normalised profiles themselves, at any s (also outside [0, 1]) and any time map,

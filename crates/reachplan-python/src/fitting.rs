@@ -79,10 +79,10 @@ fn apply_speed_operator<'py>(
     let mut data = values_2d(&values);
     let op = operator(py, sos, central, pad)?;
     guarded(py, || {
-        if let Some(op) = &op {
-            op.apply_to_speed(&mut data, n, m);
+        match &op {
+            Some(op) => op.apply_to_speed(&mut data, n, m),
+            None => Ok(()),
         }
-        Ok(())
     })?;
     Ok(data.into_pyarray(py).reshape([n, m])?)
 }
@@ -118,7 +118,7 @@ fn noise_adjoint<'py>(
     // `central = true` builds an operator even without sections (noise_adjoint takes its own
     // `central` flag); it is never None
     let op = operator(py, sos, true, pad)?;
-    let out = guarded(py, || Ok(op.map(|op| op.noise_adjoint(&data, n, m, central)).unwrap_or_default()))?;
+    let out = guarded(py, || op.map(|op| op.noise_adjoint(&data, n, m, central)).transpose().map(Option::unwrap_or_default))?;
     let rows = n + 2 * (pad + 2);
     Ok(out.into_pyarray(py).reshape([rows, m])?)
 }

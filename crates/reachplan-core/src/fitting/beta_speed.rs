@@ -233,7 +233,7 @@ mod tests {
             both[i * m + 1..(i + 1) * m].copy_from_slice(&jac[i * 5..(i + 1) * 5]);
         }
         let mut by_columns = both.clone();
-        op.apply_to_speed(&mut both, n, m);
+        op.apply_to_speed(&mut both, n, m).unwrap();
         let mut rows = Vec::new();
         beta_speed_processed(&t, 0.1, 0.5, 0.3, 2.5, 3.5, Some(&op), &mut rows).unwrap();
         assert_eq!(&rows[..n * m], &both[..]);

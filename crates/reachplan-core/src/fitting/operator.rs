@@ -73,7 +73,7 @@ impl SpeedOperator {
     ///
     /// # Panics
     /// When `values` holds fewer than `n * m` numbers.
-    pub fn apply(&self, values: &mut [f64], n: usize, m: usize) {
+    pub(crate) fn apply(&self, values: &mut [f64], n: usize, m: usize) {
         if n == 0 || m == 0 {
             return;
         }
@@ -91,7 +91,7 @@ impl SpeedOperator {
     ///
     /// # Panics
     /// When `buffer` holds fewer than `(n + pad) * m` numbers.
-    pub fn apply_padded(&self, buffer: &mut [f64], n: usize, m: usize) {
+    pub(crate) fn apply_padded(&self, buffer: &mut [f64], n: usize, m: usize) {
         if n == 0 || m == 0 {
             return;
         }
@@ -120,7 +120,7 @@ impl SpeedOperator {
     ///
     /// # Panics
     /// When `values` holds fewer than `n * m` numbers.
-    pub fn flip_negative_speed(&self, values: &mut [f64], n: usize, m: usize) {
+    pub(crate) fn flip_negative_speed(&self, values: &mut [f64], n: usize, m: usize) {
         for row in values[..n * m].chunks_exact_mut(m) {
             if row[0] < 0.0 {
                 row.iter_mut().for_each(|x| *x = -*x);
@@ -128,14 +128,17 @@ impl SpeedOperator {
         }
     }
 
-    /// Apply to a speed column 0 and its Jacobian columns 1..m, then take |speed| (flipping
-    /// the Jacobian row's sign where the processed model velocity is negative).
-    ///
-    /// # Panics
-    /// When `values` holds fewer than `n * m` numbers.
-    pub fn apply_to_speed(&self, values: &mut [f64], n: usize, m: usize) {
+    /// Apply to a speed column 0 and its Jacobian columns 1..m of a row-major (n, m) array in
+    /// place, then take |speed| (flipping the Jacobian row's sign where the processed model
+    /// velocity is negative). An `InvalidArgument` error names `values` when it does not hold
+    /// exactly `n * m` numbers.
+    pub fn apply_to_speed(&self, values: &mut [f64], n: usize, m: usize) -> Result<()> {
+        if n.checked_mul(m) != Some(values.len()) {
+            return Err(CoreError::invalid("values", format!("of n * m = {n} * {m} numbers"), format!("{} numbers", values.len())));
+        }
         self.apply(values, n, m);
         self.flip_negative_speed(values, n, m);
+        Ok(())
     }
 
     /// The adjoint M^T of the map from white position noise to processed speeds (`central`)
@@ -144,9 +147,11 @@ impl SpeedOperator {
     /// adjoint) then, for speeds, the central difference 0.5 (x[i+1] - x[i-1]) (zero in the
     /// first and last rows). Returns the (n + 2 pad + 4, m) result, row-major.
     ///
-    /// # Panics
-    /// When `matrix` holds fewer than `n * m` numbers.
-    pub fn noise_adjoint(&self, matrix: &[f64], n: usize, m: usize, central: bool) -> Vec<f64> {
+    /// An `InvalidArgument` error names `matrix` when it does not hold exactly `n * m` numbers.
+    pub fn noise_adjoint(&self, matrix: &[f64], n: usize, m: usize, central: bool) -> Result<Vec<f64>> {
+        if n.checked_mul(m) != Some(matrix.len()) {
+            return Err(CoreError::invalid("matrix", format!("of n * m = {n} * {m} numbers"), format!("{} numbers", matrix.len())));
+        }
         let margin = self.pad + 2;
         let rows = n + 2 * margin;
         let filtered = !self.sections.is_empty();
@@ -158,7 +163,7 @@ impl SpeedOperator {
         }
         buffer.truncate(rows * m);
         if !central || rows < 2 {
-            return buffer;
+            return Ok(buffer);
         }
         let mut out = vec![0.0; rows * m];
         for i in 1..rows - 1 {
@@ -166,7 +171,7 @@ impl SpeedOperator {
                 out[i * m + c] = 0.5 * (buffer[(i + 1) * m + c] - buffer[(i - 1) * m + c]);
             }
         }
-        out
+        Ok(out)
     }
 }
 
@@ -214,6 +219,16 @@ fn section_pass_any(s: &[f64; 6], buffer: &mut [f64], m: usize, reverse: bool) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn buffers_of_another_length_are_errors_naming_them() {
+        let op = SpeedOperator::new(true, vec![], 3).unwrap();
+        let error = op.apply_to_speed(&mut [0.0; 5], 3, 2).unwrap_err();
+        assert_eq!((error.kind, error.argument.as_str()), (crate::ErrorKind::InvalidArgument, "values"));
+        let error = op.noise_adjoint(&[0.0; 5], 3, 2, true).unwrap_err();
+        assert_eq!(error.argument, "matrix");
+        assert_eq!(op.noise_adjoint(&[0.0; 6], 3, 2, true).unwrap().len(), (3 + 2 * 5) * 2);
+    }
 
     #[test]
     fn operator_matches_direct_convolution_of_simpson() {

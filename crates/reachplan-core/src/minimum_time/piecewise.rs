@@ -266,10 +266,10 @@ impl PiecewiseControl {
 
     /// The state (derivatives 0..n-1) at the stored node k.
     ///
-    /// # Panics
-    /// When `k` is not below `nodes().len()` (like slice indexing).
-    pub fn state(&self, k: usize) -> &[f64] {
-        &self.states[k * self.order..(k + 1) * self.order]
+    /// None when `k` is not below `nodes().len()`.
+    pub fn state(&self, k: usize) -> Option<&[f64]> {
+        let start = k.checked_mul(self.order)?;
+        self.states.get(start..start.checked_add(self.order)?)
     }
 
     /// The piece containing s: the last k with nodes[k] <= s (right-continuous), or, when

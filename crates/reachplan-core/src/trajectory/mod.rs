@@ -281,19 +281,19 @@ impl Trajectory {
     }
 
     /// The 1-D trajectory of axis `d` (`d < dims`): the same profile, time map and checked
-    /// scales; its cost is NaN (a criterion belongs to the whole movement).
-    ///
-    /// # Panics
-    /// When `d >= dims()` (like slice indexing).
-    pub fn axis_trajectory(&self, d: usize) -> Trajectory {
-        let axis = self.axes[d];
-        Trajectory {
+    /// scales; its cost is NaN (a criterion belongs to the whole movement). An
+    /// `InvalidArgument` error names `axis` when `d >= dims()`.
+    pub fn axis_trajectory(&self, d: usize) -> Result<Trajectory> {
+        let Some(&axis) = self.axes.get(d) else {
+            return Err(CoreError::invalid("axis", format!("an axis index below dims ({})", self.dims()), d));
+        };
+        Ok(Trajectory {
             start_time: self.start_time,
             duration: self.duration,
             profiles: smallvec![self.profiles[axis.profile].clone()],
             axes: smallvec![Axis { profile: 0, ..axis }],
             cost: Cost::Known(f64::NAN),
-        }
+        })
     }
 
     /// The criterion's value (physical units) rounded to float64: NaN where the model
@@ -565,10 +565,19 @@ mod tests {
     use super::*;
     use crate::bernstein::Bernstein;
     use crate::beta_profile::integer_beta_bernstein;
+    use crate::ErrorKind;
 
     fn minimum_jerk() -> Trajectory {
         let profile = Arc::new(integer_beta_bernstein(3, 3));
         Trajectory::straight_line(&[1.0, 2.0], &[3.0, -2.0], 0.5, 2.0, profile, f64::NAN).unwrap()
+    }
+
+    #[test]
+    fn an_axis_beyond_dims_is_an_error_naming_axis() {
+        let traj = minimum_jerk();
+        assert_eq!(traj.axis_trajectory(1).unwrap().dims(), 1);
+        let error = traj.axis_trajectory(2).unwrap_err();
+        assert_eq!((error.kind, error.argument.as_str()), (ErrorKind::InvalidArgument, "axis"));
     }
 
     #[test]
