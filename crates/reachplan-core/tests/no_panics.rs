@@ -11,7 +11,8 @@
 //! the tree); case counts are kept small (the whole file runs in a few seconds).
 
 use proptest::prelude::*;
-use proptest::test_runner::{RngAlgorithm, RngSeed};
+mod common;
+use common::seeded;
 use reachplan_core::bernstein::{self, Bernstein};
 use reachplan_core::beta_profile::{self, BetaProfile};
 use reachplan_core::boundary::{self, BatchEntry, BatchInput, BatchOutput, BatchPlan, BatchRequest, Kind, MatrixWeight, Side};
@@ -26,16 +27,6 @@ use reachplan_core::trajectory::TimeMap;
 use reachplan_core::via_points::{self, ViaRequest};
 use reachplan_core::{peak, sampling, Trajectory};
 use std::panic::{catch_unwind, AssertUnwindSafe};
-
-fn seeded(cases: u32, seed: u64) -> ProptestConfig {
-    ProptestConfig {
-        cases,
-        rng_algorithm: RngAlgorithm::ChaCha,
-        rng_seed: RngSeed::Fixed(seed),
-        failure_persistence: None,
-        ..ProptestConfig::default()
-    }
-}
 
 /// Run `call` and fail the case if it panics (its result, Ok or Err, is returned).
 fn no_panic<T>(what: &str, call: impl FnOnce() -> T) -> std::result::Result<T, TestCaseError> {

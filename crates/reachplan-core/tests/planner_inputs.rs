@@ -5,20 +5,11 @@
 //! contract"). Fixed seeds, no failure persistence.
 
 use proptest::prelude::*;
-use proptest::test_runner::{RngAlgorithm, RngSeed};
+mod common;
+use common::seeded;
 use reachplan_core::minimum_effort::{self, Movement};
 use reachplan_core::minimum_time::{self, AxisControl, Limit};
 use reachplan_core::{Result, Trajectory};
-
-fn seeded(cases: u32, seed: u64) -> ProptestConfig {
-    ProptestConfig {
-        cases,
-        rng_algorithm: RngAlgorithm::ChaCha,
-        rng_seed: RngSeed::Fixed(seed),
-        failure_persistence: None,
-        ..ProptestConfig::default()
-    }
-}
 
 /// Any float64, with the special values and the edges of the range drawn often.
 fn raw() -> impl Strategy<Value = f64> {

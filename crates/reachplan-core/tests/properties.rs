@@ -9,7 +9,8 @@
 //! the regularized incomplete Beta function.
 
 use proptest::prelude::*;
-use proptest::test_runner::{RngAlgorithm, RngSeed};
+mod common;
+use common::seeded;
 use reachplan_core::bernstein::{scaled_horner, scaled_horner_slice, Bernstein};
 use reachplan_core::beta_profile::{integer_beta_bernstein, BetaProfile};
 use reachplan_core::minimum_effort::{self, Movement};
@@ -32,17 +33,6 @@ fn de_casteljau(b: &[f64], s: f64) -> f64 {
 fn derivative(b: &[f64]) -> Vec<f64> {
     let m = (b.len() - 1) as f64;
     b.windows(2).map(|w| m * (w[1] - w[0])).collect()
-}
-
-/// `cases` cases from the fixed seed `seed`, no failure persistence.
-fn seeded(cases: u32, seed: u64) -> ProptestConfig {
-    ProptestConfig {
-        cases,
-        rng_algorithm: RngAlgorithm::ChaCha,
-        rng_seed: RngSeed::Fixed(seed),
-        failure_persistence: None,
-        ..ProptestConfig::default()
-    }
 }
 
 /// The float64 rounding of the times themselves (docs/accuracy.md, "Input ranges": "an
