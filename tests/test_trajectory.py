@@ -298,3 +298,39 @@ def test_boundary_state_properties(n, duration, start_time, magnitude, data):
         scale = max(np.max(np.abs(reach(t, nu))), abs(v0), abs(v1))
         assert abs(reach(reach.start_time, nu) - v0) <= 1e-12 * scale
         assert abs(reach(reach.end_time, nu) - v1) <= 1e-12 * scale
+
+
+# Two floats at rest take the binding's shortest conversion (the core's rest-to-rest entry of
+# slices); any other spelling of the same numbers takes the request. Both must give the same
+# movement, the same parameters and the same errors.
+_any_float = st.one_of(st.floats(allow_nan=True, allow_infinity=True),
+                       st.floats(-10.0, 10.0), st.sampled_from([0.0, -0.0, 1e308, 5e-324]))
+
+
+@settings(derandomize=True, deadline=None, max_examples=200)
+@given(start=_any_float, end=_any_float, duration=_any_float, start_time=_any_float,
+       order=st.one_of(st.integers(0, 102), st.floats(0.5, 101.0)))
+def test_floats_at_rest_plan_as_any_other_spelling(start, end, duration, start_time, order):
+    def plan(a, b):
+        try:
+            return rp.minimum_effort(a, b, duration, order=order, start_time=start_time)
+        except rp.exceptions.ReachplanError as error:
+            return type(error), str(error), error.argument
+    fast = plan(start, end)
+    general = plan(np.float64(start), np.float64(end))  # a float subclass: not the shortcut
+    if isinstance(fast, tuple):
+        assert fast == general
+        return
+    assert not isinstance(general, tuple)
+    assert fast == general and fast.parameters == general.parameters
+    times = np.array([fast.start_time, fast.start_time + 0.3 * fast.duration, fast.end_time, np.nan])
+    for nu in (0, 1):
+        np.testing.assert_array_equal(fast(times, nu), general(times, nu))
+
+    def cost(trajectory):
+        try:
+            return trajectory.cost()
+        except rp.exceptions.ReachplanError as error:
+            return type(error), str(error)
+    a, b = cost(fast), cost(general)
+    assert a == b or (isinstance(a, float) and math.isnan(a) and math.isnan(b))

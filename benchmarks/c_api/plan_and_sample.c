@@ -1,6 +1,8 @@
 /* Planning call plus one sample through the C API (reachplan.h), best of repeats.
  * The same loop and clock as plan_and_sample.rs (the core's Rust API); run.sh runs both and
- * prints the ratio. Prints one line per case: "<case> <best ns per plan + sample>". */
+ * prints the ratio. Two ways per case: a new handle per call (plan, sample, free), and
+ * re-planning into one handle (the `_into` calls of a control loop, no allocation).
+ * Prints one line per case and way: "<case> <best ns>" and "<case> <best ns> into". */
 #define _POSIX_C_SOURCE 199309L
 #include <stdio.h>
 #include <stdlib.h>
@@ -19,28 +21,33 @@ static double now(void) {
 
 static double sink = 0.0;
 
-/* Plan and sample one movement of case `which`; 0 on success. */
-static int plan_and_sample(int which, size_t i) {
+/* Plan and sample one movement of case `which`, into `reused` when it is not NULL (else in a
+ * new handle, released after the sample); 0 on success. */
+static int plan_and_sample(int which, size_t i, reachplan_trajectory *reused) {
     static const double start[3] = {0.0, 0.0, 0.0}, end[3] = {0.3, 0.2, 0.1}, bound[3] = {40.0, 40.0, 40.0};
     double sample[3];
     size_t dims = which == 1 ? 3 : 1;
     double time = 0.1 + 1e-7 * (double)(i % 1000);
-    reachplan_trajectory *trajectory = NULL;
+    reachplan_trajectory *trajectory = reused;
     reachplan_status status;
     if (which == 2) {
         reachplan_minimum_time_options options = reachplan_minimum_time_options_default();
         options.max_control = bound;
-        status = reachplan_minimum_time(dims, start, end, &options, &trajectory);
+        status = reused ? reachplan_minimum_time_into(dims, start, end, &options, reused)
+                        : reachplan_minimum_time(dims, start, end, &options, &trajectory);
     } else {
         reachplan_minimum_effort_options options = reachplan_minimum_effort_options_default();
-        status = reachplan_minimum_effort(dims, start, end, 0.5, &options, &trajectory);
+        status = reused ? reachplan_minimum_effort_into(dims, start, end, 0.5, &options, reused)
+                        : reachplan_minimum_effort(dims, start, end, 0.5, &options, &trajectory);
     }
     if (status != REACHPLAN_OK || reachplan_trajectory_evaluate_at(trajectory, time, 0, sample, dims) != REACHPLAN_OK) {
         fprintf(stderr, "%s\n", reachplan_last_error_message());
         return 1;
     }
     sink += sample[0];
-    reachplan_trajectory_free(trajectory);
+    if (!reused) {
+        reachplan_trajectory_free(trajectory);
+    }
     return 0;
 }
 
@@ -49,21 +56,31 @@ int main(int argc, char **argv) {
     static const char *names[3] = {"minimum_jerk_1d", "minimum_jerk_3d", "minimum_time_order_3_1d"};
     const size_t iterations = argc > 2 ? (size_t)strtoul(argv[2], NULL, 10) : 200000;
     for (int which = 0; which < 3; which++) {
-        double best = 1e300;
         if (argc > 1 && strcmp(argv[1], names[which]) != 0) {
             continue;
         }
-        for (int repeat = 0; repeat < REPEATS; repeat++) {
-            double begin = now();
-            for (size_t i = 0; i < iterations; i++) {
-                if (plan_and_sample(which, i) != 0) {
-                    return 1;
-                }
-            }
-            double elapsed = (now() - begin) / iterations;
-            best = elapsed < best ? elapsed : best;
+        /* The handle the `_into` calls re-plan (made by a first plan of the same case). */
+        reachplan_trajectory *reused = NULL;
+        const double origin[1] = {0.0}, target[1] = {1.0};
+        if (reachplan_minimum_effort(1, origin, target, 1.0, NULL, &reused) != REACHPLAN_OK) {
+            fprintf(stderr, "%s\n", reachplan_last_error_message());
+            return 1;
         }
-        printf("%s %.2f\n", names[which], best * 1e9);
+        for (int into = 0; into < 2; into++) {
+            double best = 1e300;
+            for (int repeat = 0; repeat < REPEATS; repeat++) {
+                double begin = now();
+                for (size_t i = 0; i < iterations; i++) {
+                    if (plan_and_sample(which, i, into ? reused : NULL) != 0) {
+                        return 1;
+                    }
+                }
+                double elapsed = (now() - begin) / iterations;
+                best = elapsed < best ? elapsed : best;
+            }
+            printf("%s %.2f%s\n", names[which], best * 1e9, into ? " into" : "");
+        }
+        reachplan_trajectory_free(reused);
     }
     return sink == 12345.0 ? 2 : 0; /* keeps the samples live */
 }

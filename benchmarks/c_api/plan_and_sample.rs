@@ -1,11 +1,12 @@
-//! Planning call plus one sample through the core's Rust API (reachplan-core), best of repeats:
+//! Planning call plus one sample through the core's Rust API (reachplan-core:
+//! `request::plan_rest_to_rest`, `request::plan_minimum_time`), best of repeats:
 //! the same loop and clock (CLOCK_MONOTONIC, std::time::Instant) as plan_and_sample.c. Built as
 //! the example `c_api_rust_baseline` of reachplan-c; benchmarks/c_api/run.sh runs both.
 //! Every number passes through `std::hint::black_box`, as the C library receives its numbers at
 //! run time (no constant folding of the inputs on either side).
 //! Prints one line per case: "<case> <best ns per plan + sample>".
 
-use reachplan_core::request::{self, EffortRequest, Entry, Order, State, Values};
+use reachplan_core::request::{self, Order, Values};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -23,16 +24,8 @@ fn plan_and_sample(which: usize, i: usize) -> f64 {
             .expect("plan")
             .trajectory
     } else {
-        let effort = EffortRequest {
-            start: Entry::Value(values(&start)),
-            end: Entry::Value(values(&end)),
-            duration: black_box(0.5),
-            order: Order::Real(order),
-            initial: State::AtRest,
-            final_: State::AtRest,
-            start_time,
-        };
-        request::plan_minimum_effort(&effort).expect("plan").trajectory
+        // The core's entry for rest-to-rest positions given as slices (the one the C API calls).
+        request::plan_rest_to_rest(&start[..dims], &end[..dims], black_box(0.5), Order::Real(order), start_time).expect("plan").trajectory
     };
     let mut sample = [0.0; 3];
     trajectory.evaluate_at(time, 0, &mut sample[..dims]).expect("sample");

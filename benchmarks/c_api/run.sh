@@ -32,13 +32,16 @@ for round in $(seq "$rounds"); do
     done
 done
 
-# Best of the rounds per (program, case), then the ratios.
+printf "%-26s %10s %10s %10s %12s %12s %14s %14s\n" "case (ns per plan + sample)" "Rust API" "C shared," "C static," "C shared," "C static," "shared / Rust" "static / Rust"
+printf "%-26s %10s %10s %10s %12s %12s %14s %14s\n" "" "" "new handle" "new handle" "into handle" "into handle" "new | into" "new | into"
+# Best of the rounds per (program, case, way), then the ratios: C with a new handle per call,
+# and C re-planning into one handle (the `_into` calls), each against the Rust API.
 awk '
-    { key = $1 " " $2; if (!(key in best) || $3 < best[key]) best[key] = $3; cases[$2] = 1 }
+    { key = $1 " " $2 " " ($4 == "into" ? "into" : "new"); if (!(key in best) || $3 < best[key]) best[key] = $3; cases[$2] = 1 }
     END {
-        printf "%-26s %12s %12s %12s %14s %14s\n", "case (ns per plan + sample)", "Rust API", "C shared", "C static", "shared / Rust", "static / Rust"
         for (c in cases) {
-            r = best["rust " c]; s = best["c_shared " c]; t = best["c_static " c]
-            printf "%-26s %12.1f %12.1f %12.1f %14.2f %14.2f\n", c, r, s, t, s / r, t / r
+            r = best["rust " c " new"]; s = best["c_shared " c " new"]; t = best["c_static " c " new"]
+            si = best["c_shared " c " into"]; ti = best["c_static " c " into"]
+            printf "%-26s %10.1f %10.1f %10.1f %12.1f %12.1f %7.2f |%5.2f %7.2f |%5.2f\n", c, r, s, t, si, ti, s / r, si / r, t / r, ti / r
         }
     }' "$out/times.txt" | sort

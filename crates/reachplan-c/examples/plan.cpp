@@ -2,6 +2,7 @@
 // carrying the rejected argument.
 //
 //   c++ -std=c++17 plan.cpp -lreachplan -o plan_cpp && ./plan_cpp   (or the CMake project in tests/)
+#include <cmath>
 #include <cstdio>
 #include <vector>
 
@@ -39,6 +40,16 @@ int main() {
     const reachplan::trajectory first = reachplan::minimum_effort({0.0}, {0.2}, 0.5);
     const reachplan::trajectory both = reachplan::superpose({&first, &bounded});
     std::printf("superposition ends at %.6f m\n", both(both.end_time()).at(0));
+
+    // A control loop re-plans one handle every cycle, in place (no allocation): the target moves.
+    reachplan::trajectory loop = reachplan::minimum_effort({0.0}, {0.3}, 0.5);
+    for (int cycle = 1; cycle <= 3; ++cycle) {
+        loop.replan_minimum_effort({0.0}, {0.3 + 0.01 * cycle}, 0.5);
+    }
+    std::printf("re-planned in place: ends at %.6f m\n", loop(loop.end_time()).at(0));
+    if (std::fabs(loop(loop.end_time()).at(0) - 0.33) > 1e-15) {
+        return 1;
+    }
 
     // Errors are exceptions naming the argument.
     try {

@@ -100,10 +100,11 @@ typedef enum reachplan_condition {
 } reachplan_condition;
 
 /**
- * A planned movement: an opaque, immutable handle made by a planning function
- * (`reachplan_minimum_effort`, ...) and released by `reachplan_trajectory_free`. Nothing
- * changes it after planning, so one handle may be read (evaluated, queried, superposed) from
- * any number of threads at once; only `reachplan_trajectory_free` must not race with its use.
+ * A planned movement: an opaque handle made by a planning function
+ * (`reachplan_minimum_effort`, ...) and released by `reachplan_trajectory_free`. Only a
+ * re-planning call (`reachplan_minimum_effort_into`, `reachplan_minimum_time_into`) changes
+ * it, so one handle may be read (evaluated, queried, superposed) from any number of threads
+ * at once; only re-planning and `reachplan_trajectory_free` must not race with its use.
  */
 typedef struct reachplan_trajectory reachplan_trajectory;
 
@@ -298,6 +299,19 @@ enum reachplan_status reachplan_minimum_effort(size_t dims,
                                                struct reachplan_trajectory **trajectory);
 
 /**
+ * Plan as `reachplan_minimum_effort` into the existing handle `trajectory` (made by any
+ * planning function), replacing its movement: the call of a control loop that re-plans every
+ * cycle, without allocating. On failure the handle keeps its movement. The handle must not be
+ * in use by another thread during the call.
+ */
+enum reachplan_status reachplan_minimum_effort_into(size_t dims,
+                                                    const double *start,
+                                                    const double *end,
+                                                    double duration,
+                                                    const struct reachplan_minimum_effort_options *options,
+                                                    struct reachplan_trajectory *trajectory);
+
+/**
  * The default options of `reachplan_beta_profile`: start time 0.
  */
 struct reachplan_beta_profile_options reachplan_beta_profile_options_default(void);
@@ -336,6 +350,17 @@ enum reachplan_status reachplan_minimum_time(size_t dims,
                                              const double *end,
                                              const struct reachplan_minimum_time_options *options,
                                              struct reachplan_trajectory **trajectory);
+
+/**
+ * Plan as `reachplan_minimum_time` into the existing handle `trajectory` (made by any
+ * planning function), replacing its movement, without allocating. On failure the handle
+ * keeps its movement. The handle must not be in use by another thread during the call.
+ */
+enum reachplan_status reachplan_minimum_time_into(size_t dims,
+                                                  const double *start,
+                                                  const double *end,
+                                                  const struct reachplan_minimum_time_options *options,
+                                                  struct reachplan_trajectory *trajectory);
 
 /**
  * The default options of `reachplan_bounded_effort`: order 3, start time 0, cost order

@@ -86,6 +86,26 @@ public:
         });
     }
 
+    // Re-plan this handle in place (the control-loop call, no allocation): minimum effort as
+    // reachplan::minimum_effort. On failure it throws and keeps its movement.
+    void replan_minimum_effort(const std::vector<double> &start, const std::vector<double> &end, double duration,
+                               const reachplan_minimum_effort_options &options = reachplan_minimum_effort_options_default()) {
+        detail::require_axes("end", end, start.size());
+        check(reachplan_minimum_effort_into(start.size(), start.data(), end.data(), duration, &options, handle_.get()));
+    }
+
+    // Re-plan this handle in place: minimum time with |x^(n)| <= max_control (one value per axis).
+    void replan_minimum_time(const std::vector<double> &start, const std::vector<double> &end,
+                             const std::vector<double> &max_control, double order = 3.0, double start_time = 0.0) {
+        detail::require_axes("end", end, start.size());
+        detail::require_axes("max_control", max_control, start.size());
+        reachplan_minimum_time_options options = reachplan_minimum_time_options_default();
+        options.order = order;
+        options.start_time = start_time;
+        options.max_control = max_control.data();
+        check(reachplan_minimum_time_into(start.size(), start.data(), end.data(), &options, handle_.get()));
+    }
+
     // Passage times of the via points (empty without via points), s.
     std::vector<double> via_times() const {
         return copied([&](double *out, std::size_t capacity, std::size_t *length) {

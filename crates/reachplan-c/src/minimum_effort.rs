@@ -6,6 +6,7 @@ use crate::status::{guarded, reachplan_status, Failure, Outcome};
 use crate::trajectory::{reachplan_trajectory, Details};
 use reachplan_core::request::{self, EffortRequest, Entry, Order, State, Values, Weight};
 use reachplan_core::via_points::{self, ViaRequest};
+use reachplan_core::Trajectory;
 
 /// How one boundary entry (a position or one derivative at one end) binds, the values of
 /// `reachplan_boundary_entry.condition` and of the `start_condition` / `end_condition` options.
@@ -153,50 +154,78 @@ pub unsafe extern "C" fn reachplan_minimum_effort(
     guarded(|| {
         let out = output("trajectory", trajectory)?;
         *out = std::ptr::null_mut();
-        let options = optional(options).unwrap_or_else(|| reachplan_minimum_effort_options_default());
-        let fixed = reachplan_condition::REACHPLAN_FIXED as i32;
-        let rest_to_rest = options.initial_count == 0
-            && options.final_count == 0
-            && options.start_condition == fixed
-            && options.end_condition == fixed
-            && options.via.is_null()
-            && options.via_times.is_null();
-        let effort = if rest_to_rest {
-            // The common call, converted without the entry decoding (benchmarks/c_api).
-            EffortRequest {
-                start: Entry::Value(position("start", start, dims)?),
-                end: Entry::Value(position("end", end, dims)?),
-                duration,
-                order: Order::Real(options.order),
-                initial: State::AtRest,
-                final_: State::AtRest,
-                start_time: options.start_time,
-            }
-        } else {
-            EffortRequest {
-                start: entry(&|| "start_condition".into(), options.start_condition, &|| position("start", start, dims), options.start_weight)?,
-                end: entry(&|| "end_condition".into(), options.end_condition, &|| position("end", end, dims), options.end_weight)?,
-                duration,
-                order: Order::Real(options.order),
-                initial: state("initial", options.initial_entries, options.initial_count, dims)?,
-                final_: state("final", options.final_entries, options.final_count, dims)?,
-                start_time: options.start_time,
-            }
-        };
-        if options.via.is_null() && options.via_times.is_null() {
-            let plan = request::plan_minimum_effort(&effort)?;
-            reachplan_trajectory::publish(plan.trajectory, Details::Plain, out);
-            return Ok(());
-        }
-        let via = if options.via.is_null() {
-            None
-        } else {
-            let flat = numbers("via", options.via, product("via_count", options.via_count, dims)?)?;
-            Some(flat.chunks(dims.max(1)).map(per_axis).collect())
-        };
-        let via_times = if options.via_times.is_null() { None } else { Some(numbers("via_times", options.via_times, options.via_count)?.to_vec()) };
-        let plan = via_points::plan_via_points(&ViaRequest { effort, via, via_times })?;
-        reachplan_trajectory::publish(plan.trajectory, Details::Via(plan.via_times), out);
+        let (planned, details) = plan(dims, start, end, duration, options)?;
+        reachplan_trajectory::publish(planned, details, out);
         Ok(())
     })
+}
+
+/// Plan as `reachplan_minimum_effort` into the existing handle `trajectory` (made by any
+/// planning function), replacing its movement: the call of a control loop that re-plans every
+/// cycle, without allocating. On failure the handle keeps its movement. The handle must not be
+/// in use by another thread during the call.
+#[no_mangle]
+pub unsafe extern "C" fn reachplan_minimum_effort_into(
+    dims: usize,
+    start: *const f64,
+    end: *const f64,
+    duration: f64,
+    options: *const reachplan_minimum_effort_options,
+    trajectory: *mut reachplan_trajectory,
+) -> reachplan_status {
+    guarded(|| {
+        let handle = output("trajectory", trajectory)?;
+        let (planned, details) = plan(dims, start, end, duration, options)?;
+        handle.replace(planned, details);
+        Ok(())
+    })
+}
+
+/// The movement of a `reachplan_minimum_effort` call and its details.
+///
+/// # Safety
+/// As `reachplan_minimum_effort`.
+#[inline(always)]
+unsafe fn plan(
+    dims: usize,
+    start: *const f64,
+    end: *const f64,
+    duration: f64,
+    options: *const reachplan_minimum_effort_options,
+) -> Outcome<(Trajectory, Details)> {
+    let options = optional(options).unwrap_or_else(|| reachplan_minimum_effort_options_default());
+    let fixed = reachplan_condition::REACHPLAN_FIXED as i32;
+    let rest_to_rest = options.initial_count == 0
+        && options.final_count == 0
+        && options.start_condition == fixed
+        && options.end_condition == fixed
+        && options.via.is_null()
+        && options.via_times.is_null();
+    if rest_to_rest {
+        // The common call: positions as slices, no request to build (benchmarks/c_api).
+        let (start, end) = (numbers("start", start, dims)?, numbers("end", end, dims)?);
+        let plan = request::plan_rest_to_rest(start, end, duration, Order::Real(options.order), options.start_time)?;
+        return Ok((plan.trajectory, Details::Plain));
+    }
+    let effort = EffortRequest {
+        start: entry(&|| "start_condition".into(), options.start_condition, &|| position("start", start, dims), options.start_weight)?,
+        end: entry(&|| "end_condition".into(), options.end_condition, &|| position("end", end, dims), options.end_weight)?,
+        duration,
+        order: Order::Real(options.order),
+        initial: state("initial", options.initial_entries, options.initial_count, dims)?,
+        final_: state("final", options.final_entries, options.final_count, dims)?,
+        start_time: options.start_time,
+    };
+    if options.via.is_null() && options.via_times.is_null() {
+        return Ok((request::plan_minimum_effort(&effort)?.trajectory, Details::Plain));
+    }
+    let via = if options.via.is_null() {
+        None
+    } else {
+        let flat = numbers("via", options.via, product("via_count", options.via_count, dims)?)?;
+        Some(flat.chunks(dims.max(1)).map(per_axis).collect())
+    };
+    let via_times = if options.via_times.is_null() { None } else { Some(numbers("via_times", options.via_times, options.via_count)?.to_vec()) };
+    let plan = via_points::plan_via_points(&ViaRequest { effort, via, via_times })?;
+    Ok((plan.trajectory, Details::Via(plan.via_times)))
 }

@@ -2,12 +2,13 @@
 //! superposition (conversion and the core call only).
 
 use crate::arguments::{numbers, optional, output, position};
-use crate::status::{guarded, reachplan_status, Failure};
+use crate::status::{guarded, reachplan_status, Failure, Outcome};
 use crate::trajectory::{handle, reachplan_trajectory, Details};
 use reachplan_core::bounded_effort::{self, BoundedEffortRequest};
 use reachplan_core::minimum_effort::{self, Movement};
 use reachplan_core::request::{self, Order};
 use reachplan_core::superposition;
+use reachplan_core::Trajectory;
 
 /// The optional arguments of `reachplan_beta_profile`.
 #[repr(C)]
@@ -90,13 +91,47 @@ pub unsafe extern "C" fn reachplan_minimum_time(
     guarded(|| {
         let out = output("trajectory", trajectory)?;
         *out = std::ptr::null_mut();
-        let options = optional(options).unwrap_or_else(|| reachplan_minimum_time_options_default());
-        let bound = if options.max_control.is_null() { None } else { Some(position("max_control", options.max_control, dims)?) };
-        let (start, end) = (position("start", start, dims)?, position("end", end, dims)?);
-        let plan = request::plan_minimum_time(&start, &end, Order::Real(options.order), bound.as_ref(), optional(options.duration), options.start_time)?;
-        reachplan_trajectory::publish(plan.trajectory, Details::MinimumTime { order: plan.order }, out);
+        let (planned, details) = plan_minimum_time(dims, start, end, options)?;
+        reachplan_trajectory::publish(planned, details, out);
         Ok(())
     })
+}
+
+/// Plan as `reachplan_minimum_time` into the existing handle `trajectory` (made by any
+/// planning function), replacing its movement, without allocating. On failure the handle
+/// keeps its movement. The handle must not be in use by another thread during the call.
+#[no_mangle]
+pub unsafe extern "C" fn reachplan_minimum_time_into(
+    dims: usize,
+    start: *const f64,
+    end: *const f64,
+    options: *const reachplan_minimum_time_options,
+    trajectory: *mut reachplan_trajectory,
+) -> reachplan_status {
+    guarded(|| {
+        let handle = output("trajectory", trajectory)?;
+        let (planned, details) = plan_minimum_time(dims, start, end, options)?;
+        handle.replace(planned, details);
+        Ok(())
+    })
+}
+
+/// The movement of a `reachplan_minimum_time` call and its details.
+///
+/// # Safety
+/// As `reachplan_minimum_time`.
+#[inline(always)]
+unsafe fn plan_minimum_time(
+    dims: usize,
+    start: *const f64,
+    end: *const f64,
+    options: *const reachplan_minimum_time_options,
+) -> Outcome<(Trajectory, Details)> {
+    let options = optional(options).unwrap_or_else(|| reachplan_minimum_time_options_default());
+    let bound = if options.max_control.is_null() { None } else { Some(position("max_control", options.max_control, dims)?) };
+    let (start, end) = (position("start", start, dims)?, position("end", end, dims)?);
+    let plan = request::plan_minimum_time(&start, &end, Order::Real(options.order), bound.as_ref(), optional(options.duration), options.start_time)?;
+    Ok((plan.trajectory, Details::MinimumTime { order: plan.order }))
 }
 
 /// The optional arguments of `reachplan_bounded_effort`.

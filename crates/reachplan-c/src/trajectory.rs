@@ -4,10 +4,11 @@ use crate::arguments::{numbers, numbers_mut, output, product};
 use crate::status::{guarded, reachplan_status, Failure, Outcome};
 use reachplan_core::Trajectory;
 
-/// A planned movement: an opaque, immutable handle made by a planning function
-/// (`reachplan_minimum_effort`, ...) and released by `reachplan_trajectory_free`. Nothing
-/// changes it after planning, so one handle may be read (evaluated, queried, superposed) from
-/// any number of threads at once; only `reachplan_trajectory_free` must not race with its use.
+/// A planned movement: an opaque handle made by a planning function
+/// (`reachplan_minimum_effort`, ...) and released by `reachplan_trajectory_free`. Only a
+/// re-planning call (`reachplan_minimum_effort_into`, `reachplan_minimum_time_into`) changes
+/// it, so one handle may be read (evaluated, queried, superposed) from any number of threads
+/// at once; only re-planning and `reachplan_trajectory_free` must not race with its use.
 pub struct reachplan_trajectory {
     pub(crate) trajectory: Trajectory,
     pub(crate) details: Details,
@@ -29,6 +30,12 @@ impl reachplan_trajectory {
     /// A new handle written to `out`.
     pub(crate) fn publish(trajectory: Trajectory, details: Details, out: &mut *mut reachplan_trajectory) {
         *out = Box::into_raw(Box::new(reachplan_trajectory { trajectory, details }));
+    }
+
+    /// Replace the movement of this handle (a `_into` planning call).
+    pub(crate) fn replace(&mut self, trajectory: Trajectory, details: Details) {
+        self.trajectory = trajectory;
+        self.details = details;
     }
 }
 

@@ -72,6 +72,32 @@ static void planning_errors(void) {
         EXPECT_ERROR(reachplan_minimum_effort(1, &start, &end, 0.5, &options, &trajectory), REACHPLAN_INVALID_ARGUMENT,
                      "final[0].condition", "got 7");
     }
+    /* Re-planning into a handle: NULL is refused; a failure leaves the handle's movement. */
+    EXPECT_ERROR(reachplan_minimum_effort_into(1, &start, &end, 0.5, NULL, NULL), REACHPLAN_NULL_POINTER, "trajectory", "non-null");
+    EXPECT_ERROR(reachplan_minimum_time_into(1, &start, &end, NULL, NULL), REACHPLAN_NULL_POINTER, "trajectory", "non-null");
+    {
+        reachplan_trajectory *kept = NULL;
+        double duration = 0.0, value = 0.0;
+        const double bound = 40.0;
+        reachplan_minimum_time_options options = reachplan_minimum_time_options_default();
+        CHECK(reachplan_minimum_effort(1, &start, &end, 0.5, NULL, &kept) == REACHPLAN_OK);
+        EXPECT_ERROR(reachplan_minimum_effort_into(1, &start, &end, -1.0, NULL, kept), REACHPLAN_INVALID_ARGUMENT, "duration", "got -1");
+        EXPECT_ERROR(reachplan_minimum_effort_into(1, &nan, &end, 0.5, NULL, kept), REACHPLAN_INVALID_ARGUMENT, "start", "nan");
+        EXPECT_ERROR(reachplan_minimum_time_into(1, &start, &end, &options, kept), REACHPLAN_INVALID_ARGUMENT, "max_control", "");
+        options.max_control = &bound;
+        EXPECT_ERROR(reachplan_minimum_time_into(1, &start, &start, &options, kept), REACHPLAN_INVALID_ARGUMENT, "end", "");
+        CHECK(reachplan_trajectory_duration(kept, &duration) == REACHPLAN_OK && duration == 0.5);
+        CHECK(reachplan_trajectory_evaluate_at(kept, 0.25, 0, &value, 1) == REACHPLAN_OK && fabs(value - 0.15) < 1e-15);
+        /* A successful re-plan replaces the movement and its switch times. */
+        CHECK(reachplan_minimum_time_into(1, &start, &end, &options, kept) == REACHPLAN_OK);
+        CHECK(reachplan_trajectory_duration(kept, &duration) == REACHPLAN_OK && duration != 0.5);
+        {
+            double times[8];
+            size_t length = 0;
+            CHECK(reachplan_trajectory_switch_times(kept, 0, times, 8, &length) == REACHPLAN_OK && length == 4);
+        }
+        reachplan_trajectory_free(kept);
+    }
     EXPECT_ERROR(reachplan_superpose(NULL, 2, &trajectory), REACHPLAN_NULL_POINTER, "parts", "NULL");
     {
         const reachplan_trajectory *parts[2] = {NULL, NULL};

@@ -2,7 +2,9 @@
  * (format and recipe: tests/reference/frontends.py) is planned through reachplan.h and its
  * duration, cost, switch or via times and samples x^(nu)(t), nu = 0..3, are compared to 1e-15
  * relative, with an absolute floor of 1e-15 times the largest magnitude of that quantity in the
- * case (for values near zero).
+ * case (for values near zero). Minimum-effort and minimum-time cases are planned twice: into a
+ * new handle, and by the `_into` calls into an existing handle of another model and dimension
+ * (whose movement, switch and via times they must replace).
  *
  * Usage: golden PATH/TO/frontends.txt    (exit status 0 when every case agrees) */
 #include <math.h>
@@ -185,8 +187,25 @@ static size_t boundary_entries(const golden_case *c, const char *side, reachplan
     return count;
 }
 
+/* Whether `plan` re-plans into an existing handle (the `_into` calls). */
+static int into_existing = 0;
+
+/* A handle of another model (minimum time, two axes, with switch times) for `_into` to re-plan;
+ * NULL when planning it fails. */
+static reachplan_trajectory *existing_handle(void) {
+    static const double origin[2] = {0.0, 0.0}, target[2] = {1.0, -2.0}, bound[2] = {5.0, 5.0};
+    reachplan_minimum_time_options options = reachplan_minimum_time_options_default();
+    reachplan_trajectory *trajectory = NULL;
+    options.max_control = bound;
+    return reachplan_minimum_time(2, origin, target, &options, &trajectory) == REACHPLAN_OK ? trajectory : NULL;
+}
+
 static reachplan_status plan(const golden_case *c, reachplan_trajectory **trajectory) {
     double start[MAX_AXES], end[MAX_AXES];
+    reachplan_trajectory *existing = NULL;
+    if (into_existing && (existing = existing_handle()) == NULL) {
+        return REACHPLAN_INTERNAL;
+    }
     position(c, "start", start);
     if (strcmp(c->model, "minimum_effort") == 0) {
         reachplan_minimum_effort_options options = reachplan_minimum_effort_options_default();
@@ -209,6 +228,10 @@ static reachplan_status plan(const golden_case *c, reachplan_trajectory **trajec
         }
         if (via_times != NULL) {
             options.via_times = via_times->values;
+        }
+        if (existing != NULL) {
+            *trajectory = existing;
+            return reachplan_minimum_effort_into(c->dims, start, end, number(c, "duration", NAN), &options, existing);
         }
         return reachplan_minimum_effort(c->dims, start, end, number(c, "duration", NAN), &options, trajectory);
     }
@@ -233,8 +256,13 @@ static reachplan_status plan(const golden_case *c, reachplan_trajectory **trajec
         if (find(c, "duration") != NULL) {
             options.duration = &duration;
         }
+        if (existing != NULL) {
+            *trajectory = existing;
+            return reachplan_minimum_time_into(c->dims, start, end, &options, existing);
+        }
         return reachplan_minimum_time(c->dims, start, end, &options, trajectory);
     }
+    reachplan_trajectory_free(existing);
     if (strcmp(c->model, "bounded_effort") == 0) {
         reachplan_bounded_effort_options options = reachplan_bounded_effort_options_default();
         double bound[MAX_AXES];
@@ -300,6 +328,7 @@ static void check_case(const golden_case *c) {
         char text[512];
         snprintf(text, sizeof text, "planning failed: %s: %s", reachplan_status_name(status), reachplan_last_error_message());
         fail(c->name, text);
+        reachplan_trajectory_free(trajectory);
         return;
     }
     if (reachplan_trajectory_dims(trajectory, &dims) != REACHPLAN_OK || dims != c->dims) {
@@ -356,7 +385,7 @@ static void check_case(const golden_case *c) {
 
 int main(int argc, char **argv) {
     static golden_case c;
-    size_t cases = 0;
+    size_t cases = 0, replanned = 0;
     FILE *file;
     int read;
     if (argc != 2) {
@@ -371,6 +400,14 @@ int main(int argc, char **argv) {
         int before = failures;
         check_case(&c);
         printf("%s %s (%s)\n", failures == before ? "ok  " : "FAIL", c.name, c.model);
+        if (strcmp(c.model, "minimum_effort") == 0 || strcmp(c.model, "minimum_time") == 0) {
+            before = failures;
+            into_existing = 1;
+            check_case(&c);
+            into_existing = 0;
+            printf("%s %s (%s, into an existing handle)\n", failures == before ? "ok  " : "FAIL", c.name, c.model);
+            replanned++;
+        }
         cases++;
     }
     fclose(file);
@@ -378,10 +415,10 @@ int main(int argc, char **argv) {
         fprintf(stderr, "malformed reference file after %zu cases\n", cases);
         return 1;
     }
-    if (cases < 18) {
-        fprintf(stderr, "only %zu cases read\n", cases);
+    if (cases < 18 || replanned < 10) {
+        fprintf(stderr, "only %zu cases read (%zu re-planned into a handle)\n", cases, replanned);
         return 1;
     }
-    printf("%zu cases, %d failures\n", cases, failures);
+    printf("%zu cases (%zu also re-planned into a handle), %d failures\n", cases, replanned, failures);
     return failures == 0 ? 0 : 1;
 }

@@ -373,24 +373,56 @@ pub fn plan_minimum_effort(request: &EffortRequest) -> Result<EffortPlan> {
             // Two numbers: a 1-D movement, positions checked as by `positions`, no copies.
             a.check("start", "position")?;
             b.check("end", "position")?;
-            let (start, end) = (&a.values[..1], &b.values[..1]);
-            let movement = Movement { start, end, start_time: request.start_time, duration: request.duration };
-            let trajectory = match order {
-                Order::Integer(n) => minimum_effort::rest_to_rest(movement, n)?,
-                Order::Real(x) => minimum_effort::fractional(movement, x)?,
-            };
-            let kind = if matches!(order, Order::Integer(_)) { EffortKind::RestToRest } else { EffortKind::Fractional };
-            return Ok(EffortPlan { trajectory, scalar: true, order, kind });
+            let (start, end) = (std::slice::from_ref(&a.values[0]), std::slice::from_ref(&b.values[0]));
+            return checked_rest_to_rest(start, end, request.duration, order, request.start_time, true);
         }
         let (start, end, scalar) = positions(a, b)?;
-        let movement = Movement { start: &start, end: &end, start_time: request.start_time, duration: request.duration };
-        let (trajectory, kind) = match order {
-            Order::Integer(n) => (minimum_effort::rest_to_rest(movement, n)?, EffortKind::RestToRest),
-            Order::Real(x) => (minimum_effort::fractional(movement, x)?, EffortKind::Fractional),
-        };
-        return Ok(EffortPlan { trajectory, scalar, order, kind });
+        return checked_rest_to_rest(&start, &end, request.duration, order, request.start_time, scalar);
     }
     plan_general(request, order)
+}
+
+/// Plan the rest-to-rest movement from `start` to `end` (one number per axis, the same number
+/// of axes) in `duration` s, starting at `start_time`: [`plan_minimum_effort`] of a request
+/// with these positions and no boundary entries, with the same checks and errors, for
+/// front-ends whose positions are plain arrays (no [`EffortRequest`] to build and drop). The
+/// plan's `scalar` is true for one axis.
+#[inline(always)]
+pub fn plan_rest_to_rest(start: &[f64], end: &[f64], duration: f64, order: Order, start_time: f64) -> Result<EffortPlan> {
+    require_positive("duration", duration)?;
+    require_finite("start_time", start_time)?;
+    let order = order.canonical()?;
+    check_position_slice("start", start)?;
+    check_position_slice("end", end)?;
+    if start.len() != end.len() {
+        return Err(CoreError::invalid(
+            "end",
+            format!("a position with as many axes as start ({})", start.len()),
+            format!("{} axes", end.len()),
+        ));
+    }
+    checked_rest_to_rest(start, end, duration, order, start_time, start.len() == 1)
+}
+
+/// A position given as a slice: non-empty, finite (the errors of [`Values::check_finite`], a
+/// single number shown as a number).
+#[inline(always)]
+fn check_position_slice(argument: &str, values: &[f64]) -> Result<()> {
+    if !values.is_empty() && values.iter().all(|v| v.is_finite()) {
+        return Ok(());
+    }
+    Values { values: SmallVec::from_slice(values), broadcast: values.len() == 1 }.failure(argument, "position")
+}
+
+/// The rest-to-rest plan of checked positions, duration, start time and canonical order.
+#[inline(always)]
+fn checked_rest_to_rest(start: &[f64], end: &[f64], duration: f64, order: Order, start_time: f64, scalar: bool) -> Result<EffortPlan> {
+    let movement = Movement { start, end, start_time, duration };
+    let (trajectory, kind) = match order {
+        Order::Integer(n) => (minimum_effort::rest_to_rest(movement, n)?, EffortKind::RestToRest),
+        Order::Real(x) => (minimum_effort::fractional(movement, x)?, EffortKind::Fractional),
+    };
+    Ok(EffortPlan { trajectory, scalar, order, kind })
 }
 
 /// Every request that is not rest to rest with positions only.

@@ -160,3 +160,56 @@ proptest! {
         check(minimum_time::piecewise_control_trajectory(&start, &end, start_time, duration, order, &axes, cost_order))?;
     }
 }
+
+proptest! {
+    #![proptest_config(seeded(512, 0x1A7A_0002))]
+
+    /// `request::plan_rest_to_rest` of slices is `plan_minimum_effort` of the same request:
+    /// the same error (kind, argument, message), or the same samples bit for bit.
+    #[test]
+    fn rest_to_rest_slices_plan_as_the_request(
+        start in positions(), end in positions(), start_time in raw(), duration in raw_positive(),
+        order in prop_oneof![(0usize..110).prop_map(|n| n as f64), raw(), 1.0f64..101.0],
+    ) {
+        use reachplan_core::request::{self, EffortRequest, Entry, Order, State, Values};
+        let values = |v: &[f64]| if v.len() == 1 { Values::scalar(v[0]) } else { Values::vector(v) };
+        let given = EffortRequest {
+            start: Entry::Value(values(&start)),
+            end: Entry::Value(values(&end)),
+            duration,
+            order: Order::Real(order),
+            initial: State::AtRest,
+            final_: State::AtRest,
+            start_time,
+        };
+        let from_slices = request::plan_rest_to_rest(&start, &end, duration, Order::Real(order), start_time);
+        if start.len() != end.len() && (start.len() == 1 || end.len() == 1) {
+            // A request broadcasts a number to the other position's axes; slices must agree.
+            prop_assert!(from_slices.is_err());
+            return Ok(());
+        }
+        match (from_slices, request::plan_minimum_effort(&given)) {
+            (Err(a), Err(b)) => {
+                prop_assert_eq!(a.kind, b.kind);
+                prop_assert_eq!(&a.argument, &b.argument);
+                prop_assert_eq!(a.message(), b.message());
+            }
+            (Ok(a), Ok(b)) => {
+                prop_assert_eq!(a.order, b.order);
+                prop_assert_eq!(a.scalar, b.scalar);
+                let dims = a.trajectory.dims();
+                prop_assert_eq!(dims, b.trajectory.dims());
+                let (t0, t1) = (a.trajectory.start_time(), a.trajectory.end_time());
+                let times = [t0, 0.5 * (t0 + t1), t1, f64::NAN];
+                for nu in 0..=2 {
+                    let (mut x, mut y) = (vec![0.0; times.len() * dims], vec![0.0; times.len() * dims]);
+                    let (ra, rb) = (a.trajectory.evaluate(&times, nu, &mut x), b.trajectory.evaluate(&times, nu, &mut y));
+                    prop_assert_eq!(ra.is_ok(), rb.is_ok());
+                    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                    prop_assert_eq!(bits(&x), bits(&y));
+                }
+            }
+            (a, b) => prop_assert!(false, "slices {:?} but request {:?}", a.map(|p| p.order), b.map(|p| p.order)),
+        }
+    }
+}

@@ -26,6 +26,8 @@ fn exception(py: Python<'_>, class: &str, message: String, argument: Option<Stri
 }
 
 /// The Python exception of the class matching the error's kind, with `.argument` set.
+#[cold]
+#[inline(never)]
 pub fn to_py_err(py: Python<'_>, error: CoreError) -> PyErr {
     exception(py, exception_name(error.kind), error.message(), Some(error.argument))
 }
@@ -36,6 +38,8 @@ pub fn type_error(name: &str, requirement: &str, got: &str) -> PyErr {
 }
 
 /// An `InternalError` for a panic (a bug in the core).
+#[cold]
+#[inline(never)]
 fn internal(py: Python<'_>, payload: Box<dyn std::any::Any + Send>) -> PyErr {
     let what = payload
         .downcast_ref::<&str>()

@@ -6,8 +6,9 @@ use crate::errors::guarded;
 use crate::arguments::{Argument, Given};
 use crate::trajectory::{Details, PyTrajectory};
 use pyo3::prelude::*;
+use pyo3::types::PyFloat;
 use reachplan_core::minimum_effort::{self as core_effort, Movement};
-use reachplan_core::request::{self, EffortRequest, Order};
+use reachplan_core::request::{self, EffortPlan, EffortRequest, Order};
 
 const EFFORT: &[&str] = &["start", "end", "duration", "order", "initial", "final", "start_time"];
 const JERK: &[&str] = &["start", "end", "duration", "initial", "final", "start_time"];
@@ -40,15 +41,59 @@ fn effort_request(
     })
 }
 
-/// Plan `request` and wrap the plan with the call's arguments (named `names`).
+/// The positions of a call given as two exact floats, without boundary states (the common
+/// call): planned by the core's entry for positions as slices, with no request to build.
+#[inline(always)]
+fn floats_at_rest(
+    start: &Bound<'_, PyAny>,
+    end: &Bound<'_, PyAny>,
+    initial: Option<&Bound<'_, PyAny>>,
+    final_: Option<&Bound<'_, PyAny>>,
+) -> Option<(f64, f64)> {
+    if initial.is_some() || final_.is_some() {
+        return None;
+    }
+    Some((start.downcast_exact::<PyFloat>().ok()?.value(), end.downcast_exact::<PyFloat>().ok()?.value()))
+}
+
+/// Plan a `minimum_effort` call: two floats at rest through `request::plan_rest_to_rest`,
+/// anything else through its request (conversions in the order of the signature either way).
+/// Returns the plan and the arguments `start` and `end` as given.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn plan_call(
+    py: Python<'_>,
+    start: &Bound<'_, PyAny>,
+    end: &Bound<'_, PyAny>,
+    duration: &Bound<'_, PyAny>,
+    order: Option<&Bound<'_, PyAny>>,
+    initial: Option<&Bound<'_, PyAny>>,
+    final_: Option<&Bound<'_, PyAny>>,
+    start_time: &Given<'_>,
+) -> PyResult<(EffortPlan, [Argument; 2])> {
+    if let Some((from, to)) = floats_at_rest(start, end, initial, final_) {
+        let duration = convert::real("duration", duration)?;
+        let order = match order {
+            Some(value) => convert::order("order", value)?,
+            None => Order::Integer(3),
+        };
+        let start_time = start_time.real("start_time", 0.0)?;
+        let plan = guarded(py, || request::plan_rest_to_rest(&[from], &[to], duration, order, start_time))?;
+        return Ok((plan, [Argument::Float(from), Argument::Float(to)]));
+    }
+    let request = effort_request(start, end, duration, order, initial, final_, start_time)?;
+    let plan = guarded(py, || request::plan_minimum_effort(&request))?;
+    Ok((plan, [Argument::of(start), Argument::of(end)]))
+}
+
+/// Wrap `plan` with the call's arguments (named `names`).
 fn effort<const N: usize>(
     py: Python<'_>,
-    request: &EffortRequest,
+    plan: EffortPlan,
     model: &'static str,
     names: &'static [&'static str],
     arguments: [Argument; N],
 ) -> PyResult<PyObject> {
-    let plan = guarded(py, || request::plan_minimum_effort(request))?;
     let details = Details::Effort { order: plan.order, kind: plan.kind };
     PyTrajectory::create(py, plan.trajectory, plan.scalar, details, model, names, arguments)
 }
@@ -137,17 +182,17 @@ fn minimum_effort<'py>(
         Given::Value(value) => Some(value),
         Given::Missing => None,
     };
-    let request = effort_request(start, end, duration, given_order, initial, r#final, &start_time)?;
+    let (plan, [start_argument, end_argument]) = plan_call(py, start, end, duration, given_order, initial, r#final, &start_time)?;
     let arguments = [
-        Argument::of(start),
-        Argument::of(end),
+        start_argument,
+        end_argument,
         Argument::of(duration),
         order.argument(Argument::Int(3)),
         Argument::optional(initial),
         Argument::optional(r#final),
         start_time.argument(Argument::Float(0.0)),
     ];
-    effort(py, &request, "minimum_effort", EFFORT, arguments)
+    effort(py, plan, "minimum_effort", EFFORT, arguments)
 }
 
 /// The minimum-jerk movement (Flash and Hogan): :func:`minimum_effort` with order 3.
@@ -182,16 +227,16 @@ fn minimum_jerk<'py>(
     r#final: Option<&Bound<'py, PyAny>>,
     start_time: Given<'py>,
 ) -> PyResult<PyObject> {
-    let request = effort_request(start, end, duration, None, initial, r#final, &start_time)?;
+    let (plan, [start_argument, end_argument]) = plan_call(py, start, end, duration, None, initial, r#final, &start_time)?;
     let arguments = [
-        Argument::of(start),
-        Argument::of(end),
+        start_argument,
+        end_argument,
         Argument::of(duration),
         Argument::optional(initial),
         Argument::optional(r#final),
         start_time.argument(Argument::Float(0.0)),
     ];
-    effort(py, &request, "minimum_jerk", JERK, arguments)
+    effort(py, plan, "minimum_jerk", JERK, arguments)
 }
 
 /// `reachplan.beta_profile(start, end, duration, a, b, start_time)`.

@@ -62,6 +62,13 @@ pub enum Details {
 /// hash accordingly, copy as themselves and pickle by re-planning from their parameters.
 #[pyclass(frozen, subclass, name = "Trajectory", module = "reachplan")]
 pub struct PyTrajectory {
+    /// Everything the object holds, in one allocation: the Python object stays small, so that
+    /// making it moves a pointer rather than a few hundred bytes.
+    state: Box<TrajectoryState>,
+}
+
+/// The contents of a [`PyTrajectory`] (its fields are reached through `Deref`).
+pub struct TrajectoryState {
     pub inner: Trajectory,
     pub scalar: bool,
     pub details: Details,
@@ -69,6 +76,15 @@ pub struct PyTrajectory {
     names: &'static [&'static str],
     arguments: GivenArguments,
     peak: OnceLock<(f64, f64)>,
+}
+
+impl std::ops::Deref for PyTrajectory {
+    type Target = TrajectoryState;
+
+    #[inline(always)]
+    fn deref(&self) -> &TrajectoryState {
+        &self.state
+    }
 }
 
 
@@ -88,11 +104,11 @@ impl PyTrajectory {
         let arcs = matches!(&details, Details::Plain { arcs, .. } if !arcs.is_empty());
         let arguments = GivenArguments::from(arguments);
         if matches!(&details, Details::Via { .. }) {
-            let base = PyTrajectory { inner, scalar, details, model, names, arguments, peak: OnceLock::new() };
+            let base = PyTrajectory { state: Box::new(TrajectoryState { inner, scalar, details, model, names, arguments, peak: OnceLock::new() }) };
             let class = PyClassInitializer::from(base).add_subclass(crate::via_points::PyViaPointTrajectory);
             return Ok(Py::new(py, class)?.into_any());
         }
-        let base = PyTrajectory { inner, scalar, details, model, names, arguments, peak: OnceLock::new() };
+        let base = PyTrajectory { state: Box::new(TrajectoryState { inner, scalar, details, model, names, arguments, peak: OnceLock::new() }) };
         if boundary {
             return Ok(Py::new(py, PyClassInitializer::from(base).add_subclass(PyBoundaryTrajectory))?.into_any());
         }

@@ -241,8 +241,8 @@ impl Trajectory {
         profile: &'static dyn NormalizedProfile,
         cost: impl Into<Cost>,
     ) -> Result<Self> {
-        let axes = smallvec![Axis { profile: 0, offset: start, scale: end - start }];
-        Trajectory::from_parts(start_time, duration, smallvec![ProfileRef::Static(profile)], axes, cost.into())
+        let axes = SmallVec::from_buf([Axis { profile: 0, offset: start, scale: end - start }]);
+        Trajectory::from_parts(start_time, duration, SmallVec::from_buf([ProfileRef::Static(profile)]), axes, cost.into())
     }
 
     /// Time of the start, s.
