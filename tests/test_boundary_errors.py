@@ -138,3 +138,18 @@ def test_plan_batch_bad_input():
         rp.plan_batch(0.0, [1.0, 2.0], 1.0, initial=[rp.natural, rp.natural],
                       final=[rp.natural, rp.natural])
     assert info.value.argument is not None
+
+
+def test_plan_batch_names_the_first_plan_with_a_bad_weight():
+    # The normalised weights of large batches are computed in parallel blocks: the error is
+    # still the first failing plan's (wbar = w T of the acceleration overflows in plans 5 and
+    # 70000).
+    duration = np.full(100_000, 0.5)
+    duration[[5, 70000]] = [1e300, 1e299]
+    entry = rp.weighted(0.0, 1e10)
+    with pytest.raises(rp.IllConditionedError, match=r"in plan 5\b") as info:
+        rp.plan_batch(0.0, 1.0, duration, initial=[0.0, entry])
+    assert info.value.argument == "initial[1].weight"
+    duration[5] = 0.5
+    with pytest.raises(rp.IllConditionedError, match=r"in plan 70000\b"):
+        rp.plan_batch(0.0, 1.0, duration, initial=[0.0, entry])

@@ -21,24 +21,27 @@ static double now(void) {
 
 static double sink = 0.0;
 
+static const double start[3] = {0.0, 0.0, 0.0}, end[3] = {0.3, 0.2, 0.1}, bound[3] = {40.0, 40.0, 40.0};
+
+/* The options of every call, made once (as a control loop makes them): the defaults, and the
+ * bound of the minimum-time cases. */
+static reachplan_minimum_effort_options effort_options;
+static reachplan_minimum_time_options time_options;
+
 /* Plan and sample one movement of case `which`, into `reused` when it is not NULL (else in a
  * new handle, released after the sample); 0 on success. */
 static int plan_and_sample(int which, size_t i, reachplan_trajectory *reused) {
-    static const double start[3] = {0.0, 0.0, 0.0}, end[3] = {0.3, 0.2, 0.1}, bound[3] = {40.0, 40.0, 40.0};
     double sample[3];
     size_t dims = which == 1 ? 3 : 1;
     double time = 0.1 + 1e-7 * (double)(i % 1000);
     reachplan_trajectory *trajectory = reused;
     reachplan_status status;
     if (which == 2) {
-        reachplan_minimum_time_options options = reachplan_minimum_time_options_default();
-        options.max_control = bound;
-        status = reused ? reachplan_minimum_time_into(dims, start, end, &options, reused)
-                        : reachplan_minimum_time(dims, start, end, &options, &trajectory);
+        status = reused ? reachplan_minimum_time_into(dims, start, end, &time_options, reused)
+                        : reachplan_minimum_time(dims, start, end, &time_options, &trajectory);
     } else {
-        reachplan_minimum_effort_options options = reachplan_minimum_effort_options_default();
-        status = reused ? reachplan_minimum_effort_into(dims, start, end, 0.5, &options, reused)
-                        : reachplan_minimum_effort(dims, start, end, 0.5, &options, &trajectory);
+        status = reused ? reachplan_minimum_effort_into(dims, start, end, 0.5, &effort_options, reused)
+                        : reachplan_minimum_effort(dims, start, end, 0.5, &effort_options, &trajectory);
     }
     if (status != REACHPLAN_OK || reachplan_trajectory_evaluate_at(trajectory, time, 0, sample, dims) != REACHPLAN_OK) {
         fprintf(stderr, "%s\n", reachplan_last_error_message());
@@ -55,6 +58,9 @@ static int plan_and_sample(int which, size_t i, reachplan_trajectory *reused) {
 int main(int argc, char **argv) {
     static const char *names[3] = {"minimum_jerk_1d", "minimum_jerk_3d", "minimum_time_order_3_1d"};
     const size_t iterations = argc > 2 ? (size_t)strtoul(argv[2], NULL, 10) : 200000;
+    effort_options = reachplan_minimum_effort_options_default();
+    time_options = reachplan_minimum_time_options_default();
+    time_options.max_control = bound;
     for (int which = 0; which < 3; which++) {
         if (argc > 1 && strcmp(argv[1], names[which]) != 0) {
             continue;

@@ -33,9 +33,17 @@ impl reachplan_trajectory {
     }
 
     /// Replace the movement of this handle (a `_into` planning call).
+    #[inline(always)]
     pub(crate) fn replace(&mut self, trajectory: Trajectory, details: Details) {
         self.trajectory = trajectory;
-        self.details = details;
+        if matches!(self.details, Details::Plain) {
+            // Nothing to release: overwritten without the call to its drop.
+            // SAFETY: `self.details` is a valid, initialised `Details::Plain`, which owns no
+            // resources, so not running its drop leaks nothing.
+            unsafe { std::ptr::write(&mut self.details, details) };
+        } else {
+            self.details = details;
+        }
     }
 }
 

@@ -538,16 +538,7 @@ pub fn plan_batch_request(request: &BatchRequest) -> Result<BatchPlan> {
                         return Err(CoreError::invalid(&format!("{name}.target"), "a finite target", x).with_plan(k));
                     }
                     let weight_name = format!("{name}.weight");
-                    let mut physical = Vec::with_capacity(count);
-                    let mut wbar = Vec::with_capacity(count);
-                    for k in 0..count {
-                        let given = if weight.len() == 1 { weight[0] } else { weight[k] };
-                        let given = if normalized { crate::request::Weight::Normalized(given) } else { crate::request::Weight::Physical(given) };
-                        given.check(&weight_name).map_err(|e| e.with_plan(k))?;
-                        let (p, w) = given.both(&weight_name, n, i, durations[k]).map_err(|e| e.with_plan(k))?;
-                        physical.push(p);
-                        wbar.push(w);
-                    }
+                    let (physical, wbar) = batch_weights(&weight_name, weight, normalized, n, i, &durations)?;
                     kinds[s].push(Kind::Weighted);
                     values[s].push(target.to_vec());
                     weights[s].push(physical);
@@ -567,6 +558,41 @@ pub fn plan_batch_request(request: &BatchRequest) -> Result<BatchPlan> {
     };
     let output = plan_batch(&input)?;
     Ok(BatchPlan { order: n, output, durations, start_times, weights: reported })
+}
+
+/// The physical and normalised weights of one weighted entry of every plan (`weight`: one
+/// value per plan or a single one), checked as [`Weight::check`](crate::request::Weight::check)
+/// and [`Weight::both`](crate::request::Weight::both) check them; in parallel over blocks of
+/// plans, the error of the first failing plan.
+fn batch_weights(name: &str, weight: &[f64], normalized: bool, n: usize, i: usize, durations: &[f64]) -> Result<(Vec<f64>, Vec<f64>)> {
+    let count = durations.len();
+    let pair = |k: usize| -> Result<(f64, f64)> {
+        let given = if weight.len() == 1 { weight[0] } else { weight[k] };
+        let given = if normalized { crate::request::Weight::Normalized(given) } else { crate::request::Weight::Physical(given) };
+        given.check(name)?;
+        given.both(name, n, i, durations[k])
+    };
+    let (mut physical, mut wbar) = (vec![0.0; count], vec![0.0; count]);
+    const BLOCK: usize = 4096;
+    let first_failure = physical
+        .par_chunks_mut(BLOCK)
+        .zip(wbar.par_chunks_mut(BLOCK))
+        .enumerate()
+        .filter_map(|(block, (physical, wbar))| {
+            for (j, (p, w)) in physical.iter_mut().zip(wbar.iter_mut()).enumerate() {
+                let k = block * BLOCK + j;
+                match pair(k) {
+                    Ok((a, b)) => (*p, *w) = (a, b),
+                    Err(error) => return Some((k, error)),
+                }
+            }
+            None
+        })
+        .min_by_key(|(k, _)| *k);
+    match first_failure {
+        Some((k, error)) => Err(error.with_plan(k)),
+        None => Ok((physical, wbar)),
+    }
 }
 
 /// Largest number of plans in one batch.

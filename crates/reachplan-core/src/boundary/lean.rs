@@ -3,6 +3,16 @@
 
 use super::*;
 
+/// `sum_c a[c] b[c]`, summed in order from 0.0 (as the loops it replaces).
+#[inline(always)]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut v = 0.0;
+    for (x, y) in a.iter().zip(b) {
+        v += x * y;
+    }
+    v
+}
+
 /// Largest 2n handled by the allocation-free batch kernel (larger orders use [`BatchGroup`]).
 pub(super) const LEAN_SIZE: usize = 24;
 
@@ -32,7 +42,6 @@ pub(super) struct Lean {
     /// Entries natural in this group (a weighted kind must then have weight 0).
     pub(super) natural_entries: Vec<(usize, usize)>,
     pub(super) fixed_z: Vec<usize>,
-    pub(super) weighted_z: Vec<usize>,
     pub(super) e_condition: f64,
     pub(super) ep: Vec<f64>,
     pub(super) nb: Vec<f64>,
@@ -72,7 +81,6 @@ impl Lean {
                 .map(entry)
                 .collect(),
             fixed_z: group.fixed.clone(),
-            weighted_z: group.weighted.clone(),
             e_condition: group.e_condition,
             ep: row_major(&group.ep),
             nb: row_major(&group.nb),
@@ -102,7 +110,9 @@ impl Lean {
         }
     }
 
-    #[inline(always)]
+    /// [`Lean::solve`] with stack arrays of `S >= 2n` numbers (one function per size: each
+    /// is optimised on its own).
+    #[inline(never)]
     pub(super) fn solve_sized<const S: usize>(&self, input: &BatchInput, k: usize, out: &mut [f64], tri: &mut [f64], limit: f64) -> Option<(f64, f64)> {
         let (n, size, nf, p, kk) = (self.n, 2 * self.n, self.nf, self.p, self.k);
         let duration = input.durations[k];
@@ -144,20 +154,17 @@ impl Lean {
         }
         // y = ep f (+ nb w).
         let mut y = [0.0; S];
-        for r in 0..size {
-            let mut v = 0.0;
-            for c in 0..kk {
-                v += self.ep[r * kk + c] * f[c];
-            }
-            y[r] = v;
+        let f_given = &f[..kk];
+        for (v, row) in y[..size].iter_mut().zip(self.ep.chunks_exact(kk.max(1))) {
+            *v = dot(row, f_given);
         }
         let mut condition = self.e_condition;
         if nf > 0 {
             let mut scale = [0.0; S];
             for c in 0..nf {
                 let mut norm2 = self.r_g_colnorm2[c];
-                for j in 0..p {
-                    norm2 += wbar[j] * self.p_n[j * nf + c].powi(2);
+                for (w, row) in wbar[..p].iter().zip(self.p_n.chunks_exact(nf)) {
+                    norm2 += w * row[c].powi(2);
                 }
                 if !(norm2 > 0.0) {
                     return None;
@@ -168,26 +175,21 @@ impl Lean {
             let tri = &mut tri[..nf * nf];
             tri.fill(0.0);
             let mut rhs = [0.0; S];
-            for r in 0..self.r0 {
-                for c in r..nf {
-                    tri[r * nf + c] = self.r_g[r * nf + c] * scale[c];
+            for (r, (tri_row, r_g_row)) in tri.chunks_exact_mut(nf).zip(self.r_g.chunks_exact(nf)).take(self.r0).enumerate() {
+                for ((t, g), s) in tri_row[r..].iter_mut().zip(&r_g_row[r..]).zip(&scale[r..nf]) {
+                    *t = g * s;
                 }
-                let mut v = 0.0;
-                for c in 0..kk {
-                    v += self.c_f[r * kk + c] * f[c];
-                }
-                rhs[r] = -v;
+            }
+            for (v, row) in rhs[..self.r0].iter_mut().zip(self.c_f.chunks_exact(kk.max(1))) {
+                *v = -dot(row, f_given);
             }
             let mut row = [0.0; S];
             for j in 0..p {
                 let root = wbar[j].sqrt();
-                for c in 0..nf {
-                    row[c] = root * self.p_n[j * nf + c] * scale[c];
+                for ((x, a), s) in row[..nf].iter_mut().zip(&self.p_n[j * nf..(j + 1) * nf]).zip(&scale[..nf]) {
+                    *x = root * a * s;
                 }
-                let mut pf = 0.0;
-                for c in 0..kk {
-                    pf += self.p_ep[j * kk + c] * f[c];
-                }
+                let pf = dot(&self.p_ep[j * kk..(j + 1) * kk], f_given);
                 let mut value = root * (t[j] - pf);
                 for c in 0..nf {
                     if row[c] == 0.0 {
@@ -238,12 +240,8 @@ impl Lean {
             for c in 0..nf {
                 w[c] *= scale[c];
             }
-            for r in 0..size {
-                let mut v = 0.0;
-                for c in 0..nf {
-                    v += self.nb[r * nf + c] * w[c];
-                }
-                y[r] += v;
+            for (v, row) in y[..size].iter_mut().zip(self.nb.chunks_exact(nf)) {
+                *v += dot(row, &w[..nf]);
             }
         }
         let mut amplification = 1.0;
@@ -251,12 +249,9 @@ impl Lean {
             None => out[..size].copy_from_slice(&y[..size]),
             Some((to_b, row_norm)) => {
                 let mut scale = 0.0_f64;
-                for r in 0..size {
-                    let mut v = 0.0;
-                    for c in 0..size {
-                        v += to_b[r * size + c] * y[c];
-                    }
-                    out[r] = v;
+                for (o, row) in out[..size].iter_mut().zip(to_b.chunks_exact(size)) {
+                    let v = dot(row, &y[..size]);
+                    *o = v;
                     scale = scale.max(v.abs());
                 }
                 for v in f[..kk].iter().chain(&t[..p]) {
@@ -280,21 +275,13 @@ impl Lean {
             }
         }
         let mut cost = 0.0;
-        for r in 0..n {
-            let mut v = 0.0;
-            for c in 0..size {
-                v += self.energy[r * size + c] * y[c];
-            }
+        for row in self.energy.chunks_exact(size).take(n) {
+            let v = dot(row, &y[..size]);
             cost += 0.5 * v * v;
         }
-        for j in 0..p {
-            let mut z = 0.0;
-            for c in 0..size {
-                z += self.zy_weighted[j * size + c] * y[c];
-            }
-            let _ = self.weighted_z[j];
-            let d = z - t[j];
-            cost += 0.5 * wbar[j] * d * d;
+        for ((row, t), w) in self.zy_weighted.chunks_exact(size).zip(&t[..p]).zip(&wbar[..p]) {
+            let d = dot(row, &y[..size]) - t;
+            cost += 0.5 * w * d * d;
         }
         Some((cost / power[size - 1], estimate))
     }
