@@ -23,11 +23,16 @@ from __future__ import annotations
 import argparse
 import os
 
-import numpy as np
+# NumPy's solve of 6 x 6 systems runs on one thread either way; OpenBLAS's idle worker threads
+# otherwise keep spinning after each NumPy round and take the second core from the plan_batch
+# round that follows (measured: NumPy's own time does not change).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-from timing import best_time
+import numpy as np  # noqa: E402
 
-import reachplan as rp
+from timing import best_time  # noqa: E402
+
+import reachplan as rp  # noqa: E402
 
 
 def exact_eq30(s, wbar):
@@ -171,8 +176,8 @@ def main():
     batch()
     numpy_batch(distance, duration, weight)
     for _ in range(args.rounds):
-        ours_round = best_time(batch, repeat=1)
-        numpy_round = best_time(lambda: numpy_batch(distance, duration, weight), repeat=1)
+        ours_round = best_time(batch, repeat=3)
+        numpy_round = best_time(lambda: numpy_batch(distance, duration, weight), repeat=3)
         t_batch, t_numpy = min(t_batch, ours_round), min(t_numpy, numpy_round)
         paired.append(numpy_round / ours_round)
     result = batch()

@@ -65,3 +65,25 @@ def test_batch_general_structure_matches_minimum_effort():
     assert batch.coefficients.flags.writeable is False
     with pytest.raises(AttributeError):
         batch.order = 4
+
+
+def test_a_plan_does_not_depend_on_the_plans_beside_it():
+    # Plans are solved several at a time; each plan's numbers must be the ones it gets alone,
+    # also next to plans that fail the fast kernel's estimate and take the general solver
+    # (those, the durations of 4e3 and 9e3 s, are solved in the formulation of the batch's
+    # first plan, and alone in their own: not compared here).
+    rng = np.random.default_rng(11)
+    count = 203  # not a multiple of the lane count: the last plans are solved one at a time
+    duration = rng.uniform(0.2, 1.0, count)
+    duration[[1, 6, 50, 202]] = [4e3, 1e-3, 9e3, 2e-3]
+    weight = 10 ** rng.uniform(-3, 3, count)
+    arguments = dict(order=4, initial=[0.0, rp.weighted(0.0, weight), rp.natural],
+                     final=[rp.weighted(0.5, weight[::-1]), 0.0, 0.0])
+    start = rng.uniform(-1, 1, count)
+    batch = rp.plan_batch(start, 1.0, duration, **arguments)
+    for k in set(range(count)) - {1, 50}:
+        alone = rp.plan_batch(start[k], 1.0, duration[k], order=4,
+                              initial=[0.0, rp.weighted(0.0, weight[k]), rp.natural],
+                              final=[rp.weighted(0.5, weight[::-1][k]), 0.0, 0.0])
+        assert np.array_equal(alone.coefficients[0], batch.coefficients[k])
+        assert alone.cost[0] == batch.cost[k] and alone.condition[0] == batch.condition[k]

@@ -266,14 +266,28 @@ pub(super) fn plan_batch_lean(input: &BatchInput, n: usize) -> Result<Option<Bat
         .enumerate()
         .flat_map_iter(|(block, ((coefficients, cost), condition))| {
             let mut failed = Vec::new();
-            let mut tri = vec![0.0; LEAN_SIZE * LEAN_SIZE];
-            for (i, (c, (j, e))) in coefficients.chunks_mut(size).zip(cost.iter_mut().zip(condition.iter_mut())).enumerate() {
-                let k = block * chunk + i;
-                match lean.solve(input, k, c, &mut tri, CONDITION_LIMIT) {
-                    Some((value, estimate)) => {
-                        *j = value;
-                        *e = estimate;
+            let mut tri = vec![[0.0; 1]; LEAN_SIZE * LEAN_SIZE];
+            let mut tri_lanes = vec![[0.0; LANES]; LEAN_SIZE * LEAN_SIZE];
+            let mut results = [(0.0, 0.0); LANES];
+            let plans = cost.len();
+            let mut i = 0;
+            while i + LANES <= plans {
+                let k0 = block * chunk + i;
+                let solved = lean.solve_lanes::<LANES>(input, k0, &mut coefficients[i * size..(i + LANES) * size], &mut results, &mut tri_lanes, CONDITION_LIMIT);
+                for (l, solved) in solved.into_iter().enumerate() {
+                    if solved {
+                        (cost[i + l], condition[i + l]) = results[l];
+                    } else {
+                        failed.push(k0 + l);
                     }
+                }
+                i += LANES;
+            }
+            // The last plans of the block, one at a time.
+            for i in i..plans {
+                let k = block * chunk + i;
+                match lean.solve(input, k, &mut coefficients[i * size..(i + 1) * size], &mut tri, CONDITION_LIMIT) {
+                    Some((value, estimate)) => (cost[i], condition[i]) = (value, estimate),
                     None => failed.push(k),
                 }
             }

@@ -422,7 +422,7 @@ pub(super) fn plan_cached(n: usize, start_time: f64, duration: f64, start: &EndD
         .collect();
     let weight_slices: Vec<Vec<&[f64]>> = weights.iter().map(|w| w.iter().map(|x| x.as_slice()).collect()).collect();
     let size = 2 * n;
-    let mut tri = vec![0.0; size * size];
+    let mut tri = vec![[0.0; 1]; size * size];
     let mut profiles: Vec<Arc<dyn NormalizedProfile>> = Vec::with_capacity(dims);
     let mut axes = Vec::with_capacity(dims);
     let mut cost = 0.0;
@@ -534,7 +534,7 @@ pub(crate) fn plan_scalar(order: usize, start_time: f64, duration: f64, kinds: &
                 weights: [&weight_slices[..n], &weight_slices[n..]],
             };
             let mut out = vec![0.0; size];
-            let mut tri = [0.0; LEAN_SIZE * LEAN_SIZE];
+            let mut tri = [[0.0; 1]; LEAN_SIZE * LEAN_SIZE];
             if let Some((cost, estimate)) = lean.solve(&input, 0, &mut out, &mut tri, GOOD_CONDITION) {
                 let profile = Bernstein::new(out);
                 let trajectory = Trajectory::new(start_time, duration, vec![Arc::new(profile)], vec![Axis { profile: 0, offset: 0.0, scale: 1.0 }], cost)?;
