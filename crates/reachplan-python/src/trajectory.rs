@@ -78,6 +78,36 @@ pub struct TrajectoryState {
     peak: OnceLock<(f64, f64)>,
 }
 
+impl TrajectoryState {
+    /// The state in its allocation, each field written in place (no copy of the whole value
+    /// from the stack into the heap).
+    #[inline(always)]
+    fn boxed(
+        inner: Trajectory,
+        scalar: bool,
+        details: Details,
+        model: &'static str,
+        names: &'static [&'static str],
+        arguments: GivenArguments,
+    ) -> Box<TrajectoryState> {
+        let mut boxed = Box::<TrajectoryState>::new_uninit();
+        let state = boxed.as_mut_ptr();
+        // SAFETY: `state` points to the allocation of one `TrajectoryState`; every field is
+        // written exactly once, through `addr_of_mut!` (no reference to uninitialised memory),
+        // before `assume_init`.
+        unsafe {
+            std::ptr::addr_of_mut!((*state).inner).write(inner);
+            std::ptr::addr_of_mut!((*state).scalar).write(scalar);
+            std::ptr::addr_of_mut!((*state).details).write(details);
+            std::ptr::addr_of_mut!((*state).model).write(model);
+            std::ptr::addr_of_mut!((*state).names).write(names);
+            std::ptr::addr_of_mut!((*state).arguments).write(arguments);
+            std::ptr::addr_of_mut!((*state).peak).write(OnceLock::new());
+            boxed.assume_init()
+        }
+    }
+}
+
 impl std::ops::Deref for PyTrajectory {
     type Target = TrajectoryState;
 
@@ -102,13 +132,12 @@ impl PyTrajectory {
         let boundary = matches!(&details, Details::Effort { kind: EffortKind::Conditions { .. }, .. });
         let minimum_time = matches!(&details, Details::MinimumTime { .. });
         let arcs = matches!(&details, Details::Plain { arcs, .. } if !arcs.is_empty());
-        let arguments = GivenArguments::from(arguments);
-        if matches!(&details, Details::Via { .. }) {
-            let base = PyTrajectory { state: Box::new(TrajectoryState { inner, scalar, details, model, names, arguments, peak: OnceLock::new() }) };
+        let via = matches!(&details, Details::Via { .. });
+        let base = PyTrajectory { state: TrajectoryState::boxed(inner, scalar, details, model, names, GivenArguments::from(arguments)) };
+        if via {
             let class = PyClassInitializer::from(base).add_subclass(crate::via_points::PyViaPointTrajectory);
             return Ok(Py::new(py, class)?.into_any());
         }
-        let base = PyTrajectory { state: Box::new(TrajectoryState { inner, scalar, details, model, names, arguments, peak: OnceLock::new() }) };
         if boundary {
             return Ok(Py::new(py, PyClassInitializer::from(base).add_subclass(PyBoundaryTrajectory))?.into_any());
         }
