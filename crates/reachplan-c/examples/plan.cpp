@@ -50,6 +50,11 @@ int main() {
     if (std::fabs(loop(loop.end_time()).at(0) - 0.33) > 1e-15) {
         return 1;
     }
+    loop.replan_minimum_time({0.0}, {0.3}, {40.0});
+    std::printf("re-planned as minimum time: %zu switch times, %.6f s\n", loop.switch_times().size(), loop.duration());
+    if (loop.switch_times().size() != 4) {
+        return 1;
+    }
 
     // Errors are exceptions naming the argument.
     try {

@@ -47,6 +47,20 @@ inline void require_axes(const char *argument, const std::vector<double> &values
                         std::to_string(values.size()) + " values");
     }
 }
+
+// The options of a minimum-time plan with |x^(n)| <= max_control (one value per axis of start and
+// end, checked); `max_control` must outlive the call the options are passed to.
+inline reachplan_minimum_time_options bounded_time_options(const std::vector<double> &start, const std::vector<double> &end,
+                                                           const std::vector<double> &max_control, double order,
+                                                           double start_time) {
+    require_axes("end", end, start.size());
+    require_axes("max_control", max_control, start.size());
+    reachplan_minimum_time_options options = reachplan_minimum_time_options_default();
+    options.order = order;
+    options.start_time = start_time;
+    options.max_control = max_control.data();
+    return options;
+}
 }  // namespace detail
 
 // A planned movement (immutable). Evaluate with traj(t, nu) or traj.evaluate(times, nu).
@@ -97,12 +111,7 @@ public:
     // Re-plan this handle in place: minimum time with |x^(n)| <= max_control (one value per axis).
     void replan_minimum_time(const std::vector<double> &start, const std::vector<double> &end,
                              const std::vector<double> &max_control, double order = 3.0, double start_time = 0.0) {
-        detail::require_axes("end", end, start.size());
-        detail::require_axes("max_control", max_control, start.size());
-        reachplan_minimum_time_options options = reachplan_minimum_time_options_default();
-        options.order = order;
-        options.start_time = start_time;
-        options.max_control = max_control.data();
+        const reachplan_minimum_time_options options = detail::bounded_time_options(start, end, max_control, order, start_time);
         check(reachplan_minimum_time_into(start.size(), start.data(), end.data(), &options, handle_.get()));
     }
 
@@ -166,12 +175,7 @@ inline trajectory beta_profile(const std::vector<double> &start, const std::vect
 // Minimum time with |x^(n)| <= max_control (one value per axis).
 inline trajectory minimum_time(const std::vector<double> &start, const std::vector<double> &end,
                                const std::vector<double> &max_control, double order = 3.0, double start_time = 0.0) {
-    detail::require_axes("end", end, start.size());
-    detail::require_axes("max_control", max_control, start.size());
-    reachplan_minimum_time_options options = reachplan_minimum_time_options_default();
-    options.order = order;
-    options.start_time = start_time;
-    options.max_control = max_control.data();
+    const reachplan_minimum_time_options options = detail::bounded_time_options(start, end, max_control, order, start_time);
     return detail::planned([&](reachplan_trajectory **out) {
         return reachplan_minimum_time(start.size(), start.data(), end.data(), &options, out);
     });
