@@ -16,10 +16,10 @@ pub(super) fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
     out
 }
 
-/// The allocation-free per-plan kernel of a batch group (its solve: [`Lean::solve_lanes`],
-/// in lanes.rs): the same mathematics as [`BatchGroup::solve`], on stack arrays. The stacked rows `sqrt(wbar_j) p_j` are folded
-/// into the QR factor of the effort rows by Givens rotations (coefficients from nalgebra's
-/// `GivensRotation::cancel_y`), the standard QR row update.
+/// The allocation-free per-plan kernel of a batch group (its solve: [`Lean::solve_lanes`], in
+/// lanes.rs): the same mathematics as [`BatchGroup::solve`], on stack arrays. The stacked rows
+/// `sqrt(wbar_j) p_j` are folded into the QR factor of the effort rows by Givens rotations
+/// (coefficients from nalgebra's `GivensRotation::cancel_y`), the standard QR row update.
 pub(super) struct Lean {
     pub(super) n: usize,
     pub(super) k: usize,
