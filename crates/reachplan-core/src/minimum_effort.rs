@@ -182,6 +182,17 @@ fn cached_rest_to_rest(order: usize) -> Result<&'static (Arc<Bernstein>, WideFlo
 #[inline(always)]
 pub fn rest_to_rest(movement: Movement, order: usize) -> Result<Trajectory> {
     movement.check()?;
+    rest_to_rest_of_checked(movement, order)
+}
+
+/// [`rest_to_rest`] of a movement whose positions (non-empty, as many axes, finite), start
+/// time and duration the caller has checked as [`Movement::check`] does: only the distances
+/// are left (their overflow is `check`'s error).
+#[inline(always)]
+pub(crate) fn rest_to_rest_of_checked(movement: Movement, order: usize) -> Result<Trajectory> {
+    if !movement.start.iter().zip(movement.end).all(|(a, b)| (b - a).is_finite()) {
+        movement.check()?;
+    }
     let (shared, _) = cached_rest_to_rest(order)?;
     // The cached profile lives as long as the program: referenced without a count.
     let profile: &'static dyn NormalizedProfile = shared.as_ref();

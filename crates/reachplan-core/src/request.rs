@@ -414,12 +414,13 @@ fn check_position_slice(argument: &str, values: &[f64]) -> Result<()> {
     Values { values: SmallVec::from_slice(values), broadcast: values.len() == 1 }.failure(argument, "position")
 }
 
-/// The rest-to-rest plan of checked positions, duration, start time and canonical order.
+/// The rest-to-rest plan of checked positions (non-empty, as many axes, finite), duration,
+/// start time and canonical order.
 #[inline(always)]
 fn checked_rest_to_rest(start: &[f64], end: &[f64], duration: f64, order: Order, start_time: f64, scalar: bool) -> Result<EffortPlan> {
     let movement = Movement { start, end, start_time, duration };
     let (trajectory, kind) = match order {
-        Order::Integer(n) => (minimum_effort::rest_to_rest(movement, n)?, EffortKind::RestToRest),
+        Order::Integer(n) => (minimum_effort::rest_to_rest_of_checked(movement, n)?, EffortKind::RestToRest),
         Order::Real(x) => (minimum_effort::fractional(movement, x)?, EffortKind::Fractional),
     };
     Ok(EffortPlan { trajectory, scalar, order, kind })

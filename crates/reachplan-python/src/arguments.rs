@@ -65,59 +65,37 @@ impl From<Py<PyAny>> for Argument {
 /// The most arguments a model function takes (`minimum_effort` with via points: 9).
 const MAX_ARGUMENTS: usize = 10;
 
-/// What kind of value an argument slot of [`GivenArguments`] holds.
-#[derive(Clone, Copy, Debug)]
-enum Slot {
-    None,
-    Float,
-    Int,
-    /// An index into the objects.
-    Object,
-}
-
-/// The (at most [`MAX_ARGUMENTS`]) arguments of a model call as given, packed: numbers by value, the few
-/// objects in a vector that allocates only when there is one (a plan from numbers holds no
-/// reference to count and nothing to free).
+/// The (at most [`MAX_ARGUMENTS`]) arguments of a model call as given, in order (the slots
+/// beyond the call's arguments are None): numbers by value, objects by reference (a plan from
+/// numbers holds no reference to count).
 #[derive(Debug)]
 pub struct GivenArguments {
-    slots: [Slot; MAX_ARGUMENTS],
-    bits: [u64; MAX_ARGUMENTS],
-    objects: Vec<Py<PyAny>>,
+    values: [Argument; MAX_ARGUMENTS],
 }
 
 impl GivenArguments {
     /// Argument `index` as a Python object.
     pub(crate) fn bind<'py>(&self, py: Python<'py>, index: usize) -> Bound<'py, PyAny> {
-        let bits = self.bits[index];
-        match self.slots[index] {
-            Slot::None => Argument::None,
-            Slot::Float => Argument::Float(f64::from_bits(bits)),
-            Slot::Int => Argument::Int(bits as i64),
-            Slot::Object => return self.objects[bits as usize].bind(py).clone(),
+        match self.values.get(index) {
+            Some(argument) => argument.bind(py),
+            None => py.None().into_bound(py),
         }
-        .bind(py)
     }
 }
 
 impl<A: Into<Argument>, I: IntoIterator<Item = A>> From<I> for GivenArguments {
     #[inline]
     fn from(arguments: I) -> GivenArguments {
-        let mut packed = GivenArguments { slots: [Slot::None; MAX_ARGUMENTS], bits: [0; MAX_ARGUMENTS], objects: Vec::new() };
-        for (index, argument) in arguments.into_iter().enumerate() {
-            assert!(index < MAX_ARGUMENTS, "a model function with more than MAX_ARGUMENTS arguments");
-            let (slot, bits) = match argument.into() {
-                Argument::None => (Slot::None, 0),
-                Argument::Float(value) => (Slot::Float, value.to_bits()),
-                Argument::Int(value) => (Slot::Int, value as u64),
-                Argument::Object(object) => {
-                    packed.objects.push(object);
-                    (Slot::Object, packed.objects.len() as u64 - 1)
-                }
-            };
-            packed.slots[index] = slot;
-            packed.bits[index] = bits;
+        let mut values = [const { Argument::None }; MAX_ARGUMENTS];
+        let mut given = arguments.into_iter();
+        for value in values.iter_mut() {
+            match given.next() {
+                Some(argument) => *value = argument.into(),
+                None => break,
+            }
         }
-        packed
+        assert!(given.next().is_none(), "a model function with more than MAX_ARGUMENTS arguments");
+        GivenArguments { values }
     }
 }
 
