@@ -78,29 +78,7 @@ impl Bernstein {
         let mut scaled = Vec::with_capacity(row_offset(degree, degree + 1));
         let mut bounds = Vec::with_capacity(degree + 1);
         let mut current = coefficients.to_vec();
-        for nu in 0..=degree {
-            let m = degree - nu;
-            let mut binomial = 1.0f64;
-            for (j, b) in current[..=m].iter().enumerate() {
-                if j > 0 {
-                    binomial = binomial * (m - j + 1) as f64 / j as f64;
-                }
-                let value = b * binomial;
-                if !(keep(binomial * (m - j) as f64) && keep(value)) {
-                    return None;
-                }
-                scaled.push(value);
-            }
-            bounds.push(largest_magnitude(current[..=m].iter().copied()));
-            let factor = m as f64;
-            for j in 0..m {
-                current[j] = (current[j + 1] - current[j]) * factor;
-            }
-            if !current[..m].iter().all(|v| keep(*v)) {
-                return None;
-            }
-        }
-        Some((scaled, bounds))
+        difference_table(&mut current, keep, |v| scaled.push(v), |b| bounds.push(b)).then_some((scaled, bounds))
     }
 
     /// A polynomial from double-double coefficients. The derivative table is differenced in
@@ -143,21 +121,10 @@ impl Bernstein {
     /// `int_0^1 p^(nu)(s)^2 ds` in float64 from the derivative table (the Gram sum of
     /// [`Bernstein::integral_of_squared_derivative`] without double-double).
     pub fn integral_of_squared_derivative_float(&self, nu: usize) -> f64 {
-        let Some(c) = self.scaled_derivative(nu) else { return 0.0 };
-        let m = c.len() - 1;
-        let mut total = 0.0;
-        let mut wide = 1.0f64;
-        for k in 0..=2 * m {
-            if k > 0 {
-                wide = wide * (2 * m - k + 1) as f64 / k as f64;
-            }
-            let mut inner = 0.0;
-            for i in k.saturating_sub(m)..=k.min(m) {
-                inner += c[i] * c[k - i];
-            }
-            total += inner / wide;
+        match self.scaled_derivative(nu) {
+            Some(c) => integral_of_square_scaled(c),
+            None => 0.0,
         }
-        total / (2 * m + 1) as f64
     }
 
     /// The unique polynomial of degree `initial.len() + final_.len() - 1` whose derivatives
@@ -284,6 +251,92 @@ impl NormalizedProfile for Bernstein {
             }
         }
     }
+}
+
+/// The float64 derivative table of the coefficients in `current` (overwritten by the
+/// differences): `scaled(C(N - nu, j) b^(nu)_j)` for nu = 0..=N and j = 0..=N - nu in that
+/// order, and `bound(max_j |b^(nu)_j|)` once per row (+inf where one is not finite). Returns
+/// false as soon as a value fails `keep` (a binomial factor, a scaled entry or a difference).
+/// The one arithmetic of [`Bernstein::from_float`] and the via-point profiles.
+#[inline]
+pub(crate) fn difference_table(
+    current: &mut [f64],
+    keep: impl Fn(f64) -> bool,
+    mut scaled: impl FnMut(f64),
+    mut bound: impl FnMut(f64),
+) -> bool {
+    let degree = current.len() - 1;
+    for nu in 0..=degree {
+        let m = degree - nu;
+        if !scale_row(&current[..=m], &keep, &mut scaled) {
+            return false;
+        }
+        bound(largest_magnitude(current[..=m].iter().copied()));
+        difference_step(&mut current[..=m]);
+        if !current[..m].iter().all(|v| keep(*v)) {
+            return false;
+        }
+    }
+    true
+}
+
+/// The scaled row `C(m, j) b_j` of coefficients b_0..b_m, into `scaled`, with the binomials
+/// built by the exact float64 recurrence; false as soon as a value fails `keep`.
+#[inline(always)]
+pub(crate) fn scale_row(row: &[f64], keep: &impl Fn(f64) -> bool, scaled: &mut impl FnMut(f64)) -> bool {
+    let m = row.len() - 1;
+    let mut binomial = 1.0f64;
+    for (j, b) in row.iter().enumerate() {
+        if j > 0 {
+            binomial = binomial * (m - j + 1) as f64 / j as f64;
+        }
+        let value = b * binomial;
+        if !(keep(binomial * (m - j) as f64) && keep(value)) {
+            return false;
+        }
+        scaled(value);
+    }
+    true
+}
+
+/// One differencing step in place: `b_j <- m (b_(j+1) - b_j)` for j < m (the first m entries
+/// then hold the derivative's coefficients, degree m - 1).
+#[inline(always)]
+pub(crate) fn difference_step(row: &mut [f64]) {
+    let m = row.len() - 1;
+    let factor = m as f64;
+    for j in 0..m {
+        row[j] = (row[j + 1] - row[j]) * factor;
+    }
+}
+
+/// The largest magnitude of a row of coefficients, +inf if one is not finite.
+#[inline(always)]
+pub(crate) fn row_bound(row: &[f64]) -> f64 {
+    largest_magnitude(row.iter().copied())
+}
+
+/// `int_0^1 p(s)^2 ds` in float64 for the scaled coefficients `c_j = C(m, j) b_j` of a
+/// polynomial of degree m = c.len() - 1 (the Gram sum; empty: 0).
+#[inline]
+pub(crate) fn integral_of_square_scaled(c: &[f64]) -> f64 {
+    if c.is_empty() {
+        return 0.0;
+    }
+    let m = c.len() - 1;
+    let mut total = 0.0;
+    let mut wide = 1.0f64;
+    for k in 0..=2 * m {
+        if k > 0 {
+            wide = wide * (2 * m - k + 1) as f64 / k as f64;
+        }
+        let mut inner = 0.0;
+        for i in k.saturating_sub(m)..=k.min(m) {
+            inner += c[i] * c[k - i];
+        }
+        total += inner / wide;
+    }
+    total / (2 * m + 1) as f64
 }
 
 /// The Bernstein coefficients of the derivative: `m (b_(j+1) - b_j)`, degree m - 1.

@@ -151,6 +151,19 @@ pub fn order(name: &str, value: &Bound<'_, PyAny>) -> PyResult<Order> {
     Ok(Order::Real(real(name, value)?))
 }
 
+/// Whether a value may be a masked array (it has a `mask` attribute). Exact ndarrays, floats,
+/// ints, lists and tuples have none, and are answered without the attribute lookup (whose
+/// failure costs an exception).
+pub fn may_be_masked(value: &Bound<'_, PyAny>) -> bool {
+    use pyo3::PyTypeInfo;
+    let exact = value.get_type().is(numpy::PyUntypedArray::type_object(value.py()))
+        || value.is_exact_instance_of::<PyFloat>()
+        || value.is_exact_instance_of::<PyInt>()
+        || value.is_exact_instance_of::<PyList>()
+        || value.is_exact_instance_of::<PyTuple>();
+    !exact && value.hasattr("mask").unwrap_or(false)
+}
+
 /// A position: a real number (every axis) or a 1-D sequence / array of real numbers.
 pub fn values(name: &str, value: &Bound<'_, PyAny>) -> PyResult<Values> {
     if let Ok(float) = value.downcast_exact::<PyFloat>() {
@@ -174,12 +187,17 @@ pub fn values(name: &str, value: &Bound<'_, PyAny>) -> PyResult<Values> {
                 reachplan_core::CoreError::invalid(name, "a number or a 1-D vector", format!("an array of shape {:?}", array.shape())),
             ));
         }
-        if !matches!(array.dtype().kind(), b'i' | b'u' | b'f') || value.hasattr("mask").unwrap_or(false) {
+        if !matches!(array.dtype().kind(), b'i' | b'u' | b'f') || may_be_masked(value) {
             return Err(type_error(name, requirement, &format!("{} (dtype {})", short(value), array.dtype())));
         }
         // float64 is read in place (any strides); other real dtypes are converted by NumPy first.
         if let Ok(array) = value.downcast::<numpy::PyArray1<f64>>() {
-            let numbers: smallvec::SmallVec<[f64; 3]> = array.readonly().as_array().iter().copied().collect();
+            // A contiguous array is read whole (no borrow bookkeeping); any other strides
+            // through a borrow.
+            let numbers: smallvec::SmallVec<[f64; 3]> = match array.to_vec() {
+                Ok(values) => smallvec::SmallVec::from_vec(values),
+                Err(_) => array.readonly().as_array().iter().copied().collect(),
+            };
             return Ok(Values::vector(&numbers));
         }
         let converted = value.call_method1("astype", ("float64",))?;

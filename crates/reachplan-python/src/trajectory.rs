@@ -36,7 +36,8 @@ pub enum Details {
     /// from the arguments when needed).
     Via {
         order: usize,
-        via: Vec<Vec<f64>>,
+        /// Row-major (m, dims).
+        via: Vec<f64>,
         via_times: Vec<f64>,
         segment_boundaries: Vec<f64>,
         optimal_times: bool,
@@ -369,7 +370,7 @@ pub fn times<'py>(name: &str, value: &Bound<'py, PyAny>) -> PyResult<Bound<'py, 
         || value.is_instance_of::<PyBytes>()
         || value.is_instance_of::<PyBool>()
         || value.is_instance_of::<PyComplex>()
-        || value.hasattr("mask").unwrap_or(false);
+        || crate::convert::may_be_masked(value);
     if refused {
         return Err(type_error(name, requirement, &format!("{} of type {}", short(value), value.get_type().name()?)));
     }

@@ -7,7 +7,7 @@ use crate::arguments::Arguments;
 use crate::trajectory::{readonly, Details, PyTrajectory};
 use numpy::{PyArray1, PyArrayDescrMethods, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::prelude::*;
-use pyo3::types::{PyString, PyDict};
+use pyo3::types::{PyDict, PyFloat, PyString};
 use reachplan_core::request::{EffortRequest, Values};
 use reachplan_core::via_points::{self, ViaRequest};
 use smallvec::smallvec;
@@ -29,12 +29,16 @@ fn items<'py>(name: &str, value: &Bound<'py, PyAny>) -> PyResult<Vec<Bound<'py, 
 /// its shape; `None` for anything else (converted item by item, with its errors).
 fn real_array(value: &Bound<'_, PyAny>, ndim: usize) -> PyResult<Option<(Vec<f64>, Vec<usize>)>> {
     let Ok(array) = value.downcast::<PyUntypedArray>() else { return Ok(None) };
-    if array.ndim() != ndim || !matches!(array.dtype().kind(), b'i' | b'u' | b'f') || value.hasattr("mask").unwrap_or(false) {
+    if array.ndim() != ndim || !matches!(array.dtype().kind(), b'i' | b'u' | b'f') || crate::convert::may_be_masked(value) {
         return Ok(None);
     }
     let shape = array.shape().to_vec();
     // float64 is read in place; other real dtypes are converted by NumPy first.
-    let read = |array: &Bound<'_, numpy::PyArrayDyn<f64>>| array.readonly().as_array().iter().copied().collect();
+    // A contiguous array is copied whole (no borrow bookkeeping); any other strides are read
+    // through a borrow.
+    let read = |array: &Bound<'_, numpy::PyArrayDyn<f64>>| {
+        array.to_vec().unwrap_or_else(|_| array.readonly().as_array().iter().copied().collect())
+    };
     if let Ok(array) = value.downcast::<numpy::PyArrayDyn<f64>>() {
         return Ok(Some((read(array), shape)));
     }
@@ -57,7 +61,15 @@ fn via(value: &Bound<'_, PyAny>) -> PyResult<Option<Vec<Values>>> {
         return Ok(Some(flat.into_iter().map(Values::scalar).collect()));
     }
     let list = items("via", value)?;
-    list.iter().enumerate().map(|(k, item)| convert::values(&format!("via[{k}]"), item)).collect::<PyResult<Vec<_>>>().map(Some)
+    // The item's name is formatted only for an item that fails (the common path formats nothing).
+    list.iter()
+        .enumerate()
+        .map(|(k, item)| match item.downcast_exact::<PyFloat>() {
+            Ok(float) => Ok(Values::scalar(float.value())),
+            Err(_) => convert::values(&format!("via[{k}]"), item),
+        })
+        .collect::<PyResult<Vec<_>>>()
+        .map(Some)
 }
 
 /// The passage times: a sequence of real numbers.
@@ -69,7 +81,14 @@ fn via_times(value: &Bound<'_, PyAny>) -> PyResult<Option<Vec<f64>>> {
         return Ok(Some(flat));
     }
     let list = items("via_times", value)?;
-    list.iter().enumerate().map(|(k, item)| convert::real(&format!("via_times[{k}]"), item)).collect::<PyResult<Vec<_>>>().map(Some)
+    list.iter()
+        .enumerate()
+        .map(|(k, item)| match item.downcast_exact::<PyFloat>() {
+            Ok(float) => Ok(float.value()),
+            Err(_) => convert::real(&format!("via_times[{k}]"), item),
+        })
+        .collect::<PyResult<Vec<_>>>()
+        .map(Some)
 }
 
 /// The core request of `minimum_effort` with `via` or `via_times` given (also rebuilt from the
@@ -162,12 +181,11 @@ impl PyViaPointTrajectory {
     fn via(slf: PyRef<'_, Self>, py: Python<'_>) -> PyResult<PyObject> {
         let Details::Via { via, .. } = details(&slf) else { unreachable!("a via-point trajectory") };
         let dims = slf.as_super().inner.dims();
-        let flat: Vec<f64> = via.iter().flatten().copied().collect();
-        let array = PyArray1::from_vec(py, flat);
+        let array = PyArray1::from_slice(py, via);
         if slf.as_super().scalar {
             readonly(array.into_any())
         } else {
-            readonly(array.reshape([via.len(), dims])?.into_any())
+            readonly(array.reshape([via.len() / dims, dims])?.into_any())
         }
     }
 

@@ -58,14 +58,66 @@ impl BandMatrix {
             .collect()
     }
 
+    /// `A X` for the matrix as built (before factorisation) and `columns` right-hand sides,
+    /// X row-major `(size, columns)`: column by column the sums of [`BandMatrix::multiply`].
+    pub fn multiply_columns(&self, x: &[f64], columns: usize) -> Vec<f64> {
+        match columns {
+            1 => self.multiply_fixed::<1>(x),
+            2 => self.multiply_fixed::<2>(x),
+            3 => self.multiply_fixed::<3>(x),
+            _ => self.multiply_any(x, columns),
+        }
+    }
+
+    /// [`BandMatrix::multiply_columns`] for a number of columns known at compile time.
+    fn multiply_fixed<const C: usize>(&self, x: &[f64]) -> Vec<f64> {
+        let (xs, _) = x.as_chunks::<C>();
+        let mut out = vec![0.0; self.size * C];
+        let (rows, _) = out.as_chunks_mut::<C>();
+        for (r, sums) in rows.iter_mut().enumerate() {
+            let first = r.saturating_sub(self.lower);
+            let last = (r + self.upper).min(self.size - 1);
+            let row = &self.values[self.index(r, first)..=self.index(r, last)];
+            // The sums of `Iterator::sum` (which start from -0.0), column by column.
+            let mut total = [-0.0; C];
+            for (v, xc) in row.iter().zip(&xs[first..=last]) {
+                for d in 0..C {
+                    total[d] += v * xc[d];
+                }
+            }
+            *sums = total;
+        }
+        out
+    }
+
+    /// [`BandMatrix::multiply_columns`] for any number of columns.
+    fn multiply_any(&self, x: &[f64], columns: usize) -> Vec<f64> {
+        let mut out = vec![0.0; self.size * columns];
+        for r in 0..self.size {
+            let first = r.saturating_sub(self.lower);
+            let last = (r + self.upper).min(self.size - 1);
+            let row = &self.values[self.index(r, first)..=self.index(r, last)];
+            let sums = &mut out[r * columns..(r + 1) * columns];
+            // The sums of `Iterator::sum` (which start from -0.0), column by column.
+            sums.fill(-0.0);
+            for (v, xs) in row.iter().zip(x[first * columns..(last + 1) * columns].chunks_exact(columns)) {
+                for (sum, xc) in sums.iter_mut().zip(xs) {
+                    *sum += v * xc;
+                }
+            }
+        }
+        out
+    }
+
     /// The LU factorisation with partial pivoting, or None when a pivot is exactly zero or
     /// not finite (a singular system, or overflow).
     pub fn factor(mut self) -> Option<BandLu> {
         let n = self.size;
+        let (lower, width) = (self.lower, self.width);
         let reach = self.lower + self.upper;
         let mut pivots = Vec::with_capacity(n);
         for j in 0..n {
-            let last_row = (j + self.lower).min(n - 1);
+            let last_row = (j + lower).min(n - 1);
             let mut pivot = j;
             let mut largest = self.values[self.index(j, j)].abs();
             for r in j + 1..=last_row {
@@ -88,14 +140,18 @@ impl BandMatrix {
                 }
             }
             let diagonal = self.values[self.index(j, j)];
+            let span = last_column - j;
+            // The pivot row's columns j + 1 ..= last_column, and every row below it.
+            let (above, below) = self.values.split_at_mut((j + 1) * width);
+            let pivot_row = &above[j * width + lower + 1..][..span];
             for r in j + 1..=last_row {
-                let at = self.index(r, j);
-                let multiplier = self.values[at] / diagonal;
-                self.values[at] = multiplier;
+                let row = &mut below[(r - j - 1) * width..][..width];
+                let at = j + lower - r;
+                let multiplier = row[at] / diagonal;
+                row[at] = multiplier;
                 if multiplier != 0.0 {
-                    let (pivot_row, row) = (self.index(j, j + 1), self.index(r, j + 1));
-                    for offset in 0..last_column - j {
-                        self.values[row + offset] -= multiplier * self.values[pivot_row + offset];
+                    for (v, p) in row[at + 1..at + 1 + span].iter_mut().zip(pivot_row) {
+                        *v -= multiplier * p;
                     }
                 }
             }
@@ -116,6 +172,95 @@ impl BandLu {
             large = large.max(v);
         }
         large / small
+    }
+
+    /// Solve A X = B in place for `columns` right-hand sides, B row-major `(size, columns)`:
+    /// each column with the arithmetic of [`BandLu::solve`].
+    pub fn solve_columns(&self, b: &mut [f64], columns: usize) {
+        match columns {
+            1 => self.solve_fixed::<1>(b),
+            2 => self.solve_fixed::<2>(b),
+            3 => self.solve_fixed::<3>(b),
+            _ => self.solve_any(b, columns),
+        }
+    }
+
+    /// [`BandLu::solve_columns`] for a number of columns known at compile time.
+    fn solve_fixed<const C: usize>(&self, b: &mut [f64]) {
+        let a = &self.matrix;
+        let n = a.size;
+        let reach = a.lower + a.upper;
+        let (lower, width) = (a.lower, a.width);
+        let (rows, _) = b.as_chunks_mut::<C>();
+        for j in 0..n {
+            rows.swap(j, self.pivots[j]);
+            let pivot = rows[j];
+            let last = (j + lower).min(n - 1);
+            for r in j + 1..=last {
+                let l = a.values[r * width + (j + lower - r)];
+                let row = &mut rows[r];
+                for d in 0..C {
+                    if pivot[d] != 0.0 {
+                        row[d] -= l * pivot[d];
+                    }
+                }
+            }
+        }
+        for j in (0..n).rev() {
+            let last = (j + reach).min(n - 1);
+            let row = &a.values[a.index(j, j)..=a.index(j, last)];
+            let mut sums = rows[j];
+            for (v, known) in row[1..].iter().zip(&rows[j + 1..=last]) {
+                for d in 0..C {
+                    sums[d] -= v * known[d];
+                }
+            }
+            for d in 0..C {
+                sums[d] /= row[0];
+            }
+            rows[j] = sums;
+        }
+    }
+
+    /// [`BandLu::solve_columns`] for any number of columns.
+    fn solve_any(&self, b: &mut [f64], columns: usize) {
+        let a = &self.matrix;
+        let n = a.size;
+        let reach = a.lower + a.upper;
+        let (lower, width) = (a.lower, a.width);
+        for j in 0..n {
+            let p = self.pivots[j];
+            if p != j {
+                for d in 0..columns {
+                    b.swap(j * columns + d, p * columns + d);
+                }
+            }
+            let last = (j + lower).min(n - 1);
+            let (head, tail) = b.split_at_mut((j + 1) * columns);
+            let pivot = &head[j * columns..];
+            for r in j + 1..=last {
+                let l = a.values[r * width + (j + lower - r)];
+                for (x, bj) in tail[(r - j - 1) * columns..][..columns].iter_mut().zip(pivot) {
+                    if *bj != 0.0 {
+                        *x -= l * bj;
+                    }
+                }
+            }
+        }
+        for j in (0..n).rev() {
+            let last = (j + reach).min(n - 1);
+            let row = &a.values[a.index(j, j)..=a.index(j, last)];
+            let (head, tail) = b.split_at_mut((j + 1) * columns);
+            let out = &mut head[j * columns..];
+            for (v, known) in row[1..].iter().zip(tail.chunks_exact(columns)) {
+                for (sum, x) in out.iter_mut().zip(known) {
+                    *sum -= v * x;
+                }
+            }
+            for sum in out.iter_mut() {
+                *sum /= row[0];
+            }
+        }
     }
 
     /// Solve A x = b in place.
@@ -190,6 +335,38 @@ mod tests {
             lu.solve(&mut solution);
             for (s, e) in solution.iter().zip(expected.iter()) {
                 assert!((s - e).abs() <= 1e-9 * (1.0 + e.abs()), "size {size}: {s} vs {e}");
+            }
+        }
+    }
+
+    #[test]
+    fn several_columns_give_the_bits_of_one_column_at_a_time() {
+        let mut random = sequence(11);
+        for (size, lower, upper) in [(1, 0, 0), (7, 2, 2), (40, 3, 3), (33, 1, 4)] {
+            let mut band = BandMatrix::zeros(size, lower, upper);
+            for r in 0..size {
+                for c in r.saturating_sub(lower)..=(r + upper).min(size - 1) {
+                    // Zero diagonal entries every few rows (pivoting), dominant otherwise.
+                    let v = if r == c && r % 4 == 1 && lower > 0 { 0.0 } else if r == c { 4.0 + random() } else { random() };
+                    band.add(r, c, v);
+                }
+            }
+            let lu = band.clone().factor().expect("nonsingular");
+            for columns in 1..=5 {
+                // Exact zeros among the right-hand sides exercise the skipped updates.
+                let b: Vec<f64> = (0..size * columns).map(|i| if i % 3 == 0 { 0.0 } else { random() }).collect();
+                let mut together = b.clone();
+                lu.solve_columns(&mut together, columns);
+                let product = band.multiply_columns(&b, columns);
+                for d in 0..columns {
+                    let mut alone: Vec<f64> = (0..size).map(|r| b[r * columns + d]).collect();
+                    let single_product = band.multiply(&alone);
+                    lu.solve(&mut alone);
+                    for r in 0..size {
+                        assert_eq!(together[r * columns + d].to_bits(), alone[r].to_bits(), "solve: size {size}, columns {columns}");
+                        assert_eq!(product[r * columns + d].to_bits(), single_product[r].to_bits(), "multiply: size {size}");
+                    }
+                }
             }
         }
     }

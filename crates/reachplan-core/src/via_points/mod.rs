@@ -27,12 +27,11 @@ pub mod solve;
 
 use crate::boundary::{self, Condition, EndConditions, EndData};
 use crate::error::{require_finite, require_positive, CoreError, ErrorKind, Result};
-use crate::bernstein::Bernstein;
+use crate::bernstein::{self, Bernstein};
 use crate::numerics::WideFloat;
 use crate::profile::NormalizedProfile;
 use crate::request::{self, EffortRequest, NormalizedWeight, Order, Values};
 use crate::trajectory::{check_time_map, Axis, Trajectory};
-use profile::PiecewiseBernstein;
 use solve::{End, EndEntry, EndMatrix, Problem, Solution};
 use std::sync::Arc;
 
@@ -63,8 +62,8 @@ pub struct ViaPlan {
     pub scalar: bool,
     /// The integer order n.
     pub order: usize,
-    /// The via positions, `via[k][d]` for point k on axis d.
-    pub via: Vec<Vec<f64>>,
+    /// The via positions, row-major (m, dims): `via[k * dims + d]` for point k on axis d.
+    pub via: Vec<f64>,
     /// Absolute passage times, s (as given, or the optimal ones).
     pub via_times: Vec<f64>,
     /// start_time, the passage times, end_time.
@@ -96,29 +95,27 @@ fn via_order(request: &EffortRequest) -> Result<usize> {
     }
 }
 
-/// The via positions, one row per point with one value per axis.
-fn via_positions(via: &[Values], dims: Option<usize>) -> Result<Vec<Vec<f64>>> {
+/// The via positions, row-major `(m, dims)`: one row per point with one value per axis.
+fn via_positions(via: &[Values], dims: Option<usize>) -> Result<Vec<f64>> {
     if via.len() > MAX_VIA_POINTS {
         return Err(CoreError::new(ErrorKind::TooLarge, "via", format!("at most {MAX_VIA_POINTS} positions"), format!("{} positions", via.len())));
     }
     let axes = dims.unwrap_or(1);
-    via.iter()
-        .enumerate()
-        .map(|(k, values)| {
-            let name = || format!("via[{k}]");
-            if values.values.is_empty() || (!values.broadcast && values.values.len() != axes) {
-                let requirement = match dims {
-                    Some(d) => format!("a number or one value per axis of the movement ({d})"),
-                    None => "a number (start and end are numbers: a 1-D movement)".to_string(),
-                };
-                return Err(CoreError::invalid(&name(), requirement, format!("{} values", values.values.len())));
-            }
-            if let Some(v) = values.values.iter().find(|v| !v.is_finite()) {
-                return Err(CoreError::invalid(&name(), "finite", crate::error::show(*v)));
-            }
-            Ok((0..axes).map(|d| values.on_axis(d)).collect())
-        })
-        .collect()
+    let mut positions = Vec::with_capacity(via.len() * axes);
+    for (k, values) in via.iter().enumerate() {
+        if values.values.is_empty() || (!values.broadcast && values.values.len() != axes) {
+            let requirement = match dims {
+                Some(d) => format!("a number or one value per axis of the movement ({d})"),
+                None => "a number (start and end are numbers: a 1-D movement)".to_string(),
+            };
+            return Err(CoreError::invalid(&format!("via[{k}]"), requirement, format!("{} values", values.values.len())));
+        }
+        if let Some(v) = values.values.iter().find(|v| !v.is_finite()) {
+            return Err(CoreError::invalid(&format!("via[{k}]"), "finite", crate::error::show(*v)));
+        }
+        positions.extend((0..axes).map(|d| values.on_axis(d)));
+    }
+    Ok(positions)
 }
 
 /// The normalised passage times of given absolute times, checked.
@@ -215,10 +212,12 @@ fn chord_widths(problem: &Problem) -> Vec<f64> {
         EndEntry::Weighted { targets, .. } => Some(targets.clone()),
         EndEntry::Natural => None,
     };
-    let mut points: Vec<Vec<f64>> = Vec::with_capacity(problem.via.len() + 2);
-    points.push(position(&problem.ends[0]).unwrap_or_else(|| problem.via[0].clone()));
-    points.extend(problem.via.iter().cloned());
-    points.push(position(&problem.ends[1]).unwrap_or_else(|| problem.via[problem.via.len() - 1].clone()));
+    let dims = problem.dims;
+    let via: Vec<Vec<f64>> = problem.via.chunks(dims).map(|p| p.to_vec()).collect();
+    let mut points: Vec<Vec<f64>> = Vec::with_capacity(via.len() + 2);
+    points.push(position(&problem.ends[0]).unwrap_or_else(|| via[0].clone()));
+    points.extend(via.iter().cloned());
+    points.push(position(&problem.ends[1]).unwrap_or_else(|| via[via.len() - 1].clone()));
     let chords: Vec<f64> =
         points.windows(2).map(|w| w[0].iter().zip(&w[1]).map(|(a, b)| (b - a) * (b - a)).sum::<f64>().sqrt()).collect();
     let mean = chords.iter().sum::<f64>() / chords.len() as f64;
@@ -250,7 +249,7 @@ pub fn plan_via_points(request: &ViaRequest) -> Result<ViaPlan> {
     let dims = axes.unwrap_or(1);
     let positions = via_positions(via, axes)?;
     let given = match &request.via_times {
-        Some(times) => Some(normalized_times(times, positions.len(), effort.start_time, effort.duration, end_time)?),
+        Some(times) => Some(normalized_times(times, via.len(), effort.start_time, effort.duration, end_time)?),
         None => None,
     };
     let (ends, weights) = request::end_data(effort, n, dims)?;
@@ -296,7 +295,7 @@ pub fn plan_via_points(request: &ViaRequest) -> Result<ViaPlan> {
         trajectory,
         scalar,
         order: n,
-        via: problem.via.clone(),
+        via: problem.via,
         via_times,
         segment_boundaries,
         optimal_times: request.via_times.is_none(),
@@ -322,22 +321,29 @@ fn trajectory_of(problem: &Problem, solution: &Solution, start_time: f64, durati
     let degree = 2 * n - 1;
     // The exact triangular map: b_j = sum_{i<=j} C(j,i) (N-i)!/N! y0_i,
     // b_(N-j) = sum_{i<=j} C(j,i) (-1)^i (N-i)!/N! y1_i, as float64 factors.
-    let mut factors = vec![0.0; n * n];
+    let mut factors = [0.0; MAX_VIA_ORDER * MAX_VIA_ORDER];
     for j in 0..n {
         for i in 0..=j {
             let inverse_falling: f64 = (0..i).map(|r| 1.0 / (degree - r) as f64).product();
             factors[j * n + i] = crate::numerics::binomial(j, i) * inverse_falling;
         }
     }
-    let powers: Vec<Vec<f64>> = solution.knots.windows(2).map(|w| (0..n).map(|i| (w[1] - w[0]).powi(i as i32)).collect()).collect();
+    let mut powers = vec![0.0; segments * n];
+    for (j, w) in solution.knots.windows(2).enumerate() {
+        for i in 0..n {
+            powers[j * n + i] = (w[1] - w[0]).powi(i as i32);
+        }
+    }
+    let knots = Arc::new(profile::Knots::new(&solution.knots));
     let mut profiles: Vec<Arc<dyn NormalizedProfile>> = Vec::with_capacity(dims);
     let mut axes = Vec::with_capacity(dims);
     let mut effort = 0.0;
-    let mut raw = vec![0.0; segments * (degree + 1)];
+    let width = degree + 1;
+    let mut raw = vec![0.0; segments * width];
     for d in 0..dims {
         let offset = solution.value(n, dims, 0, 0, d);
         for j in 0..segments {
-            let b = &mut raw[j * (degree + 1)..(j + 1) * (degree + 1)];
+            let b = &mut raw[j * width..(j + 1) * width];
             if n > FLOAT_TABLE_ORDER {
                 // The map in double-double (its binomial weights grow like 4^n).
                 let (mut start, mut end) = solution.segment_data(n, dims, j, d);
@@ -351,7 +357,7 @@ fn trajectory_of(problem: &Problem, solution: &Solution, start_time: f64, durati
                 for r in 0..n {
                     let mut sum = 0.0;
                     for i in 0..=r {
-                        let mut y = powers[j][i] * solution.value(n, dims, knot, i, d);
+                        let mut y = powers[j * n + i] * solution.value(n, dims, knot, i, d);
                         if i == 0 {
                             y -= offset;
                         }
@@ -363,23 +369,43 @@ fn trajectory_of(problem: &Problem, solution: &Solution, start_time: f64, durati
             }
         }
         let scale = raw.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let mut pieces = Vec::with_capacity(segments);
-        for (j, c) in raw.chunks(degree + 1).enumerate() {
-            let normalized: Vec<f64> = c.iter().map(|v| if scale > 0.0 { v / scale } else { *v }).collect();
-            let w = solution.knots[j + 1] - solution.knots[j];
-            let (piece, integral) = if n <= FLOAT_TABLE_ORDER {
-                let piece = Bernstein::from_float(normalized);
-                let integral = piece.integral_of_squared_derivative_float(n);
-                (piece, integral)
+        let normalized: Vec<f64> = raw.iter().map(|v| if scale > 0.0 { v / scale } else { *v }).collect();
+        // Above FLOAT_TABLE_ORDER each piece's tables in double-double.
+        let exact: Vec<Bernstein> =
+            if n > FLOAT_TABLE_ORDER { normalized.chunks_exact(width).map(|c| Bernstein::new(c.to_vec())).collect() } else { Vec::new() };
+        let integral_of = |j: usize| -> f64 {
+            let c = &normalized[j * width..(j + 1) * width];
+            if n <= FLOAT_TABLE_ORDER {
+                // Row n of the float64 derivative table (the profile's own arithmetic).
+                let current = &mut [0.0; 2 * MAX_VIA_ORDER][..width];
+                current.copy_from_slice(c);
+                for step in 0..n {
+                    bernstein::difference_step(&mut current[..width - step]);
+                }
+                let mut row = [0.0; MAX_VIA_ORDER];
+                let mut next = 0;
+                bernstein::scale_row(&current[..n], &|_| true, &mut |v| {
+                    row[next] = v;
+                    next += 1;
+                });
+                bernstein::integral_of_square_scaled(&row[..n])
             } else {
-                let piece = Bernstein::new(normalized);
-                let integral = piece.integral_of_squared_derivative(n);
-                (piece, integral)
-            };
-            effort += 0.5 * scale * scale * w.powi(1 - 2 * n as i32) * integral;
-            pieces.push(piece);
+                exact[j].integral_of_squared_derivative(n)
+            }
+        };
+        for j in 0..segments {
+            let w = solution.knots[j + 1] - solution.knots[j];
+            effort += 0.5 * scale * scale * w.powi(1 - 2 * n as i32) * integral_of(j);
         }
-        profiles.push(Arc::new(PiecewiseBernstein::new(solution.knots.clone(), pieces)));
+        let profile = if n <= FLOAT_TABLE_ORDER {
+            profile::PiecewiseBernstein::from_float(knots.clone(), degree, normalized)
+        } else {
+            profile::PiecewiseBernstein::from_tables(knots.clone(), degree, normalized, |k, nu| {
+                let piece = &exact[k];
+                (piece.scaled_derivative(nu).expect("nu is within the degree").to_vec(), piece.derivative_bound(nu))
+            })
+        };
+        profiles.push(Arc::new(profile));
         axes.push(Axis { profile: d, offset, scale });
     }
     let normalized = effort + solve::penalties(problem, solution);

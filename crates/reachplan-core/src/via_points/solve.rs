@@ -54,8 +54,8 @@ pub(crate) struct Problem {
     pub order: usize,
     pub dims: usize,
     pub ends: [End; 2],
-    /// via[k][d], k = 0..m.
-    pub via: Vec<Vec<f64>>,
+    /// The via positions, row-major (m, dims): `via[k * dims + d]`.
+    pub via: Vec<f64>,
     pub segment: Arc<Segment>,
 }
 
@@ -70,21 +70,15 @@ pub(crate) struct Solution {
     pub condition: f64,
 }
 
-/// One local variable of a quadratic term: `v = factor * X^(order)(s_knot)`.
+/// One local variable of a boundary penalty: `v = X^(order)(s_knot)`.
 #[derive(Clone, Copy)]
 struct Local {
     knot: usize,
     order: usize,
-    factor: f64,
 }
 
-/// The index of every unknown, and the knot scales.
-struct Layout {
-    index: Vec<Option<usize>>,
-    scales: Vec<f64>,
-    size: usize,
-    bandwidth: usize,
-}
+/// Marks a fixed entry in the index of the unknowns.
+const FIXED: usize = usize::MAX;
 
 impl Problem {
     fn entry(&self, knot: usize, order: usize, knots: usize) -> Option<&EndEntry> {
@@ -109,122 +103,129 @@ impl Problem {
     fn fixed_value(&self, knot: usize, order: usize, knots: usize, d: usize) -> f64 {
         match self.entry(knot, order, knots) {
             Some(EndEntry::Fixed(values)) => values[d],
-            _ => self.via[knot - 1][d],
+            _ => self.via[(knot - 1) * self.dims + d],
         }
-    }
-
-    fn layout(&self, knots: &[f64]) -> Layout {
-        let n = self.order;
-        let count = knots.len();
-        let mut index = vec![None; count * n];
-        let mut size = 0;
-        let mut first = vec![0usize; count + 1];
-        for k in 0..count {
-            first[k] = size;
-            for i in 0..n {
-                if self.is_free(k, i, count) {
-                    index[k * n + i] = Some(size);
-                    size += 1;
-                }
-            }
-        }
-        first[count] = size;
-        let bandwidth = (0..count - 1).map(|k| (first[k + 2] - first[k]).saturating_sub(1)).max().unwrap_or(0);
-        let widths: Vec<f64> = knots.windows(2).map(|w| w[1] - w[0]).collect();
-        let scales = (0..count)
-            .map(|k| {
-                let left = if k > 0 { widths[k - 1] } else { f64::INFINITY };
-                let right = if k + 1 < count { widths[k] } else { f64::INFINITY };
-                left.min(right)
-            })
-            .collect();
-        Layout { index, scales, size, bandwidth }
     }
 
     /// The optimum through the via points at the normalised passage times `knots` (0 and 1
     /// included, strictly increasing: checked by the caller).
+    ///
+    /// The unknown of order i at knot k is `c_k^i X^(i)(s_k)` (module documentation); the
+    /// normal equations are assembled segment by segment into one symmetric band (half
+    /// bandwidth: the unknowns of two neighbouring knots), equilibrated, factored once and
+    /// solved for every axis at once, with one step of iterative refinement.
     pub(crate) fn solve(&self, knots: &[f64]) -> Result<Solution> {
         let n = self.order;
         let dims = self.dims;
         let count = knots.len();
-        let layout = self.layout(knots);
-        let size = layout.size;
-        let bw = layout.bandwidth;
+        // The layout: the index of every unknown (FIXED for a known entry), the knot scales
+        // c_k (the shorter adjacent width) and their powers c_k^i, and the known values.
+        let mut index = vec![FIXED; count * n];
+        let mut scale_powers = vec![0.0; count * n];
+        let mut data = vec![0.0; count * n * dims];
+        let mut size = 0;
+        let mut bandwidth = 0;
+        let mut previous_first = 0;
+        for k in 0..count {
+            let first = size;
+            let left = if k > 0 { knots[k] - knots[k - 1] } else { f64::INFINITY };
+            let right = if k + 1 < count { knots[k + 1] - knots[k] } else { f64::INFINITY };
+            let scale = left.min(right);
+            for i in 0..n {
+                scale_powers[k * n + i] = scale.powi(i as i32);
+                if self.is_free(k, i, count) {
+                    index[k * n + i] = size;
+                    size += 1;
+                } else {
+                    for d in 0..dims {
+                        data[(k * n + i) * dims + d] = self.fixed_value(k, i, count, d);
+                    }
+                }
+            }
+            if k > 0 {
+                bandwidth = bandwidth.max(size.saturating_sub(previous_first + 1));
+            }
+            previous_first = first;
+        }
+        let bw = bandwidth;
         // Symmetric band storage: h[r * (2 bw + 1) + (c + bw - r)].
         let stride = 2 * bw + 1;
         let mut h = vec![0.0; size * stride];
         let mut g = vec![0.0; size * dims];
-        // The factor of each local variable on its unknown (computed once per term).
+        let stiffness = &self.segment.stiffness;
+        let locals = 2 * n;
         let mut factors = [0.0; 2 * super::MAX_VIA_ORDER];
-        let mut add = |locals: &[Local], matrix: &[f64], scale: f64, targets: Option<&dyn Fn(usize, usize) -> f64>| {
-            let k = locals.len();
-            for (l, e) in locals.iter().zip(factors.iter_mut()) {
-                *e = l.factor / layout.scales[l.knot].powi(l.order as i32);
-            }
-            for (a, la) in locals.iter().enumerate() {
-                let Some(ra) = layout.index[la.knot * n + la.order] else { continue };
-                let ea = factors[a];
-                for (b, lb) in locals.iter().enumerate() {
-                    let m = scale * matrix[a * k + b];
-                    if m == 0.0 {
-                        continue;
-                    }
-                    match layout.index[lb.knot * n + lb.order] {
-                        Some(rb) => {
-                            let eb = factors[b];
-                            h[ra * stride + (rb + bw - ra)] += ea * m * eb;
-                            if let Some(targets) = targets {
-                                for d in 0..dims {
-                                    g[ra * dims + d] += ea * m * targets(b, d);
-                                }
-                            }
-                        }
-                        None => {
-                            for d in 0..dims {
-                                let known = lb.factor * self.fixed_value(lb.knot, lb.order, count, d);
-                                let target = targets.map_or(0.0, |targets| targets(b, d));
-                                g[ra * dims + d] += ea * m * (target - known);
-                            }
-                        }
-                    }
-                }
-            }
-        };
-        let mut locals = Vec::with_capacity(2 * n);
+        let mut rows = [FIXED; 2 * super::MAX_VIA_ORDER];
+        let mut scaled = [0.0; 2 * super::MAX_VIA_ORDER];
         for j in 0..count - 1 {
             let w = knots[j + 1] - knots[j];
-            locals.clear();
-            for knot in [j, j + 1] {
+            let multiplier = w.powi(1 - 2 * n as i32);
+            // Local variable a = (knot, order i): its factor w^i on the data and 1 / c^i on
+            // the unknown.
+            for side in 0..2 {
+                let knot = j + side;
                 let mut factor = 1.0;
                 for i in 0..n {
-                    locals.push(Local { knot, order: i, factor });
+                    let a = side * n + i;
+                    factors[a] = factor;
+                    rows[a] = index[knot * n + i];
                     factor *= w;
                 }
             }
-            add(&locals, &self.segment.stiffness, w.powi(1 - 2 * n as i32), None);
+            for a in 0..locals {
+                scaled[a] = factors[a] / scale_powers[(j + a / n) * n + a % n];
+            }
+            for a in 0..locals {
+                let ra = rows[a];
+                if ra == FIXED {
+                    continue;
+                }
+                let ea = scaled[a];
+                let stiffness_row = &stiffness[a * locals..(a + 1) * locals];
+                for b in 0..locals {
+                    let m = multiplier * stiffness_row[b];
+                    if m == 0.0 {
+                        continue;
+                    }
+                    let rb = rows[b];
+                    if rb != FIXED {
+                        h[ra * stride + (rb + bw - ra)] += ea * m * scaled[b];
+                    } else {
+                        let known = &data[((j + b / n) * n + b % n) * dims..][..dims];
+                        for (gd, value) in g[ra * dims..(ra + 1) * dims].iter_mut().zip(known) {
+                            *gd += ea * m * (0.0 - factors[b] * value);
+                        }
+                    }
+                }
+            }
         }
         for (e, end) in self.ends.iter().enumerate() {
             let knot = if e == 0 { 0 } else { count - 1 };
             for (i, entry) in end.entries.iter().enumerate() {
                 if let EndEntry::Weighted { weight, targets } = entry {
                     let target = |_: usize, d: usize| targets[d];
-                    add(&[Local { knot, order: i, factor: 1.0 }], &[*weight], 1.0, Some(&target));
+                    self.add_penalty(&[Local { knot, order: i }], &[*weight], &target, &index, &scale_powers, &data, bw, &mut h, &mut g);
                 }
             }
             if let Some(m) = &end.matrix {
-                let locals: Vec<Local> = m.orders.iter().map(|o| Local { knot, order: *o, factor: 1.0 }).collect();
+                let locals: Vec<Local> = m.orders.iter().map(|o| Local { knot, order: *o }).collect();
                 let target = |r: usize, d: usize| m.targets[r][d];
-                add(&locals, &m.weight, 1.0, Some(&target));
+                self.add_penalty(&locals, &m.weight, &target, &index, &scale_powers, &data, bw, &mut h, &mut g);
             }
         }
-        let mut values = vec![0.0; size * dims];
         let mut condition = 1.0;
         if size > 0 {
-            let diagonal: Vec<f64> = (0..size).map(|r| h[r * stride + bw]).collect();
-            if diagonal.iter().any(|v| !(v.is_finite() && *v > 0.0)) || g.iter().any(|v| !v.is_finite()) {
+            let mut equilibrate = vec![0.0; size];
+            for (r, e) in equilibrate.iter_mut().enumerate() {
+                let v = h[r * stride + bw];
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(ill_conditioned(f64::INFINITY));
+                }
+                *e = 1.0 / v.sqrt();
+            }
+            if g.iter().any(|v| !v.is_finite()) {
                 return Err(ill_conditioned(f64::INFINITY));
             }
-            let equilibrate: Vec<f64> = diagonal.iter().map(|v| 1.0 / v.sqrt()).collect();
             let mut band = BandMatrix::zeros(size, bw, bw);
             for r in 0..size {
                 for c in r.saturating_sub(bw)..(r + bw + 1).min(size) {
@@ -240,30 +241,31 @@ impl Problem {
             if !(condition <= CONDITION_LIMIT) {
                 return Err(ill_conditioned(condition));
             }
-            let mut rhs = vec![0.0; size];
-            for d in 0..dims {
-                for r in 0..size {
-                    rhs[r] = equilibrate[r] * g[r * dims + d];
-                }
-                let mut x = rhs.clone();
-                lu.solve(&mut x);
-                // One step of iterative refinement.
-                let ax = original.multiply(&x);
-                let mut residual: Vec<f64> = rhs.iter().zip(&ax).map(|(b, a)| b - a).collect();
-                lu.solve(&mut residual);
-                for r in 0..size {
-                    values[r * dims + d] = equilibrate[r] * (x[r] + residual[r]);
+            // Every axis at once: column d of the row-major (size, dims) right-hand side.
+            let mut rhs = g;
+            for (r, e) in equilibrate.iter().enumerate() {
+                for v in &mut rhs[r * dims..(r + 1) * dims] {
+                    *v *= e;
                 }
             }
-        }
-        let mut data = vec![0.0; count * n * dims];
-        for k in 0..count {
-            for i in 0..n {
-                for d in 0..dims {
-                    data[(k * n + i) * dims + d] = match layout.index[k * n + i] {
-                        Some(r) => values[r * dims + d] / layout.scales[k].powi(i as i32),
-                        None => self.fixed_value(k, i, count, d),
-                    };
+            let mut x = rhs.clone();
+            lu.solve_columns(&mut x, dims);
+            // One step of iterative refinement.
+            let mut residual = original.multiply_columns(&x, dims);
+            for (res, b) in residual.iter_mut().zip(&rhs) {
+                *res = b - *res;
+            }
+            lu.solve_columns(&mut residual, dims);
+            for k in 0..count {
+                for i in 0..n {
+                    let r = index[k * n + i];
+                    if r == FIXED {
+                        continue;
+                    }
+                    for d in 0..dims {
+                        let v = equilibrate[r] * (x[r * dims + d] + residual[r * dims + d]);
+                        data[(k * n + i) * dims + d] = v / scale_powers[k * n + i];
+                    }
                 }
             }
         }
@@ -271,6 +273,53 @@ impl Problem {
             return Err(ill_conditioned(f64::INFINITY));
         }
         Ok(Solution { knots: knots.to_vec(), data, condition })
+    }
+
+    /// Add the boundary penalty `1/2 (v - t)^T M (v - t)` of the end variables `locals` (M
+    /// row-major, targets `target(row, axis)`) to the normal equations.
+    #[allow(clippy::too_many_arguments)]
+    fn add_penalty(
+        &self,
+        locals: &[Local],
+        matrix: &[f64],
+        target: &dyn Fn(usize, usize) -> f64,
+        index: &[usize],
+        scale_powers: &[f64],
+        data: &[f64],
+        bw: usize,
+        h: &mut [f64],
+        g: &mut [f64],
+    ) {
+        let n = self.order;
+        let dims = self.dims;
+        let stride = 2 * bw + 1;
+        let k = locals.len();
+        for (a, la) in locals.iter().enumerate() {
+            let ra = index[la.knot * n + la.order];
+            if ra == FIXED {
+                continue;
+            }
+            let ea = 1.0 / scale_powers[la.knot * n + la.order];
+            for (b, lb) in locals.iter().enumerate() {
+                let m = matrix[a * k + b];
+                if m == 0.0 {
+                    continue;
+                }
+                let rb = index[lb.knot * n + lb.order];
+                if rb != FIXED {
+                    let eb = 1.0 / scale_powers[lb.knot * n + lb.order];
+                    h[ra * stride + (rb + bw - ra)] += ea * m * eb;
+                    for d in 0..dims {
+                        g[ra * dims + d] += ea * m * target(b, d);
+                    }
+                } else {
+                    for d in 0..dims {
+                        let known = data[(lb.knot * n + lb.order) * dims + d];
+                        g[ra * dims + d] += ea * m * (target(b, d) - known);
+                    }
+                }
+            }
+        }
     }
 }
 

@@ -89,7 +89,7 @@ fn order_one_is_piecewise_linear() {
 #[test]
 fn passage_time_gradient_is_the_derivative_of_the_criterion() {
     for n in 1..=6usize {
-        let via = vec![vec![0.7, -0.2], vec![0.1, 0.5], vec![1.3, 0.4]];
+        let via = vec![0.7, -0.2, 0.1, 0.5, 1.3, 0.4];
         let problem = Problem {
             order: n,
             dims: 2,
