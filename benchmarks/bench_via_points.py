@@ -14,13 +14,19 @@ Timings are the best of several interleaved rounds; ratios are printed.
 
 from __future__ import annotations
 
+import os
 
-import numpy as np
-from scipy.interpolate import make_interp_spline
+# scipy's banded solve of these systems runs on one thread either way; OpenBLAS's idle worker
+# threads otherwise keep spinning after each scipy round and take the second core from the
+# rounds that follow (the evaluation of 10^6 samples runs on both cores).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-from timing import best_time
+import numpy as np  # noqa: E402
+from scipy.interpolate import make_interp_spline  # noqa: E402
 
-import reachplan as rp
+from timing import best_time  # noqa: E402
+
+import reachplan as rp  # noqa: E402
 
 
 def problem(dims, count, seed=0):

@@ -65,6 +65,19 @@ pub fn binomial_dd(n: usize, k: usize) -> TwoFloat {
     }
 }
 
+/// `x.powi(i)` with the same bits, without the call to the runtime's power routine for the
+/// exponents 0 to 3 (its repeated squaring gives 1, x, x x and x (x x) there).
+#[inline(always)]
+pub fn powi(x: f64, i: i32) -> f64 {
+    match i {
+        0 => 1.0,
+        1 => x,
+        2 => x * x,
+        3 => x * (x * x),
+        _ => x.powi(i),
+    }
+}
+
 /// C(n, k) rounded to float64 (correctly rounded while the exact value fits in i128); 0 for
 /// k > n.
 pub fn binomial(n: usize, k: usize) -> f64 {

@@ -149,7 +149,7 @@ fn normalized_times(times: &[f64], count: usize, start_time: f64, duration: f64,
 
 /// The canonical normalised ends: values `T^i x^(i)`, weights `wbar`, a weight of +inf fixed.
 fn normalized_ends(ends: &[EndData], n: usize, duration: f64) -> [End; 2] {
-    let power = |i: usize| duration.powi(i as i32);
+    let power = |i: usize| crate::numerics::powi(duration, i as i32);
     let convert = |data: &EndData| {
         let entries = data
             .conditions
@@ -157,7 +157,7 @@ fn normalized_ends(ends: &[EndData], n: usize, duration: f64) -> [End; 2] {
             .iter()
             .enumerate()
             .map(|(i, c)| {
-                let values: Vec<f64> = data.values[i].iter().map(|v| v * power(i)).collect();
+                let values: solve::Numbers = data.values[i].iter().map(|v| v * power(i)).collect();
                 match c {
                     Condition::Fixed => EndEntry::Fixed(values),
                     Condition::Natural => EndEntry::Natural,
@@ -208,8 +208,8 @@ fn chord_widths(problem: &Problem) -> Vec<f64> {
         return vec![1.0];
     }
     let position = |end: &End| match &end.entries[0] {
-        EndEntry::Fixed(v) => Some(v.clone()),
-        EndEntry::Weighted { targets, .. } => Some(targets.clone()),
+        EndEntry::Fixed(v) => Some(v.to_vec()),
+        EndEntry::Weighted { targets, .. } => Some(targets.to_vec()),
         EndEntry::Natural => None,
     };
     let dims = problem.dims;
@@ -331,7 +331,7 @@ fn trajectory_of(problem: &Problem, solution: &Solution, start_time: f64, durati
     let mut powers = vec![0.0; segments * n];
     for (j, w) in solution.knots.windows(2).enumerate() {
         for i in 0..n {
-            powers[j * n + i] = (w[1] - w[0]).powi(i as i32);
+            powers[j * n + i] = crate::numerics::powi(w[1] - w[0], i as i32);
         }
     }
     let knots = Arc::new(profile::Knots::new(&solution.knots));

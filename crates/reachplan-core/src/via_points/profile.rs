@@ -64,7 +64,7 @@ struct Row {
 /// is not finite.
 #[inline(always)]
 fn fold_bound(bound: f64, piece_bound: f64, inverse_width: f64, nu: usize) -> f64 {
-    let b = piece_bound * inverse_width.powi(nu as i32);
+    let b = piece_bound * crate::numerics::powi(inverse_width, nu as i32);
     if b.is_finite() {
         bound.max(b)
     } else {
@@ -165,7 +165,7 @@ impl PiecewiseBernstein {
             start: knots.breakpoints[k],
             end: knots.breakpoints[k + 1],
             inverse_duration: knots.inverse_widths[k],
-            scale: knots.inverse_widths[k].powi(nu as i32),
+            scale: crate::numerics::powi(knots.inverse_widths[k], nu as i32),
             ..TimeMap::NORMALIZED
         }
     }

@@ -19,15 +19,18 @@ use std::sync::Arc;
 /// contract (docs/via-points.md).
 pub const CONDITION_LIMIT: f64 = 1e12;
 
+/// One number per axis (inline up to three axes).
+pub(crate) type Numbers = smallvec::SmallVec<[f64; 3]>;
+
 /// One boundary entry in normalised units (derivative X^(i) = T^i x^(i)).
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) enum EndEntry {
     /// A hard condition: the value on each axis.
-    Fixed(Vec<f64>),
+    Fixed(Numbers),
     /// Free.
     Natural,
     /// The penalty `1/2 wbar (X^(i) - target)^2` (0 < wbar < inf), one target per axis.
-    Weighted { weight: f64, targets: Vec<f64> },
+    Weighted { weight: f64, targets: Numbers },
 }
 
 /// A normalised matrix weight over some orders of one end, one target row per order.
@@ -132,7 +135,7 @@ impl Problem {
             let right = if k + 1 < count { knots[k + 1] - knots[k] } else { f64::INFINITY };
             let scale = left.min(right);
             for i in 0..n {
-                scale_powers[k * n + i] = scale.powi(i as i32);
+                scale_powers[k * n + i] = crate::numerics::powi(scale, i as i32);
                 if self.is_free(k, i, count) {
                     index[k * n + i] = size;
                     size += 1;

@@ -94,10 +94,10 @@ fn passage_time_gradient_is_the_derivative_of_the_criterion() {
             order: n,
             dims: 2,
             ends: [
-                End { entries: (0..n).map(|i| EndEntry::Fixed(vec![if i == 0 { 0.1 } else { 0.0 }; 2])).collect(), matrix: None },
+                End { entries: (0..n).map(|i| EndEntry::Fixed(smallvec::smallvec![if i == 0 { 0.1 } else { 0.0 }; 2])).collect(), matrix: None },
                 End {
                     entries: (0..n)
-                        .map(|i| if i == 0 { EndEntry::Fixed(vec![1.0, 0.3]) } else { EndEntry::Natural })
+                        .map(|i| if i == 0 { EndEntry::Fixed(smallvec::smallvec![1.0, 0.3]) } else { EndEntry::Natural })
                         .collect(),
                     matrix: None,
                 },
