@@ -138,11 +138,13 @@ pub struct Trajectory {
     cost: Cost,
 }
 
-/// The maps of a trajectory's axes for one derivative order: inline for a 1-D movement.
-type Maps = SmallVec<[AxisMap; 1]>;
+/// The maps of a trajectory's axes for one derivative order: inline up to three axes.
+type Maps = SmallVec<[AxisMap; 3]>;
 
 /// Samples per block of the multi-axis path (the block lives in L1 cache).
 const BLOCK: usize = 512;
+/// Samples per block of the multi-axis path for short arrays.
+const SMALL_BLOCK: usize = 8;
 /// Arrays at least this long are split over the rayon thread pool.
 const PARALLEL_THRESHOLD: usize = 1 << 16;
 /// Newly allocated outputs at least this long (8 MiB of float64, beyond the caches) are
@@ -494,16 +496,30 @@ impl Trajectory {
             }
             return;
         }
+        // A few samples (one, in a control loop) use a small block: the block is not cleared
+        // for nothing, and each sample's arithmetic does not depend on the block's length.
+        if t.len() <= SMALL_BLOCK {
+            self.evaluate_axes(t, nu, maps, out, &mut [0.0; SMALL_BLOCK]);
+        } else {
+            self.evaluate_axes(t, nu, maps, out, &mut [0.0; BLOCK]);
+        }
+    }
+
+    /// The multi-axis path of [`Trajectory::evaluate_serial`], block by block of
+    /// `values.len()` samples.
+    #[inline(always)]
+    fn evaluate_axes(&self, t: &[f64], nu: usize, maps: &[AxisMap], out: &mut [f64], values: &mut [f64]) {
+        let dims = self.dims();
+        let block = values.len();
         let identity = TimeMap {
             start: self.start_time,
             end: self.end_time(),
             inverse_duration: maps[0].map.inverse_duration,
             ..TimeMap::NORMALIZED
         };
-        let mut values = [0.0; BLOCK];
-        for (block_index, tb) in t.chunks(BLOCK).enumerate() {
+        for (block_index, tb) in t.chunks(block).enumerate() {
             let n = tb.len();
-            let ob = &mut out[block_index * BLOCK * dims..(block_index * BLOCK + n) * dims];
+            let ob = &mut out[block_index * block * dims..(block_index * block + n) * dims];
             for (k, profile) in self.profiles.iter().enumerate() {
                 let used = self.axes.iter().zip(maps).any(|(a, m)| a.profile == k && !m.constant);
                 if used {
@@ -665,6 +681,38 @@ mod tests {
         for (i, x) in t.iter().enumerate().step_by(997) {
             traj.evaluate_at(*x, 2, &mut one).unwrap();
             assert_eq!(&parallel[2 * i..2 * i + 2], &one);
+        }
+    }
+
+    /// Short arrays (the small block) and long ones (the full block) give every sample the
+    /// bits of the point path, for a shared profile and for one profile per axis.
+    #[test]
+    fn every_array_length_gives_the_bits_of_the_point_path() {
+        let shared = minimum_jerk();
+        let per_axis = Trajectory::new(
+            0.5,
+            2.0,
+            vec![Arc::new(integer_beta_bernstein(3, 3)), Arc::new(integer_beta_bernstein(2, 4)), Arc::new(integer_beta_bernstein(1, 1))],
+            vec![Axis { profile: 0, offset: 1.0, scale: 2.0 }, Axis { profile: 1, offset: -1.0, scale: 0.5 }, Axis { profile: 2, offset: 0.0, scale: 0.0 }],
+            f64::NAN,
+        )
+        .unwrap();
+        for traj in [shared, per_axis] {
+            let dims = traj.dims();
+            for length in [1usize, 2, 7, 8, 9, 31, 511, 512, 513, 1100] {
+                let t: Vec<f64> = (0..length).map(|i| 0.2 + 2.6 * i as f64 / length as f64).chain([f64::NAN]).collect();
+                for nu in 0..4 {
+                    let mut array = vec![0.0; t.len() * dims];
+                    traj.evaluate(&t, nu, &mut array).unwrap();
+                    let mut one = vec![0.0; dims];
+                    for (i, x) in t.iter().enumerate() {
+                        traj.evaluate_at(*x, nu, &mut one).unwrap();
+                        let expected: Vec<u64> = one.iter().map(|v| v.to_bits()).collect();
+                        let got: Vec<u64> = array[i * dims..(i + 1) * dims].iter().map(|v| v.to_bits()).collect();
+                        assert_eq!(got, expected, "length {length}, nu {nu}, t {x}");
+                    }
+                }
+            }
         }
     }
 
