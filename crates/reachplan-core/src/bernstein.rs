@@ -339,6 +339,39 @@ pub(crate) fn integral_of_square_scaled(c: &[f64]) -> f64 {
     total / (2 * m + 1) as f64
 }
 
+/// The binomials `C(2m, k)`, k = 0..=2m, of [`integral_of_square_scaled`] (the exact float64
+/// recurrence), for [`integral_of_square_with`]; m at most 15 (the via-point orders).
+#[inline]
+pub(crate) fn wide_binomials(m: usize) -> [f64; 31] {
+    debug_assert!(m <= 15);
+    let mut wide = [0.0; 31];
+    let mut value = 1.0f64;
+    for (k, w) in wide.iter_mut().enumerate().take(2 * m + 1) {
+        if k > 0 {
+            value = value * (2 * m - k + 1) as f64 / k as f64;
+        }
+        *w = value;
+    }
+    wide
+}
+
+/// [`integral_of_square_scaled`] of a non-empty row with its binomials computed once by
+/// [`wide_binomials`] (the same bits).
+#[inline]
+pub(crate) fn integral_of_square_with(c: &[f64], wide: &[f64; 31]) -> f64 {
+    let m = c.len() - 1;
+    debug_assert!(m <= 15);
+    let mut total = 0.0;
+    for (k, w) in wide.iter().enumerate().take(2 * m + 1) {
+        let mut inner = 0.0;
+        for i in k.saturating_sub(m)..=k.min(m) {
+            inner += c[i] * c[k - i];
+        }
+        total += inner / w;
+    }
+    total / (2 * m + 1) as f64
+}
+
 /// The Bernstein coefficients of the derivative: `m (b_(j+1) - b_j)`, degree m - 1.
 fn difference(b: &[TwoFloat]) -> Vec<TwoFloat> {
     let m = (b.len() - 1) as f64;

@@ -373,6 +373,14 @@ fn trajectory_of(problem: &Problem, solution: &Solution, start_time: f64, durati
         // Above FLOAT_TABLE_ORDER each piece's tables in double-double.
         let exact: Vec<Bernstein> =
             if n > FLOAT_TABLE_ORDER { normalized.chunks_exact(width).map(|c| Bernstein::new(c.to_vec())).collect() } else { Vec::new() };
+        let wide = bernstein::wide_binomials(n - 1);
+        // The binomials C(n - 1, j) of row n (the recurrence of `scale_row`, once).
+        let mut binomials = [0.0; MAX_VIA_ORDER];
+        let mut next = 0;
+        bernstein::scale_row(&[1.0; MAX_VIA_ORDER][..n], &|_| true, &mut |v| {
+            binomials[next] = v;
+            next += 1;
+        });
         let integral_of = |j: usize| -> f64 {
             let c = &normalized[j * width..(j + 1) * width];
             if n <= FLOAT_TABLE_ORDER {
@@ -383,12 +391,10 @@ fn trajectory_of(problem: &Problem, solution: &Solution, start_time: f64, durati
                     bernstein::difference_step(&mut current[..width - step]);
                 }
                 let mut row = [0.0; MAX_VIA_ORDER];
-                let mut next = 0;
-                bernstein::scale_row(&current[..n], &|_| true, &mut |v| {
-                    row[next] = v;
-                    next += 1;
-                });
-                bernstein::integral_of_square_scaled(&row[..n])
+                for ((r, b), c) in row.iter_mut().zip(&current[..n]).zip(&binomials[..n]) {
+                    *r = b * c;
+                }
+                bernstein::integral_of_square_with(&row[..n], &wide)
             } else {
                 exact[j].integral_of_squared_derivative(n)
             }

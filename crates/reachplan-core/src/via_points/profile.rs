@@ -78,8 +78,48 @@ impl PiecewiseBernstein {
     /// first used.
     pub(crate) fn from_float(knots: Arc<Knots>, degree: usize, coefficients: Vec<f64>) -> Self {
         debug_assert_eq!(coefficients.len(), knots.pieces() * (degree + 1));
-        let rows = (0..=degree).map(|_| OnceLock::new()).collect();
-        PiecewiseBernstein { knots, degree, coefficients, rows }
+        let rows: Box<[OnceLock<Row>]> = (0..=degree).map(|_| OnceLock::new()).collect();
+        let profile = PiecewiseBernstein { knots, degree, coefficients, rows };
+        // Positions and velocities are checked when the trajectory is built: both rows in one
+        // pass over the pieces (the operations of `build_row`).
+        let (row0, row1) = profile.build_first_rows();
+        let _ = profile.rows[0].set(row0);
+        if let Some(row1) = row1 {
+            let _ = profile.rows[1].set(row1);
+        }
+        profile
+    }
+
+    /// Rows 0 and 1 (None for a constant piece) in one pass.
+    fn build_first_rows(&self) -> (Row, Option<Row>) {
+        let degree = self.degree;
+        let pieces = self.knots.pieces();
+        let binomials = |width: usize| {
+            let mut binomials = [0.0; 2 * super::MAX_VIA_ORDER];
+            let mut next = 0;
+            bernstein::scale_row(&[1.0; 2 * super::MAX_VIA_ORDER][..width], &|_| true, &mut |v| {
+                binomials[next] = v;
+                next += 1;
+            });
+            binomials
+        };
+        let (first, second) = (binomials(degree + 1), binomials(degree));
+        let mut row0 = Row { scaled: Vec::with_capacity(pieces * (degree + 1)), bound: 0.0 };
+        let mut row1 = Row { scaled: Vec::with_capacity(pieces * degree), bound: 0.0 };
+        let mut current = [0.0; 2 * super::MAX_VIA_ORDER];
+        for (k, c) in self.coefficients.chunks_exact(degree + 1).enumerate() {
+            let current = &mut current[..=degree];
+            current.copy_from_slice(c);
+            let iw = self.knots.inverse_widths[k];
+            row0.scaled.extend(current.iter().zip(&first[..=degree]).map(|(b, c)| b * c));
+            row0.bound = fold_bound(row0.bound, bernstein::row_bound(current), iw, 0);
+            if degree > 0 {
+                bernstein::difference_step(current);
+                row1.scaled.extend(current[..degree].iter().zip(&second[..degree]).map(|(b, c)| b * c));
+                row1.bound = fold_bound(row1.bound, bernstein::row_bound(&current[..degree]), iw, 1);
+            }
+        }
+        (row0, (degree > 0).then_some(row1))
     }
 
     /// A profile from pieces whose whole derivative tables are given (`table(k, nu)`: the

@@ -176,7 +176,8 @@ impl Problem {
                 }
             }
             for a in 0..locals {
-                scaled[a] = factors[a] / scale_powers[(j + a / n) * n + a % n];
+                // Local a is (knot j + a / n, order a % n): entry j n + a of the knot tables.
+                scaled[a] = factors[a] / scale_powers[j * n + a];
             }
             for a in 0..locals {
                 let ra = rows[a];
@@ -194,7 +195,7 @@ impl Problem {
                     if rb != FIXED {
                         h[ra * stride + (rb + bw - ra)] += ea * m * scaled[b];
                     } else {
-                        let known = &data[((j + b / n) * n + b % n) * dims..][..dims];
+                        let known = &data[(j * n + b) * dims..][..dims];
                         for (gd, value) in g[ra * dims..(ra + 1) * dims].iter_mut().zip(known) {
                             *gd += ea * m * (0.0 - factors[b] * value);
                         }
