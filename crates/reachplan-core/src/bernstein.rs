@@ -241,8 +241,12 @@ impl NormalizedProfile for Bernstein {
         Some(Bernstein::derivative_bound(self, nu))
     }
 
+    /// One time (a sample of a control loop) through the scalar sum, without the lane
+    /// kernel's set-up; more through the lane kernel. Both give the same bits (the lanes skip
+    /// leading zero coefficients, whose terms are exact zeros in the scalar sum).
     fn evaluate_mapped(&self, t: &[f64], nu: usize, map: &TimeMap, out: &mut [f64]) {
         match self.scaled_derivative(nu) {
+            Some(c) if t.len() == 1 && !out.is_empty() => out[0] = map.output(t[0], scaled_horner(c, map.normalize(t[0]))),
             Some(c) => scaled_horner_affine_slice(c, t, map, out),
             None => {
                 for (x, o) in t.iter().zip(out.iter_mut()) {
@@ -726,6 +730,35 @@ mod tests {
             scaled_horner_slice(c, &s, &mut out);
             for (x, o) in s.iter().zip(&out) {
                 assert_eq!(o.to_bits(), (scaled_horner(c, *x) + 0.0).to_bits(), "nu={nu} s={x}");
+            }
+        }
+    }
+
+    /// A single time and the same time inside an array give the same bits, for profiles with
+    /// leading zero coefficients (rest to rest) and without, at the ends, outside and at NaN.
+    #[test]
+    fn one_time_and_an_array_give_the_same_bits() {
+        let profiles = [
+            Bernstein::new(vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0]),
+            Bernstein::from_endpoint_derivatives(&[0.3, -1.2, 4.0, 0.5], &[1.5, 0.7, -2.0]),
+            Bernstein::new(vec![-0.0, 0.0, -2.5, 1e-300, 7.0]),
+        ];
+        let t: Vec<f64> = [-1.0, 0.5, 0.5 + 1e-17, 0.9, 1.3, 2.5 - 1e-16, 2.5, 3.0, f64::NAN]
+            .into_iter()
+            .chain((0..40).map(|i| 0.5 + 2.0 * i as f64 / 39.0))
+            .collect();
+        for p in &profiles {
+            for nu in 0..=p.degree() + 1 {
+                for zero_outside in [false, true] {
+                    let map = TimeMap { start: 0.5, end: 2.5, inverse_duration: 0.5, scale: -1.75, offset: 0.25, zero_outside, stream: false };
+                    let mut array = vec![0.0; t.len()];
+                    p.evaluate_mapped(&t, nu, &map, &mut array);
+                    for (x, a) in t.iter().zip(&array) {
+                        let mut one = [0.0];
+                        p.evaluate_mapped(&[*x], nu, &map, &mut one);
+                        assert_eq!(one[0].to_bits(), a.to_bits(), "nu={nu} t={x}");
+                    }
+                }
             }
         }
     }
