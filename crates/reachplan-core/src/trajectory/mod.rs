@@ -208,7 +208,7 @@ impl Trajectory {
 
     /// A straight-line movement from `start` to `end` with one shared profile (P(0) = 0,
     /// P(1) = 1 is the caller's responsibility).
-    #[inline]
+    #[inline(always)]
     pub fn straight_line(
         start: &[f64],
         end: &[f64],
@@ -224,11 +224,13 @@ impl Trajectory {
                 format!("{} axes", end.len()),
             ));
         }
-        let axes = start
-            .iter()
-            .zip(end)
-            .map(|(a, b)| Axis { profile: 0, offset: *a, scale: b - a })
-            .collect();
+        let axis = |(a, b): (&f64, &f64)| Axis { profile: 0, offset: *a, scale: b - a };
+        // One axis inline; more in a vector of the exact size that the SmallVec adopts (one
+        // allocation, without SmallVec's growth path).
+        let axes = match (start, end) {
+            ([a], [b]) => SmallVec::from_buf([axis((a, b))]),
+            _ => SmallVec::from_vec(start.iter().zip(end).map(axis).collect()),
+        };
         Trajectory::from_parts(start_time, duration, smallvec![profile.into()], axes, cost.into())
     }
 
