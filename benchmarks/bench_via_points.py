@@ -8,7 +8,8 @@ Run:  python benchmarks/bench_via_points.py
    The maximum difference of the positions on 2001 times is printed relative to the distance.
 2. Optimal passage times for 5 via points (order 3, 3-D): the time of one plan.
 3. Evaluation per sample (10^6 samples, positions) of a 5-via-point trajectory against a
-   single-segment minimum-jerk one (1-D and 3-D).
+   single-segment minimum-jerk one (1-D and 3-D), and in 1-D against one segment whose ends
+   move (nonzero boundary velocity and acceleration).
 Timings are the best of several interleaved rounds; ratios are printed.
 """
 
@@ -84,14 +85,22 @@ def main():
         if dims == 1:
             curved = rp.minimum_effort(0.0, 0.3, 0.8, via=list(via[:, 0]), via_times=list(times))
             straight = rp.minimum_jerk(0.0, 0.3, 0.8)
+            moving = rp.minimum_effort(0.0, 0.3, 0.8, initial=[0.2, 0.1], final=[0.1, -0.3])
         else:
             curved = rp.minimum_effort(start, end, 0.8, via=via, via_times=times)
             straight = rp.minimum_jerk(start, end, 0.8)
+            moving = None
         out = np.empty(t.shape + ((dims,) if dims > 1 else ()))
         ours = best_time(lambda: curved(t, out=out), repeat=7, number=3)
         single = best_time(lambda: straight(t, out=out), repeat=7, number=3)
         print(f"   {dims}-D: via points {ours * 1e9 / len(t):.2f} ns, single segment "
               f"{single * 1e9 / len(t):.2f} ns, ratio {ours / single:.2f}")
+        if moving is not None:
+            # One segment whose ends move (six nonzero Bernstein coefficients, as a via-point
+            # segment has; the rest-to-rest segment has three).
+            general = best_time(lambda: moving(t, out=out), repeat=7, number=3)
+            print(f"   {dims}-D: one segment with moving ends {general * 1e9 / len(t):.2f} ns, "
+                  f"via points / it {ours / general:.2f}")
 
 
 if __name__ == "__main__":

@@ -249,6 +249,36 @@ def test_bad_via_input_names_the_argument_and_the_value(arguments, error, name, 
     assert message.startswith(name) and value in message, message
 
 
+def test_every_spelling_of_the_positions_plans_the_same_movement():
+    """Contiguous arrays (copied whole), strided views and integer arrays (read through a borrow
+    or converted), lists of floats and of numpy scalars give the same samples bit for bit;
+    masked arrays are refused by name."""
+    via = np.array([[0.1, 0.2, 0.0], [0.2, 0.1, 0.05]])
+    times = np.array([0.3, 0.6])
+    t = np.linspace(-0.1, 1.1, 25)
+    reference = rp.minimum_effort(np.zeros(3), np.ones(3), 1.0, via=via, via_times=times)(t)
+    wide = np.zeros((2, 6))
+    wide[:, ::2] = via
+    spread = np.array([0.3, 0.0, 0.6])
+    spellings = [
+        dict(via=wide[:, ::2], via_times=spread[::2]),
+        dict(via=np.asfortranarray(via), via_times=list(times)),
+        dict(via=[list(row) for row in via], via_times=[np.float64(x) for x in times]),
+        dict(via=[np.asarray(row) for row in via], via_times=tuple(times)),
+    ]
+    for spelling in spellings:
+        np.testing.assert_array_equal(rp.minimum_effort(np.zeros(3), np.ones(3), 1.0, **spelling)(t), reference)
+    whole = rp.minimum_effort(0.0, 3.0, 1.0, via=np.array([1, 2]), via_times=[0.3, 0.6])(t)
+    np.testing.assert_array_equal(rp.minimum_effort(0.0, 3.0, 1.0, via=[1.0, 2.0], via_times=[0.3, 0.6])(t), whole)
+    masked = np.ma.masked_array(via, mask=[[0, 1, 0], [0, 0, 0]])
+    with pytest.raises(ArgumentTypeError) as raised:
+        rp.minimum_effort(np.zeros(3), np.ones(3), 1.0, via=masked, via_times=times)
+    assert raised.value.argument == "via[0]"
+    with pytest.raises(ArgumentTypeError) as raised:
+        rp.minimum_effort(np.ma.masked_array(np.zeros(3)), np.ones(3), 1.0, via=via, via_times=times)
+    assert raised.value.argument == "start"
+
+
 def test_vector_via_points_of_the_wrong_dimension():
     with pytest.raises(InvalidArgumentError, match=r"via\[1\] must be a number or one value per axis of the movement \(3\)"):
         rp.minimum_effort(np.zeros(3), np.ones(3), 1.0, via=[[0.1, 0.2, 0.3], [0.1, 0.2]], via_times=[0.3, 0.6])

@@ -193,7 +193,7 @@ pub fn values(name: &str, value: &Bound<'_, PyAny>) -> PyResult<Values> {
         // float64 is read in place (any strides); other real dtypes are converted by NumPy first.
         if let Ok(array) = value.downcast::<numpy::PyArray1<f64>>() {
             // A contiguous array is read whole (no borrow bookkeeping); any other strides
-            // through a borrow.
+            // through a borrow. (One dimension: C and Fortran order are the same.)
             let numbers: smallvec::SmallVec<[f64; 3]> = match array.to_vec() {
                 Ok(values) => smallvec::SmallVec::from_vec(values),
                 Err(_) => array.readonly().as_array().iter().copied().collect(),

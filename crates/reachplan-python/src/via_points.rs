@@ -34,10 +34,11 @@ fn real_array(value: &Bound<'_, PyAny>, ndim: usize) -> PyResult<Option<(Vec<f64
     }
     let shape = array.shape().to_vec();
     // float64 is read in place; other real dtypes are converted by NumPy first.
-    // A contiguous array is copied whole (no borrow bookkeeping); any other strides are read
-    // through a borrow.
-    let read = |array: &Bound<'_, numpy::PyArrayDyn<f64>>| {
-        array.to_vec().unwrap_or_else(|_| array.readonly().as_array().iter().copied().collect())
+    // A C-contiguous array is copied whole (no borrow bookkeeping; its memory order is the
+    // row-major order read here); any other layout (Fortran order, strides) through a borrow.
+    let read = |array: &Bound<'_, numpy::PyArrayDyn<f64>>| match array.is_c_contiguous() {
+        true => array.to_vec().unwrap_or_else(|_| array.readonly().as_array().iter().copied().collect()),
+        false => array.readonly().as_array().iter().copied().collect(),
     };
     if let Ok(array) = value.downcast::<numpy::PyArrayDyn<f64>>() {
         return Ok(Some((read(array), shape)));
