@@ -303,6 +303,20 @@ pub(crate) fn scale_row(row: &[f64], keep: &impl Fn(f64) -> bool, scaled: &mut i
     true
 }
 
+/// The binomials `C(width - 1, j)`, j < width, by the recurrence of [`scale_row`] (the same
+/// bits), for rows of at most 32 coefficients (the via-point degrees).
+#[inline]
+pub(crate) fn row_binomials(width: usize) -> [f64; 32] {
+    debug_assert!(width <= 32);
+    let mut binomials = [0.0; 32];
+    let mut next = 0;
+    scale_row(&[1.0; 32][..width], &|_| true, &mut |v| {
+        binomials[next] = v;
+        next += 1;
+    });
+    binomials
+}
+
 /// One differencing step in place: `b_j <- m (b_(j+1) - b_j)` for j < m (the first m entries
 /// then hold the derivative's coefficients, degree m - 1).
 #[inline(always)]
@@ -328,27 +342,14 @@ pub(crate) fn integral_of_square_scaled(c: &[f64]) -> f64 {
         return 0.0;
     }
     let m = c.len() - 1;
-    let mut total = 0.0;
-    let mut wide = 1.0f64;
-    for k in 0..=2 * m {
-        if k > 0 {
-            wide = wide * (2 * m - k + 1) as f64 / k as f64;
-        }
-        let mut inner = 0.0;
-        for i in k.saturating_sub(m)..=k.min(m) {
-            inner += c[i] * c[k - i];
-        }
-        total += inner / wide;
-    }
-    total / (2 * m + 1) as f64
+    let mut wide = vec![0.0; 2 * m + 1];
+    fill_wide_binomials(m, &mut wide);
+    integral_of_square_with(c, &wide)
 }
 
-/// The binomials `C(2m, k)`, k = 0..=2m, of [`integral_of_square_scaled`] (the exact float64
-/// recurrence), for [`integral_of_square_with`]; m at most 15 (the via-point orders).
+/// `wide[k] = C(2m, k)`, k = 0..=2m, by the exact float64 recurrence.
 #[inline]
-pub(crate) fn wide_binomials(m: usize) -> [f64; 31] {
-    debug_assert!(m <= 15);
-    let mut wide = [0.0; 31];
+fn fill_wide_binomials(m: usize, wide: &mut [f64]) {
     let mut value = 1.0f64;
     for (k, w) in wide.iter_mut().enumerate().take(2 * m + 1) {
         if k > 0 {
@@ -356,15 +357,23 @@ pub(crate) fn wide_binomials(m: usize) -> [f64; 31] {
         }
         *w = value;
     }
+}
+
+/// The binomials `C(2m, k)` of [`integral_of_square_with`] for m at most 15 (the via-point
+/// orders), without an allocation.
+#[inline]
+pub(crate) fn wide_binomials(m: usize) -> [f64; 31] {
+    debug_assert!(m <= 15);
+    let mut wide = [0.0; 31];
+    fill_wide_binomials(m, &mut wide);
     wide
 }
 
-/// [`integral_of_square_scaled`] of a non-empty row with its binomials computed once by
-/// [`wide_binomials`] (the same bits).
+/// [`integral_of_square_scaled`] of a non-empty row of m + 1 coefficients with the binomials
+/// `wide[k] = C(2m, k)` given (computed once for many rows).
 #[inline]
-pub(crate) fn integral_of_square_with(c: &[f64], wide: &[f64; 31]) -> f64 {
+pub(crate) fn integral_of_square_with(c: &[f64], wide: &[f64]) -> f64 {
     let m = c.len() - 1;
-    debug_assert!(m <= 15);
     let mut total = 0.0;
     for (k, w) in wide.iter().enumerate().take(2 * m + 1) {
         let mut inner = 0.0;

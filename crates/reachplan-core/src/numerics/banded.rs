@@ -49,13 +49,7 @@ impl BandMatrix {
 
     /// y = A x for the matrix as built (before factorisation).
     pub fn multiply(&self, x: &[f64]) -> Vec<f64> {
-        (0..self.size)
-            .map(|r| {
-                let first = r.saturating_sub(self.lower);
-                let last = (r + self.upper).min(self.size - 1);
-                (first..=last).map(|c| self.values[self.index(r, c)] * x[c]).sum()
-            })
-            .collect()
+        self.multiply_fixed::<1>(x)
     }
 
     /// `A X` for the matrix as built (before factorisation) and `columns` right-hand sides,
@@ -265,25 +259,7 @@ impl BandLu {
 
     /// Solve A x = b in place.
     pub fn solve(&self, b: &mut [f64]) {
-        let a = &self.matrix;
-        let n = a.size;
-        let reach = a.lower + a.upper;
-        for j in 0..n {
-            b.swap(j, self.pivots[j]);
-            let bj = b[j];
-            if bj != 0.0 {
-                for r in j + 1..=(j + a.lower).min(n - 1) {
-                    b[r] -= a.values[a.index(r, j)] * bj;
-                }
-            }
-        }
-        for j in (0..n).rev() {
-            let mut sum = b[j];
-            for c in j + 1..=(j + reach).min(n - 1) {
-                sum -= a.values[a.index(j, c)] * b[c];
-            }
-            b[j] = sum / a.values[a.index(j, j)];
-        }
+        self.solve_fixed::<1>(b)
     }
 }
 

@@ -374,13 +374,8 @@ fn trajectory_of(problem: &Problem, solution: &Solution, start_time: f64, durati
         let exact: Vec<Bernstein> =
             if n > FLOAT_TABLE_ORDER { normalized.chunks_exact(width).map(|c| Bernstein::new(c.to_vec())).collect() } else { Vec::new() };
         let wide = bernstein::wide_binomials(n - 1);
-        // The binomials C(n - 1, j) of row n (the recurrence of `scale_row`, once).
-        let mut binomials = [0.0; MAX_VIA_ORDER];
-        let mut next = 0;
-        bernstein::scale_row(&[1.0; MAX_VIA_ORDER][..n], &|_| true, &mut |v| {
-            binomials[next] = v;
-            next += 1;
-        });
+        // The binomials C(n - 1, j) of row n (once).
+        let binomials = bernstein::row_binomials(n);
         let integral_of = |j: usize| -> f64 {
             let c = &normalized[j * width..(j + 1) * width];
             if n <= FLOAT_TABLE_ORDER {

@@ -77,49 +77,15 @@ impl PiecewiseBernstein {
     /// each piece in its local time, piece after piece; the derivative tables are built when
     /// first used.
     pub(crate) fn from_float(knots: Arc<Knots>, degree: usize, coefficients: Vec<f64>) -> Self {
-        debug_assert_eq!(coefficients.len(), knots.pieces() * (degree + 1));
+        debug_assert!(degree >= 1 && coefficients.len() == knots.pieces() * (degree + 1));
         let rows: Box<[OnceLock<Row>]> = (0..=degree).map(|_| OnceLock::new()).collect();
         let profile = PiecewiseBernstein { knots, degree, coefficients, rows };
-        // Positions and velocities are checked when the trajectory is built: both rows in one
-        // pass over the pieces (the operations of `build_row`).
-        let (row0, row1) = profile.build_first_rows();
-        let _ = profile.rows[0].set(row0);
-        if let Some(row1) = row1 {
-            let _ = profile.rows[1].set(row1);
-        }
+        // Positions and velocities are checked when the trajectory is built: both rows now,
+        // in one pass over the pieces (the degree 2n - 1 is at least 1).
+        let [position, velocity] = profile.build_rows::<2>(0);
+        let _ = profile.rows[0].set(position);
+        let _ = profile.rows[1].set(velocity);
         profile
-    }
-
-    /// Rows 0 and 1 (None for a constant piece) in one pass.
-    fn build_first_rows(&self) -> (Row, Option<Row>) {
-        let degree = self.degree;
-        let pieces = self.knots.pieces();
-        let binomials = |width: usize| {
-            let mut binomials = [0.0; 2 * super::MAX_VIA_ORDER];
-            let mut next = 0;
-            bernstein::scale_row(&[1.0; 2 * super::MAX_VIA_ORDER][..width], &|_| true, &mut |v| {
-                binomials[next] = v;
-                next += 1;
-            });
-            binomials
-        };
-        let (first, second) = (binomials(degree + 1), binomials(degree));
-        let mut row0 = Row { scaled: Vec::with_capacity(pieces * (degree + 1)), bound: 0.0 };
-        let mut row1 = Row { scaled: Vec::with_capacity(pieces * degree), bound: 0.0 };
-        let mut current = [0.0; 2 * super::MAX_VIA_ORDER];
-        for (k, c) in self.coefficients.chunks_exact(degree + 1).enumerate() {
-            let current = &mut current[..=degree];
-            current.copy_from_slice(c);
-            let iw = self.knots.inverse_widths[k];
-            row0.scaled.extend(current.iter().zip(&first[..=degree]).map(|(b, c)| b * c));
-            row0.bound = fold_bound(row0.bound, bernstein::row_bound(current), iw, 0);
-            if degree > 0 {
-                bernstein::difference_step(current);
-                row1.scaled.extend(current[..degree].iter().zip(&second[..degree]).map(|(b, c)| b * c));
-                row1.bound = fold_bound(row1.bound, bernstein::row_bound(&current[..degree]), iw, 1);
-            }
-        }
-        (row0, (degree > 0).then_some(row1))
     }
 
     /// A profile from pieces whose whole derivative tables are given (`table(k, nu)`: the
@@ -147,32 +113,39 @@ impl PiecewiseBernstein {
         self.rows[nu].get_or_init(|| self.build_row(nu))
     }
 
-    /// Row nu from the coefficients: nu differencing steps and the scaling of
-    /// [`crate::bernstein::difference_table`] (the same operations, so the same bits).
+    /// Row nu from the coefficients (built on first use).
     #[cold]
     fn build_row(&self, nu: usize) -> Row {
+        let [row] = self.build_rows::<1>(nu);
+        row
+    }
+
+    /// Rows `first..first + R` from the coefficients in one pass over the pieces: the
+    /// differencing steps and the scaling of [`crate::bernstein::difference_table`] (the same
+    /// operations, so the same bits). `first + R - 1` must not exceed the degree.
+    fn build_rows<const R: usize>(&self, first: usize) -> [Row; R] {
         let degree = self.degree;
-        let width = degree - nu + 1;
-        let mut scaled = Vec::with_capacity(self.knots.pieces() * width);
-        let mut bound = 0.0f64;
-        // The binomials of the row (the recurrence of `scale_row`, once for every piece).
-        let mut binomials = [0.0; 2 * super::MAX_VIA_ORDER];
-        let mut next = 0;
-        bernstein::scale_row(&[1.0; 2 * super::MAX_VIA_ORDER][..width], &|_| true, &mut |v| {
-            binomials[next] = v;
-            next += 1;
-        });
+        let pieces = self.knots.pieces();
+        let mut rows: [Row; R] = std::array::from_fn(|i| Row { scaled: Vec::with_capacity(pieces * (degree - first - i + 1)), bound: 0.0 });
+        let binomials: [[f64; 32]; R] = std::array::from_fn(|i| bernstein::row_binomials(degree - first - i + 1));
         let mut current = [0.0; 2 * super::MAX_VIA_ORDER];
         for (k, c) in self.coefficients.chunks_exact(degree + 1).enumerate() {
             let current = &mut current[..=degree];
             current.copy_from_slice(c);
-            for step in 0..nu {
+            for step in 0..first {
                 bernstein::difference_step(&mut current[..=degree - step]);
             }
-            scaled.extend(current[..width].iter().zip(&binomials[..width]).map(|(b, c)| b * c));
-            bound = fold_bound(bound, bernstein::row_bound(&current[..width]), self.knots.inverse_widths[k], nu);
+            let iw = self.knots.inverse_widths[k];
+            for i in 0..R {
+                let width = degree - first - i + 1;
+                if i > 0 {
+                    bernstein::difference_step(&mut current[..=width]);
+                }
+                rows[i].scaled.extend(current[..width].iter().zip(&binomials[i][..width]).map(|(b, c)| b * c));
+                rows[i].bound = fold_bound(rows[i].bound, bernstein::row_bound(&current[..width]), iw, first + i);
+            }
         }
-        Row { scaled, bound }
+        rows
     }
 
     /// The scaled coefficients of the nu-th derivative of piece k (`None` beyond the degree).
