@@ -41,8 +41,21 @@ fn row_offset(degree: usize, nu: usize) -> usize {
 }
 
 /// The largest magnitude of a row of coefficients, +inf if one is not finite.
+#[inline(always)]
 fn largest_magnitude(row: impl Iterator<Item = f64>) -> f64 {
-    row.fold(0.0, |m: f64, v| if v.is_finite() { m.max(v.abs()) } else { f64::INFINITY })
+    // Branch-free: one comparison per value (`f64::max`'s NaN rule is not needed: a value that
+    // is not finite gives +inf whatever the others are).
+    let (mut largest, mut finite) = (0.0f64, true);
+    for v in row {
+        finite &= v.is_finite();
+        let magnitude = v.abs();
+        largest = if magnitude > largest { magnitude } else { largest };
+    }
+    if finite {
+        largest
+    } else {
+        f64::INFINITY
+    }
 }
 
 impl Bernstein {

@@ -20,6 +20,7 @@
 //!   product may not (docs/accuracy.md, "Numerical contract").
 
 pub(crate) mod banded;
+pub(crate) mod symmetric_band;
 
 use std::borrow::Cow;
 use std::sync::OnceLock;

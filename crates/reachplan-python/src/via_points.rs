@@ -62,10 +62,11 @@ fn via(value: &Bound<'_, PyAny>) -> PyResult<Option<Vec<Values>>> {
         return Ok(Some(flat.into_iter().map(Values::scalar).collect()));
     }
     let list = items("via", value)?;
-    // The item's name is formatted only for an item that fails (the common path formats nothing).
+    // Floats and their subclasses (NumPy's float64 scalars) are read directly; the item's name
+    // is formatted only for an item that fails (the common path formats nothing).
     list.iter()
         .enumerate()
-        .map(|(k, item)| match item.downcast_exact::<PyFloat>() {
+        .map(|(k, item)| match item.downcast::<PyFloat>() {
             Ok(float) => Ok(Values::scalar(float.value())),
             Err(_) => convert::values(&format!("via[{k}]"), item),
         })
@@ -82,9 +83,10 @@ fn via_times(value: &Bound<'_, PyAny>) -> PyResult<Option<Vec<f64>>> {
         return Ok(Some(flat));
     }
     let list = items("via_times", value)?;
+    // Floats and their subclasses (NumPy's float64 scalars) directly, as in `via`.
     list.iter()
         .enumerate()
-        .map(|(k, item)| match item.downcast_exact::<PyFloat>() {
+        .map(|(k, item)| match item.downcast::<PyFloat>() {
             Ok(float) => Ok(float.value()),
             Err(_) => convert::real(&format!("via_times[{k}]"), item),
         })

@@ -2,8 +2,11 @@
 //! `dgbtrf`: row interchanges applied step by step, multipliers kept where they were made).
 //!
 //! Used by the KKT systems of the bounded-effort active-set refinement (banded once their
-//! unknowns are ordered stage by stage: half bandwidth about 3n) and by the via-point systems
-//! (block tridiagonal by knot). A factorisation costs O(N b^2) for N unknowns and half
+//! unknowns are ordered stage by stage: half bandwidth about 3n; indefinite) and by the
+//! via-point systems above order 8 (block tridiagonal by knot; symmetric positive definite in
+//! exact arithmetic, but the float64 rounding of their stiffness leaves the smallest
+//! directions indefinite, so they are factored with pivoting; lower orders use
+//! `super::symmetric_band`). A factorisation costs O(N b^2) for N unknowns and half
 //! bandwidth b.
 
 /// A band matrix of size `size` with `lower` subdiagonals and `upper` superdiagonals, stored
@@ -52,18 +55,8 @@ impl BandMatrix {
         self.multiply_fixed::<1>(x)
     }
 
-    /// `A X` for the matrix as built (before factorisation) and `columns` right-hand sides,
-    /// X row-major `(size, columns)`: column by column the sums of [`BandMatrix::multiply`].
-    pub fn multiply_columns(&self, x: &[f64], columns: usize) -> Vec<f64> {
-        match columns {
-            1 => self.multiply_fixed::<1>(x),
-            2 => self.multiply_fixed::<2>(x),
-            3 => self.multiply_fixed::<3>(x),
-            _ => self.multiply_any(x, columns),
-        }
-    }
-
-    /// [`BandMatrix::multiply_columns`] for a number of columns known at compile time.
+    /// `A X` for `C` right-hand sides, X row-major `(size, C)`, column by column the sums of
+    /// `Iterator::sum`.
     fn multiply_fixed<const C: usize>(&self, x: &[f64]) -> Vec<f64> {
         let (xs, _) = x.as_chunks::<C>();
         let mut out = vec![0.0; self.size * C];
@@ -80,25 +73,6 @@ impl BandMatrix {
                 }
             }
             *sums = total;
-        }
-        out
-    }
-
-    /// [`BandMatrix::multiply_columns`] for any number of columns.
-    fn multiply_any(&self, x: &[f64], columns: usize) -> Vec<f64> {
-        let mut out = vec![0.0; self.size * columns];
-        for r in 0..self.size {
-            let first = r.saturating_sub(self.lower);
-            let last = (r + self.upper).min(self.size - 1);
-            let row = &self.values[self.index(r, first)..=self.index(r, last)];
-            let sums = &mut out[r * columns..(r + 1) * columns];
-            // The sums of `Iterator::sum` (which start from -0.0), column by column.
-            sums.fill(-0.0);
-            for (v, xs) in row.iter().zip(x[first * columns..(last + 1) * columns].chunks_exact(columns)) {
-                for (sum, xc) in sums.iter_mut().zip(xs) {
-                    *sum += v * xc;
-                }
-            }
         }
         out
     }
@@ -333,14 +307,11 @@ mod tests {
                 let b: Vec<f64> = (0..size * columns).map(|i| if i % 3 == 0 { 0.0 } else { random() }).collect();
                 let mut together = b.clone();
                 lu.solve_columns(&mut together, columns);
-                let product = band.multiply_columns(&b, columns);
                 for d in 0..columns {
                     let mut alone: Vec<f64> = (0..size).map(|r| b[r * columns + d]).collect();
-                    let single_product = band.multiply(&alone);
                     lu.solve(&mut alone);
                     for r in 0..size {
                         assert_eq!(together[r * columns + d].to_bits(), alone[r].to_bits(), "solve: size {size}, columns {columns}");
-                        assert_eq!(product[r * columns + d].to_bits(), single_product[r].to_bits(), "multiply: size {size}");
                     }
                 }
             }

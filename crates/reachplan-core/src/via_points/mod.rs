@@ -20,6 +20,25 @@
 //! passage time is the jump of the segment Hamiltonian,
 //! `dJ/dt_k = (-1)^(n-1) x'(t_k) [x^(2n-1)(t_k+) - x^(2n-1)(t_k-)]` (n >= 2), minimised by L-BFGS.
 
+/// Evaluates `$call(n)` with `n` a constant for the orders 1 to 8 (the call is then compiled
+/// once per order, its loops over the 2n local variables of constant length), and with the
+/// run-time value above.
+macro_rules! by_order {
+    ($order:expr, $call:expr) => {
+        match $order {
+            1 => $call(1),
+            2 => $call(2),
+            3 => $call(3),
+            4 => $call(4),
+            5 => $call(5),
+            6 => $call(6),
+            7 => $call(7),
+            8 => $call(8),
+            other => $call(other),
+        }
+    };
+}
+
 pub(crate) mod hermite;
 pub mod passage_times;
 pub(crate) mod profile;
@@ -328,10 +347,18 @@ fn trajectory_of(problem: &Problem, solution: &Solution, start_time: f64, durati
             factors[j * n + i] = crate::numerics::binomial(j, i) * inverse_falling;
         }
     }
-    let mut powers = vec![0.0; segments * n];
-    for (j, w) in solution.knots.windows(2).enumerate() {
-        for i in 0..n {
-            powers[j * n + i] = crate::numerics::powi(w[1] - w[0], i as i32);
+    // Per segment, shared by the axes: w^i (i < n) and w^(1-2n); the Gram sum's weights.
+    let mut segment_powers = Vec::new();
+    let mut inverse_wide = [0.0; 2 * MAX_VIA_ORDER];
+    if n <= FLOAT_TABLE_ORDER {
+        segment_powers.reserve(segments * (n + 1));
+        for k in solution.knots.windows(2) {
+            let w = k[1] - k[0];
+            segment_powers.extend((0..n).map(|i| crate::numerics::powi(w, i as i32)));
+            segment_powers.push(w.powi(1 - 2 * n as i32));
+        }
+        for (inverse, wide) in inverse_wide.iter_mut().zip(bernstein::wide_binomials(n - 1)) {
+            *inverse = 1.0 / wide;
         }
     }
     let knots = Arc::new(profile::Knots::new(&solution.knots));
@@ -339,79 +366,122 @@ fn trajectory_of(problem: &Problem, solution: &Solution, start_time: f64, durati
     let mut axes = Vec::with_capacity(dims);
     let mut effort = 0.0;
     let width = degree + 1;
-    let mut raw = vec![0.0; segments * width];
     for d in 0..dims {
         let offset = solution.value(n, dims, 0, 0, d);
-        for j in 0..segments {
-            let b = &mut raw[j * width..(j + 1) * width];
-            if n > FLOAT_TABLE_ORDER {
-                // The map in double-double (its binomial weights grow like 4^n).
+        let profile = if n <= FLOAT_TABLE_ORDER {
+            let (coefficients, scale, axis_effort) =
+                by_order!(n, |n| float_pieces(n, solution, dims, d, offset, &segment_powers, &factors, &inverse_wide));
+            effort += axis_effort;
+            axes.push(Axis { profile: d, offset, scale });
+            profile::PiecewiseBernstein::from_float(knots.clone(), degree, coefficients)
+        } else {
+            // The map and the tables in double-double (their binomial weights grow like 4^n).
+            let mut raw = vec![0.0; segments * width];
+            for (j, b) in raw.chunks_exact_mut(width).enumerate() {
                 let (mut start, mut end) = solution.segment_data(n, dims, j, d);
                 start[0] -= offset;
                 end[0] -= offset;
                 b.copy_from_slice(Bernstein::from_endpoint_derivatives(&start, &end).coefficients());
-                continue;
             }
-            for side in 0..2 {
-                let knot = j + side;
-                for r in 0..n {
-                    let mut sum = 0.0;
-                    for i in 0..=r {
-                        let mut y = powers[j * n + i] * solution.value(n, dims, knot, i, d);
-                        if i == 0 {
-                            y -= offset;
-                        }
-                        let term = factors[r * n + i] * y;
-                        sum += if side == 1 && i % 2 == 1 { -term } else { term };
-                    }
-                    b[if side == 0 { r } else { degree - r }] = sum;
-                }
+            let scale = raw.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let normalized: Vec<f64> = raw.iter().map(|v| if scale > 0.0 { v / scale } else { *v }).collect();
+            let exact: Vec<Bernstein> = normalized.chunks_exact(width).map(|c| Bernstein::new(c.to_vec())).collect();
+            for (j, piece) in exact.iter().enumerate() {
+                let w = solution.knots[j + 1] - solution.knots[j];
+                effort += 0.5 * scale * scale * w.powi(1 - 2 * n as i32) * piece.integral_of_squared_derivative(n);
             }
-        }
-        let scale = raw.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let normalized: Vec<f64> = raw.iter().map(|v| if scale > 0.0 { v / scale } else { *v }).collect();
-        // Above FLOAT_TABLE_ORDER each piece's tables in double-double.
-        let exact: Vec<Bernstein> =
-            if n > FLOAT_TABLE_ORDER { normalized.chunks_exact(width).map(|c| Bernstein::new(c.to_vec())).collect() } else { Vec::new() };
-        let wide = bernstein::wide_binomials(n - 1);
-        // The binomials C(n - 1, j) of row n (once).
-        let binomials = bernstein::row_binomials(n);
-        let integral_of = |j: usize| -> f64 {
-            let c = &normalized[j * width..(j + 1) * width];
-            if n <= FLOAT_TABLE_ORDER {
-                // Row n of the float64 derivative table (the profile's own arithmetic).
-                let current = &mut [0.0; 2 * MAX_VIA_ORDER][..width];
-                current.copy_from_slice(c);
-                for step in 0..n {
-                    bernstein::difference_step(&mut current[..width - step]);
-                }
-                let mut row = [0.0; MAX_VIA_ORDER];
-                for ((r, b), c) in row.iter_mut().zip(&current[..n]).zip(&binomials[..n]) {
-                    *r = b * c;
-                }
-                bernstein::integral_of_square_with(&row[..n], &wide)
-            } else {
-                exact[j].integral_of_squared_derivative(n)
-            }
-        };
-        for j in 0..segments {
-            let w = solution.knots[j + 1] - solution.knots[j];
-            effort += 0.5 * scale * scale * w.powi(1 - 2 * n as i32) * integral_of(j);
-        }
-        let profile = if n <= FLOAT_TABLE_ORDER {
-            profile::PiecewiseBernstein::from_float(knots.clone(), degree, normalized)
-        } else {
+            axes.push(Axis { profile: d, offset, scale });
             profile::PiecewiseBernstein::from_tables(knots.clone(), degree, normalized, |k, nu| {
                 let piece = &exact[k];
                 (piece.scaled_derivative(nu).expect("nu is within the degree").to_vec(), piece.derivative_bound(nu))
             })
         };
         profiles.push(Arc::new(profile));
-        axes.push(Axis { profile: d, offset, scale });
     }
     let normalized = effort + solve::penalties(problem, solution);
     let cost = WideFloat::from_f64(duration).powi(1 - 2 * n as i64).mul(WideFloat::from_f64(normalized));
     Trajectory::new(start_time, duration, profiles, axes, cost)
+}
+
+/// The float64 pieces of axis d (orders up to [`FLOAT_TABLE_ORDER`]; `n` a constant in each
+/// specialised copy, see `by_order!`): the Bernstein coefficients of every piece of
+/// `x_d - offset` times 1/S for S their largest magnitude (piece after piece, 2n each), S, and
+/// the effort `1/2 sum_j w_j^(1-2n) int_0^1 (P_j^(n))^2 du` of the unnormalised pieces (the
+/// Gram sum of row n of each piece's float64 derivative table).
+///
+/// `segment_powers[j * (n + 1) + i]` is `w_j^i` for i < n and `w_j^(1-2n)` for i = n;
+/// `factors[r * n + i]` the weight `C(r, i) (N-i)!/N!` of the Hermite-to-Bernstein map;
+/// `inverse_wide[k] = 1 / C(2n - 2, k)` the weights of the Gram sum.
+#[inline(always)]
+fn float_pieces(n: usize, solution: &Solution, dims: usize, d: usize, offset: f64, segment_powers: &[f64], factors: &[f64], inverse_wide: &[f64]) -> (Vec<f64>, f64, f64) {
+    let degree = 2 * n - 1;
+    let width = 2 * n;
+    let segments = solution.knots.len() - 1;
+    let binomials = bernstein::row_binomials(n);
+    let mut coefficients = vec![0.0; segments * width];
+    let mut largest = 0.0f64;
+    let mut effort = 0.0;
+    for (j, b) in coefficients.chunks_exact_mut(width).enumerate() {
+        let powers = &segment_powers[j * (n + 1)..][..n + 1];
+        // The scaled Hermite data w^i X^(i) at both ends, relative to the offset.
+        let mut start = [0.0; MAX_VIA_ORDER];
+        let mut end = [0.0; MAX_VIA_ORDER];
+        for i in 0..n {
+            start[i] = powers[i] * solution.data[(j * n + i) * dims + d];
+            end[i] = powers[i] * solution.data[((j + 1) * n + i) * dims + d];
+        }
+        start[0] -= offset;
+        end[0] -= offset;
+        for r in 0..n {
+            let (mut first, mut last) = (0.0, 0.0);
+            for i in 0..=r {
+                let factor = factors[r * n + i];
+                first += factor * start[i];
+                let term = factor * end[i];
+                last += if i % 2 == 1 { -term } else { term };
+            }
+            b[r] = first;
+            b[degree - r] = last;
+            // Comparisons, not `f64::max` (a NaN is caught by the trajectory's checks).
+            let magnitude = if first.abs() > last.abs() { first.abs() } else { last.abs() };
+            largest = if magnitude > largest { magnitude } else { largest };
+        }
+        // Row n of the float64 derivative table, then its Gram sum.
+        let mut current = [0.0; 2 * MAX_VIA_ORDER];
+        current[..width].copy_from_slice(b);
+        for step in 0..n {
+            bernstein::difference_step(&mut current[..width - step]);
+        }
+        let mut row = [0.0; MAX_VIA_ORDER];
+        for i in 0..n {
+            row[i] = binomials[i] * current[i];
+        }
+        effort += powers[n] * gram_sum(&row[..n], inverse_wide);
+    }
+    if largest > 0.0 {
+        let inverse = 1.0 / largest;
+        for v in &mut coefficients {
+            *v *= inverse;
+        }
+    }
+    (coefficients, largest, 0.5 * effort / (2 * n - 1) as f64)
+}
+
+/// `(2m + 1) int_0^1 p(u)^2 du` for the scaled coefficients `c_j = C(m, j) b_j` of a
+/// polynomial of degree m = c.len() - 1, with `inverse_wide[k] = 1 / C(2m, k)`: the Gram sum
+/// `sum_k (sum_(i+j=k) c_i c_j) / C(2m, k)` (the caller divides the total by 2m + 1 once).
+#[inline(always)]
+fn gram_sum(c: &[f64], inverse_wide: &[f64]) -> f64 {
+    let m = c.len() - 1;
+    let mut total = 0.0;
+    for (k, w) in inverse_wide.iter().enumerate().take(2 * m + 1) {
+        let mut inner = 0.0;
+        for i in k.saturating_sub(m)..=k.min(m) {
+            inner += c[i] * c[k - i];
+        }
+        total += inner * w;
+    }
+    total
 }
 
 #[cfg(test)]

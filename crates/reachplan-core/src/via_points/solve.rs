@@ -3,8 +3,9 @@
 //! entries at the two ends), the criterion is a sum of per-segment quadratic forms (the
 //! exact stiffness of `super::hermite`) plus the boundary penalties, and its normal
 //! equations are block tridiagonal by knot: one symmetric positive definite band system,
-//! equilibrated (Jacobi) and solved by the band LU of `crate::numerics::banded` with one
-//! step of iterative refinement.
+//! assembled in its lower half, equilibrated (Jacobi) and solved by the band LDL^T of
+//! `crate::numerics::symmetric_band`, with one step of iterative refinement when its pivot
+//! ratio exceeds [`REFINEMENT_ABOVE`].
 //!
 //! Scaling: the unknown of order i at knot k is `c_k^i X^(i)(s_k)` with `c_k` the shorter of
 //! the two adjacent segment widths, so that every segment sees its data as
@@ -12,12 +13,18 @@
 
 use super::hermite::Segment;
 use crate::error::{CoreError, Result};
-use crate::numerics::banded::BandMatrix;
+use crate::numerics::banded::{BandLu, BandMatrix};
+use crate::numerics::symmetric_band::{BandLdl, SymmetricBand};
 use std::sync::Arc;
 
 /// Above this pivot ratio of the equilibrated system float64 cannot meet the accuracy
 /// contract (docs/via-points.md).
 pub const CONDITION_LIMIT: f64 = 1e12;
+
+/// Above this pivot ratio the solve takes one step of iterative refinement. Below it the
+/// backward-stable LDL^T solution of the equilibrated system is accurate to a few ulps times
+/// the ratio, which the step does not improve measurably (docs/via-points.md).
+pub const REFINEMENT_ABOVE: f64 = 1e3;
 
 /// One number per axis (inline up to three axes).
 pub(crate) type Numbers = smallvec::SmallVec<[f64; 3]>;
@@ -69,7 +76,8 @@ pub(crate) struct Solution {
     pub knots: Vec<f64>,
     /// `data[(k * n + i) * dims + d] = X_d^(i)(s_k)`, normalised derivatives.
     pub data: Vec<f64>,
-    /// The pivot ratio of the equilibrated system (1 when there is no unknown).
+    /// The pivot ratio `max d / min d` of the LDL^T factors of the equilibrated system (1
+    /// when there is no unknown).
     pub condition: f64,
 }
 
@@ -118,13 +126,18 @@ impl Problem {
     /// bandwidth: the unknowns of two neighbouring knots), equilibrated, factored once and
     /// solved for every axis at once, with one step of iterative refinement.
     pub(crate) fn solve(&self, knots: &[f64]) -> Result<Solution> {
-        let n = self.order;
+        by_order!(self.order, |n| self.solve_with(n, knots))
+    }
+
+    /// [`Problem::solve`] for the order `n` (a constant in each specialised copy).
+    #[inline(always)]
+    fn solve_with(&self, n: usize, knots: &[f64]) -> Result<Solution> {
         let dims = self.dims;
         let count = knots.len();
-        // The layout: the index of every unknown (FIXED for a known entry), the knot scales
-        // c_k (the shorter adjacent width) and their powers c_k^i, and the known values.
+        // The layout: the index of every unknown (FIXED for a known entry), the powers c_k^-i
+        // of the knot scales c_k (the shorter adjacent width), and the known values.
         let mut index = vec![FIXED; count * n];
-        let mut scale_powers = vec![0.0; count * n];
+        let mut inverse_powers = vec![0.0; count * n];
         let mut data = vec![0.0; count * n * dims];
         let mut size = 0;
         let mut bandwidth = 0;
@@ -133,9 +146,9 @@ impl Problem {
             let first = size;
             let left = if k > 0 { knots[k] - knots[k - 1] } else { f64::INFINITY };
             let right = if k + 1 < count { knots[k + 1] - knots[k] } else { f64::INFINITY };
-            let scale = left.min(right);
+            let inverse_scale = 1.0 / left.min(right);
             for i in 0..n {
-                scale_powers[k * n + i] = crate::numerics::powi(scale, i as i32);
+                inverse_powers[k * n + i] = crate::numerics::powi(inverse_scale, i as i32);
                 if self.is_free(k, i, count) {
                     index[k * n + i] = size;
                     size += 1;
@@ -151,10 +164,91 @@ impl Problem {
             previous_first = first;
         }
         let bw = bandwidth;
-        // Symmetric band storage: h[r * (2 bw + 1) + (c + bw - r)].
-        let stride = 2 * bw + 1;
-        let mut h = vec![0.0; size * stride];
+        // The lower half of the symmetric band, assembled in place.
+        let mut band = SymmetricBand::zeros(size, bw);
         let mut g = vec![0.0; size * dims];
+        self.add_segments(n, knots, &index, &inverse_powers, &data, &mut band, &mut g);
+        for (e, end) in self.ends.iter().enumerate() {
+            let knot = if e == 0 { 0 } else { count - 1 };
+            for (i, entry) in end.entries.iter().enumerate() {
+                if let EndEntry::Weighted { weight, targets } = entry {
+                    let target = |_: usize, d: usize| targets[d];
+                    self.add_penalty(&[Local { knot, order: i }], &[*weight], &target, &index, &inverse_powers, &data, &mut band, &mut g);
+                }
+            }
+            if let Some(m) = &end.matrix {
+                let locals: Vec<Local> = m.orders.iter().map(|o| Local { knot, order: *o }).collect();
+                let target = |r: usize, d: usize| m.targets[r][d];
+                self.add_penalty(&locals, &m.weight, &target, &index, &inverse_powers, &data, &mut band, &mut g);
+            }
+        }
+        let mut condition = 1.0;
+        if size > 0 {
+            let mut equilibrate = vec![0.0; size];
+            for (r, e) in equilibrate.iter_mut().enumerate() {
+                let v = band.diagonal(r);
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(ill_conditioned(f64::INFINITY));
+                }
+                *e = 1.0 / v.sqrt();
+            }
+            if g.iter().any(|v| !v.is_finite()) {
+                return Err(ill_conditioned(f64::INFINITY));
+            }
+            band.scale(&equilibrate);
+            let ldl = Factors::of(&band, n).ok_or_else(|| ill_conditioned(f64::INFINITY))?;
+            let original = band;
+            condition = ldl.pivot_ratio();
+            if !(condition <= CONDITION_LIMIT) {
+                return Err(ill_conditioned(condition));
+            }
+            // Every axis at once: column d of the row-major (size, dims) right-hand side.
+            let mut rhs = g;
+            for (r, e) in equilibrate.iter().enumerate() {
+                for v in &mut rhs[r * dims..(r + 1) * dims] {
+                    *v *= e;
+                }
+            }
+            let mut x = rhs.clone();
+            ldl.solve_columns(&mut x, dims);
+            if condition > REFINEMENT_ABOVE {
+                // One step of iterative refinement.
+                let mut residual = original.multiply_columns(&x, dims);
+                for (res, b) in residual.iter_mut().zip(&rhs) {
+                    *res = b - *res;
+                }
+                ldl.solve_columns(&mut residual, dims);
+                for (v, correction) in x.iter_mut().zip(&residual) {
+                    *v += correction;
+                }
+            }
+            for k in 0..count {
+                for i in 0..n {
+                    let r = index[k * n + i];
+                    if r == FIXED {
+                        continue;
+                    }
+                    for d in 0..dims {
+                        let v = equilibrate[r] * x[r * dims + d];
+                        data[(k * n + i) * dims + d] = v * inverse_powers[k * n + i];
+                    }
+                }
+            }
+        }
+        if data.iter().any(|v| !v.is_finite()) {
+            return Err(ill_conditioned(f64::INFINITY));
+        }
+        Ok(Solution { knots: knots.to_vec(), data, condition })
+    }
+
+    /// Add every segment's effort `1/2 w^(1-2n) y^T K y` to the normal equations: the free
+    /// pairs into the lower half of `band`, the known data into `g`. `n` is the order (a
+    /// constant in each specialised copy, see `by_order!`).
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn add_segments(&self, n: usize, knots: &[f64], index: &[usize], inverse_powers: &[f64], data: &[f64], band: &mut SymmetricBand, g: &mut [f64]) {
+        let dims = self.dims;
+        let count = knots.len();
         let stiffness = &self.segment.stiffness;
         let locals = 2 * n;
         let mut factors = [0.0; 2 * super::MAX_VIA_ORDER];
@@ -177,7 +271,7 @@ impl Problem {
             }
             for a in 0..locals {
                 // Local a is (knot j + a / n, order a % n): entry j n + a of the knot tables.
-                scaled[a] = factors[a] / scale_powers[j * n + a];
+                scaled[a] = factors[a] * inverse_powers[j * n + a];
             }
             for a in 0..locals {
                 let ra = rows[a];
@@ -188,95 +282,18 @@ impl Problem {
                 let stiffness_row = &stiffness[a * locals..(a + 1) * locals];
                 for b in 0..locals {
                     let m = multiplier * stiffness_row[b];
-                    if m == 0.0 {
-                        continue;
-                    }
                     let rb = rows[b];
-                    if rb != FIXED {
-                        h[ra * stride + (rb + bw - ra)] += ea * m * scaled[b];
-                    } else {
+                    if rb == FIXED {
                         let known = &data[(j * n + b) * dims..][..dims];
                         for (gd, value) in g[ra * dims..(ra + 1) * dims].iter_mut().zip(known) {
                             *gd += ea * m * (0.0 - factors[b] * value);
                         }
+                    } else if rb <= ra {
+                        band.add(ra, rb, ea * m * scaled[b]);
                     }
                 }
             }
         }
-        for (e, end) in self.ends.iter().enumerate() {
-            let knot = if e == 0 { 0 } else { count - 1 };
-            for (i, entry) in end.entries.iter().enumerate() {
-                if let EndEntry::Weighted { weight, targets } = entry {
-                    let target = |_: usize, d: usize| targets[d];
-                    self.add_penalty(&[Local { knot, order: i }], &[*weight], &target, &index, &scale_powers, &data, bw, &mut h, &mut g);
-                }
-            }
-            if let Some(m) = &end.matrix {
-                let locals: Vec<Local> = m.orders.iter().map(|o| Local { knot, order: *o }).collect();
-                let target = |r: usize, d: usize| m.targets[r][d];
-                self.add_penalty(&locals, &m.weight, &target, &index, &scale_powers, &data, bw, &mut h, &mut g);
-            }
-        }
-        let mut condition = 1.0;
-        if size > 0 {
-            let mut equilibrate = vec![0.0; size];
-            for (r, e) in equilibrate.iter_mut().enumerate() {
-                let v = h[r * stride + bw];
-                if !(v.is_finite() && v > 0.0) {
-                    return Err(ill_conditioned(f64::INFINITY));
-                }
-                *e = 1.0 / v.sqrt();
-            }
-            if g.iter().any(|v| !v.is_finite()) {
-                return Err(ill_conditioned(f64::INFINITY));
-            }
-            let mut band = BandMatrix::zeros(size, bw, bw);
-            for r in 0..size {
-                for c in r.saturating_sub(bw)..(r + bw + 1).min(size) {
-                    let v = h[r * stride + (c + bw - r)];
-                    if v != 0.0 {
-                        band.add(r, c, equilibrate[r] * v * equilibrate[c]);
-                    }
-                }
-            }
-            let original = band.clone();
-            let lu = band.factor().ok_or_else(|| ill_conditioned(f64::INFINITY))?;
-            condition = lu.pivot_ratio();
-            if !(condition <= CONDITION_LIMIT) {
-                return Err(ill_conditioned(condition));
-            }
-            // Every axis at once: column d of the row-major (size, dims) right-hand side.
-            let mut rhs = g;
-            for (r, e) in equilibrate.iter().enumerate() {
-                for v in &mut rhs[r * dims..(r + 1) * dims] {
-                    *v *= e;
-                }
-            }
-            let mut x = rhs.clone();
-            lu.solve_columns(&mut x, dims);
-            // One step of iterative refinement.
-            let mut residual = original.multiply_columns(&x, dims);
-            for (res, b) in residual.iter_mut().zip(&rhs) {
-                *res = b - *res;
-            }
-            lu.solve_columns(&mut residual, dims);
-            for k in 0..count {
-                for i in 0..n {
-                    let r = index[k * n + i];
-                    if r == FIXED {
-                        continue;
-                    }
-                    for d in 0..dims {
-                        let v = equilibrate[r] * (x[r * dims + d] + residual[r * dims + d]);
-                        data[(k * n + i) * dims + d] = v / scale_powers[k * n + i];
-                    }
-                }
-            }
-        }
-        if data.iter().any(|v| !v.is_finite()) {
-            return Err(ill_conditioned(f64::INFINITY));
-        }
-        Ok(Solution { knots: knots.to_vec(), data, condition })
     }
 
     /// Add the boundary penalty `1/2 (v - t)^T M (v - t)` of the end variables `locals` (M
@@ -288,22 +305,20 @@ impl Problem {
         matrix: &[f64],
         target: &dyn Fn(usize, usize) -> f64,
         index: &[usize],
-        scale_powers: &[f64],
+        inverse_powers: &[f64],
         data: &[f64],
-        bw: usize,
-        h: &mut [f64],
+        band: &mut SymmetricBand,
         g: &mut [f64],
     ) {
         let n = self.order;
         let dims = self.dims;
-        let stride = 2 * bw + 1;
         let k = locals.len();
         for (a, la) in locals.iter().enumerate() {
             let ra = index[la.knot * n + la.order];
             if ra == FIXED {
                 continue;
             }
-            let ea = 1.0 / scale_powers[la.knot * n + la.order];
+            let ea = inverse_powers[la.knot * n + la.order];
             for (b, lb) in locals.iter().enumerate() {
                 let m = matrix[a * k + b];
                 if m == 0.0 {
@@ -311,8 +326,10 @@ impl Problem {
                 }
                 let rb = index[lb.knot * n + lb.order];
                 if rb != FIXED {
-                    let eb = 1.0 / scale_powers[lb.knot * n + lb.order];
-                    h[ra * stride + (rb + bw - ra)] += ea * m * eb;
+                    let eb = inverse_powers[lb.knot * n + lb.order];
+                    if rb <= ra {
+                        band.add(ra, rb, ea * m * eb);
+                    }
                     for d in 0..dims {
                         g[ra * dims + d] += ea * m * target(b, d);
                     }
@@ -416,6 +433,54 @@ pub(crate) fn penalties(problem: &Problem, solution: &Solution) -> f64 {
         }
     }
     total
+}
+
+/// Up to this order the equilibrated system is factored as `L D L^T` without pivoting; above
+/// it the float64 rounding of the stiffness (entries up to ~1e13 that cancel) leaves its
+/// smallest directions indefinite, and it is factored by the band LU with partial pivoting.
+pub const SYMMETRIC_FACTOR_ORDER: usize = 8;
+
+/// The factors of the equilibrated optimality system.
+enum Factors {
+    Symmetric(BandLdl),
+    Pivoted(BandLu),
+}
+
+impl Factors {
+    /// The factors of `band` for the order `n` (None: a zero, negative or non-finite pivot).
+    fn of(band: &SymmetricBand, n: usize) -> Option<Factors> {
+        if n <= SYMMETRIC_FACTOR_ORDER {
+            return band.clone().factor().map(Factors::Symmetric);
+        }
+        let (size, bw) = (band.size(), band.bandwidth());
+        let mut general = BandMatrix::zeros(size, bw, bw);
+        for r in 0..size {
+            for c in r.saturating_sub(bw)..=r {
+                let v = band.get(r, c);
+                if v != 0.0 {
+                    general.add(r, c, v);
+                    if c != r {
+                        general.add(c, r, v);
+                    }
+                }
+            }
+        }
+        general.factor().map(Factors::Pivoted)
+    }
+
+    fn pivot_ratio(&self) -> f64 {
+        match self {
+            Factors::Symmetric(f) => f.pivot_ratio(),
+            Factors::Pivoted(f) => f.pivot_ratio(),
+        }
+    }
+
+    fn solve_columns(&self, b: &mut [f64], columns: usize) {
+        match self {
+            Factors::Symmetric(f) => f.solve_columns(b, columns),
+            Factors::Pivoted(f) => f.solve_columns(b, columns),
+        }
+    }
 }
 
 fn ill_conditioned(estimate: f64) -> CoreError {
