@@ -496,59 +496,128 @@ fn horner_lanes(c: &[f64], first: usize, s: &[f64; LANES], acc: &mut [f64; LANES
     }
 }
 
-/// One block of LANES samples of a piece of a piecewise profile, in one pass:
-/// `outer.output(t, local.output(s, p(local.normalize(s))))` with `s = outer.normalize(t)`,
-/// the movement's time map around the piece's local time map (the same operations, so the
-/// same bits, as the three separate passes and the point path).
+/// The scaled Horner sum at LANES local times u (in [0, 1], or NaN) into acc with the very
+/// steps of [`scaled_horner`] (the full sum from c_0: `acc = c_0`, then `acc * r + c_j u^j`
+/// with r = 1 - u; a constant is `c_0 + 0 u`), so the same bits. No leading zeros are
+/// skipped: a via-point movement's pieces start with a nonzero coefficient (but the first
+/// piece of a start at rest), and the sum without a start index measured faster.
 #[inline(always)]
-fn piece_lanes_as<const ZERO_OUTSIDE: bool>(
-    c: &[f64],
-    first: usize,
-    t: &[f64; LANES],
-    outer: &TimeMap,
+fn horner_lanes_full(c: &[f64], u: &[f64; LANES], acc: &mut [f64; LANES]) {
+    if c.len() == 1 {
+        for l in 0..LANES {
+            acc[l] = c[0] + 0.0 * u[l];
+        }
+        return;
+    }
+    let mut r = [0.0; LANES];
+    let mut power = *u;
+    for l in 0..LANES {
+        r[l] = 1.0 - u[l];
+        acc[l] = c[0] * r[l] + c[1] * power[l];
+    }
+    for &cj in &c[2..] {
+        for l in 0..LANES {
+            power[l] *= u[l];
+            acc[l] = acc[l] * r[l] + cj * power[l];
+        }
+    }
+}
+
+/// One block of LANES samples of one piece for `A` axes: `out[l * A + a] =
+/// outer[a].output(t_l, local.output(s_l, p_a(local.normalize(s_l))))`, the movement's time
+/// map around the piece's local time map (the operations of the point path, so its bits).
+/// The local time u is computed once for all axes, then each axis' sum
+/// ([`horner_lanes_full`]).
+#[inline(always)]
+fn piece_lanes<const A: usize, const ZERO_OUTSIDE: bool>(
+    c: &[&[f64]; A],
     local: &TimeMap,
-    out: &mut [f64; LANES],
+    t: &[f64; LANES],
+    s: &[f64; LANES],
+    outer: &[TimeMap; A],
+    out: &mut [f64],
 ) {
-    let mut s = [0.0; LANES];
     let mut u = [0.0; LANES];
     for l in 0..LANES {
-        s[l] = outer.normalize(t[l]);
         u[l] = local.normalize(s[l]);
     }
-    let mut acc = [0.0; LANES];
-    horner_lanes(c, first, &u, &mut acc);
+    let mut acc = [[0.0; LANES]; A];
+    for a in 0..A {
+        horner_lanes_full(c[a], &u, &mut acc[a]);
+    }
+    let out = &mut out[..LANES * A];
     for l in 0..LANES {
-        out[l] = outer.output_as::<ZERO_OUTSIDE>(t[l], local.output_as::<false>(s[l], acc[l]));
+        for a in 0..A {
+            out[l * A + a] = outer[a].output_as::<ZERO_OUTSIDE>(t[l], local.output_as::<false>(s[l], acc[a][l]));
+        }
     }
 }
 
+/// The fused kernel of one piece of a piecewise profile for `A` axes whose pieces share the
+/// breakpoints, over a run of samples inside the piece: for every sample i and axis a,
+/// `out[i * A + a] = outer[a].output(t_i, local.output(s_i, p_a(local.normalize(s_i))))`.
+///
+/// - `c[a]`: the scaled coefficients of axis a's piece (at least one each);
+/// - `local`: the piece's time map (local time u = (s - s_k) / w_k and the derivative factor
+///   w_k^-nu; not `zero_outside`);
+/// - `t`: the times (s), `s`: their normalised times (`outer[a].normalize(t_i)`, one value for
+///   every axis), of one length;
+/// - `outer[a]`: the movement's time map of axis a; `ZERO_OUTSIDE` must equal every
+///   `outer[a].zero_outside`;
+/// - `out`: row-major `(t.len(), A)`.
+///
+/// The local time is computed once per sample for all axes, then one Horner sum per axis
+/// (each with its own powers of u: sharing them measured slower, the compiler then mixes the
+/// axes into shuffled vectors); each axis' value has the bits of the axis alone and of the
+/// point path (the sum takes the steps of [`scaled_horner`]). Compiled for the caller's
+/// target features (the callers dispatch to AVX2).
 #[inline(always)]
-fn piece_slice_as<const ZERO_OUTSIDE: bool>(c: &[f64], t: &[f64], outer: &TimeMap, local: &TimeMap, out: &mut [f64]) {
-    let first = first_nonzero(c);
+pub(crate) fn piece_run<const A: usize, const ZERO_OUTSIDE: bool>(
+    c: &[&[f64]; A],
+    local: &TimeMap,
+    t: &[f64],
+    s: &[f64],
+    outer: &[TimeMap; A],
+    out: &mut [f64],
+) {
+    debug_assert!(!local.zero_outside && t.len() == s.len() && out.len() == t.len() * A);
     let mut t_chunks = t.chunks_exact(LANES);
-    let mut out_chunks = out.chunks_exact_mut(LANES);
-    for (tc, oc) in (&mut t_chunks).zip(&mut out_chunks) {
+    let mut s_chunks = s.chunks_exact(LANES);
+    let mut out_chunks = out.chunks_exact_mut(LANES * A);
+    for ((tc, sc), oc) in (&mut t_chunks).zip(&mut s_chunks).zip(&mut out_chunks) {
         let tc: &[f64; LANES] = tc.try_into().expect("chunks_exact gives LANES elements");
-        let oc: &mut [f64; LANES] = oc.try_into().expect("chunks_exact gives LANES elements");
-        piece_lanes_as::<ZERO_OUTSIDE>(c, first, tc, outer, local, oc);
+        let sc: &[f64; LANES] = sc.try_into().expect("chunks_exact gives LANES elements");
+        piece_lanes::<A, ZERO_OUTSIDE>(c, local, tc, sc, outer, oc);
     }
-    let rest = t_chunks.remainder();
-    if !rest.is_empty() {
-        let mut padded = [outer.start; LANES];
-        padded[..rest.len()].copy_from_slice(rest);
-        let mut values = [0.0; LANES];
-        piece_lanes_as::<ZERO_OUTSIDE>(c, first, &padded, outer, local, &mut values);
-        out_chunks.into_remainder().copy_from_slice(&values[..rest.len()]);
+    // The remainder runs through the same lane arithmetic (padded with the piece's start).
+    let rest = t_chunks.remainder().len();
+    if rest > 0 {
+        let mut t_padded = [outer[0].start; LANES];
+        let mut s_padded = [local.start; LANES];
+        t_padded[..rest].copy_from_slice(t_chunks.remainder());
+        s_padded[..rest].copy_from_slice(s_chunks.remainder());
+        let mut values = [[0.0; A]; LANES];
+        let values = values.as_flattened_mut();
+        piece_lanes::<A, ZERO_OUTSIDE>(c, local, &t_padded, &s_padded, outer, values);
+        out_chunks.into_remainder().copy_from_slice(&values[..rest * A]);
     }
 }
 
+/// [`scaled_horner_piece_slice`] block by block: the normalised times of a block, then
+/// [`piece_run`] over them.
 #[inline(always)]
 fn piece_slice_generic(c: &[f64], t: &[f64], outer: &TimeMap, local: &TimeMap, out: &mut [f64]) {
-    debug_assert!(!local.zero_outside);
-    if outer.zero_outside {
-        piece_slice_as::<true>(c, t, outer, local, out)
-    } else {
-        piece_slice_as::<false>(c, t, outer, local, out)
+    let mut s = [0.0; 256];
+    for (tb, ob) in t.chunks(s.len()).zip(out.chunks_mut(s.len())) {
+        let s = &mut s[..tb.len()];
+        for (si, ti) in s.iter_mut().zip(tb) {
+            *si = outer.normalize(*ti);
+        }
+        if outer.zero_outside {
+            piece_run::<1, true>(&[c], local, tb, s, &[*outer], ob)
+        } else {
+            piece_run::<1, false>(&[c], local, tb, s, &[*outer], ob)
+        }
     }
 }
 
@@ -561,8 +630,9 @@ unsafe fn piece_slice_avx2(c: &[f64], t: &[f64], outer: &TimeMap, local: &TimeMa
 /// The fused kernel of one piece of a piecewise profile over times `t` of one movement:
 /// `out[i] = outer.output(t_i, local.output(s_i, p(local.normalize(s_i))))` with
 /// `s_i = outer.normalize(t_i)` (`outer` the movement's time map, `local` the piece's, which
-/// must not be `zero_outside`), in one pass; AVX2 when the processor has it (the same bits).
-/// Evaluates as many samples as both `t` and `out` hold (like `zip`).
+/// must not be `zero_outside`); AVX2 when the processor has it (the same bits). Evaluates as
+/// many samples as both `t` and `out` hold (like `zip`). (The via-point profiles run the
+/// kernel below it on the normalised times they already have, for all their axes at once.)
 pub fn scaled_horner_piece_slice(c: &[f64], t: &[f64], outer: &TimeMap, local: &TimeMap, out: &mut [f64]) {
     let samples = t.len().min(out.len());
     let (c, t, out) = (or_zero(c), &t[..samples], &mut out[..samples]);

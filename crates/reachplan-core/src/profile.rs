@@ -5,6 +5,7 @@
 //! derivatives are with respect to s (the trajectory divides by duration^nu).
 
 use crate::trajectory::TimeMap;
+use crate::via_points::profile::PiecewiseBernstein;
 use std::fmt::Debug;
 
 /// A normalised profile on [0, 1]. Implementations must accept any s in [0, 1] and NaN
@@ -40,4 +41,19 @@ pub trait NormalizedProfile: Send + Sync + Debug {
     fn evaluate_slice(&self, s: &[f64], nu: usize, out: &mut [f64]) {
         self.evaluate_mapped(s, nu, &TimeMap::NORMALIZED, out)
     }
+
+    /// This profile as a piecewise polynomial of the crate (see [`Piecewise`]), whose pieces
+    /// a multi-axis trajectory evaluates together with the other axes' pieces over the same
+    /// breakpoints; `None` (the default): the profile is evaluated on its own.
+    fn as_piecewise(&self) -> Option<Piecewise<'_>> {
+        None
+    }
 }
+
+/// A piecewise polynomial profile of the crate (the profile of a via-point movement's axis),
+/// as a multi-axis trajectory sees it: the axes whose profiles are piecewise over the same
+/// breakpoints and of one degree are evaluated in one pass (one normalised time, one piece
+/// search and one local time per sample for all of them, then one Horner sum per axis), with
+/// the bits of each axis evaluated alone. Opaque: only the crate's profiles make one.
+#[derive(Clone, Copy, Debug)]
+pub struct Piecewise<'a>(pub(crate) &'a PiecewiseBernstein);

@@ -24,7 +24,8 @@ pub use time_map::{check_time_map, TimeMap, MIN_DURATION_ULPS};
 
 use crate::error::{require_finite, CoreError, Result};
 use crate::numerics::{describe_magnitude, WideFloat};
-use crate::profile::NormalizedProfile;
+use crate::profile::{NormalizedProfile, Piecewise};
+use crate::via_points::profile::{PiecewiseBernstein, MAX_SHARED_AXES};
 use rayon::prelude::*;
 use smallvec::{smallvec, SmallVec};
 use std::sync::Arc;
@@ -481,9 +482,11 @@ impl Trajectory {
         })
     }
 
-    /// One pass over `t`: a 1-D trajectory straight through its profile's fused kernel; more
-    /// axes block by block, each profile evaluated once per block (identity scale) and each
-    /// axis mapped by the same [`TimeMap::output`].
+    /// One pass over `t`: a 1-D trajectory straight through its profile's fused kernel; axes
+    /// whose profiles share their pieces (a via-point movement) through one fused kernel for
+    /// all of them ([`Trajectory::evaluate_shared_pieces`]); other axes block by block, each
+    /// profile evaluated once per block (identity scale) and each axis mapped by the same
+    /// [`TimeMap::output`].
     fn evaluate_serial(&self, t: &[f64], nu: usize, maps: &[AxisMap], out: &mut [f64], stream: bool) {
         let dims = self.dims();
         if dims == 1 {
@@ -498,12 +501,75 @@ impl Trajectory {
             }
             return;
         }
+        if let Some(moving) = self.shared_pieces(maps) {
+            self.evaluate_shared_pieces(t, nu, maps, &moving, out);
+            return;
+        }
         // A few samples (one, in a control loop) use a small block: the block is not cleared
         // for nothing, and each sample's arithmetic does not depend on the block's length.
         if t.len() <= SMALL_BLOCK {
             self.evaluate_axes(t, nu, maps, out, &mut [0.0; SMALL_BLOCK]);
         } else {
             self.evaluate_axes(t, nu, maps, out, &mut [0.0; BLOCK]);
+        }
+    }
+
+    /// The moving (not constant) axes, as (axis index, profile), when all their profiles are
+    /// piecewise polynomials sharing their pieces ([`NormalizedProfile::as_piecewise`],
+    /// [`PiecewiseBernstein::shares_pieces_with`]); `None` when one is not, or no axis moves.
+    fn shared_pieces(&self, maps: &[AxisMap]) -> Option<SharedAxes<'_>> {
+        let mut moving = SharedAxes::new();
+        for (d, (axis, m)) in self.axes.iter().zip(maps).enumerate() {
+            if m.constant {
+                continue;
+            }
+            let Piecewise(profile) = self.profiles[axis.profile].as_piecewise()?;
+            if moving.first().is_some_and(|(_, lead)| !profile.shares_pieces_with(lead)) {
+                return None;
+            }
+            moving.push((d, profile));
+        }
+        (!moving.is_empty()).then_some(moving)
+    }
+
+    /// The multi-axis path of axes sharing their pieces (`moving`, from
+    /// [`Trajectory::shared_pieces`]): when every axis moves and there are at most
+    /// [`MAX_SHARED_AXES`], one fused pass straight into `out` (its row-major layout is the
+    /// kernel's); otherwise block by block, groups of up to [`MAX_SHARED_AXES`] moving axes
+    /// into a block buffer and from there into their columns, the constant axes by
+    /// [`TimeMap::constant`]. Every value has the bits of its axis alone.
+    fn evaluate_shared_pieces(&self, t: &[f64], nu: usize, maps: &[AxisMap], moving: &[(usize, &PiecewiseBernstein)], out: &mut [f64]) {
+        let dims = self.dims();
+        if moving.len() == dims && dims <= MAX_SHARED_AXES {
+            evaluate_group(moving, maps, t, nu, out);
+        } else if t.len() <= SMALL_BLOCK {
+            self.evaluate_shared_blocks(t, nu, maps, moving, out, &mut [0.0; SMALL_BLOCK * MAX_SHARED_AXES]);
+        } else {
+            self.evaluate_shared_blocks(t, nu, maps, moving, out, &mut [0.0; BLOCK * MAX_SHARED_AXES]);
+        }
+    }
+
+    /// [`Trajectory::evaluate_shared_pieces`] block by block of `values.len() /
+    /// MAX_SHARED_AXES` samples, through the block buffer `values`.
+    fn evaluate_shared_blocks(&self, t: &[f64], nu: usize, maps: &[AxisMap], moving: &[(usize, &PiecewiseBernstein)], out: &mut [f64], values: &mut [f64]) {
+        let dims = self.dims();
+        let block = values.len() / MAX_SHARED_AXES;
+        for (tb, ob) in t.chunks(block).zip(out.chunks_mut(block * dims)) {
+            for group in moving.chunks(MAX_SHARED_AXES) {
+                let width = group.len();
+                let values = &mut values[..tb.len() * width];
+                evaluate_group(group, maps, tb, nu, values);
+                for (k, (d, _)) in group.iter().enumerate() {
+                    for (o, v) in ob.chunks_exact_mut(dims).zip(values.chunks_exact(width)) {
+                        o[*d] = v[k];
+                    }
+                }
+            }
+            for (d, m) in maps.iter().enumerate().filter(|(_, m)| m.constant) {
+                for (o, x) in ob.chunks_exact_mut(dims).zip(tb) {
+                    o[d] = m.map.constant(*x);
+                }
+            }
         }
     }
 
@@ -537,6 +603,22 @@ impl Trajectory {
                 }
             }
         }
+    }
+}
+
+/// The moving axes of a trajectory whose profiles share their pieces: (axis index, profile).
+type SharedAxes<'a> = SmallVec<[(usize, &'a PiecewiseBernstein); 3]>;
+
+/// One fused pass of a group of 1 to [`MAX_SHARED_AXES`] axes sharing their pieces, (axis
+/// index, profile) each, with the maps of their axes: `out` row-major `(t.len(),
+/// group.len())`.
+fn evaluate_group(group: &[(usize, &PiecewiseBernstein)], maps: &[AxisMap], t: &[f64], nu: usize, out: &mut [f64]) {
+    let map = |k: usize| maps[group[k].0].map;
+    match *group {
+        [(_, p)] => PiecewiseBernstein::evaluate_shared([p], t, nu, &[map(0)], out),
+        [(_, p), (_, q)] => PiecewiseBernstein::evaluate_shared([p, q], t, nu, &[map(0), map(1)], out),
+        [(_, p), (_, q), (_, r)] => PiecewiseBernstein::evaluate_shared([p, q, r], t, nu, &[map(0), map(1), map(2)], out),
+        _ => unreachable!("a group holds 1 to MAX_SHARED_AXES axes"),
     }
 }
 
@@ -714,6 +796,117 @@ mod tests {
                         assert_eq!(got, expected, "length {length}, nu {nu}, t {x}");
                     }
                 }
+            }
+        }
+    }
+
+    /// A via-point plan (order 3, given passage times) of `dims` axes from 0 to 0.3 per axis
+    /// in 0.8 s, starting at 0.25 s, and its segment boundaries (s).
+    fn via_point_plan(dims: usize, count: usize) -> (Trajectory, Vec<f64>) {
+        use crate::request::{EffortRequest, Entry, Order, State, Values};
+        use crate::via_points::{plan_via_points, ViaRequest};
+        let values = |v: Vec<f64>| if dims == 1 { Values::scalar(v[0]) } else { Values::vector(&v) };
+        let via = (1..=count).map(|k| values((0..dims).map(|d| 0.3 * k as f64 / (count + 1) as f64 + 0.05 * ((3 * k + 7 * d) as f64).sin()).collect())).collect();
+        let times = (1..=count).map(|k| 0.25 + 0.8 * (k as f64 + 0.1 * (k as f64).cos()) / (count + 1) as f64).collect();
+        let effort = EffortRequest {
+            start: Entry::Value(values(vec![0.0; dims])),
+            end: Entry::Value(values(vec![0.3; dims])),
+            duration: 0.8,
+            order: Order::Integer(3),
+            initial: State::AtRest,
+            final_: State::AtRest,
+            start_time: 0.25,
+        };
+        let plan = plan_via_points(&ViaRequest { effort, via: Some(via), via_times: Some(times) }).unwrap();
+        (plan.trajectory, plan.segment_boundaries)
+    }
+
+    /// The times of the bits tests: the segment boundaries and the floats next to them, the
+    /// ends, outside, NaN, then sorted and unsorted times inside, `length` in all.
+    fn times_around(boundaries: &[f64], length: usize) -> Vec<f64> {
+        let mut t: Vec<f64> = Vec::new();
+        for b in boundaries {
+            t.extend([*b, f64::from_bits(b.to_bits() - 1), f64::from_bits(b.to_bits() + 1)]);
+        }
+        t.extend([-1.0, 2.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY]);
+        t.extend((0..length).map(|i| 0.2 + 0.9 * i as f64 / length as f64));
+        t.extend((0..length).map(|i| 0.25 + 0.8 * ((i * 7919 % 1009) as f64 / 1009.0)));
+        t.truncate(length);
+        t
+    }
+
+    /// Each axis of a multi-axis trajectory (array and point path) gives the bits of its axis
+    /// alone (`axis_trajectory`, array and point path) at every time of `t`, for every `nu`
+    /// of `orders`.
+    fn assert_axes_alone(traj: &Trajectory, t: &[f64], orders: std::ops::RangeInclusive<usize>, label: &str) {
+        let dims = traj.dims();
+        for nu in orders {
+            let mut array = vec![0.0; t.len() * dims];
+            traj.evaluate(t, nu, &mut array).unwrap();
+            let mut row = vec![0.0; dims];
+            for (i, x) in t.iter().enumerate() {
+                traj.evaluate_at(*x, nu, &mut row).unwrap();
+                let expected: Vec<u64> = row.iter().map(|v| v.to_bits()).collect();
+                let got: Vec<u64> = array[i * dims..(i + 1) * dims].iter().map(|v| v.to_bits()).collect();
+                assert_eq!(got, expected, "{label}: length {}, nu {nu}, t {x}", t.len());
+            }
+            for d in 0..dims {
+                let alone = traj.axis_trajectory(d).unwrap();
+                let mut values = vec![0.0; t.len()];
+                alone.evaluate(t, nu, &mut values).unwrap();
+                let mut one = [0.0];
+                for (i, x) in t.iter().enumerate() {
+                    alone.evaluate_at(*x, nu, &mut one).unwrap();
+                    let bits = [array[i * dims + d], values[i]].map(f64::to_bits);
+                    assert_eq!(bits, [one[0].to_bits(); 2], "{label}: length {}, nu {nu}, axis {d}, t {x}", t.len());
+                }
+            }
+        }
+    }
+
+    /// The axes of a via-point movement (piecewise profiles over one set of breakpoints) are
+    /// evaluated in one fused pass: every sample has the bits of each axis alone and of the
+    /// point path, in 2-D and 3-D, with a constant axis, with five axes (four moving: a group
+    /// of three and one), and for a movement mixing a piecewise and a polynomial profile (not fused), for
+    /// array lengths around the lane and block sizes, unsorted times, NaN, times outside, at
+    /// the segment boundaries, and every nu up to beyond the degree.
+    #[test]
+    fn shared_pieces_give_the_bits_of_each_axis_alone() {
+        let (plane, plane_boundaries) = via_point_plan(2, 5);
+        let (space, boundaries) = via_point_plan(3, 5);
+        let shared: Vec<Arc<dyn NormalizedProfile>> = space
+            .profiles()
+            .iter()
+            .map(|p| match p {
+                ProfileRef::Shared(p) => p.clone(),
+                ProfileRef::Static(_) => unreachable!("a via-point profile is shared"),
+            })
+            .collect();
+        let axis = |profile: usize, offset: f64, scale: f64| Axis { profile, offset, scale };
+        let (start, duration) = (space.start_time(), space.duration());
+        // Axis 2 does not move; axes 0 and 3 share a profile; four moving axes (a group of
+        // three and one).
+        let five = Trajectory::new(start, duration, shared.clone(), vec![axis(0, 0.5, 2.0), axis(1, -1.0, 0.5), axis(2, 0.25, 0.0), axis(0, 0.0, -3.0), axis(2, 1.0, 0.5)], f64::NAN).unwrap();
+        let with_constant = Trajectory::new(start, duration, shared.clone(), vec![axis(0, 0.5, 2.0), axis(1, 0.75, 0.0), axis(2, 0.0, 1.0)], f64::NAN).unwrap();
+        let mixed = Trajectory::new(start, duration, vec![shared[0].clone(), Arc::new(integer_beta_bernstein(3, 3))], vec![axis(0, 0.0, 1.0), axis(1, 1.0, -2.0)], f64::NAN).unwrap();
+        // The fused path is taken (and not for the mixed movement).
+        let moving = |traj: &Trajectory| traj.with_maps(0, |maps| traj.shared_pieces(maps).map(|m| m.len())).unwrap();
+        assert_eq!([&plane, &space, &five, &with_constant, &mixed].map(moving), [Some(2), Some(3), Some(4), Some(2), None]);
+        let cases = [(&plane, &plane_boundaries, "2-D"), (&space, &boundaries, "3-D"), (&five, &boundaries, "5 axes"), (&with_constant, &boundaries, "constant axis"), (&mixed, &boundaries, "mixed")];
+        for (traj, boundaries, label) in cases {
+            for length in [0usize, 1, 7, 8, 9, 255, 256, 257, 1000] {
+                assert_axes_alone(traj, &times_around(boundaries, length), 0..=7, label);
+            }
+        }
+        // Long arrays are split over threads: the same bits.
+        let t = times_around(&boundaries, PARALLEL_THRESHOLD + 777);
+        for nu in [0, 2] {
+            let mut array = vec![0.0; t.len() * 3];
+            space.evaluate(&t, nu, &mut array).unwrap();
+            for d in 0..3 {
+                let mut alone = vec![0.0; t.len()];
+                space.axis_trajectory(d).unwrap().evaluate(&t, nu, &mut alone).unwrap();
+                assert!(alone.iter().enumerate().all(|(i, v)| v.to_bits() == array[i * 3 + d].to_bits()), "nu {nu}, axis {d}");
             }
         }
     }

@@ -3,12 +3,17 @@
 //! local time u = (s - s_k) / w_k.
 
 use crate::bernstein::{self, scaled_horner};
-use crate::profile::NormalizedProfile;
+use crate::profile::{NormalizedProfile, Piecewise};
 use crate::trajectory::TimeMap;
 use std::sync::{Arc, OnceLock};
 
 /// Samples per block of the evaluation kernel.
 const BLOCK: usize = 256;
+/// Samples per block for short arrays.
+const SMALL_BLOCK: usize = 8;
+/// The most axes evaluated in one pass (the kernel is compiled for one, two and three axes;
+/// a trajectory with more evaluates them in groups).
+pub(crate) const MAX_SHARED_AXES: usize = 3;
 
 /// The breakpoints of a via-point movement, shared by the profiles of its axes.
 #[derive(Debug)]
@@ -200,31 +205,125 @@ impl NormalizedProfile for PiecewiseBernstein {
         Some(if nu > self.degree { 0.0 } else { self.row(nu).bound })
     }
 
-    /// Block by block: the normalised times (for the piece search), then each run of samples
-    /// in one piece through one fused pass from the times to the outputs (the movement's
-    /// time map, the piece's local time map and derivative factor, the Bernstein kernel).
-    /// The piece index carries over from run to run and block to block, so sorted times
-    /// search nothing.
+    /// The fused path of one axis: [`PiecewiseBernstein::evaluate_shared`].
     fn evaluate_mapped(&self, t: &[f64], nu: usize, map: &TimeMap, out: &mut [f64]) {
-        let mut s = [0.0; BLOCK];
+        PiecewiseBernstein::evaluate_shared([self], t, nu, &[*map], out)
+    }
+
+    fn as_piecewise(&self) -> Option<Piecewise<'_>> {
+        Some(Piecewise(self))
+    }
+}
+
+impl PiecewiseBernstein {
+    /// Whether `other` has the same breakpoints (the same shared knots) and degree, so that
+    /// the two are evaluated in one pass ([`PiecewiseBernstein::evaluate_shared`]).
+    pub(crate) fn shares_pieces_with(&self, other: &PiecewiseBernstein) -> bool {
+        Arc::ptr_eq(&self.knots, &other.knots) && self.degree == other.degree
+    }
+
+    /// The fused path of `A` axes (1 to [`MAX_SHARED_AXES`]) whose profiles share their
+    /// pieces ([`PiecewiseBernstein::shares_pieces_with`]): `out[i * A + a] =
+    /// maps[a].output(t_i, P_a^(nu)(maps[a].normalize(t_i)))`, row-major `(samples, A)`, for
+    /// as many samples as `t` and `out` hold. The maps must differ in their scale and offset
+    /// only (one movement: one normalised time for every axis, one `zero_outside`).
+    ///
+    /// Block by block: the normalised times, once for all axes; then each run of samples
+    /// inside one piece through one kernel ([`crate::bernstein::piece_run`]: the piece's local
+    /// time once per sample, one Horner sum per axis, each axis' output map).
+    /// The piece index carries over from run to run and block to block, so sorted times
+    /// search nothing. Each value has the bits of its axis evaluated alone and of the point
+    /// path ([`NormalizedProfile::evaluate`] through the map).
+    pub(crate) fn evaluate_shared<const A: usize>(profiles: [&PiecewiseBernstein; A], t: &[f64], nu: usize, maps: &[TimeMap; A], out: &mut [f64]) {
+        debug_assert!((1..=MAX_SHARED_AXES).contains(&A) && profiles.iter().all(|p| p.shares_pieces_with(profiles[0])));
+        debug_assert!(maps.iter().all(|m| (m.start, m.end, m.inverse_duration, m.zero_outside) == (maps[0].start, maps[0].end, maps[0].inverse_duration, maps[0].zero_outside)));
+        let samples = t.len().min(out.len() / A);
+        let (t, out) = (&t[..samples], &mut out[..samples * A]);
+        // A few samples (one, in a control loop) use a small block, which is not cleared for
+        // nothing; each sample's arithmetic does not depend on the block's length.
+        if samples <= SMALL_BLOCK {
+            Self::dispatch_blocks(&profiles, t, nu, maps, out, &mut [0.0; SMALL_BLOCK]);
+        } else {
+            Self::dispatch_blocks(&profiles, t, nu, maps, out, &mut [0.0; BLOCK]);
+        }
+    }
+
+    /// [`PiecewiseBernstein::evaluate_blocks`] compiled for AVX2 when the processor has it
+    /// (the same bits either way), with `zero_outside` known at compile time.
+    #[inline(always)]
+    fn dispatch_blocks<const A: usize>(profiles: &[&Self; A], t: &[f64], nu: usize, maps: &[TimeMap; A], out: &mut [f64], s: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::is_x86_feature_detected!("avx2") {
+                // SAFETY: the feature was detected at run time.
+                unsafe {
+                    if maps[0].zero_outside {
+                        Self::evaluate_blocks_avx2::<A, true>(profiles, t, nu, maps, out, s)
+                    } else {
+                        Self::evaluate_blocks_avx2::<A, false>(profiles, t, nu, maps, out, s)
+                    }
+                }
+                return;
+            }
+        }
+        if maps[0].zero_outside {
+            Self::evaluate_blocks::<A, true>(profiles, t, nu, maps, out, s)
+        } else {
+            Self::evaluate_blocks::<A, false>(profiles, t, nu, maps, out, s)
+        }
+    }
+
+    /// The blocks compiled for AVX2 (4 lanes per instruction; still no fused multiply-add).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn evaluate_blocks_avx2<const A: usize, const ZERO_OUTSIDE: bool>(
+        profiles: &[&Self; A],
+        t: &[f64],
+        nu: usize,
+        maps: &[TimeMap; A],
+        out: &mut [f64],
+        s: &mut [f64],
+    ) {
+        Self::evaluate_blocks::<A, ZERO_OUTSIDE>(profiles, t, nu, maps, out, s)
+    }
+
+    /// The body of [`PiecewiseBernstein::evaluate_shared`], block by block of `s.len()` samples
+    /// (`s` holds a block's normalised times; `out.len() == t.len() * A`).
+    #[inline(always)]
+    fn evaluate_blocks<const A: usize, const ZERO_OUTSIDE: bool>(
+        profiles: &[&Self; A],
+        t: &[f64],
+        nu: usize,
+        maps: &[TimeMap; A],
+        out: &mut [f64],
+        s: &mut [f64],
+    ) {
+        let lead = profiles[0];
+        // The width of a piece's row and the rows of every axis (none beyond the degree:
+        // exact zeros).
+        let rows = (nu <= lead.degree).then(|| (lead.degree - nu + 1, profiles.map(|p| p.row(nu).scaled.as_slice())));
+        let block = s.len();
         let mut piece = 0;
-        for (tb, ob) in t.chunks(BLOCK).zip(out.chunks_mut(BLOCK)) {
-            let count = tb.len();
+        for (tb, ob) in t.chunks(block).zip(out.chunks_mut(block * A)) {
+            let s = &mut s[..tb.len()];
             for (si, ti) in s.iter_mut().zip(tb) {
-                *si = map.normalize(*ti);
+                *si = maps[0].normalize(*ti);
             }
             let mut i = 0;
-            while i < count {
-                piece = self.piece_of(s[i], piece);
-                let j = i + 1 + self.run_length(piece, &s[i + 1..count]);
-                match self.scaled_derivative(piece, nu) {
-                    Some(c) => {
-                        let local = self.local_map(piece, nu);
-                        crate::bernstein::scaled_horner_piece_slice(c, &tb[i..j], map, &local, &mut ob[i..j]);
+            while i < s.len() {
+                piece = lead.piece_of(s[i], piece);
+                let j = i + 1 + lead.run_length(piece, &s[i + 1..]);
+                let (tr, sr, or) = (&tb[i..j], &s[i..j], &mut ob[i * A..j * A]);
+                match rows {
+                    Some((width, rows)) => {
+                        let c = rows.map(|row| &row[piece * width..][..width]);
+                        crate::bernstein::piece_run::<A, ZERO_OUTSIDE>(&c, &lead.local_map(piece, nu), tr, sr, maps, or);
                     }
                     None => {
-                        for ((o, ti), si) in ob[i..j].iter_mut().zip(&tb[i..j]).zip(&s[i..j]) {
-                            *o = map.output(*ti, 0.0 * si);
+                        for ((o, ti), si) in or.chunks_exact_mut(A).zip(tr).zip(sr) {
+                            for (o, map) in o.iter_mut().zip(maps) {
+                                *o = map.output_as::<ZERO_OUTSIDE>(*ti, 0.0 * si);
+                            }
                         }
                     }
                 }
@@ -232,16 +331,16 @@ impl NormalizedProfile for PiecewiseBernstein {
             }
         }
     }
-}
 
-impl PiecewiseBernstein {
     /// How many of the leading normalised times `s` lie in piece k (NaN joins the run it
-    /// meets): eight at a time while all eight do, then one by one.
+    /// meets): eight at a time while all eight do, then one by one. (The test of a time is
+    /// branch-free, so that the eight compare as lanes.)
     #[inline(always)]
     fn run_length(&self, k: usize, s: &[f64]) -> usize {
         let (low, high) = (self.knots.breakpoints[k], self.knots.breakpoints[k + 1]);
-        let last = k + 1 == self.knots.pieces();
-        let inside = |x: f64| x.is_nan() || (low <= x && (x < high || last));
+        // The last piece takes s = 1 (and nothing lies above 1).
+        let high = if k + 1 == self.knots.pieces() { f64::INFINITY } else { high };
+        let inside = |x: f64| x.is_nan() | ((low <= x) & (x < high));
         let mut j = 0;
         for chunk in s.chunks_exact(8) {
             if !chunk.iter().fold(true, |all, x| all & inside(*x)) {
@@ -285,6 +384,101 @@ mod tests {
                 }
                 assert_eq!(profile.derivative_bound(nu), Some(bound), "degree {degree}, nu {nu}");
             }
+        }
+    }
+
+    /// A generator of uniform numbers in [-1, 1) (a fixed sequence).
+    fn uniform(seed: u64) -> impl FnMut() -> f64 {
+        let mut state = seed;
+        move || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        }
+    }
+
+    /// The times of the bits tests through the map `start 0.5, duration 2`: every breakpoint
+    /// exactly (s = 0.125 is t = 0.75) and the floats next to it, the ends, outside, NaN,
+    /// then sorted and unsorted times inside, `length` in all.
+    fn test_times(knots: &[f64], length: usize) -> Vec<f64> {
+        let mut random = uniform(length as u64 + 11);
+        let mut t: Vec<f64> = Vec::new();
+        for b in knots {
+            let at = 0.5 + 2.0 * b;
+            t.extend([at, f64::from_bits(at.to_bits() - 1), f64::from_bits(at.to_bits() + 1)]);
+        }
+        t.extend([-1.0, 2.5 + 1e-9, 7.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 0.5, 2.5]);
+        t.extend((0..length).map(|i| 0.4 + 2.2 * i as f64 / length as f64));
+        t.extend((0..length).map(|_| 1.5 + 1.1 * random()));
+        t.truncate(length);
+        t
+    }
+
+    /// Several axes over the same breakpoints evaluated in one pass give every sample the bits
+    /// of each axis alone (its fused path) and of the point path (`evaluate` through the
+    /// map), for array lengths around the lane and block sizes, unsorted times, NaN, times
+    /// outside, at and next to the breakpoints, every derivative order up to beyond the
+    /// degree (rows built on first use), with and without `zero_outside`. One axis' first
+    /// piece starts with zero coefficients (like a start at rest), whose signed zeros the sums
+    /// run through.
+    #[test]
+    fn shared_pieces_give_the_bits_of_each_axis_alone() {
+        let breakpoints = [0.0, 0.125, 0.5, 0.625, 0.75, 1.0];
+        let knots = Arc::new(Knots::new(&breakpoints));
+        let mut random = uniform(17);
+        for degree in [5usize, 9] {
+            let width = degree + 1;
+            let profiles: Vec<PiecewiseBernstein> = (0..3)
+                .map(|axis| {
+                    let mut c: Vec<f64> = (0..knots.pieces() * width).map(|_| random()).collect();
+                    if axis == 1 {
+                        c[..width / 2].fill(0.0);
+                    }
+                    PiecewiseBernstein::from_float(knots.clone(), degree, c)
+                })
+                .collect();
+            let [p, q, r] = [&profiles[0], &profiles[1], &profiles[2]];
+            for length in [0usize, 1, 7, 8, 9, 255, 256, 257, 1000] {
+                let t = test_times(&breakpoints, length);
+                for nu in (0..=degree + 2).rev() {
+                    for zero_outside in [false, true] {
+                        let map = |scale: f64, offset: f64| TimeMap { start: 0.5, end: 2.5, inverse_duration: 0.5, scale, offset, zero_outside, stream: false };
+                        let maps = [map(-1.75, 0.25), map(0.5, if zero_outside { 0.0 } else { -3.0 }), map(3e-3, 0.0)];
+                        let mut shared = vec![0.0; t.len() * 3];
+                        PiecewiseBernstein::evaluate_shared([p, q, r], &t, nu, &maps, &mut shared);
+                        let mut pair = vec![0.0; t.len() * 2];
+                        PiecewiseBernstein::evaluate_shared([q, r], &t, nu, &[maps[1], maps[2]], &mut pair);
+                        for (a, (profile, m)) in [p, q, r].into_iter().zip(&maps).enumerate() {
+                            let mut alone = vec![0.0; t.len()];
+                            profile.evaluate_mapped(&t, nu, m, &mut alone);
+                            for (i, x) in t.iter().enumerate() {
+                                let point = m.output(*x, profile.evaluate(m.normalize(*x), nu));
+                                let bits = [shared[i * 3 + a], alone[i], point].map(f64::to_bits);
+                                assert_eq!(bits, [point.to_bits(); 3], "degree {degree}, length {length}, nu {nu}, axis {a}, t {x}");
+                                if a > 0 {
+                                    assert_eq!(pair[i * 2 + a - 1].to_bits(), point.to_bits());
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// The piece of a normalised time: an interior breakpoint takes the piece that starts
+    /// there, s = 1 the last piece (the values are the pieces' end coefficients).
+    #[test]
+    fn a_breakpoint_takes_the_piece_that_starts_there() {
+        let knots = Arc::new(Knots::new(&[0.0, 0.25, 1.0]));
+        // Piece 0 runs from 1 to 2, piece 1 from 5 to 7 (a jump at s = 0.25).
+        let profile = PiecewiseBernstein::from_float(knots, 1, vec![1.0, 2.0, 5.0, 7.0]);
+        let s = [0.0, f64::from_bits(0.25f64.to_bits() - 1), 0.25, 1.0, f64::NAN];
+        let mut out = [0.0; 5];
+        profile.evaluate_slice(&s, 0, &mut out);
+        assert_eq!([out[0], out[2], out[3]], [1.0, 5.0, 7.0]);
+        assert!((out[1] - 2.0).abs() < 1e-15 && out[4].is_nan(), "{out:?}");
+        for (x, o) in s.iter().zip(&out) {
+            assert_eq!(profile.evaluate(*x, 0).to_bits(), o.to_bits());
         }
     }
 }
