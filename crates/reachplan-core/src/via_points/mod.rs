@@ -326,7 +326,7 @@ pub fn plan_via_points(request: &ViaRequest) -> Result<ViaPlan> {
 /// Up to this order the Bernstein coefficients, derivative tables and effort of the pieces are computed in
 /// float64 (within the accuracy contract with the measured margin of docs/via-points.md);
 /// above it in double-double, where the `4^n eps` growth leaves less room.
-const FLOAT_TABLE_ORDER: usize = 8;
+pub(crate) const FLOAT_TABLE_ORDER: usize = 8;
 
 /// The trajectory of a solution: per axis a piecewise Bernstein profile of
 /// `(x_d - x_d(start_time)) / S_d` (S_d the largest Bernstein coefficient), the cost
@@ -338,27 +338,15 @@ fn trajectory_of(problem: &Problem, solution: &Solution, start_time: f64, durati
     let dims = problem.dims;
     let segments = solution.knots.len() - 1;
     let degree = 2 * n - 1;
-    // The exact triangular map: b_j = sum_{i<=j} C(j,i) (N-i)!/N! y0_i,
-    // b_(N-j) = sum_{i<=j} C(j,i) (-1)^i (N-i)!/N! y1_i, as float64 factors.
-    let mut factors = [0.0; MAX_VIA_ORDER * MAX_VIA_ORDER];
-    for j in 0..n {
-        for i in 0..=j {
-            let inverse_falling: f64 = (0..i).map(|r| 1.0 / (degree - r) as f64).product();
-            factors[j * n + i] = crate::numerics::binomial(j, i) * inverse_falling;
-        }
-    }
     // Per segment, shared by the axes: w^i (i < n) and w^(1-2n); the Gram sum's weights.
     let mut segment_powers = Vec::new();
-    let mut inverse_wide = [0.0; 2 * MAX_VIA_ORDER];
+    let weights = FloatWeights::new(n.min(FLOAT_TABLE_ORDER));
     if n <= FLOAT_TABLE_ORDER {
         segment_powers.reserve(segments * (n + 1));
         for k in solution.knots.windows(2) {
             let w = k[1] - k[0];
             segment_powers.extend((0..n).map(|i| crate::numerics::powi(w, i as i32)));
             segment_powers.push(w.powi(1 - 2 * n as i32));
-        }
-        for (inverse, wide) in inverse_wide.iter_mut().zip(bernstein::wide_binomials(n - 1)) {
-            *inverse = 1.0 / wide;
         }
     }
     let knots = Arc::new(profile::Knots::new(&solution.knots));
@@ -370,7 +358,7 @@ fn trajectory_of(problem: &Problem, solution: &Solution, start_time: f64, durati
         let offset = solution.value(n, dims, 0, 0, d);
         let profile = if n <= FLOAT_TABLE_ORDER {
             let (coefficients, scale, axis_effort) =
-                by_order!(n, |n| float_pieces(n, solution, dims, d, offset, &segment_powers, &factors, &inverse_wide));
+                by_order!(n, |n| float_pieces(n, solution, dims, d, offset, &segment_powers, &weights));
             effort += axis_effort;
             axes.push(Axis { profile: d, offset, scale });
             profile::PiecewiseBernstein::from_float(knots.clone(), degree, coefficients)
@@ -403,21 +391,105 @@ fn trajectory_of(problem: &Problem, solution: &Solution, start_time: f64, durati
     Trajectory::new(start_time, duration, profiles, axes, cost)
 }
 
+/// The float64 effort weights of an order n (up to [`FLOAT_TABLE_ORDER`]): the
+/// Hermite-to-Bernstein factors `C(r, i) (N-i)!/N!` (`factors[r * n + i]`), the binomials
+/// `C(n - 1, j)` of row n and the inverse Gram weights `1 / C(2n - 2, k)`.
+pub(crate) struct FloatWeights {
+    pub factors: [f64; MAX_VIA_ORDER * MAX_VIA_ORDER],
+    pub binomials: [f64; 32],
+    pub inverse_wide: [f64; 2 * MAX_VIA_ORDER],
+}
+
+impl FloatWeights {
+    pub(crate) fn new(n: usize) -> Self {
+        let degree = 2 * n - 1;
+        let mut factors = [0.0; MAX_VIA_ORDER * MAX_VIA_ORDER];
+        for j in 0..n {
+            for i in 0..=j {
+                let inverse_falling: f64 = (0..i).map(|r| 1.0 / (degree - r) as f64).product();
+                factors[j * n + i] = crate::numerics::binomial(j, i) * inverse_falling;
+            }
+        }
+        let mut inverse_wide = [0.0; 2 * MAX_VIA_ORDER];
+        for (inverse, wide) in inverse_wide.iter_mut().zip(bernstein::wide_binomials(n - 1)) {
+            *inverse = 1.0 / wide;
+        }
+        FloatWeights { factors, binomials: bernstein::row_binomials(n), inverse_wide }
+    }
+}
+
+/// The Bernstein coefficients `b` (2n) of one segment from its scaled Hermite data
+/// `start`, `end` (`w^i X^(i)`, i < n), and `(2n - 1) int_0^1 (P^(n))^2 du`, the Gram sum of
+/// row n of its float64 derivative table (`n` a constant in each specialised copy).
+#[inline(always)]
+fn segment_tables(n: usize, start: &[f64], end: &[f64], weights: &FloatWeights, b: &mut [f64]) -> f64 {
+    let degree = 2 * n - 1;
+    let width = 2 * n;
+    for r in 0..n {
+        let (mut first, mut last) = (0.0, 0.0);
+        for i in 0..=r {
+            let factor = weights.factors[r * n + i];
+            first += factor * start[i];
+            let term = factor * end[i];
+            last += if i % 2 == 1 { -term } else { term };
+        }
+        b[r] = first;
+        b[degree - r] = last;
+    }
+    let mut current = [0.0; 2 * MAX_VIA_ORDER];
+    current[..width].copy_from_slice(&b[..width]);
+    for step in 0..n {
+        bernstein::difference_step(&mut current[..width - step]);
+    }
+    let mut row = [0.0; MAX_VIA_ORDER];
+    for i in 0..n {
+        row[i] = weights.binomials[i] * current[i];
+    }
+    gram_sum(&row[..n], &weights.inverse_wide)
+}
+
+/// The normalised effort `1/2 sum_j w_j^(1-2n) int_0^1 (P_j^(n))^2 du` of every axis of a
+/// solution, in float64 from the Bernstein coefficients of the segments (orders up to
+/// [`FLOAT_TABLE_ORDER`]): accurate to about `eps |x| / |x^(n)|` relative, where the
+/// stiffness form `y^T K y` loses the square of that ratio.
+pub(crate) fn float_effort(solution: &Solution, n: usize, dims: usize, weights: &FloatWeights) -> f64 {
+    by_order!(n, |n| float_effort_with(n, solution, dims, weights))
+}
+
+#[inline(always)]
+fn float_effort_with(n: usize, solution: &Solution, dims: usize, weights: &FloatWeights) -> f64 {
+    let mut effort = 0.0;
+    let mut b = [0.0; 2 * MAX_VIA_ORDER];
+    for (j, k) in solution.knots.windows(2).enumerate() {
+        let w = k[1] - k[0];
+        let mut sum = 0.0;
+        for d in 0..dims {
+            let (mut start, mut end) = ([0.0; MAX_VIA_ORDER], [0.0; MAX_VIA_ORDER]);
+            for i in 0..n {
+                let power = crate::numerics::powi(w, i as i32);
+                start[i] = power * solution.data[(j * n + i) * dims + d];
+                end[i] = power * solution.data[((j + 1) * n + i) * dims + d];
+            }
+            // The effort does not depend on the offset: positions relative to the segment's start.
+            end[0] -= start[0];
+            start[0] = 0.0;
+            sum += segment_tables(n, &start, &end, weights, &mut b);
+        }
+        effort += w.powi(1 - 2 * n as i32) * sum;
+    }
+    0.5 * effort / (2 * n - 1) as f64
+}
+
 /// The float64 pieces of axis d (orders up to [`FLOAT_TABLE_ORDER`]; `n` a constant in each
 /// specialised copy, see `by_order!`): the Bernstein coefficients of every piece of
 /// `x_d - offset` times 1/S for S their largest magnitude (piece after piece, 2n each), S, and
-/// the effort `1/2 sum_j w_j^(1-2n) int_0^1 (P_j^(n))^2 du` of the unnormalised pieces (the
-/// Gram sum of row n of each piece's float64 derivative table).
+/// the effort `1/2 sum_j w_j^(1-2n) int_0^1 (P_j^(n))^2 du` of the unnormalised pieces.
 ///
-/// `segment_powers[j * (n + 1) + i]` is `w_j^i` for i < n and `w_j^(1-2n)` for i = n;
-/// `factors[r * n + i]` the weight `C(r, i) (N-i)!/N!` of the Hermite-to-Bernstein map;
-/// `inverse_wide[k] = 1 / C(2n - 2, k)` the weights of the Gram sum.
+/// `segment_powers[j * (n + 1) + i]` is `w_j^i` for i < n and `w_j^(1-2n)` for i = n.
 #[inline(always)]
-fn float_pieces(n: usize, solution: &Solution, dims: usize, d: usize, offset: f64, segment_powers: &[f64], factors: &[f64], inverse_wide: &[f64]) -> (Vec<f64>, f64, f64) {
-    let degree = 2 * n - 1;
+fn float_pieces(n: usize, solution: &Solution, dims: usize, d: usize, offset: f64, segment_powers: &[f64], weights: &FloatWeights) -> (Vec<f64>, f64, f64) {
     let width = 2 * n;
     let segments = solution.knots.len() - 1;
-    let binomials = bernstein::row_binomials(n);
     let mut coefficients = vec![0.0; segments * width];
     let mut largest = 0.0f64;
     let mut effort = 0.0;
@@ -432,31 +504,12 @@ fn float_pieces(n: usize, solution: &Solution, dims: usize, d: usize, offset: f6
         }
         start[0] -= offset;
         end[0] -= offset;
-        for r in 0..n {
-            let (mut first, mut last) = (0.0, 0.0);
-            for i in 0..=r {
-                let factor = factors[r * n + i];
-                first += factor * start[i];
-                let term = factor * end[i];
-                last += if i % 2 == 1 { -term } else { term };
-            }
-            b[r] = first;
-            b[degree - r] = last;
+        effort += powers[n] * segment_tables(n, &start, &end, weights, b);
+        for v in b.iter() {
             // Comparisons, not `f64::max` (a NaN is caught by the trajectory's checks).
-            let magnitude = if first.abs() > last.abs() { first.abs() } else { last.abs() };
+            let magnitude = v.abs();
             largest = if magnitude > largest { magnitude } else { largest };
         }
-        // Row n of the float64 derivative table, then its Gram sum.
-        let mut current = [0.0; 2 * MAX_VIA_ORDER];
-        current[..width].copy_from_slice(b);
-        for step in 0..n {
-            bernstein::difference_step(&mut current[..width - step]);
-        }
-        let mut row = [0.0; MAX_VIA_ORDER];
-        for i in 0..n {
-            row[i] = binomials[i] * current[i];
-        }
-        effort += powers[n] * gram_sum(&row[..n], inverse_wide);
     }
     if largest > 0.0 {
         let inverse = 1.0 / largest;

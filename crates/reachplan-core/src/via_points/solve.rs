@@ -357,16 +357,19 @@ impl Solution {
         (side(j), side(j + 1))
     }
 
-    /// The normalised criterion (effort in float64 from the stiffness, plus the penalties) and
-    /// its gradient with respect to the interior knots: for n >= 2,
+    /// The normalised criterion (plus the penalties) and its gradient with respect to the
+    /// interior knots: for n >= 2,
     /// `dJ/ds_k = (-1)^(n-1) sum_d X_d'(s_k) [X_d^(2n-1)(s_k+) - X_d^(2n-1)(s_k-)]`, for n = 1
-    /// `1/2 sum_d (X_d'(s_k+)^2 - X_d'(s_k-)^2)` (docs/via-points.md).
-    pub(crate) fn cost_and_gradient(&self, problem: &Problem) -> (f64, Vec<f64>) {
+    /// `1/2 sum_d (X_d'(s_k+)^2 - X_d'(s_k-)^2)` (docs/via-points.md). The effort is the
+    /// Bernstein Gram sum of the segments (the trajectory's arithmetic) up to order 8, the
+    /// stiffness form `y^T K y` above; `weights` are those of the order (for orders up to 8).
+    pub(crate) fn cost_and_gradient(&self, problem: &Problem, weights: &super::FloatWeights) -> (f64, Vec<f64>) {
         let n = problem.order;
         let dims = problem.dims;
         let segment = &problem.segment;
         let count = self.knots.len();
-        let mut cost = 0.0;
+        let float = n <= super::FLOAT_TABLE_ORDER;
+        let mut cost = if float { super::float_effort(self, n, dims, weights) } else { 0.0 };
         // top[j * dims + d]: the (2n-1)-th derivative on segment j.
         let mut top = vec![0.0; (count - 1) * dims];
         for j in 0..count - 1 {
@@ -374,12 +377,14 @@ impl Solution {
             for d in 0..dims {
                 let (a, b) = self.segment_data(n, dims, j, d);
                 let y: Vec<f64> = a.into_iter().chain(b).collect();
-                let mut quadratic = 0.0;
-                for r in 0..2 * n {
-                    let row: f64 = (0..2 * n).map(|c| segment.stiffness[r * 2 * n + c] * y[c]).sum();
-                    quadratic += y[r] * row;
+                if !float {
+                    let mut quadratic = 0.0;
+                    for r in 0..2 * n {
+                        let row: f64 = (0..2 * n).map(|c| segment.stiffness[r * 2 * n + c] * y[c]).sum();
+                        quadratic += y[r] * row;
+                    }
+                    cost += 0.5 * w.powi(1 - 2 * n as i32) * quadratic;
                 }
-                cost += 0.5 * w.powi(1 - 2 * n as i32) * quadratic;
                 let t: f64 = segment.top.iter().zip(&y).map(|(l, v)| l * v).sum();
                 top[j * dims + d] = t * w.powi(1 - 2 * n as i32);
             }
