@@ -501,9 +501,13 @@ impl Trajectory {
             }
             return;
         }
-        if let Some(moving) = self.shared_pieces(maps) {
-            self.evaluate_shared_pieces(t, nu, maps, &moving, out);
-            return;
+        // Axes of one shared profile (a straight line) take the path below: the profile once
+        // per block, mapped to every axis; look for shared pieces only with several profiles.
+        if self.profiles.len() > 1 {
+            if let Some(moving) = self.shared_pieces(maps) {
+                self.evaluate_shared_pieces(t, nu, maps, &moving, out);
+                return;
+            }
         }
         // A few samples (one, in a control loop) use a small block: the block is not cleared
         // for nothing, and each sample's arithmetic does not depend on the block's length.
