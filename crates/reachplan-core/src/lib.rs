@@ -322,6 +322,18 @@
 
 #![deny(missing_docs)]
 
+/// Evaluates `$call(k)` with `k` a constant when `$value` is one of the listed literals (the
+/// call, inlined, is then compiled once per constant, its loops over `k` of constant length),
+/// and with the run-time value otherwise.
+macro_rules! specialise {
+    ($value:expr, [$($constant:literal),+], $call:expr) => {
+        match $value {
+            $($constant => $call($constant),)+
+            other => $call(other),
+        }
+    };
+}
+
 pub mod bernstein;
 pub mod boundary;
 pub mod bounded_effort;

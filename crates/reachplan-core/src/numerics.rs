@@ -22,6 +22,16 @@
 pub(crate) mod banded;
 pub(crate) mod symmetric_band;
 
+/// A reproducible pseudo-random sequence in [-1, 1) for tests (a 64-bit LCG; fixed seed).
+#[cfg(test)]
+pub(crate) fn test_sequence(seed: u64) -> impl FnMut() -> f64 {
+    let mut state = seed;
+    move || {
+        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+}
+
 use std::borrow::Cow;
 use std::sync::OnceLock;
 pub use twofloat::TwoFloat;

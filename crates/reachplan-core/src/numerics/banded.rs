@@ -242,14 +242,7 @@ mod tests {
     use super::*;
     use nalgebra::{DMatrix, DVector};
 
-    /// A reproducible pseudo-random sequence in [-1, 1) (a 64-bit LCG; fixed seed).
-    fn sequence(seed: u64) -> impl FnMut() -> f64 {
-        let mut state = seed;
-        move || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-        }
-    }
+    use crate::numerics::test_sequence as sequence;
 
     #[test]
     fn solves_like_a_dense_lu_on_random_band_matrices() {

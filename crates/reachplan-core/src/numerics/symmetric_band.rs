@@ -28,33 +28,17 @@ pub struct BandLdl {
     matrix: SymmetricBand,
 }
 
-/// Evaluates `$call(group)` with the number of columns of a group (1 to [`GROUP`]) a
-/// constant (the call is then compiled once per count).
+/// `specialise!` over the number of columns of a group (1 to [`GROUP`]).
 macro_rules! by_columns {
     ($group:expr, $call:expr) => {
-        match $group {
-            1 => $call(1),
-            2 => $call(2),
-            _ => $call(GROUP),
-        }
+        specialise!($group, [1, 2, 3], $call)
     };
 }
 
-/// Evaluates `$call(bandwidth)` with the half bandwidth a constant from 0 to 7 (the loops
-/// over a row then have a constant length), and with the run-time value above.
+/// `specialise!` over the half bandwidths 0 to 7 (the loops over a row of constant length).
 macro_rules! by_bandwidth {
     ($bandwidth:expr, $call:expr) => {
-        match $bandwidth {
-            0 => $call(0),
-            1 => $call(1),
-            2 => $call(2),
-            3 => $call(3),
-            4 => $call(4),
-            5 => $call(5),
-            6 => $call(6),
-            7 => $call(7),
-            other => $call(other),
-        }
+        specialise!($bandwidth, [0, 1, 2, 3, 4, 5, 6, 7], $call)
     };
 }
 
@@ -269,14 +253,7 @@ mod tests {
     use super::*;
     use nalgebra::{DMatrix, DVector};
 
-    /// A reproducible pseudo-random sequence in [-1, 1) (a 64-bit LCG; fixed seed).
-    fn sequence(seed: u64) -> impl FnMut() -> f64 {
-        let mut state = seed;
-        move || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-        }
-    }
+    use crate::numerics::test_sequence as sequence;
 
     /// A random SPD band matrix `B B^T + I` (B lower band of half the bandwidth) and its dense copy.
     fn random_spd(size: usize, bandwidth: usize, random: &mut impl FnMut() -> f64) -> (SymmetricBand, DMatrix<f64>) {

@@ -20,22 +20,11 @@
 //! passage time is the jump of the segment Hamiltonian,
 //! `dJ/dt_k = (-1)^(n-1) x'(t_k) [x^(2n-1)(t_k+) - x^(2n-1)(t_k-)]` (n >= 2), minimised by L-BFGS.
 
-/// Evaluates `$call(n)` with `n` a constant for the orders 1 to 8 (the call is then compiled
-/// once per order, its loops over the 2n local variables of constant length), and with the
-/// run-time value above.
+/// `specialise!` over the orders 1 to 8: `$call(n)` compiled once per order (its loops over
+/// the 2n local variables of constant length), with the run-time value above.
 macro_rules! by_order {
     ($order:expr, $call:expr) => {
-        match $order {
-            1 => $call(1),
-            2 => $call(2),
-            3 => $call(3),
-            4 => $call(4),
-            5 => $call(5),
-            6 => $call(6),
-            7 => $call(7),
-            8 => $call(8),
-            other => $call(other),
-        }
+        specialise!($order, [1, 2, 3, 4, 5, 6, 7, 8], $call)
     };
 }
 
