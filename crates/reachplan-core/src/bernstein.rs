@@ -389,13 +389,34 @@ pub(crate) fn integral_of_square_with(c: &[f64], wide: &[f64]) -> f64 {
     let m = c.len() - 1;
     let mut total = 0.0;
     for (k, w) in wide.iter().enumerate().take(2 * m + 1) {
-        let mut inner = 0.0;
-        for i in k.saturating_sub(m)..=k.min(m) {
-            inner += c[i] * c[k - i];
-        }
-        total += inner / w;
+        total += square_coefficient(c, k) / w;
     }
     total / (2 * m + 1) as f64
+}
+
+/// `(2m + 1) int_0^1 p(u)^2 du` for a non-empty row of m + 1 scaled coefficients with the
+/// inverse binomials `inverse_wide[k] = 1 / C(2m, k)` given: the sum of
+/// [`integral_of_square_with`] with products for its quotients and without its last division
+/// (a caller summing many rows divides once).
+#[inline(always)]
+pub(crate) fn gram_sum(c: &[f64], inverse_wide: &[f64]) -> f64 {
+    let m = c.len() - 1;
+    let mut total = 0.0;
+    for (k, w) in inverse_wide.iter().enumerate().take(2 * m + 1) {
+        total += square_coefficient(c, k) * w;
+    }
+    total
+}
+
+/// `sum_(i+j=k) c_i c_j` over a row of m + 1 coefficients (k <= 2m).
+#[inline(always)]
+fn square_coefficient(c: &[f64], k: usize) -> f64 {
+    let m = c.len() - 1;
+    let mut inner = 0.0;
+    for i in k.saturating_sub(m)..=k.min(m) {
+        inner += c[i] * c[k - i];
+    }
+    inner
 }
 
 /// The Bernstein coefficients of the derivative: `m (b_(j+1) - b_j)`, degree m - 1.

@@ -434,7 +434,7 @@ fn segment_tables(n: usize, start: &[f64], end: &[f64], weights: &FloatWeights, 
     for i in 0..n {
         row[i] = weights.binomials[i] * current[i];
     }
-    gram_sum(&row[..n], &weights.inverse_wide)
+    bernstein::gram_sum(&row[..n], &weights.inverse_wide)
 }
 
 /// The normalised effort `1/2 sum_j w_j^(1-2n) int_0^1 (P_j^(n))^2 du` of every axis of a
@@ -507,23 +507,6 @@ fn float_pieces(n: usize, solution: &Solution, dims: usize, d: usize, offset: f6
         }
     }
     (coefficients, largest, 0.5 * effort / (2 * n - 1) as f64)
-}
-
-/// `(2m + 1) int_0^1 p(u)^2 du` for the scaled coefficients `c_j = C(m, j) b_j` of a
-/// polynomial of degree m = c.len() - 1, with `inverse_wide[k] = 1 / C(2m, k)`: the Gram sum
-/// `sum_k (sum_(i+j=k) c_i c_j) / C(2m, k)` (the caller divides the total by 2m + 1 once).
-#[inline(always)]
-fn gram_sum(c: &[f64], inverse_wide: &[f64]) -> f64 {
-    let m = c.len() - 1;
-    let mut total = 0.0;
-    for (k, w) in inverse_wide.iter().enumerate().take(2 * m + 1) {
-        let mut inner = 0.0;
-        for i in k.saturating_sub(m)..=k.min(m) {
-            inner += c[i] * c[k - i];
-        }
-        total += inner * w;
-    }
-    total
 }
 
 #[cfg(test)]
