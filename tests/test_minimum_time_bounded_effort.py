@@ -224,8 +224,9 @@ def test_order_four_just_above_the_minimum_time_has_five_exact_arcs():
 
 
 def test_order_twelve_near_the_minimum_time_is_a_loud_error():
-    # Order 12 at 1.05 T_min: the continuation does not resolve the structure, so the core
-    # says so instead of answering.
+    # Order 12 at 1.05 T_min: no starting point (the large-duration structure, the
+    # discretised QP, the continuation) reaches the optimality conditions, so the core says so
+    # instead of answering.
     duration = 1.05 * _minimum_duration(12, 1.0, 1.0)
     with pytest.raises(IllConditionedError, match="arc structure"):
         bounded_effort(0.0, 1.0, duration, order=12, max_control=1.0)

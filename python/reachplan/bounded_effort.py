@@ -25,8 +25,8 @@ s; per axis for vector movements) and ``arc_kinds`` (``"upper"``, ``"lower"`` or
 ``"singular"`` per arc)."""
 
 MAX_ORDER: int = _core.BOUNDED_EFFORT_MAX_ORDER
-"""Largest order of :func:`bounded_effort` (12). Orders up to 5 are solved at every tested
-duration from 1.001 T_min; higher orders where the arc structure is resolved (see
+"""Largest order of :func:`bounded_effort` (12). Orders up to 10 are solved at every tested
+duration from 1.0005 T_min to 100 T_min; orders 11 and 12 at most of them (see
 ``docs/bounded-effort.md``), an :class:`~reachplan.exceptions.IllConditionedError`
 elsewhere."""
 
@@ -53,9 +53,9 @@ def bounded_effort(start, end, duration, *, order=3, cost_order=None, max_contro
     start_time : float, optional
         Time of the start, s.
     intervals : int, optional
-        Pieces of the discretised QP that identifies the arc structure where the continuation
-        from long durations does not (orders up to 5 only), 4 n to 100000 (default 1000). It
-        does not change an accepted result.
+        Pieces of the discretised QP that identifies the arc structure where the
+        large-duration structure fails (four times as many are tried next), 4 n to 100000
+        (default 1000). It does not change an accepted result.
 
     Returns
     -------
@@ -76,8 +76,8 @@ def bounded_effort(start, end, duration, *, order=3, cost_order=None, max_contro
     InfeasibleError
         ``duration < T_min`` (the message gives T_min).
     IllConditionedError
-        An (order, duration) whose arc structure is not resolved (high orders close to
-        T_min), or an end state missed by more than 1e-12 of its scale.
+        An (order, duration) whose arc structure is not resolved (some durations of orders
+        11 and 12), or an end state missed by more than 1e-12 of its scale.
     """
     return _core.bounded_effort(start, end, duration, order, cost_order, max_control,
                                 start_time, intervals)

@@ -2,7 +2,7 @@
 //! normalised units (s = t / T in [0, 1], position 0 -> 1 at rest, |u| <= `bound`).
 //!
 //! A candidate is a sequence of arcs (kind, duration), the singular control
-//! r(s) = sum_k c_k (2 s - 1)^k (degree n - 3, the same polynomial on every singular arc) and
+//! r(s) = sum_k c_k T_k(2 s - 1) (Chebyshev; degree n - 3, the same polynomial on every singular arc) and
 //! the initial values psi(0), psi'(0) of the switching function. With psi'' = r - u
 //! (docs/bounded-effort.md) the optimum is u = -bound sign(psi) on bang arcs and u = r where
 //! psi vanishes identically. The residuals are
@@ -47,7 +47,8 @@ impl ArcKind {
 #[derive(Clone, Debug)]
 pub struct Candidate {
     pub kinds: Vec<ArcKind>,
-    /// durations (one per arc), singular coefficients c_0..c_(n-3), psi(0), psi'(0).
+    /// durations (one per arc), the Chebyshev coefficients c_0..c_(n-3) of the singular
+    /// control r(s) = sum_k c_k T_k(2s - 1), psi(0), psi'(0).
     pub unknowns: Vec<f64>,
 }
 
@@ -76,16 +77,80 @@ pub(super) fn coefficient_count(order: usize) -> usize {
     order.saturating_sub(2)
 }
 
-/// The derivatives r^(q)(s), q = 0..count, of r(s) = sum_k c_k (2 s - 1)^k.
+/// The power coefficients of the Chebyshev polynomials T_0..T_(count-1) (row k: the
+/// coefficients of y^0..y^k of T_k, integers, exact in float64 for the degrees used here).
+fn chebyshev_powers(count: usize) -> Vec<Vec<f64>> {
+    let mut rows: Vec<Vec<f64>> = Vec::with_capacity(count);
+    for k in 0..count {
+        let row = match k {
+            0 => vec![1.0],
+            1 => vec![0.0, 1.0],
+            _ => {
+                // T_k = 2 y T_(k-1) - T_(k-2).
+                let mut row = vec![0.0; k + 1];
+                for (j, v) in rows[k - 1].iter().enumerate() {
+                    row[j + 1] += 2.0 * v;
+                }
+                for (j, v) in rows[k - 2].iter().enumerate() {
+                    row[j] -= v;
+                }
+                row
+            }
+        };
+        rows.push(row);
+    }
+    rows
+}
+
+/// T_0(y) .. T_(count-1)(y).
+pub(super) fn chebyshev_values(y: f64, count: usize) -> Vec<f64> {
+    let mut values = Vec::with_capacity(count);
+    for k in 0..count {
+        values.push(match k {
+            0 => 1.0,
+            1 => y,
+            _ => 2.0 * y * values[k - 1] - values[k - 2],
+        });
+    }
+    values
+}
+
+/// The derivatives r^(q)(s), q = 0..count, of r(s) = sum_k c_k T_k(2 s - 1) (a Chebyshev
+/// series: its coefficients are well conditioned where powers of 2s - 1 are not, which at
+/// order 12 stalled Newton's method), through the power coefficients of the series.
 pub(super) fn singular_derivatives(c: &[f64], s: f64) -> Vec<f64> {
+    let table = chebyshev_powers(c.len());
+    let a: Vec<f64> = (0..c.len()).map(|j| c.iter().zip(&table).skip(j).map(|(ck, row)| ck * row[j]).sum()).collect();
     let y = 2.0 * s - 1.0;
     (0..c.len().max(1))
         .map(|q| {
             let mut total = 0.0;
-            for (k, ck) in c.iter().enumerate().skip(q) {
+            for (k, ak) in a.iter().enumerate().skip(q) {
                 // d^q/ds^q (2s - 1)^k = 2^q k! / (k - q)! y^(k - q).
                 let falling: f64 = ((k - q + 1)..=k).map(|v| v as f64).product();
-                total += ck * falling * 2f64.powi(q as i32) * y.powi((k - q) as i32);
+                total += ak * falling * 2f64.powi(q as i32) * y.powi((k - q) as i32);
+            }
+            total
+        })
+        .collect()
+}
+
+/// [`singular_derivatives`] in double-double at a double-double s (the precise simulation:
+/// the Taylor terms of a long singular arc cancel, so r's derivatives at its start must be
+/// good beyond float64).
+fn singular_derivatives_precise(c: &[f64], s: TwoFloat) -> Vec<TwoFloat> {
+    let table = chebyshev_powers(c.len());
+    let a: Vec<TwoFloat> = (0..c.len())
+        .map(|j| c.iter().zip(&table).skip(j).fold(dd(0.0), |acc, (ck, row)| acc + dd(*ck) * row[j]))
+        .collect();
+    let y = s * 2.0 - 1.0;
+    (0..c.len().max(1))
+        .map(|q| {
+            // Horner in y over k = q..: d^q/ds^q (2s - 1)^k = 2^q k! / (k - q)! y^(k - q).
+            let mut total = dd(0.0);
+            for k in (q..c.len()).rev() {
+                let falling: f64 = ((k - q + 1)..=k).map(|v| v as f64).product();
+                total = total * y + a[k] * (falling * 2f64.powi(q as i32));
             }
             total
         })
@@ -107,10 +172,12 @@ pub(super) fn shift(derivatives: &[f64], h: f64, count: usize, f: &[f64]) -> Vec
         .collect()
 }
 
-/// [`shift`] with the Horner sums in double-double (inverse factorials in double-double),
-/// rounded once: the end state of a long chain of arcs to well below float64's rounding of
-/// its terms.
-fn shift_precise(derivatives: &[f64], h: f64, count: usize, f: &[TwoFloat]) -> Vec<f64> {
+/// [`shift`] in double-double: the Taylor data (double-double, with the inverse factorials
+/// in double-double) shifted by h. The end state of a long chain of arcs stays well below
+/// float64's rounding of its terms only if the states between arcs are kept in double-double
+/// too: rounding x^(n-1) ~ U h to float64 at a junction moves the end position by about
+/// 1e-16 U h / (n-1)!, 1e-9 of the distance at order 12.
+fn shift_precise(derivatives: &[TwoFloat], h: f64, count: usize, f: &[TwoFloat]) -> Vec<TwoFloat> {
     let top = derivatives.len() - 1;
     (0..count)
         .map(|i| {
@@ -118,7 +185,7 @@ fn shift_precise(derivatives: &[f64], h: f64, count: usize, f: &[TwoFloat]) -> V
             for p in (0..=(top - i)).rev() {
                 acc = acc * h + f[p] * derivatives[i + p];
             }
-            f64::from(acc)
+            acc
         })
         .collect()
 }
@@ -149,6 +216,10 @@ pub(super) fn simulate_with(
         if precise { (0..top + 3).map(|k| dd_divide(dd(1.0), factorial_dd(k))).collect() } else { Vec::new() };
     let mut state = vec![0.0; n];
     let mut switching = psi.to_vec();
+    // The double-double states and switching data between arcs (precise only).
+    let mut state_dd = vec![dd(0.0); n];
+    let mut switching_dd: Vec<TwoFloat> = psi.iter().map(|v| dd(*v)).collect();
+    let mut start_dd = dd(0.0);
     let mut start = 0.0;
     let mut simulated = Vec::with_capacity(arcs);
     let mut switch_rows = Vec::new();
@@ -171,8 +242,32 @@ pub(super) fn simulate_with(
         }
         let h = durations[j];
         if precise {
-            state = shift_precise(&derivatives, h, n, &wide);
-            switching = shift_precise(&psi_data, h, 2, &wide);
+            // The control's Taylor data in double-double: +-U, or r's derivatives at the start.
+            let control: Vec<TwoFloat> = match kind {
+                ArcKind::Singular if count > 0 => singular_derivatives_precise(c, start_dd),
+                ArcKind::Singular => vec![dd(0.0)],
+                _ => {
+                    let mut v = vec![dd(kind.sign() * bound)];
+                    v.resize(top + 1 - n, dd(0.0));
+                    v
+                }
+            };
+            let mut wide_derivatives = state_dd.clone();
+            wide_derivatives.extend(control.iter().copied());
+            wide_derivatives.resize(top + 1, dd(0.0));
+            let mut wide_psi = switching_dd.clone();
+            match kind {
+                ArcKind::Singular => wide_psi.push(dd(0.0)),
+                _ => {
+                    let r_wide: Vec<TwoFloat> = if count > 0 { singular_derivatives_precise(c, start_dd) } else { vec![dd(0.0)] };
+                    wide_psi.extend(r_wide.iter().enumerate().map(|(q, v)| if q == 0 { *v - kind.sign() * bound } else { *v }));
+                }
+            }
+            start_dd += h;
+            state_dd = shift_precise(&wide_derivatives, h, n, &wide);
+            switching_dd = shift_precise(&wide_psi, h, 2, &wide);
+            state = state_dd.iter().map(|v| f64::from(*v)).collect();
+            switching = switching_dd.iter().map(|v| f64::from(*v)).collect();
         } else {
             state = shift(&derivatives, h, n, &f);
             switching = shift(&psi_data, h, 2, &f);
@@ -188,7 +283,7 @@ pub(super) fn simulate_with(
         }
     }
     let mut end_rows = state;
-    end_rows[0] -= 1.0;
+    end_rows[0] = if precise { f64::from(state_dd[0] - 1.0) } else { end_rows[0] - 1.0 };
     let sum = if precise {
         f64::from(durations.iter().fold(dd(-1.0), |acc, d| acc + *d))
     } else {
@@ -245,8 +340,11 @@ pub(super) fn row_scales(order: usize, bound: f64, candidate: &Candidate) -> Row
 
 /// The residual vector of a candidate (see the module docs), each row divided by its scale
 /// in `scales` (fixed while a Jacobian is formed: row scaling does not change a Newton step).
-pub(super) fn residuals(order: usize, bound: f64, candidate: &Candidate, scales: &RowScales) -> Vec<f64> {
-    let (_, end_rows, switch_rows, sum) = simulate(order, bound, candidate);
+///
+/// The simulation is in double-double when `precise` (the float64 chain of arcs rounds the end
+/// state to 1e-12 of its scale from order 6, the contract's size, and to about 1e-10 at 12).
+pub(super) fn residuals_with(order: usize, bound: f64, candidate: &Candidate, scales: &RowScales, precise: bool) -> Vec<f64> {
+    let (_, end_rows, switch_rows, sum) = simulate_with(order, bound, candidate, precise);
     let mut out: Vec<f64> = end_rows.iter().zip(&scales.state).map(|(r, s)| r / s).collect();
     // Rows alternate psi / psi' only at singular entries; scale each by the matching scale.
     let mut index = 0;

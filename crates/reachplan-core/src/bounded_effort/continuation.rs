@@ -11,7 +11,7 @@
 //! u(T - t) = (-1)^(n+1) u(t)).
 
 use super::arcs::{simulate, scales, singular_derivatives, violation, shift, ArcKind, Candidate, coefficient_count};
-use super::exact::{newton, three_arcs, OPTIMALITY};
+use super::exact::{rough_newton, three_arcs, OPTIMALITY};
 use crate::numerics::inverse_factorials;
 
 /// Most continuation steps before giving up.
@@ -30,8 +30,10 @@ enum Event {
 }
 
 /// The solution for the normalised bound `bound(ratio_target)`, by continuation from a
-/// larger ratio T / T_min. None if the continuation fails.
-pub(super) fn solve(order: usize, target: f64, bound: impl Fn(f64) -> f64) -> Option<Candidate> {
+/// larger ratio T / T_min, each step among the symmetric candidates when `symmetric`
+/// ([`super::exact::rough_newton`]). None if the continuation fails.
+pub(super) fn solve(order: usize, target: f64, bound: impl Fn(f64) -> f64, symmetric: bool) -> Option<Candidate> {
+    let newton = |order: usize, bound: f64, candidate: Candidate| rough_newton(order, bound, candidate, symmetric);
     let valid = |c: &Candidate, b: f64| {
         c.unknowns[..c.kinds.len()].iter().all(|d| *d > 0.0) && violation(order, b, c) <= OPTIMALITY
     };

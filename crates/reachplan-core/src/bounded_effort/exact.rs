@@ -7,12 +7,12 @@
 //! x^(n-1), which a short bang arc at each end restores, so the candidate is
 //! bang, singular, bang with the singular control r = d/ds of that solution's x^(n-1). When
 //! that candidate does not converge to a point meeting the optimality conditions (durations
-//! closer to T_min, where r reaches the bound), the structure is continued from a longer
-//! duration ([`super::continuation`]); failing that (orders up to
-//! [`super::IDENTIFIED_ORDER`]), it is read off the discretised QP
-//! ([`super::solve::solve_axis`]): its runs of pieces at +U, at -U and inside the bounds.
+//! closer to T_min, where r reaches the bound), the structure is read off the discretised QP
+//! ([`super::solve::solve_axis`]): its runs of pieces at +U, at -U and inside the bounds, with
+//! r and psi refitted to its durations; failing that, it is continued from a longer duration
+//! ([`super::continuation`]).
 
-use super::arcs::{coefficient_count, residuals, row_scales, singular_derivatives, violation, ArcKind, Candidate};
+use super::arcs::{chebyshev_values, coefficient_count, residuals_with, row_scales, singular_derivatives, violation, ArcKind, Candidate};
 use super::discretisation::grid;
 use super::continuation;
 use super::solve::solve_axis;
@@ -39,47 +39,88 @@ pub(super) enum Unresolved {
 }
 
 /// The exact optimum of one axis at T = `ratio` T_min (normalised units), or why there is
-/// none; `identify` allows the QP of `intervals` pieces (grid containing `special`).
-pub(super) fn solve(order: usize, ratio: f64, intervals: usize, special: &[f64], identify: bool) -> Result<Candidate, Unresolved> {
+/// none. Starting points, in order: the large-duration structure; the arcs of the discretised
+/// QP on `intervals` pieces (grid containing `special`), then on four times as many (up to
+/// [`super::MAX_INTERVALS`]); the continuation in the duration from a longer one.
+pub(super) fn solve(order: usize, ratio: f64, intervals: usize, special: &[f64]) -> Result<Candidate, Unresolved> {
     let minimum_time_bound = normalized_control(order);
     let bound = minimum_time_bound * ratio.powi(order as i32);
     let mut best = f64::INFINITY;
-    let three = three_arcs(order, bound);
-    if let Some(solution) = newton(order, bound, three) {
+    let accept = |solution: Option<Candidate>, best: &mut f64| -> Option<Candidate> {
+        let solution = solution?;
         let v = violation(order, bound, &solution);
-        if v <= OPTIMALITY && solution.unknowns[..3].iter().all(|d| *d > 0.0) {
-            return Ok(solution);
+        if v <= OPTIMALITY && solution.unknowns[..solution.kinds.len()].iter().all(|d| *d > 0.0) {
+            return Some(solution);
         }
-        best = best.min(v);
-    }
-    if let Some(solution) = continuation::solve(order, ratio, |r| minimum_time_bound * r.powi(order as i32)) {
+        *best = best.min(v);
+        None
+    };
+    if let Some(solution) = accept(newton(order, bound, three_arcs(order, bound)), &mut best) {
         return Ok(solution);
     }
-    if !identify {
-        return Err(Unresolved::Structure(best));
+    let mut failure = None;
+    let finer = (4 * intervals).min(super::MAX_INTERVALS);
+    let sizes = if finer > intervals { vec![intervals, finer] } else { vec![intervals] };
+    for pieces in sizes {
+        let breakpoints = grid(pieces, special);
+        match solve_axis(order, order - 1, bound, &breakpoints) {
+            Ok(controls) => {
+                let guess = from_pieces(order, bound, &breakpoints, &controls);
+                if let Some(solution) = accept(newton(order, bound, guess), &mut best) {
+                    return Ok(solution);
+                }
+            }
+            Err(e) => failure = Some(format!("{e:?}")),
+        }
     }
-    let breakpoints = grid(intervals, special);
-    let controls = solve_axis(order, order - 1, bound, &breakpoints).map_err(|e| Unresolved::Identification(format!("{e:?}")))?;
-    let guess = from_pieces(order, bound, &breakpoints, &controls);
-    if let Some(solution) = newton(order, bound, guess) {
-        let v = violation(order, bound, &solution);
-        if v <= OPTIMALITY {
+    // The continuation among the symmetric candidates first; where it loses its way, without
+    // the symmetry (each path meets structure changes the other misses).
+    for symmetric in [true, false] {
+        let rough = continuation::solve(order, ratio, |r| minimum_time_bound * r.powi(order as i32), symmetric);
+        if let Some(solution) = accept(rough.and_then(|rough| newton(order, bound, rough)), &mut best) {
             return Ok(solution);
         }
-        best = best.min(v);
     }
-    Err(Unresolved::Structure(best))
+    match failure {
+        Some(message) if !best.is_finite() => Err(Unresolved::Identification(message)),
+        _ => Err(Unresolved::Structure(best)),
+    }
 }
 
 /// Newton's method on the scaled residuals (central-difference Jacobian, SVD with column
 /// equilibration, steps damped to keep every duration positive). None if it does not
 /// converge.
-pub(super) fn newton(order: usize, bound: f64, mut candidate: Candidate) -> Option<Candidate> {
+///
+/// A candidate whose arc kinds are the mirror image of themselves is solved among the
+/// symmetric candidates (mirrored durations equal, r of the optimum's parity; see
+/// [`directions`]): the optimum is symmetric, and the directions that break the symmetry move
+/// the residuals so little at high orders that they leave the Jacobian nearly singular (order
+/// 6 stalled at residuals of a few 1e-12 with them).
+///
+/// The residuals are those of the double-double simulation; the Jacobian is float64 until
+/// its rounding stops the progress, then double-double (at order 12 the float64 chain of
+/// arcs is only good to about 1e-10 of the end state's scale).
+pub(super) fn newton(order: usize, bound: f64, candidate: Candidate) -> Option<Candidate> {
+    newton_with(order, bound, candidate, true, true)
+}
+
+/// [`newton`] in float64 only, converged to 1e-11 of the scales, among the symmetric
+/// candidates or not (the steps of the continuation in the duration, which [`newton`]
+/// polishes at the end).
+pub(super) fn rough_newton(order: usize, bound: f64, candidate: Candidate, symmetric: bool) -> Option<Candidate> {
+    newton_with(order, bound, candidate, false, symmetric)
+}
+
+fn newton_with(order: usize, bound: f64, mut candidate: Candidate, precise: bool, symmetric: bool) -> Option<Candidate> {
     let arcs = candidate.kinds.len();
-    let size = candidate.unknowns.len();
+    let directions = if symmetric { directions(order, &candidate) } else { (0..candidate.unknowns.len()).map(|i| vec![i]).collect() };
+    if directions.len() < candidate.unknowns.len() {
+        symmetrise(order, &mut candidate);
+    }
+    let mut precise_jacobian = false;
     for _ in 0..ITERATIONS {
         let scales = row_scales(order, bound, &candidate);
-        let f = residuals(order, bound, &candidate, &scales);
+        let f = residuals_with(order, bound, &candidate, &scales, precise);
         if !f.iter().all(|v| v.is_finite()) {
             return None;
         }
@@ -87,17 +128,22 @@ pub(super) fn newton(order: usize, bound: f64, mut candidate: Candidate) -> Opti
         if norm <= RESIDUAL {
             return Some(candidate);
         }
-        let mut jacobian = DMatrix::<f64>::zeros(f.len(), size);
-        let mut column_scale = vec![1.0; size];
-        for i in 0..size {
-            let z = candidate.unknowns[i];
-            let step = if i < arcs { 1e-7 * z.abs().max(1e-300) } else { 1e-7 * z.abs().max(1e-3) };
+        let mut jacobian = DMatrix::<f64>::zeros(f.len(), directions.len());
+        let mut column_scale = vec![1.0; directions.len()];
+        for (i, direction) in directions.iter().enumerate() {
+            let lead = direction[0];
+            let z = candidate.unknowns[lead];
+            // Double-double residuals have no float64 noise: a shorter difference step.
+            let relative = if precise_jacobian { 1e-10 } else { 1e-7 };
+            let step = if lead < arcs { relative * z.abs().max(1e-300) } else { relative * z.abs().max(1e-3) };
             let mut plus = candidate.clone();
-            plus.unknowns[i] = z + step;
             let mut minus = candidate.clone();
-            minus.unknowns[i] = z - step;
-            let fp = residuals(order, bound, &plus, &scales);
-            let fm = residuals(order, bound, &minus, &scales);
+            for k in direction {
+                plus.unknowns[*k] += step;
+                minus.unknowns[*k] -= step;
+            }
+            let fp = residuals_with(order, bound, &plus, &scales, precise_jacobian);
+            let fm = residuals_with(order, bound, &minus, &scales, precise_jacobian);
             let column: Vec<f64> = fp.iter().zip(&fm).map(|(a, b)| (a - b) / (2.0 * step)).collect();
             let largest = column.iter().fold(0.0f64, |a, v| a.max(v.abs()));
             column_scale[i] = if largest > 0.0 && largest.is_finite() { 1.0 / largest } else { 1.0 };
@@ -109,7 +155,12 @@ pub(super) fn newton(order: usize, bound: f64, mut candidate: Candidate) -> Opti
         // SVD: the least-squares step stays defined where the structure is nearly
         // degenerate (an arc of almost zero length).
         let step = jacobian.svd(true, true).solve(&rhs, 1e-13).ok()?;
-        let delta: Vec<f64> = step.iter().zip(&column_scale).map(|(s, c)| s * c).collect();
+        let mut delta = vec![0.0; candidate.unknowns.len()];
+        for ((direction, s), c) in directions.iter().zip(step.iter()).zip(&column_scale) {
+            for k in direction {
+                delta[*k] = s * c;
+            }
+        }
         // Damping: no duration may shrink by more than 90 % in one step.
         let mut factor = 1.0f64;
         for j in 0..arcs {
@@ -128,7 +179,7 @@ pub(super) fn newton(order: usize, bound: f64, mut candidate: Candidate) -> Opti
             for (z, d) in next.unknowns.iter_mut().zip(&delta) {
                 *z += factor * d;
             }
-            next_norm = two_norm(&residuals(order, bound, &next, &scales));
+            next_norm = two_norm(&residuals_with(order, bound, &next, &scales, precise));
             if next_norm.is_finite() && next_norm < current_norm {
                 break;
             }
@@ -137,25 +188,116 @@ pub(super) fn newton(order: usize, bound: f64, mut candidate: Candidate) -> Opti
         if !next_norm.is_finite() {
             return None;
         }
+        if precise && !precise_jacobian && (next_norm >= current_norm || (next_norm > 0.5 * current_norm && norm < 1e-8)) {
+            // The float64 Jacobian's rounding stops or slows the progress: double-double from
+            // here (from the better of the two points).
+            precise_jacobian = true;
+            if next_norm >= current_norm {
+                continue;
+            }
+        }
         if next_norm >= current_norm && norm < 1e-11 {
             // Converged to rounding: the Jacobian's error limits the last digits.
             return Some(candidate);
         }
         candidate = next;
     }
-    let f = residuals(order, bound, &candidate, &row_scales(order, bound, &candidate));
+    let f = residuals_with(order, bound, &candidate, &row_scales(order, bound, &candidate), precise);
     let norm = f.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     (norm <= 1e-11).then_some(candidate)
 }
 
-/// The coefficients c_k of sum_k c_k (2 s - 1)^k interpolating `value` at count Chebyshev
-/// points of [0, 1] (a square Vandermonde solve).
+/// The singular coefficients and psi(0), psi'(0) of a candidate refitted to its durations:
+/// every residual row (end state, switching conditions) is affine in them (the chain and
+/// psi'' = r - u are linear in r), so the best ones in the least-squares sense of the scaled
+/// rows come from one linear solve. Starting values from the discretised QP give the
+/// durations well but r and psi poorly (psi not at all without a singular arc second).
+fn fit_linear_unknowns(order: usize, bound: f64, candidate: &mut Candidate) {
+    let arcs = candidate.kinds.len();
+    let size = candidate.unknowns.len();
+    let scales = row_scales(order, bound, candidate);
+    let base = residuals_with(order, bound, candidate, &scales, false);
+    let linear: Vec<usize> = (arcs..size).collect();
+    let mut columns = Vec::with_capacity(linear.len());
+    for &i in &linear {
+        let step = candidate.unknowns[i].abs().max(if i < size - 2 { bound } else { 1.0 });
+        let mut moved = candidate.clone();
+        moved.unknowns[i] += step;
+        let f = residuals_with(order, bound, &moved, &scales, false);
+        columns.push(f.iter().zip(&base).map(|(a, b)| (a - b) / step).collect::<Vec<f64>>());
+    }
+    let norms: Vec<f64> = columns.iter().map(|c| c.iter().fold(0.0f64, |a, v| a.max(v.abs()))).collect();
+    let matrix = DMatrix::from_fn(base.len(), linear.len(), |r, k| if norms[k] > 0.0 { columns[k][r] / norms[k] } else { 0.0 });
+    let rhs = DVector::from_iterator(base.len(), base.iter().map(|v| -v));
+    let Ok(delta) = matrix.svd(true, true).solve(&rhs, 1e-13) else { return };
+    let mut fitted = candidate.clone();
+    for (k, &i) in linear.iter().enumerate() {
+        if norms[k] > 0.0 {
+            fitted.unknowns[i] += delta[k] / norms[k];
+        }
+    }
+    let after = residuals_with(order, bound, &fitted, &scales, false);
+    let two_norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    if two_norm(&after) < two_norm(&base) {
+        *candidate = fitted;
+    }
+}
+
+/// Whether the arc kinds of a candidate are their own mirror image (u(1 - s) = (-1)^(n+1)
+/// u(s): the same kinds read backwards for odd n, upper and lower exchanged for even n).
+fn mirrored_kinds(order: usize, kinds: &[ArcKind]) -> bool {
+    let mirror = |kind: ArcKind| match (kind, order % 2) {
+        (ArcKind::Upper, 0) => ArcKind::Lower,
+        (ArcKind::Lower, 0) => ArcKind::Upper,
+        (kind, _) => kind,
+    };
+    kinds.iter().zip(kinds.iter().rev()).all(|(a, b)| *a == mirror(*b))
+}
+
+/// The directions Newton's method moves a candidate in: each a set of unknowns moved
+/// together by the same amount. For mirrored kinds ([`mirrored_kinds`]), the symmetric
+/// candidates: each pair of mirrored durations together (the middle arc alone), the
+/// Chebyshev coefficients c_k of r (in 2s - 1) of the optimum's parity (k even for odd n, k odd
+/// for even n: r(1 - s) = (-1)^(n+1) r(s)), psi(0) and psi'(0). Otherwise every unknown alone.
+pub(super) fn directions(order: usize, candidate: &Candidate) -> Vec<Vec<usize>> {
+    let arcs = candidate.kinds.len();
+    let size = candidate.unknowns.len();
+    if !mirrored_kinds(order, &candidate.kinds) {
+        return (0..size).map(|i| vec![i]).collect();
+    }
+    let mut directions: Vec<Vec<usize>> = (0..arcs.div_ceil(2))
+        .map(|j| if j == arcs - 1 - j { vec![j] } else { vec![j, arcs - 1 - j] })
+        .collect();
+    let count = coefficient_count(order);
+    let parity = (order + 1) % 2;
+    directions.extend((0..count).filter(|k| k % 2 == parity).map(|k| vec![arcs + k]));
+    directions.extend([vec![arcs + count], vec![arcs + count + 1]]);
+    directions
+}
+
+/// A candidate with mirrored kinds made exactly symmetric: mirrored durations replaced by
+/// their mean, the coefficients of r of the other parity set to zero.
+fn symmetrise(order: usize, candidate: &mut Candidate) {
+    let arcs = candidate.kinds.len();
+    for j in 0..arcs / 2 {
+        let mean = 0.5 * (candidate.unknowns[j] + candidate.unknowns[arcs - 1 - j]);
+        candidate.unknowns[j] = mean;
+        candidate.unknowns[arcs - 1 - j] = mean;
+    }
+    let parity = (order + 1) % 2;
+    for k in (0..coefficient_count(order)).filter(|k| k % 2 != parity) {
+        candidate.unknowns[arcs + k] = 0.0;
+    }
+}
+
+/// The coefficients c_k of sum_k c_k T_k(2 s - 1) interpolating `value` at count Chebyshev
+/// points of [0, 1] (a square solve).
 fn fit_singular(count: usize, value: impl Fn(f64) -> f64) -> Vec<f64> {
     if count == 0 {
         return Vec::new();
     }
     let ys: Vec<f64> = (0..count).map(|i| (std::f64::consts::PI * (i as f64 + 0.5) / count as f64).cos()).collect();
-    let matrix = DMatrix::from_fn(count, count, |i, k| ys[i].powi(k as i32));
+    let matrix = DMatrix::from_fn(count, count, |i, k| chebyshev_values(ys[i], count)[k]);
     let rhs = DVector::from_iterator(count, ys.iter().map(|y| value(0.5 * (1.0 + y))));
     matrix.lu().solve(&rhs).map(|c| c.iter().copied().collect()).unwrap_or_else(|| vec![0.0; count])
 }
@@ -250,7 +392,7 @@ fn from_pieces(order: usize, bound: f64, breakpoints: &[f64], controls: &[f64]) 
         .collect();
     let count = coefficient_count(order);
     let c = if count > 0 && inside.len() >= count {
-        let matrix = DMatrix::from_fn(inside.len(), count, |i, k| (2.0 * inside[i].0 - 1.0).powi(k as i32));
+        let matrix = DMatrix::from_fn(inside.len(), count, |i, k| chebyshev_values(2.0 * inside[i].0 - 1.0, count)[k]);
         let rhs = DVector::from_iterator(inside.len(), inside.iter().map(|p| p.1));
         matrix.svd(true, true).solve(&rhs, 1e-12).map(|c| c.iter().copied().collect()).unwrap_or_else(|_| vec![0.0; count])
     } else {
@@ -267,5 +409,7 @@ fn from_pieces(order: usize, bound: f64, breakpoints: &[f64], controls: &[f64]) 
         _ => [0.0, 0.0],
     };
     unknowns.extend(psi);
-    Candidate { kinds, unknowns }
+    let mut candidate = Candidate { kinds, unknowns };
+    fit_linear_unknowns(order, bound, &mut candidate);
+    candidate
 }

@@ -19,7 +19,7 @@
 //! cost order m = n - 1, bang arcs u = +-U and singular arcs on which u = r(t), one
 //! polynomial of degree n - 3 (`arcs`). The arc structure comes from the large-duration
 //! limit (bang, singular, bang) or, where that fails, from the discretised QP (Clarabel,
-//! `solve`); the junction conditions are then solved by Newton's method (`exact`) and
+//! `solve`) or a continuation in the duration; the junction conditions are then solved by Newton's method (`exact`) and
 //! the result is accepted only when the optimality conditions hold (sufficient: the problem
 //! is convex). The trajectory is the exact piecewise polynomial of the arcs ([`ArcProfile`]);
 //! its cost is the closed-form integral over the arcs.
@@ -50,14 +50,10 @@ use crate::trajectory::{Axis, Trajectory};
 use exact::Unresolved;
 use std::sync::Arc;
 
-/// Largest order n (cost order n - 1). Up to [`IDENTIFIED_ORDER`] every duration from T_min
-/// is solved; above it, durations where the large-duration structure (bang, singular, bang)
-/// holds, and an [`ErrorKind::IllConditioned`] error elsewhere.
+/// Largest order n (cost order n - 1). Durations whose arc structure none of the starting
+/// points resolves (docs/bounded-effort.md lists them) are an [`ErrorKind::IllConditioned`]
+/// error.
 pub const MAX_ORDER: usize = 12;
-
-/// Largest order whose arc structure the discretised QP identifies (from order 6 the QP
-/// defeats the interior-point method for some durations).
-pub const IDENTIFIED_ORDER: usize = 5;
 
 /// Largest number of intervals of the structure-identification QP.
 pub const MAX_INTERVALS: usize = 100_000;
@@ -167,7 +163,7 @@ pub fn plan(request: &BoundedEffortRequest) -> Result<BoundedEffort> {
         } else {
             let axis_bound = normalized_bound / theta.powi(n as i32);
             let special: Vec<f64> = fractions.iter().map(|tau| (1.0 - theta) / 2.0 + theta * tau).collect();
-            let solution = exact::solve(n, 1.0 / theta, request.intervals, &special, n <= IDENTIFIED_ORDER)
+            let solution = exact::solve(n, 1.0 / theta, request.intervals, &special)
                 .map_err(|failure| unresolved(failure, n, duration, t_min))?;
             let (simulated, end_rows, _, _) = arcs::simulate_with(n, axis_bound, &solution, true);
             let (scales, _, _) = arcs::scales(n, &simulated);
@@ -297,9 +293,9 @@ fn unresolved(failure: Unresolved, order: usize, duration: f64, t_min: f64) -> C
     );
     match failure {
         Unresolved::Structure(v) => error.with_detail(format!(
-            "no arc structure met the optimality conditions (smallest violation {v:.1e}); above order \
-             {IDENTIFIED_ORDER} only the large-duration structure (bang, singular, bang) is tried, so use a \
-             longer duration or duration = T_min"
+            "no arc structure met the optimality conditions (smallest violation {v:.1e}) from the \
+             large-duration structure, the discretised QP or the continuation in the duration; try more \
+             intervals, another duration, or duration = T_min"
         )),
         Unresolved::Identification(message) => {
             error.with_detail(format!("the structure-identification QP failed ({message}); try more intervals"))

@@ -1,7 +1,10 @@
-//! The discrete problem of one axis solved to its exact optimum: Clarabel's interior-point
-//! solution fixes the active set (pieces at +-U), one banded KKT solve gives the exact optimum
-//! for that set, primal-dual active-set steps correct it if it is inconsistent, and a
-//! minimum-norm change of the free pieces makes the end state exact to rounding.
+//! The discrete problem of one axis, whose controls identify the arc structure of the exact
+//! optimum: Clarabel's interior-point solution (in scaled unknowns) fixes the active set
+//! (pieces at +-U), one banded KKT solve gives the exact discrete optimum for that set,
+//! primal-dual active-set steps correct it if it is inconsistent, and a minimum-norm change of
+//! the free pieces makes the end state exact to rounding. Where that refinement loses the end
+//! state (from order 6), the interior-point controls themselves are returned: only their runs
+//! at +U, at -U and inside the bounds are used.
 
 use crate::numerics::banded::BandMatrix;
 use super::discretisation::{cost_blocks, end_state, end_state_moments, equalities};
@@ -83,8 +86,9 @@ impl AxisProblem {
 }
 
 /// The normalised control on each piece of `breakpoints` of the optimum of the discrete
-/// problem (T = 1, position 0 -> 1 at rest, |u| <= `bound`), with the end state exact to the
-/// contract; every |u_k| <= bound.
+/// problem (T = 1, position 0 -> 1 at rest, |u| <= `bound`, cost order n - 1), with the end
+/// state exact to the contract where the active-set refinement succeeds, else the
+/// interior-point controls; every |u_k| <= bound.
 pub(super) fn solve_axis(
     order: usize,
     cost_order: usize,
@@ -94,6 +98,14 @@ pub(super) fn solve_axis(
     let problem = AxisProblem::new(order, cost_order, bound, breakpoints);
     let (states, status) = interior_point(&problem)?;
     let u = problem.controls(&states);
+    // The interior-point controls clamped to the bounds: the arc structure where the exact
+    // discrete optimum is not reached (from order 6 its KKT solves lose the end state).
+    let clamped: Vec<f64> = u.iter().map(|v| v.clamp(-bound, bound)).collect();
+    let usable = matches!(status, SolverStatus::Solved | SolverStatus::AlmostSolved);
+    let or_interior = |result: std::result::Result<Vec<f64>, AxisFailure>| match result {
+        Err(AxisFailure::EndState(_)) if usable => Ok(clamped.clone()),
+        other => other,
+    };
     let threshold = bound * (1.0 - ACTIVE_FRACTION);
     let mut active: Vec<bool> = u.iter().map(|v| v.abs() >= threshold).collect();
     let mut sign: Vec<f64> = u.iter().map(|v| if *v >= 0.0 { 1.0 } else { -1.0 }).collect();
@@ -110,7 +122,7 @@ pub(super) fn solve_axis(
             let free: Vec<bool> = active.iter().map(|a| !a).collect();
             let controls =
                 u_new.iter().zip(&active).zip(&sign).map(|((v, a), s)| if *a { s * bound } else { *v }).collect();
-            return meet_end_state(order, controls, &free, breakpoints, bound);
+            return or_interior(meet_end_state(order, controls, &free, breakpoints, bound));
         }
         let indices: Vec<usize> = (0..active.len()).filter(|k| active[*k]).collect();
         for k in 0..active.len() {
@@ -138,45 +150,83 @@ pub(super) fn solve_axis(
         .zip(&active)
         .map(|(v, a)| if !*a { *v } else if *v >= 0.0 { bound } else { -bound })
         .collect();
-    meet_end_state(order, controls, &free, breakpoints, bound)
+    or_interior(meet_end_state(order, controls, &free, breakpoints, bound))
 }
 
-/// The QP in Clarabel's form: minimise 1/2 z' P z subject to the equalities (zero cone) and
-/// the bounds +-(z_(k+1)[n-1] - z_k[n-1]) <= U h_k (nonnegative cone). Returns the states and
-/// the solver status, or the status when the solution is unusable (infeasible, not finite).
+/// The QP of `problem` (cost order n - 1) solved by Clarabel's interior-point method, in
+/// scaled unknowns: the states `z_k[i] = x^(i)(s_k) / S_i` (S_i the largest |x^(i)| of the
+/// minimum-time profile, from 1 to about 1e13 at order 12) and the controls `w_k = u_k / U`
+/// with `|w_k| <= 1`; the exact transition of the chain over each piece as equality rows, the
+/// exact cost of each piece (x^(n-1) is linear on it). Unscaled, the interior-point method
+/// fails from order 6. Returns the (unscaled) states and the solver status, or the status when
+/// the solution is unusable (infeasible, not finite).
 fn interior_point(problem: &AxisProblem) -> std::result::Result<(Vec<f64>, SolverStatus), AxisFailure> {
-    let nv = problem.unknowns();
+    debug_assert_eq!(problem.size, 2, "the cost order is n - 1");
+    let n = problem.order;
     let pieces = problem.pieces();
+    let states = n * (pieces + 1);
+    let nv = states + pieces;
+    let bound = problem.bound;
+    let profile = crate::minimum_time::minimum_time_profile(n).map_err(|e| AxisFailure::Solver(e.to_string()))?;
+    let scale: Vec<f64> = (0..n)
+        .map(|i| {
+            let b = crate::profile::NormalizedProfile::derivative_bound(&*profile, i).unwrap_or(1.0);
+            if b > 0.0 && b.is_finite() { b } else { 1.0 }
+        })
+        .collect();
+    let inverse_factorial = crate::numerics::inverse_factorials(n + 1);
+    let top = n - 1;
+    let w = |k: usize| states + k;
+    let z = |k: usize, i: usize| n * k + i;
+    // Cost / S_(n-1)^2: per piece h (z_top + c h / 2 w)^2 + c^2 h^3 / 12 w^2, c = U / S_(n-1),
+    // as 1/2 x' P x (upper triangle).
+    let c = bound / scale[top];
     let (mut rows, mut cols, mut values) = (Vec::new(), Vec::new(), Vec::new());
-    for (r, c, v) in problem.cost_entries() {
-        if r <= c {
-            rows.push(r);
-            cols.push(c);
-            values.push(v);
-        }
+    for (k, &h) in problem.h.iter().enumerate() {
+        let half = c * h / 2.0;
+        rows.extend([z(k, top), z(k, top), w(k)]);
+        cols.extend([z(k, top), w(k), w(k)]);
+        values.extend([2.0 * h, 2.0 * h * half, 2.0 * h * (half * half + c * c * h * h / 12.0)]);
     }
     let cost = CscMatrix::new_from_triplets(nv, nv, rows, cols, values);
-    let n_eq = problem.equality_rhs.len();
-    let capacity = problem.equalities.len() + 4 * pieces;
-    let (mut rows, mut cols, mut values) =
-        (Vec::with_capacity(capacity), Vec::with_capacity(capacity), Vec::with_capacity(capacity));
-    for &(r, c, v) in &problem.equalities {
-        rows.push(r);
-        cols.push(c);
-        values.push(v);
-    }
-    for k in 0..pieces {
-        for (offset, sign) in [(0, 1.0), (pieces, -1.0)] {
-            let row = n_eq + offset + k;
-            rows.extend([row, row]);
-            cols.extend([problem.top(k + 1), problem.top(k)]);
-            values.extend([sign, -sign]);
+    // Equalities: rest at both ends, then the transitions.
+    let (mut rows, mut cols, mut values) = (Vec::new(), Vec::new(), Vec::new());
+    let mut rhs = Vec::new();
+    for (row, k) in [(0, 0), (n, pieces)] {
+        for i in 0..n {
+            rows.push(row + i);
+            cols.push(z(k, i));
+            values.push(1.0);
+            rhs.push(if k == pieces && i == 0 { 1.0 / scale[0] } else { 0.0 });
         }
     }
+    for (k, &h) in problem.h.iter().enumerate() {
+        for i in 0..n {
+            let row = rhs.len();
+            rows.push(row);
+            cols.push(z(k + 1, i));
+            values.push(1.0);
+            for j in i..n {
+                rows.push(row);
+                cols.push(z(k, j));
+                values.push(-h.powi((j - i) as i32) * inverse_factorial[j - i] * scale[j] / scale[i]);
+            }
+            rows.push(row);
+            cols.push(w(k));
+            values.push(-bound * h.powi((n - i) as i32) * inverse_factorial[n - i] / scale[i]);
+            rhs.push(0.0);
+        }
+    }
+    let n_eq = rhs.len();
+    for k in 0..pieces {
+        for (offset, sign) in [(0, 1.0), (pieces, -1.0)] {
+            rows.push(n_eq + offset + k);
+            cols.push(w(k));
+            values.push(sign);
+        }
+    }
+    rhs.extend(std::iter::repeat_n(1.0, 2 * pieces));
     let constraints = CscMatrix::new_from_triplets(n_eq + 2 * pieces, nv, rows, cols, values);
-    let mut rhs = problem.equality_rhs.clone();
-    rhs.extend(problem.h.iter().map(|h| problem.bound * h));
-    rhs.extend(problem.h.iter().map(|h| problem.bound * h));
     let cones = [SupportedConeT::ZeroConeT(n_eq), SupportedConeT::NonnegativeConeT(2 * pieces)];
     let settings = DefaultSettingsBuilder::default()
         .verbose(false)
@@ -196,10 +246,11 @@ fn interior_point(problem: &AxisProblem) -> std::result::Result<(Vec<f64>, Solve
             | SolverStatus::AlmostPrimalInfeasible
             | SolverStatus::AlmostDualInfeasible
     );
-    let states = std::mem::take(&mut solver.solution.x);
-    if infeasible || states.len() != nv || !states.iter().all(|v| v.is_finite()) {
+    let x = std::mem::take(&mut solver.solution.x);
+    if infeasible || x.len() != nv || !x.iter().all(|v| v.is_finite()) {
         return Err(AxisFailure::Solver(status.to_string()));
     }
+    let states: Vec<f64> = x[..states].iter().enumerate().map(|(v, zv)| zv * scale[v % n]).collect();
     Ok((states, status))
 }
 

@@ -55,8 +55,9 @@ fn order_two_is_the_trapezoid() {
 #[test]
 fn round_trips_over_orders_and_durations() {
     // End state met, |u| <= U, cost equal to Simpson quadrature of the sampled x^(m).
-    // (n = 4 at 1.0005 T_min takes the structure from the identification QP.)
-    for (n, ratio) in [(2usize, 1.01f64), (3, 1.01), (3, 1.2), (3, 100.0), (4, 1.0005), (4, 1.01), (4, 1.2), (4, 100.0), (5, 1.001), (5, 1.2), (5, 3.0), (6, 5.0), (8, 1.2), (9, 1.5), (11, 1.2), (12, 100.0)] {
+    // (Near T_min the structure comes from the identification QP: n = 4 at 1.0005 T_min, and
+    // the orders from 6 with 7 to 13 arcs.)
+    for (n, ratio) in [(2usize, 1.01f64), (3, 1.01), (3, 1.2), (3, 100.0), (4, 1.0005), (4, 1.01), (4, 1.2), (4, 100.0), (5, 1.001), (5, 1.2), (5, 3.0), (6, 1.001), (6, 5.0), (7, 1.01), (8, 1.001), (8, 1.2), (9, 1.5), (10, 1.001), (11, 1.01), (11, 1.2), (12, 100.0)] {
         let t_min = minimum_duration(n, 1.0, 1.0);
         let p = plan(&request(&[1.0], ratio * t_min, n, &[1.0])).unwrap();
         let duration = p.trajectory.duration();
@@ -136,3 +137,38 @@ fn order_four_just_above_the_minimum_time_has_five_arcs() {
         assert!((a + b - duration).abs() < 1e-9 * duration);
     }
 }
+
+#[test]
+fn the_singular_control_is_a_chebyshev_series() {
+    // r(s) = sum_k c_k T_k(2s - 1) with T_k(y) = cos(k acos y), and its derivative against a
+    // central difference.
+    let c = [0.3, -1.2, 0.7, 2.5, -0.4, 1.1, -0.9, 0.2, 0.05, -0.6];
+    for s in [0.0, 0.13, 0.5, 0.77, 1.0] {
+        let y: f64 = 2.0 * s - 1.0;
+        let direct: f64 = c.iter().enumerate().map(|(k, ck)| ck * (k as f64 * y.acos()).cos()).sum();
+        let derivatives = arcs::singular_derivatives(&c, s);
+        assert!((derivatives[0] - direct).abs() < 1e-12, "{s}: {} {direct}", derivatives[0]);
+        let h = 1e-6;
+        let slope = (arcs::singular_derivatives(&c, s + h)[0] - arcs::singular_derivatives(&c, s - h)[0]) / (2.0 * h);
+        assert!((derivatives[1] - slope).abs() < 1e-5 * derivatives[1].abs().max(1.0), "{s}: {} {slope}", derivatives[1]);
+    }
+}
+
+#[test]
+fn high_orders_just_above_the_minimum_time_are_symmetric_with_singular_arcs_at_the_switchings() {
+    // Orders 6 to 10 at 1.001 T_min: the minimum-time arcs with singular arcs inserted at
+    // interior switchings, symmetric about T / 2 (u(T - t) = (-1)^(n+1) u(t)).
+    for n in [6usize, 8, 10] {
+        let p = planned(n, 1.001).unwrap();
+        let kinds = &p.arcs[0].kinds;
+        assert!(kinds.len() > n && kinds.contains(&ArcKind::Singular), "n={n}: {kinds:?}");
+        let mirror = |k: ArcKind| if n % 2 == 0 { match k { ArcKind::Upper => ArcKind::Lower, ArcKind::Lower => ArcKind::Upper, k => k } } else { k };
+        assert!(kinds.iter().zip(kinds.iter().rev()).all(|(a, b)| *a == mirror(*b)), "n={n}: {kinds:?}");
+        let t = &p.arcs[0].switch_times;
+        let duration = p.trajectory.duration();
+        for (a, b) in t.iter().zip(t.iter().rev()) {
+            assert!((a + b - duration).abs() < 1e-12 * duration, "n={n}");
+        }
+    }
+}
+
