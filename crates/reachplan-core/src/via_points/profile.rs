@@ -56,6 +56,9 @@ pub(crate) struct PiecewiseBernstein {
     /// Row nu: the scaled coefficients `C(N - nu, j) b^(nu)_j` of every piece (N - nu + 1
     /// each), and the bound of `|P^(nu)|` over [0, 1] (the largest `|b^(nu)_j| / w_k^nu`).
     rows: Box<[OnceLock<Row>]>,
+    /// The bounds of rows 0 and 1 (positions and velocities, which every trajectory checks
+    /// when it is built), known before those rows are.
+    first_bounds: [f64; 2],
 }
 
 /// One derivative order of every piece.
@@ -84,13 +87,28 @@ impl PiecewiseBernstein {
     pub(crate) fn from_float(knots: Arc<Knots>, degree: usize, coefficients: Vec<f64>) -> Self {
         debug_assert!(degree >= 1 && coefficients.len() == knots.pieces() * (degree + 1));
         let rows: Box<[OnceLock<Row>]> = (0..=degree).map(|_| OnceLock::new()).collect();
-        let profile = PiecewiseBernstein { knots, degree, coefficients, rows };
-        // Positions and velocities are checked when the trajectory is built: both rows now,
-        // in one pass over the pieces (the degree 2n - 1 is at least 1).
-        let [position, velocity] = profile.build_rows::<2>(0);
-        let _ = profile.rows[0].set(position);
-        let _ = profile.rows[1].set(velocity);
+        let mut profile = PiecewiseBernstein { knots, degree, coefficients, rows, first_bounds: [0.0; 2] };
+        profile.first_bounds = profile.bounds_of_first_rows();
         profile
+    }
+
+    /// The bounds of rows 0 and 1 by the operations of [`PiecewiseBernstein::build_rows`]
+    /// (the same bits), without the rows: positions and velocities are checked when the
+    /// trajectory is built, their tables are needed only when it is evaluated (the degree
+    /// 2n - 1 is at least 1).
+    fn bounds_of_first_rows(&self) -> [f64; 2] {
+        let degree = self.degree;
+        let mut bounds = [0.0; 2];
+        let mut current = [0.0; 2 * super::MAX_VIA_ORDER];
+        for (k, c) in self.coefficients.chunks_exact(degree + 1).enumerate() {
+            let current = &mut current[..=degree];
+            current.copy_from_slice(c);
+            let iw = self.knots.inverse_widths[k];
+            bounds[0] = fold_bound(bounds[0], bernstein::row_bound(current), iw, 0);
+            bernstein::difference_step(current);
+            bounds[1] = fold_bound(bounds[1], bernstein::row_bound(&current[..degree]), iw, 1);
+        }
+        bounds
     }
 
     /// A profile from pieces whose whole derivative tables are given (`table(k, nu)`: the
@@ -109,7 +127,8 @@ impl PiecewiseBernstein {
                 OnceLock::from(Row { scaled, bound })
             })
             .collect();
-        PiecewiseBernstein { knots, degree, coefficients, rows }
+        let first_bounds = std::array::from_fn(|nu| rows.get(nu).and_then(|r| r.get()).map_or(0.0, |r| r.bound));
+        PiecewiseBernstein { knots, degree, coefficients, rows, first_bounds }
     }
 
     /// Row nu of the derivative table (built on first use).
@@ -202,7 +221,13 @@ impl NormalizedProfile for PiecewiseBernstein {
     }
 
     fn derivative_bound(&self, nu: usize) -> Option<f64> {
-        Some(if nu > self.degree { 0.0 } else { self.row(nu).bound })
+        Some(if nu > self.degree {
+            0.0
+        } else if nu < 2 {
+            self.first_bounds[nu]
+        } else {
+            self.row(nu).bound
+        })
     }
 
     /// The fused path of one axis: [`PiecewiseBernstein::evaluate_shared`].
