@@ -197,6 +197,28 @@ def test_bad_positions_are_a_clear_error(start, end, error, argument):
     assert str(caught.value).startswith(argument)
 
 
+@settings(derandomize=True, deadline=None, max_examples=10)
+@given(order=st.integers(6, 10), ratio=st.floats(1.001, 5.0), length=st.floats(-2.0, 2.0),
+       bound=st.floats(0.5, 50.0))
+def test_high_orders_meet_the_bound_and_the_end_state_from_near_the_minimum_time(order, ratio, length, bound):
+    # Orders 6 to 10 are resolved at every duration of the documented sweep
+    # (docs/bounded-effort.md); here random ones, lengths and bounds.
+    if abs(length) < 1e-3:
+        length = 1e-3
+    t_min = _minimum_duration(order, length, bound)
+    plan = bounded_effort(1.0, 1.0 + length, ratio * t_min, order=order, max_control=bound)
+    T = plan.duration
+    t = np.linspace(0.0, T, 2001)
+    assert np.all(np.abs(plan(t, order)) <= bound * (1 + 1e-12))
+    assert abs(plan(T) - (1.0 + length)) <= 1e-12 * abs(length) + 1e-15
+    for k in range(1, order):
+        assert abs(plan(T, k)) <= 1e-11 * np.max(np.abs(plan(t, k)))
+    kinds = list(plan.arc_kinds)
+    mirror = {"upper": "lower", "lower": "upper", "singular": "singular"} if order % 2 == 0 else None
+    expected = [mirror[k] for k in reversed(kinds)] if mirror else list(reversed(kinds))
+    assert kinds == expected
+
+
 def test_a_scalar_bound_and_a_scalar_position_apply_to_every_axis():
     plan = bounded_effort(0.0, [1.0, -2.0], 10.0, max_control=1.0)
     per_axis = bounded_effort([0.0, 0.0], [1.0, -2.0], 10.0, max_control=[1.0, 1.0])
