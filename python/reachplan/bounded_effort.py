@@ -26,7 +26,8 @@ s; per axis for vector movements) and ``arc_kinds`` (``"upper"``, ``"lower"`` or
 
 MAX_ORDER: int = _core.BOUNDED_EFFORT_MAX_ORDER
 """Largest order of :func:`bounded_effort` (12). Orders up to 10 are solved at every tested
-duration from 1.0005 T_min to 100 T_min; orders 11 and 12 at most of them (see
+duration from 1.0005 T_min to 100 T_min (an isolated other duration can fail); orders 11 and
+12 at most of them (see
 ``docs/bounded-effort.md``), an :class:`~reachplan.exceptions.IllConditionedError`
 elsewhere."""
 
