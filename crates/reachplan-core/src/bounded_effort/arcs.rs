@@ -119,10 +119,20 @@ pub(super) fn chebyshev_values(y: f64, count: usize) -> Vec<f64> {
 /// series: its coefficients are well conditioned where powers of 2s - 1 are not, which at
 /// order 12 stalled Newton's method), through the power coefficients of the series.
 pub(super) fn singular_derivatives(c: &[f64], s: f64) -> Vec<f64> {
+    power_derivatives(&power_coefficients(c), s)
+}
+
+/// The coefficients a_j of r = sum_j a_j (2s - 1)^j for the Chebyshev coefficients c (computed
+/// once per candidate by the callers that evaluate r at many points).
+pub(super) fn power_coefficients(c: &[f64]) -> Vec<f64> {
     let table = chebyshev_powers(c.len());
-    let a: Vec<f64> = (0..c.len()).map(|j| c.iter().zip(&table).skip(j).map(|(ck, row)| ck * row[j]).sum()).collect();
+    (0..c.len()).map(|j| c.iter().zip(&table).skip(j).map(|(ck, row)| ck * row[j]).sum()).collect()
+}
+
+/// The derivatives r^(q)(s), q = 0..count, of r = sum_k a_k (2s - 1)^k.
+pub(super) fn power_derivatives(a: &[f64], s: f64) -> Vec<f64> {
     let y = 2.0 * s - 1.0;
-    (0..c.len().max(1))
+    (0..a.len().max(1))
         .map(|q| {
             let mut total = 0.0;
             for (k, ak) in a.iter().enumerate().skip(q) {
@@ -135,20 +145,21 @@ pub(super) fn singular_derivatives(c: &[f64], s: f64) -> Vec<f64> {
         .collect()
 }
 
-/// [`singular_derivatives`] in double-double at a double-double s (the precise simulation:
-/// the Taylor terms of a long singular arc cancel, so r's derivatives at its start must be
-/// good beyond float64).
-fn singular_derivatives_precise(c: &[f64], s: TwoFloat) -> Vec<TwoFloat> {
+/// [`power_coefficients`] in double-double (the precise simulation: the Taylor terms of a long
+/// singular arc cancel, so r's derivatives at its start must be good beyond float64).
+fn power_coefficients_precise(c: &[f64]) -> Vec<TwoFloat> {
     let table = chebyshev_powers(c.len());
-    let a: Vec<TwoFloat> = (0..c.len())
-        .map(|j| c.iter().zip(&table).skip(j).fold(dd(0.0), |acc, (ck, row)| acc + dd(*ck) * row[j]))
-        .collect();
+    (0..c.len()).map(|j| c.iter().zip(&table).skip(j).fold(dd(0.0), |acc, (ck, row)| acc + dd(*ck) * row[j])).collect()
+}
+
+/// [`power_derivatives`] in double-double at a double-double s.
+fn power_derivatives_precise(a: &[TwoFloat], s: TwoFloat) -> Vec<TwoFloat> {
     let y = s * 2.0 - 1.0;
-    (0..c.len().max(1))
+    (0..a.len().max(1))
         .map(|q| {
             // Horner in y over k = q..: d^q/ds^q (2s - 1)^k = 2^q k! / (k - q)! y^(k - q).
             let mut total = dd(0.0);
-            for k in (q..c.len()).rev() {
+            for k in (q..a.len()).rev() {
                 let falling: f64 = ((k - q + 1)..=k).map(|v| v as f64).product();
                 total = total * y + a[k] * (falling * 2f64.powi(q as i32));
             }
@@ -220,11 +231,13 @@ pub(super) fn simulate_with(
     let mut state_dd = vec![dd(0.0); n];
     let mut switching_dd: Vec<TwoFloat> = psi.iter().map(|v| dd(*v)).collect();
     let mut start_dd = dd(0.0);
+    let powers = power_coefficients(c);
+    let powers_precise = if precise { power_coefficients_precise(c) } else { Vec::new() };
     let mut start = 0.0;
     let mut simulated = Vec::with_capacity(arcs);
     let mut switch_rows = Vec::new();
     for (j, kind) in candidate.kinds.iter().enumerate() {
-        let r = if count > 0 { singular_derivatives(c, start) } else { vec![0.0] };
+        let r = if count > 0 { power_derivatives(&powers, start) } else { vec![0.0] };
         let mut derivatives = state.clone();
         derivatives.resize(top + 1, 0.0);
         let mut psi_data = switching.clone();
@@ -243,8 +256,9 @@ pub(super) fn simulate_with(
         let h = durations[j];
         if precise {
             // The control's Taylor data in double-double: +-U, or r's derivatives at the start.
+            let r_wide: Vec<TwoFloat> = if count > 0 { power_derivatives_precise(&powers_precise, start_dd) } else { vec![dd(0.0)] };
             let control: Vec<TwoFloat> = match kind {
-                ArcKind::Singular if count > 0 => singular_derivatives_precise(c, start_dd),
+                ArcKind::Singular if count > 0 => r_wide.clone(),
                 ArcKind::Singular => vec![dd(0.0)],
                 _ => {
                     let mut v = vec![dd(kind.sign() * bound)];
@@ -259,7 +273,6 @@ pub(super) fn simulate_with(
             match kind {
                 ArcKind::Singular => wide_psi.push(dd(0.0)),
                 _ => {
-                    let r_wide: Vec<TwoFloat> = if count > 0 { singular_derivatives_precise(c, start_dd) } else { vec![dd(0.0)] };
                     wide_psi.extend(r_wide.iter().enumerate().map(|(q, v)| if q == 0 { *v - kind.sign() * bound } else { *v }));
                 }
             }
@@ -375,7 +388,7 @@ pub(super) fn violation(order: usize, bound: f64, candidate: &Candidate) -> f64 
     let (arcs, _, _, _) = simulate(order, bound, candidate);
     let (_, psi_scale, _) = scales(order, &arcs);
     let count = coefficient_count(order);
-    let c = &candidate.unknowns[arcs.len()..arcs.len() + count];
+    let powers = power_coefficients(&candidate.unknowns[arcs.len()..arcs.len() + count]);
     let f = inverse_factorials(order + count + 2);
     let mut worst = 0.0f64;
     for arc in &arcs {
@@ -387,7 +400,7 @@ pub(super) fn violation(order: usize, bound: f64, candidate: &Candidate) -> f64 
             let h = arc.duration * i as f64 / 64.0;
             match arc.kind {
                 ArcKind::Singular => {
-                    let r = if count > 0 { singular_derivatives(c, arc.start + h)[0] } else { 0.0 };
+                    let r = if count > 0 { power_derivatives(&powers, arc.start + h)[0] } else { 0.0 };
                     worst = worst.max(r.abs() / bound - 1.0);
                 }
                 kind => {

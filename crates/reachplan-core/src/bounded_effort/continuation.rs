@@ -10,7 +10,7 @@
 //! Every event comes with its mirror image (the optimum is symmetric about T / 2:
 //! u(T - t) = (-1)^(n+1) u(t)).
 
-use super::arcs::{simulate, scales, singular_derivatives, violation, shift, ArcKind, Candidate, coefficient_count};
+use super::arcs::{simulate, scales, power_coefficients, power_derivatives, violation, shift, ArcKind, Candidate, coefficient_count};
 use super::exact::{rough_newton, three_arcs, OPTIMALITY};
 use crate::numerics::inverse_factorials;
 
@@ -127,7 +127,7 @@ fn events(order: usize, bound: f64, candidate: &Candidate) -> Vec<Event> {
     let (arcs, _, _, _) = simulate(order, bound, candidate);
     let (_, psi_scale, _) = scales(order, &arcs);
     let count = coefficient_count(order);
-    let c = &candidate.unknowns[arcs.len()..arcs.len() + count];
+    let powers = power_coefficients(&candidate.unknowns[arcs.len()..arcs.len() + count]);
     let f = inverse_factorials(order + count + 2);
     let mut found = Vec::new();
     for (j, arc) in arcs.iter().enumerate() {
@@ -137,7 +137,7 @@ fn events(order: usize, bound: f64, candidate: &Candidate) -> Vec<Event> {
             let h = arc.duration * at;
             match arc.kind {
                 ArcKind::Singular => {
-                    let r = if count > 0 { singular_derivatives(c, arc.start + h)[0] } else { 0.0 };
+                    let r = if count > 0 { power_derivatives(&powers, arc.start + h)[0] } else { 0.0 };
                     let v = r.abs() / bound - 1.0;
                     if v > worst.0 {
                         worst = (v, Some(Event::Singular { arc: j, at, sign: r.signum() }));

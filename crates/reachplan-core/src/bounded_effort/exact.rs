@@ -113,7 +113,7 @@ pub(super) fn rough_newton(order: usize, bound: f64, candidate: Candidate, symme
 
 fn newton_with(order: usize, bound: f64, mut candidate: Candidate, precise: bool, symmetric: bool) -> Option<Candidate> {
     let arcs = candidate.kinds.len();
-    let directions = if symmetric { directions(order, &candidate) } else { (0..candidate.unknowns.len()).map(|i| vec![i]).collect() };
+    let directions = directions(order, &candidate, symmetric);
     if directions.len() < candidate.unknowns.len() {
         symmetrise(order, &mut candidate);
     }
@@ -258,11 +258,12 @@ fn mirrored_kinds(order: usize, kinds: &[ArcKind]) -> bool {
 /// together by the same amount. For mirrored kinds ([`mirrored_kinds`]), the symmetric
 /// candidates: each pair of mirrored durations together (the middle arc alone), the
 /// Chebyshev coefficients c_k of r (in 2s - 1) of the optimum's parity (k even for odd n, k odd
-/// for even n: r(1 - s) = (-1)^(n+1) r(s)), psi(0) and psi'(0). Otherwise every unknown alone.
-pub(super) fn directions(order: usize, candidate: &Candidate) -> Vec<Vec<usize>> {
+/// for even n: r(1 - s) = (-1)^(n+1) r(s)), psi(0) and psi'(0). Otherwise (or when not
+/// `symmetric`) every unknown alone.
+pub(super) fn directions(order: usize, candidate: &Candidate, symmetric: bool) -> Vec<Vec<usize>> {
     let arcs = candidate.kinds.len();
     let size = candidate.unknowns.len();
-    if !mirrored_kinds(order, &candidate.kinds) {
+    if !symmetric || !mirrored_kinds(order, &candidate.kinds) {
         return (0..size).map(|i| vec![i]).collect();
     }
     let mut directions: Vec<Vec<usize>> = (0..arcs.div_ceil(2))
@@ -297,7 +298,8 @@ fn fit_singular(count: usize, value: impl Fn(f64) -> f64) -> Vec<f64> {
         return Vec::new();
     }
     let ys: Vec<f64> = (0..count).map(|i| (std::f64::consts::PI * (i as f64 + 0.5) / count as f64).cos()).collect();
-    let matrix = DMatrix::from_fn(count, count, |i, k| chebyshev_values(ys[i], count)[k]);
+    let rows: Vec<Vec<f64>> = ys.iter().map(|y| chebyshev_values(*y, count)).collect();
+    let matrix = DMatrix::from_fn(count, count, |i, k| rows[i][k]);
     let rhs = DVector::from_iterator(count, ys.iter().map(|y| value(0.5 * (1.0 + y))));
     matrix.lu().solve(&rhs).map(|c| c.iter().copied().collect()).unwrap_or_else(|| vec![0.0; count])
 }
@@ -392,7 +394,8 @@ fn from_pieces(order: usize, bound: f64, breakpoints: &[f64], controls: &[f64]) 
         .collect();
     let count = coefficient_count(order);
     let c = if count > 0 && inside.len() >= count {
-        let matrix = DMatrix::from_fn(inside.len(), count, |i, k| chebyshev_values(2.0 * inside[i].0 - 1.0, count)[k]);
+        let rows: Vec<Vec<f64>> = inside.iter().map(|p| chebyshev_values(2.0 * p.0 - 1.0, count)).collect();
+        let matrix = DMatrix::from_fn(inside.len(), count, |i, k| rows[i][k]);
         let rhs = DVector::from_iterator(inside.len(), inside.iter().map(|p| p.1));
         matrix.svd(true, true).solve(&rhs, 1e-12).map(|c| c.iter().copied().collect()).unwrap_or_else(|_| vec![0.0; count])
     } else {
