@@ -322,16 +322,36 @@
 
 #![deny(missing_docs)]
 
-/// Evaluates `$call(k)` with `k` a constant when `$value` is one of the listed literals (the
-/// call, inlined, is then compiled once per constant, its loops over `k` of constant length),
-/// and with the run-time value otherwise.
+/// `f::<K>(K, args)` when `$value` is a constant K from 1 to 8, `f::<0>(value, args)`
+/// otherwise: a routine written for any value (its loops over `k` of run-time length) is
+/// called through a generic wrapper `f<const K: usize>(k, ...)` that uses
+/// [`specialised::<K>(k)`](specialised), so that each copy of 1 to 8 has loops of constant
+/// length. (A closure called from the nine arms would not do: a large body is not inlined
+/// into them, and its value stays a run-time one.)
 macro_rules! specialise {
-    ($value:expr, [$($constant:literal),+], $call:expr) => {
+    ($value:expr, $($function:ident)::+, ($($argument:expr),*)) => {
         match $value {
-            $($constant => $call($constant),)+
-            other => $call(other),
+            1 => $($function)::+::<1>(1, $($argument),*),
+            2 => $($function)::+::<2>(2, $($argument),*),
+            3 => $($function)::+::<3>(3, $($argument),*),
+            4 => $($function)::+::<4>(4, $($argument),*),
+            5 => $($function)::+::<5>(5, $($argument),*),
+            6 => $($function)::+::<6>(6, $($argument),*),
+            7 => $($function)::+::<7>(7, $($argument),*),
+            8 => $($function)::+::<8>(8, $($argument),*),
+            other => $($function)::+::<0>(other, $($argument),*),
         }
     };
+}
+
+/// The value of a copy made by `specialise!`: the constant `K`, or the run-time `k` when K is 0.
+#[inline(always)]
+pub(crate) const fn specialised<const K: usize>(k: usize) -> usize {
+    if K > 0 {
+        K
+    } else {
+        k
+    }
 }
 
 pub mod bernstein;

@@ -196,7 +196,7 @@ pub(crate) fn rest_to_rest_of_checked(movement: Movement, order: usize) -> Resul
     let (shared, _) = cached_rest_to_rest(order)?;
     // The cached profile lives as long as the program: referenced without a count.
     let profile: &'static dyn NormalizedProfile = shared.as_ref();
-    let cost = Cost::Deferred { compute: rest_to_rest_cost, parameter: order as u32 };
+    let cost = Cost::Deferred { compute: rest_to_rest_cost, parameter: order as u64 };
     match (movement.start, movement.end) {
         ([start], [end]) => Trajectory::one_axis(*start, *end, movement.start_time, movement.duration, profile, cost),
         (start, end) => Trajectory::straight_line(start, end, movement.start_time, movement.duration, profile, cost),
@@ -204,7 +204,7 @@ pub(crate) fn rest_to_rest_of_checked(movement: Movement, order: usize) -> Resul
 }
 
 /// The cost of a rest-to-rest trajectory of `order` (its axes' scales are the distances).
-fn rest_to_rest_cost(trajectory: &Trajectory, order: u32) -> WideFloat {
+fn rest_to_rest_cost(trajectory: &Trajectory, order: u64) -> WideFloat {
     let order = order as usize;
     match cached_rest_to_rest(order) {
         Ok((_, normalized)) => {

@@ -20,7 +20,7 @@
 //!   product may not (docs/accuracy.md, "Numerical contract").
 
 pub(crate) mod banded;
-pub(crate) mod symmetric_band;
+pub(crate) mod block_tridiagonal;
 
 /// A reproducible pseudo-random sequence in [-1, 1) for tests (a 64-bit LCG; fixed seed).
 #[cfg(test)]

@@ -7,7 +7,7 @@ use crate::arguments::Arguments;
 use crate::trajectory::{readonly, Details, PyTrajectory};
 use numpy::{PyArray1, PyArrayDescrMethods, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyFloat, PyString};
+use pyo3::types::{PyDict, PyFloat, PyList, PyString, PyTuple};
 use reachplan_core::request::{EffortRequest, Values};
 use reachplan_core::via_points::{self, ViaRequest};
 use smallvec::smallvec;
@@ -22,6 +22,26 @@ fn items<'py>(name: &str, value: &Bound<'py, PyAny>) -> PyResult<Vec<Bound<'py, 
     match value.try_iter() {
         Ok(iterator) => iterator.collect(),
         Err(_) => Err(type_error(name, "a sequence", &format!("a value of type {}", value.get_type().name()?))),
+    }
+}
+
+/// The numbers of a list or tuple whose items are all floats (or float subclasses, such as
+/// NumPy's float64 scalars), read item by item in place; `None` for any other value, which
+/// takes the general conversion with its errors.
+fn float_items(value: &Bound<'_, PyAny>) -> Option<Vec<f64>> {
+    fn read<'py>(items: impl ExactSizeIterator<Item = Bound<'py, PyAny>>) -> Option<Vec<f64>> {
+        let mut numbers = Vec::with_capacity(items.len());
+        for item in items {
+            numbers.push(item.downcast::<PyFloat>().ok()?.value());
+        }
+        Some(numbers)
+    }
+    if let Ok(list) = value.downcast_exact::<PyList>() {
+        read(list.iter())
+    } else if let Ok(tuple) = value.downcast_exact::<PyTuple>() {
+        read(tuple.iter())
+    } else {
+        None
     }
 }
 
@@ -61,6 +81,9 @@ fn via(value: &Bound<'_, PyAny>) -> PyResult<Option<Vec<Values>>> {
     if let Some((flat, _)) = real_array(value, 1)? {
         return Ok(Some(flat.into_iter().map(Values::scalar).collect()));
     }
+    if let Some(numbers) = float_items(value) {
+        return Ok(Some(numbers.into_iter().map(Values::scalar).collect()));
+    }
     let list = items("via", value)?;
     // Floats and their subclasses (NumPy's float64 scalars) are read directly; the item's name
     // is formatted only for an item that fails (the common path formats nothing).
@@ -81,6 +104,9 @@ fn via_times(value: &Bound<'_, PyAny>) -> PyResult<Option<Vec<f64>>> {
     }
     if let Some((flat, _)) = real_array(value, 1)? {
         return Ok(Some(flat));
+    }
+    if let Some(numbers) = float_items(value) {
+        return Ok(Some(numbers));
     }
     let list = items("via_times", value)?;
     // Floats and their subclasses (NumPy's float64 scalars) directly, as in `via`.

@@ -6,7 +6,7 @@
 //! via-point systems above order 8 (block tridiagonal by knot; symmetric positive definite in
 //! exact arithmetic, but the float64 rounding of their stiffness leaves the smallest
 //! directions indefinite, so they are factored with pivoting; lower orders use
-//! `super::symmetric_band`). A factorisation costs O(N b^2) for N unknowns and half
+//! `super::block_tridiagonal`). A factorisation costs O(N b^2) for N unknowns and half
 //! bandwidth b.
 
 /// A band matrix of size `size` with `lower` subdiagonals and `upper` superdiagonals, stored

@@ -110,9 +110,9 @@ pub enum Cost {
     /// Computed when asked, in extended range, and rounded to float64.
     Deferred {
         /// The function computing the cost of a trajectory in extended range.
-        compute: fn(&Trajectory, u32) -> WideFloat,
-        /// The model's parameter passed to `compute` (the order, say).
-        parameter: u32,
+        compute: fn(&Trajectory, u64) -> WideFloat,
+        /// The model's parameter passed to `compute` (the order, or the bits of a float64).
+        parameter: u64,
     },
 }
 

@@ -20,14 +20,6 @@
 //! passage time is the jump of the segment Hamiltonian,
 //! `dJ/dt_k = (-1)^(n-1) x'(t_k) [x^(2n-1)(t_k+) - x^(2n-1)(t_k-)]` (n >= 2), minimised by L-BFGS.
 
-/// `specialise!` over the orders 1 to 8: `$call(n)` compiled once per order (its loops over
-/// the 2n local variables of constant length), with the run-time value above.
-macro_rules! by_order {
-    ($order:expr, $call:expr) => {
-        specialise!($order, [1, 2, 3, 4, 5, 6, 7, 8], $call)
-    };
-}
-
 pub(crate) mod hermite;
 pub mod passage_times;
 pub(crate) mod profile;
@@ -37,9 +29,9 @@ use crate::boundary::{self, Condition, EndConditions, EndData};
 use crate::error::{require_finite, require_positive, CoreError, ErrorKind, Result};
 use crate::bernstein::{self, Bernstein};
 use crate::numerics::WideFloat;
-use crate::profile::NormalizedProfile;
+use crate::profile::{NormalizedProfile, Piecewise};
 use crate::request::{self, EffortRequest, NormalizedWeight, Order, Values};
-use crate::trajectory::{check_time_map, Axis, Trajectory};
+use crate::trajectory::{check_time_map, Axis, Cost, Trajectory};
 use solve::{End, EndEntry, EndMatrix, Problem, Solution};
 use std::sync::Arc;
 
@@ -321,63 +313,73 @@ pub(crate) const FLOAT_TABLE_ORDER: usize = 8;
 /// `(x_d - x_d(start_time)) / S_d` (S_d the largest Bernstein coefficient), the cost
 /// `T^(1-2n)` times the normalised criterion. The Hermite-to-Bernstein map, the derivative
 /// tables and the effort (Gram sums of the n-th derivative) are computed in float64 up to
-/// [`FLOAT_TABLE_ORDER`], in double-double above (docs/via-points.md).
+/// [`FLOAT_TABLE_ORDER`], in double-double above (docs/via-points.md). In float64 the cost is
+/// deferred ([`deferred_cost`]): the effort is summed from the profiles when it is asked for.
 fn trajectory_of(problem: &Problem, solution: &Solution, start_time: f64, duration: f64) -> Result<Trajectory> {
     let n = problem.order;
     let dims = problem.dims;
     let segments = solution.knots.len() - 1;
     let degree = 2 * n - 1;
-    // Per segment, shared by the axes: w^i (i < n) and w^(1-2n); the Gram sum's weights.
-    let mut segment_powers = Vec::new();
-    let weights = FloatWeights::new(n.min(FLOAT_TABLE_ORDER));
-    if n <= FLOAT_TABLE_ORDER {
-        segment_powers.reserve(segments * (n + 1));
-        for k in solution.knots.windows(2) {
-            let w = k[1] - k[0];
-            segment_powers.extend((0..n).map(|i| crate::numerics::powi(w, i as i32)));
-            segment_powers.push(w.powi(1 - 2 * n as i32));
-        }
-    }
     let knots = Arc::new(profile::Knots::new(&solution.knots));
     let mut profiles: Vec<Arc<dyn NormalizedProfile>> = Vec::with_capacity(dims);
     let mut axes = Vec::with_capacity(dims);
-    let mut effort = 0.0;
+    let penalty = solve::penalties(problem, solution);
+    if n <= FLOAT_TABLE_ORDER {
+        let weights = FloatWeights::new(n);
+        let pieces = specialise!(n, float_pieces, (solution, dims, &weights));
+        for (d, (coefficients, scale)) in pieces.into_iter().enumerate() {
+            axes.push(Axis { profile: d, offset: solution.value(n, dims, 0, 0, d), scale });
+            profiles.push(Arc::new(profile::PiecewiseBernstein::from_float(knots.clone(), degree, coefficients, scale)));
+        }
+        let cost = Cost::Deferred { compute: deferred_cost, parameter: penalty.to_bits() };
+        return Trajectory::new(start_time, duration, profiles, axes, cost);
+    }
     let width = degree + 1;
+    let mut effort = 0.0;
     for d in 0..dims {
         let offset = solution.value(n, dims, 0, 0, d);
-        let profile = if n <= FLOAT_TABLE_ORDER {
-            let (coefficients, scale, axis_effort) =
-                by_order!(n, |n| float_pieces(n, solution, dims, d, offset, &segment_powers, &weights));
-            effort += axis_effort;
-            axes.push(Axis { profile: d, offset, scale });
-            profile::PiecewiseBernstein::from_float(knots.clone(), degree, coefficients)
-        } else {
-            // The map and the tables in double-double (their binomial weights grow like 4^n).
-            let mut raw = vec![0.0; segments * width];
-            for (j, b) in raw.chunks_exact_mut(width).enumerate() {
-                let (mut start, mut end) = solution.segment_data(n, dims, j, d);
-                start[0] -= offset;
-                end[0] -= offset;
-                b.copy_from_slice(Bernstein::from_endpoint_derivatives(&start, &end).coefficients());
-            }
-            let scale = raw.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            let normalized: Vec<f64> = raw.iter().map(|v| if scale > 0.0 { v / scale } else { *v }).collect();
-            let exact: Vec<Bernstein> = normalized.chunks_exact(width).map(|c| Bernstein::new(c.to_vec())).collect();
-            for (j, piece) in exact.iter().enumerate() {
-                let w = solution.knots[j + 1] - solution.knots[j];
-                effort += 0.5 * scale * scale * w.powi(1 - 2 * n as i32) * piece.integral_of_squared_derivative(n);
-            }
-            axes.push(Axis { profile: d, offset, scale });
-            profile::PiecewiseBernstein::from_tables(knots.clone(), degree, normalized, |k, nu| {
-                let piece = &exact[k];
-                (piece.scaled_derivative(nu).expect("nu is within the degree").to_vec(), piece.derivative_bound(nu))
-            })
-        };
+        // The map and the tables in double-double (their binomial weights grow like 4^n).
+        let mut raw = vec![0.0; segments * width];
+        for (j, b) in raw.chunks_exact_mut(width).enumerate() {
+            let (mut start, mut end) = solution.segment_data(n, dims, j, d);
+            start[0] -= offset;
+            end[0] -= offset;
+            b.copy_from_slice(Bernstein::from_endpoint_derivatives(&start, &end).coefficients());
+        }
+        let scale = raw.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let normalized: Vec<f64> = raw.iter().map(|v| if scale > 0.0 { v / scale } else { *v }).collect();
+        let exact: Vec<Bernstein> = normalized.chunks_exact(width).map(|c| Bernstein::new(c.to_vec())).collect();
+        for (j, piece) in exact.iter().enumerate() {
+            let w = solution.knots[j + 1] - solution.knots[j];
+            effort += 0.5 * scale * scale * w.powi(1 - 2 * n as i32) * piece.integral_of_squared_derivative(n);
+        }
+        axes.push(Axis { profile: d, offset, scale });
+        let profile = profile::PiecewiseBernstein::from_tables(knots.clone(), degree, normalized, |k, nu| {
+            let piece = &exact[k];
+            (piece.scaled_derivative(nu).expect("nu is within the degree").to_vec(), piece.derivative_bound(nu))
+        });
         profiles.push(Arc::new(profile));
     }
-    let normalized = effort + solve::penalties(problem, solution);
-    let cost = WideFloat::from_f64(duration).powi(1 - 2 * n as i64).mul(WideFloat::from_f64(normalized));
+    let cost = WideFloat::from_f64(duration).powi(1 - 2 * n as i64).mul(WideFloat::from_f64(effort + penalty));
     Trajectory::new(start_time, duration, profiles, axes, cost)
+}
+
+/// The cost of a via-point trajectory of float64 pieces: `T^(1-2n)` times the effort of its
+/// profiles (`1/2 sum_d S_d^2 sum_k w_k^(1-2n) int_0^1 (P_k^(n))^2 du`, the Gram sums of
+/// their row n) plus the normalised boundary penalty whose bits are `penalty`.
+fn deferred_cost(trajectory: &Trajectory, penalty: u64) -> WideFloat {
+    let mut effort = 0.0;
+    let mut order = 0;
+    for axis in trajectory.axes() {
+        let Some(Piecewise(profile)) = trajectory.profiles()[axis.profile].as_piecewise() else {
+            return WideFloat::NAN;
+        };
+        let (n, axis_effort) = profile.effort();
+        order = n;
+        effort += axis.scale * axis.scale * axis_effort;
+    }
+    let normalized = effort + f64::from_bits(penalty);
+    WideFloat::from_f64(trajectory.duration()).powi(1 - 2 * order as i64).mul(WideFloat::from_f64(normalized))
 }
 
 /// The float64 effort weights of an order n (up to [`FLOAT_TABLE_ORDER`]): the
@@ -407,13 +409,11 @@ impl FloatWeights {
     }
 }
 
-/// The Bernstein coefficients `b` (2n) of one segment from its scaled Hermite data
-/// `start`, `end` (`w^i X^(i)`, i < n), and `(2n - 1) int_0^1 (P^(n))^2 du`, the Gram sum of
-/// row n of its float64 derivative table (`n` a constant in each specialised copy).
+/// The Bernstein coefficients `b` (2n) of one segment from its scaled Hermite data `start`,
+/// `end` (`w^i X^(i)`, i < n) (`n` a constant in each specialised copy).
 #[inline(always)]
-fn segment_tables(n: usize, start: &[f64], end: &[f64], weights: &FloatWeights, b: &mut [f64]) -> f64 {
+fn segment_coefficients(n: usize, start: &[f64], end: &[f64], weights: &FloatWeights, b: &mut [f64]) {
     let degree = 2 * n - 1;
-    let width = 2 * n;
     for r in 0..n {
         let (mut first, mut last) = (0.0, 0.0);
         for i in 0..=r {
@@ -425,6 +425,14 @@ fn segment_tables(n: usize, start: &[f64], end: &[f64], weights: &FloatWeights, 
         b[r] = first;
         b[degree - r] = last;
     }
+}
+
+/// [`segment_coefficients`] into `b`, and `(2n - 1) int_0^1 (P^(n))^2 du`, the Gram sum of
+/// row n of the segment's float64 derivative table.
+#[inline(always)]
+fn segment_tables(n: usize, start: &[f64], end: &[f64], weights: &FloatWeights, b: &mut [f64]) -> f64 {
+    let width = 2 * n;
+    segment_coefficients(n, start, end, weights, b);
     let mut current = [0.0; 2 * MAX_VIA_ORDER];
     current[..width].copy_from_slice(&b[..width]);
     for step in 0..n {
@@ -442,11 +450,11 @@ fn segment_tables(n: usize, start: &[f64], end: &[f64], weights: &FloatWeights, 
 /// [`FLOAT_TABLE_ORDER`]): accurate to about `eps |x| / |x^(n)|` relative, where the
 /// stiffness form `y^T K y` loses the square of that ratio.
 pub(crate) fn float_effort(solution: &Solution, n: usize, dims: usize, weights: &FloatWeights) -> f64 {
-    by_order!(n, |n| float_effort_with(n, solution, dims, weights))
+    specialise!(n, float_effort_with, (solution, dims, weights))
 }
 
-#[inline(always)]
-fn float_effort_with(n: usize, solution: &Solution, dims: usize, weights: &FloatWeights) -> f64 {
+fn float_effort_with<const N: usize>(n: usize, solution: &Solution, dims: usize, weights: &FloatWeights) -> f64 {
+    let n = crate::specialised::<N>(n);
     let mut effort = 0.0;
     let mut b = [0.0; 2 * MAX_VIA_ORDER];
     for (j, k) in solution.knots.windows(2).enumerate() {
@@ -469,44 +477,43 @@ fn float_effort_with(n: usize, solution: &Solution, dims: usize, weights: &Float
     0.5 * effort / (2 * n - 1) as f64
 }
 
-/// The float64 pieces of axis d (orders up to [`FLOAT_TABLE_ORDER`]; `n` a constant in each
-/// specialised copy, see `by_order!`): the Bernstein coefficients of every piece of
-/// `x_d - offset` times 1/S for S their largest magnitude (piece after piece, 2n each), S, and
-/// the effort `1/2 sum_j w_j^(1-2n) int_0^1 (P_j^(n))^2 du` of the unnormalised pieces.
-///
-/// `segment_powers[j * (n + 1) + i]` is `w_j^i` for i < n and `w_j^(1-2n)` for i = n.
-#[inline(always)]
-fn float_pieces(n: usize, solution: &Solution, dims: usize, d: usize, offset: f64, segment_powers: &[f64], weights: &FloatWeights) -> (Vec<f64>, f64, f64) {
+/// The float64 pieces of every axis (orders up to [`FLOAT_TABLE_ORDER`]; `n` a constant in
+/// each specialised copy, see `specialise!`), in one pass over the segments: per axis d the
+/// Bernstein coefficients of every piece of `x_d - x_d(0)` (piece after piece, 2n each) and
+/// S_d, their largest magnitude (the profile divides them by it).
+fn float_pieces<const N: usize>(n: usize, solution: &Solution, dims: usize, weights: &FloatWeights) -> Vec<(Vec<f64>, f64)> {
+    let n = crate::specialised::<N>(n);
     let width = 2 * n;
     let segments = solution.knots.len() - 1;
-    let mut coefficients = vec![0.0; segments * width];
-    let mut largest = 0.0f64;
-    let mut effort = 0.0;
-    for (j, b) in coefficients.chunks_exact_mut(width).enumerate() {
-        let powers = &segment_powers[j * (n + 1)..][..n + 1];
-        // The scaled Hermite data w^i X^(i) at both ends, relative to the offset.
-        let mut start = [0.0; MAX_VIA_ORDER];
-        let mut end = [0.0; MAX_VIA_ORDER];
-        for i in 0..n {
-            start[i] = powers[i] * solution.data[(j * n + i) * dims + d];
-            end[i] = powers[i] * solution.data[((j + 1) * n + i) * dims + d];
+    let mut pieces: Vec<(Vec<f64>, f64)> = (0..dims).map(|_| (Vec::with_capacity(segments * width), 0.0)).collect();
+    let offsets: Vec<f64> = (0..dims).map(|d| solution.data[d]).collect();
+    for (j, k) in solution.knots.windows(2).enumerate() {
+        let w = k[1] - k[0];
+        let mut powers = [0.0; MAX_VIA_ORDER];
+        for (i, power) in powers.iter_mut().enumerate().take(n) {
+            *power = crate::numerics::powi(w, i as i32);
         }
-        start[0] -= offset;
-        end[0] -= offset;
-        effort += powers[n] * segment_tables(n, &start, &end, weights, b);
-        for v in b.iter() {
-            // Comparisons, not `f64::max` (a NaN is caught by the trajectory's checks).
-            let magnitude = v.abs();
-            largest = if magnitude > largest { magnitude } else { largest };
+        let (start_data, end_data) = (&solution.data[j * n * dims..][..n * dims], &solution.data[(j + 1) * n * dims..][..n * dims]);
+        for (d, (coefficients, largest)) in pieces.iter_mut().enumerate() {
+            // The scaled Hermite data w^i X^(i) at both ends, relative to the offset.
+            let mut start = [0.0; MAX_VIA_ORDER];
+            let mut end = [0.0; MAX_VIA_ORDER];
+            for i in 0..n {
+                start[i] = powers[i] * start_data[i * dims + d];
+                end[i] = powers[i] * end_data[i * dims + d];
+            }
+            start[0] -= offsets[d];
+            end[0] -= offsets[d];
+            let mut b = [0.0; 2 * MAX_VIA_ORDER];
+            segment_coefficients(n, &start, &end, weights, &mut b);
+            // The segment's largest magnitude, then the running one (`f64::max` drops a NaN:
+            // the profile's bounds catch it).
+            let segment_largest = b[..width].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            *largest = largest.max(segment_largest);
+            coefficients.extend_from_slice(&b[..width]);
         }
     }
-    if largest > 0.0 {
-        let inverse = 1.0 / largest;
-        for v in &mut coefficients {
-            *v *= inverse;
-        }
-    }
-    (coefficients, largest, 0.5 * effort / (2 * n - 1) as f64)
+    pieces
 }
 
 #[cfg(test)]

@@ -82,33 +82,52 @@ fn fold_bound(bound: f64, piece_bound: f64, inverse_width: f64, nu: usize) -> f6
 
 impl PiecewiseBernstein {
     /// A profile of float64 pieces: `coefficients` holds the N + 1 Bernstein coefficients of
-    /// each piece in its local time, piece after piece; the derivative tables are built when
-    /// first used.
-    pub(crate) fn from_float(knots: Arc<Knots>, degree: usize, coefficients: Vec<f64>) -> Self {
-        debug_assert!(degree >= 1 && coefficients.len() == knots.pieces() * (degree + 1));
+    /// each piece in its local time, piece after piece, times `scale` (the profile's are
+    /// `coefficients * (1 / scale)`, or `coefficients` when `scale` is 0); the derivative tables
+    /// are built when first used. The degree N = 2n - 1 is odd.
+    pub(crate) fn from_float(knots: Arc<Knots>, degree: usize, coefficients: Vec<f64>, scale: f64) -> Self {
+        debug_assert!(degree % 2 == 1 && coefficients.len() == knots.pieces() * (degree + 1));
         let rows: Box<[OnceLock<Row>]> = (0..=degree).map(|_| OnceLock::new()).collect();
         let mut profile = PiecewiseBernstein { knots, degree, coefficients, rows, first_bounds: [0.0; 2] };
-        profile.first_bounds = profile.bounds_of_first_rows();
+        let inverse = if scale > 0.0 { 1.0 / scale } else { 1.0 };
+        profile.first_bounds = specialise!(degree.div_ceil(2), PiecewiseBernstein::normalise_for, (&mut profile, inverse));
         profile
     }
 
-    /// The bounds of rows 0 and 1 by the operations of [`PiecewiseBernstein::build_rows`]
-    /// (the same bits), without the rows: positions and velocities are checked when the
-    /// trajectory is built, their tables are needed only when it is evaluated (the degree
-    /// 2n - 1 is at least 1).
-    fn bounds_of_first_rows(&self) -> [f64; 2] {
-        let degree = self.degree;
+    /// Multiply the coefficients by `inverse` and return the bounds of rows 0 and 1, piece by
+    /// piece in one pass, by the operations of [`PiecewiseBernstein::build_rows`] (the same
+    /// bits): positions and velocities are checked when the trajectory is built, their tables
+    /// are needed only when it is evaluated. Order N (0: any order `n`), see `specialise!`.
+    fn normalise_for<const N: usize>(n: usize, profile: &mut PiecewiseBernstein, inverse: f64) -> [f64; 2] {
+        let degree = 2 * crate::specialised::<N>(n) - 1;
         let mut bounds = [0.0; 2];
         let mut current = [0.0; 2 * super::MAX_VIA_ORDER];
-        for (k, c) in self.coefficients.chunks_exact(degree + 1).enumerate() {
+        for (c, iw) in profile.coefficients.chunks_exact_mut(degree + 1).zip(&profile.knots.inverse_widths) {
             let current = &mut current[..=degree];
-            current.copy_from_slice(c);
-            let iw = self.knots.inverse_widths[k];
-            bounds[0] = fold_bound(bounds[0], bernstein::row_bound(current), iw, 0);
+            for (v, normalised) in c.iter_mut().zip(current.iter_mut()) {
+                *v *= inverse;
+                *normalised = *v;
+            }
+            bounds[0] = fold_bound(bounds[0], bernstein::row_bound(current), *iw, 0);
             bernstein::difference_step(current);
-            bounds[1] = fold_bound(bounds[1], bernstein::row_bound(&current[..degree]), iw, 1);
+            bounds[1] = fold_bound(bounds[1], bernstein::row_bound(&current[..degree]), *iw, 1);
         }
         bounds
+    }
+
+    /// The order n of a via-point profile (degree 2n - 1) and its effort
+    /// `1/2 sum_k w_k^(1-2n) int_0^1 (P_k^(n))^2 du` in float64: the Gram sums of row n of the
+    /// derivative table (built on first use), as [`super::float_effort`] sums them.
+    pub(crate) fn effort(&self) -> (usize, f64) {
+        let n = (self.degree + 1) / 2;
+        let width = self.degree - n + 1;
+        let inverse_wide: Vec<f64> = bernstein::wide_binomials(width - 1).iter().take(2 * width - 1).map(|w| 1.0 / w).collect();
+        let row = self.row(n);
+        let mut effort = 0.0;
+        for (piece, iw) in row.scaled.chunks_exact(width).zip(&self.knots.inverse_widths) {
+            effort += crate::numerics::powi(*iw, 2 * n as i32 - 1) * bernstein::gram_sum(piece, &inverse_wide);
+        }
+        (n, 0.5 * effort / (2 * n - 1) as f64)
     }
 
     /// A profile from pieces whose whole derivative tables are given (`table(k, nu)`: the
@@ -397,7 +416,7 @@ mod tests {
         for degree in [1usize, 3, 5, 9, 15] {
             let knots = Arc::new(Knots::new(&[0.0, 0.125, 0.5, 0.625, 1.0]));
             let coefficients: Vec<f64> = (0..4 * (degree + 1)).map(|_| random()).collect();
-            let profile = PiecewiseBernstein::from_float(knots.clone(), degree, coefficients.clone());
+            let profile = PiecewiseBernstein::from_float(knots.clone(), degree, coefficients.clone(), 1.0);
             let pieces: Vec<Bernstein> = coefficients.chunks(degree + 1).map(|c| Bernstein::from_float(c.to_vec())).collect();
             for nu in (0..=degree + 1).rev() {
                 let mut bound = 0.0f64;
@@ -458,7 +477,7 @@ mod tests {
                     if axis == 1 {
                         c[..width / 2].fill(0.0);
                     }
-                    PiecewiseBernstein::from_float(knots.clone(), degree, c)
+                    PiecewiseBernstein::from_float(knots.clone(), degree, c, 1.0)
                 })
                 .collect();
             let [p, q, r] = [&profiles[0], &profiles[1], &profiles[2]];
@@ -496,7 +515,7 @@ mod tests {
     fn a_breakpoint_takes_the_piece_that_starts_there() {
         let knots = Arc::new(Knots::new(&[0.0, 0.25, 1.0]));
         // Piece 0 runs from 1 to 2, piece 1 from 5 to 7 (a jump at s = 0.25).
-        let profile = PiecewiseBernstein::from_float(knots, 1, vec![1.0, 2.0, 5.0, 7.0]);
+        let profile = PiecewiseBernstein::from_float(knots, 1, vec![1.0, 2.0, 5.0, 7.0], 1.0);
         let s = [0.0, f64::from_bits(0.25f64.to_bits() - 1), 0.25, 1.0, f64::NAN];
         let mut out = [0.0; 5];
         profile.evaluate_slice(&s, 0, &mut out);

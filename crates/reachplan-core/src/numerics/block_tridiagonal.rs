@@ -1,0 +1,498 @@
+//! The LDL^T factorisation of a symmetric positive definite block-tridiagonal matrix (no
+//! pivoting: the factorisation of an SPD matrix is backward stable without it, like
+//! Cholesky's).
+//!
+//! Used by the via-point optimality systems: one block of unknowns per knot, coupled to the
+//! neighbouring knots only. Every block has the same size B; a knot with fewer unknowns is
+//! padded with rows of the identity, which are uncoupled (their factors are the identity and
+//! the other rows' factors do not change). Diagonal block k is stored in its lower half,
+//! row-major B x B (its strict upper half is unused); the block (k + 1, k) below it whole,
+//! row-major (rows of knot k + 1, columns of knot k).
+//!
+//! The factors keep the layout: `L` unit lower triangular with diagonal blocks `L_k` (in the
+//! strict lower halves) and blocks `P_k` below them, `D` diagonal (on the diagonals). Block by
+//! block: `G = C_(k-1) L_(k-1)^-T`, `P_k = G D_(k-1)^-1`, `L_k D_k L_k^T = A_k - G P_k^T`. This is
+//! the elimination of the band LDL^T in the same order of unknowns. A factorisation costs about
+//! `2 K B^3` multiply-adds for K blocks, a solve `4 K B^2` per right-hand side.
+//!
+//! The routines are written once, for any block size, and inlined into one copy per block size
+//! up to 8 and per group of 1 to 3 right-hand sides (the loops over a block have a constant
+//! length and the sums stay in registers).
+
+use super::banded::BandMatrix;
+
+/// The largest block size (the via-point order 16 with every boundary entry free).
+pub const MAX_BLOCK: usize = 16;
+
+/// A symmetric block-tridiagonal matrix (see the module documentation for the layout).
+#[derive(Clone, Debug)]
+pub struct BlockTridiagonal {
+    blocks: usize,
+    size: usize,
+    /// Diagonal block k at `k * B * B`: entry (p, q), q <= p, at `p * B + q`.
+    diagonal: Vec<f64>,
+    /// Block (k + 1, k) at `k * B * B`: entry (p, q) at `p * B + q`.
+    lower: Vec<f64>,
+}
+
+/// The factors of a [`BlockTridiagonal`] matrix: `A = L D L^T` (module documentation).
+#[derive(Clone, Debug)]
+pub struct BlockLdl {
+    factors: BlockTridiagonal,
+}
+
+/// Right-hand sides are processed in groups of at most this many columns (their sums held in
+/// registers; each column's arithmetic does not depend on the others).
+const GROUP: usize = 3;
+
+/// The groups `(offset, length)` of `columns` right-hand sides.
+fn column_groups(columns: usize) -> impl Iterator<Item = (usize, usize)> {
+    (0..columns).step_by(GROUP).map(move |offset| (offset, GROUP.min(columns - offset)))
+}
+
+impl BlockTridiagonal {
+    /// A zero matrix of `blocks` diagonal blocks of size `size` (at most [`MAX_BLOCK`]).
+    pub fn zeros(blocks: usize, size: usize) -> Self {
+        assert!(size <= MAX_BLOCK, "block size {size} above {MAX_BLOCK}");
+        let area = size * size;
+        BlockTridiagonal { blocks, size, diagonal: vec![0.0; blocks * area], lower: vec![0.0; blocks.saturating_sub(1) * area] }
+    }
+
+    /// The size B of every block.
+    pub fn block_size(&self) -> usize {
+        self.size
+    }
+
+    /// The number of rows, `blocks * size`.
+    pub fn rows(&self) -> usize {
+        self.blocks * self.size
+    }
+
+    /// Diagonal block k, row-major (its lower half is the matrix).
+    #[inline(always)]
+    pub fn diagonal_block(&mut self, k: usize) -> &mut [f64] {
+        let area = self.size * self.size;
+        &mut self.diagonal[k * area..(k + 1) * area]
+    }
+
+    /// The block (k + 1, k), row-major.
+    #[inline(always)]
+    #[cfg(test)]
+    pub fn lower_block(&mut self, k: usize) -> &mut [f64] {
+        let area = self.size * self.size;
+        &mut self.lower[k * area..(k + 1) * area]
+    }
+
+    /// The blocks a segment between knots k and k + 1 touches: diagonal block k, diagonal
+    /// block k + 1 and the block (k + 1, k).
+    #[inline(always)]
+    pub fn segment_blocks(&mut self, k: usize) -> (&mut [f64], &mut [f64], &mut [f64]) {
+        let area = self.size * self.size;
+        let (first, second) = self.diagonal[k * area..(k + 2) * area].split_at_mut(area);
+        (first, second, &mut self.lower[k * area..(k + 1) * area])
+    }
+
+    /// The diagonal entry of `row`.
+    #[inline(always)]
+    pub fn diagonal(&self, row: usize) -> f64 {
+        let (k, p) = (row / self.size, row % self.size);
+        self.diagonal[k * self.size * self.size + p * self.size + p]
+    }
+
+    /// `A <- F A F` for the diagonal matrix F of `factors` (length `rows`).
+    pub fn scale(&mut self, factors: &[f64]) {
+        if self.size > 0 {
+            specialise!(self.size, BlockTridiagonal::scale_for, (self, factors))
+        }
+    }
+
+    fn scale_for<const B: usize>(b: usize, matrix: &mut BlockTridiagonal, factors: &[f64]) {
+        let b = crate::specialised::<B>(b);
+        for (k, block) in matrix.diagonal.chunks_exact_mut(b * b).enumerate() {
+            let f = &factors[k * b..(k + 1) * b];
+            for p in 0..b {
+                for q in 0..=p {
+                    block[p * b + q] *= f[p] * f[q];
+                }
+            }
+        }
+        for (k, block) in matrix.lower.chunks_exact_mut(b * b).enumerate() {
+            let (columns, rows) = (&factors[k * b..(k + 1) * b], &factors[(k + 1) * b..(k + 2) * b]);
+            for p in 0..b {
+                for q in 0..b {
+                    block[p * b + q] *= rows[p] * columns[q];
+                }
+            }
+        }
+    }
+
+    /// `A X` for `columns` right-hand sides, X row-major `(rows, columns)`.
+    pub fn multiply_columns(&self, x: &[f64], columns: usize) -> Vec<f64> {
+        let b = self.size;
+        let mut out = vec![0.0; self.rows() * columns];
+        for k in 0..self.blocks {
+            let block = &self.diagonal[k * b * b..][..b * b];
+            for p in 0..b {
+                for d in 0..columns {
+                    let mut sum = 0.0;
+                    for q in 0..b {
+                        let v = if q <= p { block[p * b + q] } else { block[q * b + p] };
+                        sum += v * x[(k * b + q) * columns + d];
+                    }
+                    if k > 0 {
+                        let below = &self.lower[(k - 1) * b * b..][..b * b];
+                        for q in 0..b {
+                            sum += below[p * b + q] * x[((k - 1) * b + q) * columns + d];
+                        }
+                    }
+                    if k + 1 < self.blocks {
+                        let next = &self.lower[k * b * b..][..b * b];
+                        for q in 0..b {
+                            sum += next[q * b + p] * x[((k + 1) * b + q) * columns + d];
+                        }
+                    }
+                    out[(k * b + p) * columns + d] = sum;
+                }
+            }
+        }
+        out
+    }
+
+    /// The same matrix as a general band matrix (both halves; half bandwidths 2B - 1).
+    pub fn to_band(&self) -> BandMatrix {
+        let b = self.size;
+        let reach = (2 * b).saturating_sub(1);
+        let mut band = BandMatrix::zeros(self.rows(), reach, reach);
+        for k in 0..self.blocks {
+            let block = &self.diagonal[k * b * b..][..b * b];
+            for p in 0..b {
+                for q in 0..=p {
+                    let v = block[p * b + q];
+                    band.add(k * b + p, k * b + q, v);
+                    if q != p {
+                        band.add(k * b + q, k * b + p, v);
+                    }
+                }
+            }
+            if k + 1 < self.blocks {
+                let below = &self.lower[k * b * b..][..b * b];
+                for p in 0..b {
+                    for q in 0..b {
+                        let v = below[p * b + q];
+                        band.add((k + 1) * b + p, k * b + q, v);
+                        band.add(k * b + q, (k + 1) * b + p, v);
+                    }
+                }
+            }
+        }
+        band
+    }
+
+    /// The factorisation `A = L D L^T`, or None when a pivot of D is not positive and finite
+    /// (A is not positive definite to working precision, or overflowed).
+    pub fn factor(&self) -> Option<BlockLdl> {
+        specialise!(self.size, BlockTridiagonal::factor_for, (self))
+    }
+
+    fn factor_for<const B: usize>(b: usize, matrix: &BlockTridiagonal) -> Option<BlockLdl> {
+        let b = crate::specialised::<B>(b);
+        let mut factors = matrix.clone();
+        let area = b * b;
+        // G = C_(k-1) L_(k-1)^-T, row-major.
+        let mut g = [0.0; MAX_BLOCK * MAX_BLOCK];
+        // The products L[r][c] D[c] of the current row of a diagonal block.
+        let mut weighted = [0.0; MAX_BLOCK];
+        for k in 0..factors.blocks {
+            let (done, rest) = factors.diagonal.split_at_mut(k * area);
+            let block = &mut rest[..area];
+            if k > 0 {
+                let previous = &done[(k - 1) * area..];
+                let coupling = &mut factors.lower[(k - 1) * area..][..area];
+                for p in 0..b {
+                    for q in 0..b {
+                        let mut sum = coupling[p * b + q];
+                        for l in 0..q {
+                            sum -= g[p * b + l] * previous[q * b + l];
+                        }
+                        g[p * b + q] = sum;
+                    }
+                }
+                for p in 0..b {
+                    for q in 0..b {
+                        coupling[p * b + q] = g[p * b + q] / previous[q * b + q];
+                    }
+                }
+                for p in 0..b {
+                    for q in 0..=p {
+                        let mut sum = block[p * b + q];
+                        for l in 0..b {
+                            sum -= g[p * b + l] * coupling[q * b + l];
+                        }
+                        block[p * b + q] = sum;
+                    }
+                }
+            }
+            for r in 0..b {
+                for c in 0..r {
+                    let mut sum = block[r * b + c];
+                    for l in 0..c {
+                        sum -= weighted[l] * block[c * b + l];
+                    }
+                    weighted[c] = sum;
+                    block[r * b + c] = sum / block[c * b + c];
+                }
+                let mut pivot = block[r * b + r];
+                for c in 0..r {
+                    pivot -= weighted[c] * block[r * b + c];
+                }
+                #[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN must fail too
+                if !(pivot > 0.0 && pivot.is_finite()) {
+                    return None;
+                }
+                block[r * b + r] = pivot;
+            }
+        }
+        Some(BlockLdl { factors })
+    }
+}
+
+impl BlockLdl {
+    /// `max d_j / min d_j` over D: a cheap lower estimate of the condition number of an
+    /// equilibrated matrix (1 without rows).
+    pub fn pivot_ratio(&self) -> f64 {
+        let a = &self.factors;
+        let (mut small, mut large) = (f64::INFINITY, 0.0f64);
+        let b = a.size;
+        if b == 0 {
+            return 1.0;
+        }
+        for block in a.diagonal.chunks_exact(b * b) {
+            for p in 0..b {
+                let v = block[p * b + p];
+                small = small.min(v);
+                large = large.max(v);
+            }
+        }
+        if a.rows() == 0 {
+            1.0
+        } else {
+            large / small
+        }
+    }
+
+    /// Solve `A X = B` in place for `columns` right-hand sides, B row-major `(rows, columns)`.
+    pub fn solve_columns(&self, rhs: &mut [f64], columns: usize) {
+        if self.factors.size > 0 {
+            specialise!(self.factors.size, BlockLdl::solve_for, (self, rhs, columns))
+        }
+    }
+
+    fn solve_for<const B: usize>(b: usize, factors: &BlockLdl, rhs: &mut [f64], columns: usize) {
+        let b = crate::specialised::<B>(b);
+        for (offset, group) in column_groups(columns) {
+            match group {
+                1 => factors.solve_group::<1>(rhs, b, columns, offset),
+                2 => factors.solve_group::<2>(rhs, b, columns, offset),
+                _ => factors.solve_group::<3>(rhs, b, columns, offset),
+            }
+        }
+    }
+
+    /// The columns `offset..offset + C` (C at most [`GROUP`]) of [`BlockLdl::solve_columns`]
+    /// (each row's sums held in registers, stored once).
+    #[inline(always)]
+    fn solve_group<const C: usize>(&self, rhs: &mut [f64], b: usize, stride: usize, offset: usize) {
+        let group = C;
+        let a = &self.factors;
+        let area = b * b;
+        let at = |row: usize| row * stride + offset;
+        // L z = rhs, block by block: z_k = L_k^-1 (rhs_k - P_k z_(k-1)).
+        for k in 0..a.blocks {
+            let block = &a.diagonal[k * area..][..area];
+            for p in 0..b {
+                let mut sums = [0.0; GROUP];
+                sums[..group].copy_from_slice(&rhs[at(k * b + p)..][..group]);
+                if k > 0 {
+                    let coupling = &a.lower[(k - 1) * area..][..area];
+                    for q in 0..b {
+                        let l = coupling[p * b + q];
+                        for d in 0..group {
+                            sums[d] -= l * rhs[at((k - 1) * b + q) + d];
+                        }
+                    }
+                }
+                for q in 0..p {
+                    let l = block[p * b + q];
+                    for d in 0..group {
+                        sums[d] -= l * rhs[at(k * b + q) + d];
+                    }
+                }
+                rhs[at(k * b + p)..][..group].copy_from_slice(&sums[..group]);
+            }
+        }
+        // D y = z.
+        for k in 0..a.blocks {
+            for p in 0..b {
+                let pivot = a.diagonal[k * area + p * b + p];
+                for v in &mut rhs[at(k * b + p)..][..group] {
+                    *v /= pivot;
+                }
+            }
+        }
+        // L^T x = y, from the last row up: x_k = L_k^-T (y_k - P_(k+1)^T x_(k+1)).
+        for k in (0..a.blocks).rev() {
+            let block = &a.diagonal[k * area..][..area];
+            for p in (0..b).rev() {
+                let mut sums = [0.0; GROUP];
+                sums[..group].copy_from_slice(&rhs[at(k * b + p)..][..group]);
+                if k + 1 < a.blocks {
+                    let coupling = &a.lower[k * area..][..area];
+                    for q in 0..b {
+                        let l = coupling[q * b + p];
+                        for d in 0..group {
+                            sums[d] -= l * rhs[at((k + 1) * b + q) + d];
+                        }
+                    }
+                }
+                for q in p + 1..b {
+                    let l = block[q * b + p];
+                    for d in 0..group {
+                        sums[d] -= l * rhs[at(k * b + q) + d];
+                    }
+                }
+                rhs[at(k * b + p)..][..group].copy_from_slice(&sums[..group]);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{DMatrix, DVector};
+
+    use crate::numerics::test_sequence as sequence;
+
+    /// A random SPD block-tridiagonal matrix `F F^T + I` (F block lower bidiagonal with lower
+    /// triangular diagonal blocks) and its dense copy.
+    fn random_spd(blocks: usize, size: usize, random: &mut impl FnMut() -> f64) -> (BlockTridiagonal, DMatrix<f64>) {
+        let rows = blocks * size;
+        let mut factor = DMatrix::<f64>::zeros(rows, rows);
+        for k in 0..blocks {
+            for p in 0..size {
+                for q in 0..=p {
+                    factor[(k * size + p, k * size + q)] = random();
+                }
+                if k > 0 {
+                    for q in 0..size {
+                        factor[(k * size + p, (k - 1) * size + q)] = random();
+                    }
+                }
+            }
+        }
+        let dense = &factor * factor.transpose() + DMatrix::<f64>::identity(rows, rows);
+        let mut matrix = BlockTridiagonal::zeros(blocks, size);
+        for k in 0..blocks {
+            let block = matrix.diagonal_block(k);
+            for p in 0..size {
+                for q in 0..=p {
+                    block[p * size + q] = dense[(k * size + p, k * size + q)];
+                }
+            }
+            if k + 1 < blocks {
+                let below = matrix.lower_block(k);
+                for p in 0..size {
+                    for q in 0..size {
+                        below[p * size + q] = dense[((k + 1) * size + p, k * size + q)];
+                    }
+                }
+            }
+        }
+        (matrix, dense)
+    }
+
+    #[test]
+    fn solves_like_a_dense_cholesky_on_random_spd_block_tridiagonal_matrices() {
+        let mut random = sequence(17);
+        for (blocks, size) in [(1, 1), (5, 1), (40, 2), (41, 3), (60, 7), (20, 8), (9, 11), (3, 16), (1, 5)] {
+            let (matrix, dense) = random_spd(blocks, size, &mut random);
+            let rows = blocks * size;
+            for columns in 1..=4 {
+                let x: Vec<f64> = (0..rows * columns).map(|_| random()).collect();
+                let product = matrix.multiply_columns(&x, columns);
+                let dense_product = &dense * DMatrix::from_row_slice(rows, columns, &x);
+                for r in 0..rows {
+                    for d in 0..columns {
+                        assert!((product[r * columns + d] - dense_product[(r, d)]).abs() < 1e-12);
+                    }
+                }
+                let ldl = matrix.factor().expect("positive definite");
+                let mut solution = product.clone();
+                ldl.solve_columns(&mut solution, columns);
+                let cholesky = dense.clone().cholesky().expect("positive definite");
+                for d in 0..columns {
+                    let rhs = DVector::from_iterator(rows, (0..rows).map(|r| product[r * columns + d]));
+                    let expected = cholesky.solve(&rhs);
+                    for r in 0..rows {
+                        let (s, e) = (solution[r * columns + d], expected[r]);
+                        assert!((s - e).abs() <= 1e-11 * (1.0 + e.abs()), "{blocks} blocks of {size}: {s} vs {e}");
+                    }
+                }
+            }
+            // The band copy holds the same matrix.
+            let band = matrix.to_band();
+            let x: Vec<f64> = (0..rows).map(|_| random()).collect();
+            let (from_band, from_blocks) = (band.multiply(&x), matrix.multiply_columns(&x, 1));
+            for (u, v) in from_band.iter().zip(&from_blocks) {
+                assert!((u - v).abs() < 1e-12);
+            }
+        }
+    }
+
+    #[test]
+    fn several_columns_give_the_bits_of_one_column_at_a_time() {
+        let mut random = sequence(23);
+        let (matrix, _) = random_spd(19, 2, &mut random);
+        let ldl = matrix.factor().expect("positive definite");
+        let rows = matrix.rows();
+        for columns in 2..=5 {
+            let b: Vec<f64> = (0..rows * columns).map(|_| random()).collect();
+            let mut together = b.clone();
+            ldl.solve_columns(&mut together, columns);
+            let product = matrix.multiply_columns(&b, columns);
+            for d in 0..columns {
+                let mut alone: Vec<f64> = (0..rows).map(|r| b[r * columns + d]).collect();
+                let alone_product = matrix.multiply_columns(&alone, 1);
+                ldl.solve_columns(&mut alone, 1);
+                for r in 0..rows {
+                    assert_eq!(together[r * columns + d].to_bits(), alone[r].to_bits());
+                    assert_eq!(product[r * columns + d].to_bits(), alone_product[r].to_bits());
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn an_indefinite_singular_or_nan_matrix_has_no_factors() {
+        let mut indefinite = BlockTridiagonal::zeros(2, 1);
+        indefinite.diagonal_block(0)[0] = 1.0;
+        indefinite.lower_block(0)[0] = 2.0;
+        indefinite.diagonal_block(1)[0] = 1.0;
+        assert!(indefinite.factor().is_none());
+        let mut singular = BlockTridiagonal::zeros(1, 2);
+        singular.diagonal_block(0).copy_from_slice(&[1.0, 0.0, 1.0, 1.0]);
+        assert!(singular.factor().is_none());
+        let mut nan = BlockTridiagonal::zeros(1, 1);
+        nan.diagonal_block(0)[0] = f64::NAN;
+        assert!(nan.factor().is_none());
+    }
+
+    #[test]
+    fn the_pivot_ratio_of_a_diagonal_matrix_is_its_condition_number() {
+        let mut matrix = BlockTridiagonal::zeros(1, 3);
+        matrix.diagonal_block(0).copy_from_slice(&[4.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.5]);
+        assert_eq!(matrix.factor().expect("positive definite").pivot_ratio(), 8.0);
+        assert_eq!(BlockTridiagonal::zeros(0, 3).factor().expect("empty").pivot_ratio(), 1.0);
+        assert_eq!(BlockTridiagonal::zeros(4, 0).factor().expect("empty").pivot_ratio(), 1.0);
+    }
+}
