@@ -268,9 +268,10 @@ impl BlockLdl {
         }
         for block in a.diagonal.chunks_exact(b * b) {
             for p in 0..b {
+                // Comparisons: the pivots are positive and finite.
                 let v = block[p * b + p];
-                small = small.min(v);
-                large = large.max(v);
+                small = if v < small { v } else { small };
+                large = if v > large { v } else { large };
             }
         }
         if a.rows() == 0 {
@@ -302,66 +303,66 @@ impl BlockLdl {
     /// (each row's sums held in registers, stored once).
     #[inline(always)]
     fn solve_group<const C: usize>(&self, rhs: &mut [f64], b: usize, stride: usize, offset: usize) {
-        let group = C;
         let a = &self.factors;
         let area = b * b;
         let at = |row: usize| row * stride + offset;
-        // L z = rhs, block by block: z_k = L_k^-1 (rhs_k - P_k z_(k-1)).
+        // L z = rhs, block by block: z_k = L_k^-1 (rhs_k - P_k z_(k-1)), kept for the next
+        // block; y_k = D_k^-1 z_k stored.
+        let mut previous = [[0.0; C]; MAX_BLOCK];
+        let mut current = [[0.0; C]; MAX_BLOCK];
         for k in 0..a.blocks {
             let block = &a.diagonal[k * area..][..area];
             for p in 0..b {
-                let mut sums = [0.0; GROUP];
-                sums[..group].copy_from_slice(&rhs[at(k * b + p)..][..group]);
+                let mut sums = [0.0; C];
+                sums.copy_from_slice(&rhs[at(k * b + p)..][..C]);
                 if k > 0 {
                     let coupling = &a.lower[(k - 1) * area..][..area];
                     for q in 0..b {
                         let l = coupling[p * b + q];
-                        for d in 0..group {
-                            sums[d] -= l * rhs[at((k - 1) * b + q) + d];
+                        for d in 0..C {
+                            sums[d] -= l * previous[q][d];
                         }
                     }
                 }
                 for q in 0..p {
                     let l = block[p * b + q];
-                    for d in 0..group {
-                        sums[d] -= l * rhs[at(k * b + q) + d];
+                    for d in 0..C {
+                        sums[d] -= l * current[q][d];
                     }
                 }
-                rhs[at(k * b + p)..][..group].copy_from_slice(&sums[..group]);
-            }
-        }
-        // D y = z.
-        for k in 0..a.blocks {
-            for p in 0..b {
-                let pivot = a.diagonal[k * area + p * b + p];
-                for v in &mut rhs[at(k * b + p)..][..group] {
-                    *v /= pivot;
+                current[p] = sums;
+                let pivot = block[p * b + p];
+                for (out, z) in rhs[at(k * b + p)..][..C].iter_mut().zip(&sums) {
+                    *out = z / pivot;
                 }
             }
+            std::mem::swap(&mut previous, &mut current);
         }
         // L^T x = y, from the last row up: x_k = L_k^-T (y_k - P_(k+1)^T x_(k+1)).
         for k in (0..a.blocks).rev() {
             let block = &a.diagonal[k * area..][..area];
             for p in (0..b).rev() {
-                let mut sums = [0.0; GROUP];
-                sums[..group].copy_from_slice(&rhs[at(k * b + p)..][..group]);
+                let mut sums = [0.0; C];
+                sums.copy_from_slice(&rhs[at(k * b + p)..][..C]);
                 if k + 1 < a.blocks {
                     let coupling = &a.lower[k * area..][..area];
                     for q in 0..b {
                         let l = coupling[q * b + p];
-                        for d in 0..group {
-                            sums[d] -= l * rhs[at((k + 1) * b + q) + d];
+                        for d in 0..C {
+                            sums[d] -= l * previous[q][d];
                         }
                     }
                 }
                 for q in p + 1..b {
                     let l = block[q * b + p];
-                    for d in 0..group {
-                        sums[d] -= l * rhs[at(k * b + q) + d];
+                    for d in 0..C {
+                        sums[d] -= l * current[q][d];
                     }
                 }
-                rhs[at(k * b + p)..][..group].copy_from_slice(&sums[..group]);
+                current[p] = sums;
+                rhs[at(k * b + p)..][..C].copy_from_slice(&sums);
             }
+            std::mem::swap(&mut previous, &mut current);
         }
     }
 }
