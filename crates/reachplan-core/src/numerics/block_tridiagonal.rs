@@ -92,11 +92,11 @@ impl BlockTridiagonal {
         (first, second, &mut self.lower[k * area..(k + 1) * area])
     }
 
-    /// The diagonal entry of `row`.
-    #[inline(always)]
-    pub fn diagonal(&self, row: usize) -> f64 {
-        let (k, p) = (row / self.size, row % self.size);
-        self.diagonal[k * self.size * self.size + p * self.size + p]
+    /// The diagonal entries, row by row.
+    pub fn diagonal_entries(&self) -> impl Iterator<Item = f64> + '_ {
+        let b = self.size;
+        // (Size 0: no blocks to chunk; the storage is empty.)
+        self.diagonal.chunks_exact((b * b).max(1)).flat_map(move |block| (0..b).map(move |p| block[p * b + p]))
     }
 
     /// `A <- F A F` for the diagonal matrix F of `factors` (length `rows`).
@@ -257,27 +257,23 @@ impl BlockTridiagonal {
 }
 
 impl BlockLdl {
-    /// `max d_j / min d_j` over D: a cheap lower estimate of the condition number of an
-    /// equilibrated matrix (1 without rows).
-    pub fn pivot_ratio(&self) -> f64 {
-        let a = &self.factors;
+    /// `max d_j / min d_j` over the pivots of the equilibrated matrix `F A F` (`F =
+    /// diag(a_jj^-1/2)`, `A` the factored `matrix`), `d_j / a_jj`: a cheap lower estimate of
+    /// its condition number (1 without rows).
+    pub fn equilibrated_pivot_ratio(&self, matrix: &BlockTridiagonal) -> f64 {
         let (mut small, mut large) = (f64::INFINITY, 0.0f64);
-        let b = a.size;
-        if b == 0 {
-            return 1.0;
+        let mut any = false;
+        for (d, a) in self.factors.diagonal_entries().zip(matrix.diagonal_entries()) {
+            // Comparisons: the pivots and the diagonal are positive and finite.
+            let v = d / a;
+            small = if v < small { v } else { small };
+            large = if v > large { v } else { large };
+            any = true;
         }
-        for block in a.diagonal.chunks_exact(b * b) {
-            for p in 0..b {
-                // Comparisons: the pivots are positive and finite.
-                let v = block[p * b + p];
-                small = if v < small { v } else { small };
-                large = if v > large { v } else { large };
-            }
-        }
-        if a.rows() == 0 {
-            1.0
-        } else {
+        if any {
             large / small
+        } else {
+            1.0
         }
     }
 
@@ -308,6 +304,8 @@ impl BlockLdl {
         let at = |row: usize| row * stride + offset;
         // L z = rhs, block by block: z_k = L_k^-1 (rhs_k - P_k z_(k-1)), kept for the next
         // block; y_k = D_k^-1 z_k stored.
+        // The values of block k, and those of the block before (copied at the end of each block:
+        // b rows of C values, held in registers when b and C are constants).
         let mut previous = [[0.0; C]; MAX_BLOCK];
         let mut current = [[0.0; C]; MAX_BLOCK];
         for k in 0..a.blocks {
@@ -336,7 +334,7 @@ impl BlockLdl {
                     *out = z / pivot;
                 }
             }
-            std::mem::swap(&mut previous, &mut current);
+            previous[..b].copy_from_slice(&current[..b]);
         }
         // L^T x = y, from the last row up: x_k = L_k^-T (y_k - P_(k+1)^T x_(k+1)).
         for k in (0..a.blocks).rev() {
@@ -362,7 +360,7 @@ impl BlockLdl {
                 current[p] = sums;
                 rhs[at(k * b + p)..][..C].copy_from_slice(&sums);
             }
-            std::mem::swap(&mut previous, &mut current);
+            previous[..b].copy_from_slice(&current[..b]);
         }
     }
 }
@@ -489,11 +487,18 @@ mod tests {
     }
 
     #[test]
-    fn the_pivot_ratio_of_a_diagonal_matrix_is_its_condition_number() {
-        let mut matrix = BlockTridiagonal::zeros(1, 3);
-        matrix.diagonal_block(0).copy_from_slice(&[4.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.5]);
-        assert_eq!(matrix.factor().expect("positive definite").pivot_ratio(), 8.0);
-        assert_eq!(BlockTridiagonal::zeros(0, 3).factor().expect("empty").pivot_ratio(), 1.0);
-        assert_eq!(BlockTridiagonal::zeros(4, 0).factor().expect("empty").pivot_ratio(), 1.0);
+    fn the_pivot_ratio_is_that_of_the_equilibrated_matrix() {
+        // [[4, 2], [2, 9]] equilibrated is [[1, 1/3], [1/3, 1]]: pivots 1 and 8/9.
+        let mut matrix = BlockTridiagonal::zeros(1, 2);
+        matrix.diagonal_block(0).copy_from_slice(&[4.0, 0.0, 2.0, 9.0]);
+        let ratio = matrix.factor().expect("positive definite").equilibrated_pivot_ratio(&matrix);
+        assert!((ratio - 9.0 / 8.0).abs() < 1e-15, "{ratio}");
+        // A diagonal matrix equilibrates to the identity.
+        let mut diagonal = BlockTridiagonal::zeros(1, 3);
+        diagonal.diagonal_block(0).copy_from_slice(&[4.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.5]);
+        assert_eq!(diagonal.factor().expect("positive definite").equilibrated_pivot_ratio(&diagonal), 1.0);
+        for empty in [BlockTridiagonal::zeros(0, 3), BlockTridiagonal::zeros(4, 0)] {
+            assert_eq!(empty.factor().expect("empty").equilibrated_pivot_ratio(&empty), 1.0);
+        }
     }
 }

@@ -325,8 +325,8 @@ fn trajectory_of(problem: &Problem, solution: &Solution, start_time: f64, durati
     let mut axes = Vec::with_capacity(dims);
     let penalty = solve::penalties(problem, solution);
     if n <= FLOAT_TABLE_ORDER {
-        let weights = FloatWeights::new(n);
-        let pieces = specialise!(n, float_pieces, (solution, dims, &weights));
+        let weights = FloatWeights::of_order(n);
+        let pieces = specialise!(n, float_pieces, (solution, dims, weights));
         for (d, (coefficients, scale)) in pieces.into_iter().enumerate() {
             axes.push(Axis { profile: d, offset: solution.value(n, dims, 0, 0, d), scale });
             profiles.push(Arc::new(profile::PiecewiseBernstein::from_float(knots.clone(), degree, coefficients, scale)));
@@ -392,7 +392,13 @@ pub(crate) struct FloatWeights {
 }
 
 impl FloatWeights {
-    pub(crate) fn new(n: usize) -> Self {
+    /// The weights of order n (1 to [`FLOAT_TABLE_ORDER`]), computed once per order.
+    pub(crate) fn of_order(n: usize) -> &'static FloatWeights {
+        static CACHE: [std::sync::OnceLock<FloatWeights>; FLOAT_TABLE_ORDER + 1] = [const { std::sync::OnceLock::new() }; FLOAT_TABLE_ORDER + 1];
+        CACHE[n].get_or_init(|| FloatWeights::new(n))
+    }
+
+    fn new(n: usize) -> Self {
         let degree = 2 * n - 1;
         let mut factors = [0.0; MAX_VIA_ORDER * MAX_VIA_ORDER];
         for j in 0..n {

@@ -45,7 +45,7 @@ fn knots_of(free: &[f64]) -> (Vec<f64>, Vec<f64>, f64) {
 struct Criterion<'a> {
     problem: &'a Problem,
     /// The float64 effort weights of the order (orders up to 8).
-    weights: super::FloatWeights,
+    weights: &'static super::FloatWeights,
     /// The criterion is divided by this (its value at the start), so tolerances are relative.
     scale: f64,
     last: RefCell<Option<(Vec<f64>, f64, Vec<f64>)>>,
@@ -66,7 +66,7 @@ impl Criterion<'_> {
             false => None,
         };
         let Some(solution) = solution else { return Ok((f64::MAX, vec![0.0; theta.len()])) };
-        let (cost, by_knot) = solution.cost_and_gradient(self.problem, &self.weights);
+        let (cost, by_knot) = solution.cost_and_gradient(self.problem, self.weights);
         // dJ/dw_j = sum_{k > j} dJ/ds_k; with p = softmax(theta) and w = FLOOR + stretch p,
         // dJ/dtheta_i = stretch p_i (dJ/dw_i - sum_j p_j dJ/dw_j).
         let m = by_knot.len();
@@ -116,8 +116,8 @@ pub(crate) fn optimise(problem: &Problem, initial: &[f64]) -> Result<Solution> {
     let theta0: Vec<f64> = initial[..initial.len() - 1].iter().map(|w| w.max(2.0 * FLOOR).ln() - last).collect();
     let (_, knots, _) = knots_of(&theta0);
     let start = problem.solve(&knots)?;
-    let weights = super::FloatWeights::new(problem.order.min(super::FLOAT_TABLE_ORDER));
-    let (cost0, _) = start.cost_and_gradient(problem, &weights);
+    let weights = super::FloatWeights::of_order(problem.order.min(super::FLOAT_TABLE_ORDER));
+    let (cost0, _) = start.cost_and_gradient(problem, weights);
     if problem.via.is_empty() || cost0 == 0.0 {
         return Ok(start);
     }

@@ -188,20 +188,23 @@ impl Problem {
         }
         let mut condition = 1.0;
         if rows > 0 {
-            let mut equilibrate = vec![0.0; rows];
-            for (r, e) in equilibrate.iter_mut().enumerate() {
-                let v = matrix.diagonal(r);
-                if !(v.is_finite() && v > 0.0) {
-                    return Err(ill_conditioned(f64::INFINITY));
-                }
-                *e = 1.0 / v.sqrt();
-            }
-            if g.iter().any(|v| !v.is_finite()) {
+            if matrix.diagonal_entries().any(|v| !(v.is_finite() && v > 0.0)) || g.iter().any(|v| !v.is_finite()) {
                 return Err(ill_conditioned(f64::INFINITY));
             }
-            matrix.scale(&equilibrate);
+            // Equilibrated (Jacobi, `F A F` with `F = diag(a_jj^-1/2)`) before the pivoted LU,
+            // whose pivot choices depend on the row scales. L D L^T needs no scaling: its
+            // factors of `F A F` are `F L F^-1` and `F^2 D`, and its rounding errors are bounded
+            // independently of the diagonal scaling (van der Sluis); the pivot ratio of the
+            // equilibrated matrix is that of `d_j / a_jj`.
+            let equilibrate: Vec<f64> = if n > SYMMETRIC_FACTOR_ORDER {
+                let factors: Vec<f64> = matrix.diagonal_entries().map(|v| 1.0 / v.sqrt()).collect();
+                matrix.scale(&factors);
+                factors
+            } else {
+                Vec::new()
+            };
             let factors = Factors::of(&matrix, n).ok_or_else(|| ill_conditioned(f64::INFINITY))?;
-            condition = factors.pivot_ratio();
+            condition = factors.pivot_ratio(&matrix);
             if !(condition <= CONDITION_LIMIT) {
                 return Err(ill_conditioned(condition));
             }
@@ -226,13 +229,17 @@ impl Problem {
                     *v += correction;
                 }
             }
+            for (r, e) in equilibrate.iter().enumerate() {
+                for v in &mut x[r * dims..(r + 1) * dims] {
+                    *v *= e;
+                }
+            }
             for k in 0..count {
                 for (i, slot) in slots[kind(k)].iter().enumerate().take(n) {
                     if *slot != FIXED {
                         let r = k * size + slot;
                         for d in 0..dims {
-                            let v = equilibrate[r] * x[r * dims + d];
-                            data[(k * n + i) * dims + d] = v * inverse_powers[k * n + i];
+                            data[(k * n + i) * dims + d] = x[r * dims + d] * inverse_powers[k * n + i];
                         }
                     }
                 }
@@ -623,9 +630,11 @@ impl Factors {
         }
     }
 
-    fn pivot_ratio(&self) -> f64 {
+    /// The pivot ratio of the equilibrated matrix (`matrix`, the one factored: unscaled for
+    /// L D L^T, equilibrated for the LU).
+    fn pivot_ratio(&self, matrix: &BlockTridiagonal) -> f64 {
         match self {
-            Factors::Symmetric(f) => f.pivot_ratio(),
+            Factors::Symmetric(f) => f.equilibrated_pivot_ratio(matrix),
             Factors::Pivoted(f) => f.pivot_ratio(),
         }
     }
