@@ -10,9 +10,10 @@
 //! row-major (rows of knot k + 1, columns of knot k).
 //!
 //! The factors keep the layout: `L` unit lower triangular with diagonal blocks `L_k` (in the
-//! strict lower halves) and blocks `P_k` below them, `D` diagonal (on the diagonals). Block by
-//! block: `G = C_(k-1) L_(k-1)^-T`, `P_k = G D_(k-1)^-1`, `L_k D_k L_k^T = A_k - G P_k^T`. This is
-//! the elimination of the band LDL^T in the same order of unknowns. A factorisation costs about
+//! strict lower halves) and blocks `P_k` below them, `D` diagonal (on the diagonals; its
+//! inverses are kept, and the factorisation and the solves multiply by them). Block by block:
+//! `G = C_(k-1) L_(k-1)^-T`, `P_k = G D_(k-1)^-1`, `L_k D_k L_k^T = A_k - G P_k^T`. This is the
+//! elimination of the band LDL^T in the same order of unknowns. A factorisation costs about
 //! `2 K B^3` multiply-adds for K blocks, a solve `4 K B^2` per right-hand side.
 //!
 //! The routines are written once, for any block size, and inlined into one copy per block size
@@ -39,6 +40,8 @@ pub struct BlockTridiagonal {
 #[derive(Clone, Debug)]
 pub struct BlockLdl {
     factors: BlockTridiagonal,
+    /// `1 / d_j`, row by row (the factorisation and the solves multiply by them).
+    inverse_pivots: Vec<f64>,
 }
 
 /// Right-hand sides are processed in groups of at most this many columns (their sums held in
@@ -97,6 +100,19 @@ impl BlockTridiagonal {
         let b = self.size;
         // (Size 0: no blocks to chunk; the storage is empty.)
         self.diagonal.chunks_exact((b * b).max(1)).flat_map(move |block| (0..b).map(move |p| block[p * b + p]))
+    }
+
+    /// Whether every diagonal entry is positive and finite.
+    pub fn diagonal_is_positive(&self) -> bool {
+        let b = self.size;
+        let mut positive = true;
+        for block in self.diagonal.chunks_exact((b * b).max(1)) {
+            for p in 0..b {
+                let v = block[p * b + p];
+                positive &= v > 0.0 && v <= f64::MAX;
+            }
+        }
+        positive
     }
 
     /// `A <- F A F` for the diagonal matrix F of `factors` (length `rows`).
@@ -197,6 +213,7 @@ impl BlockTridiagonal {
     fn factor_for<const B: usize>(b: usize, matrix: &BlockTridiagonal) -> Option<BlockLdl> {
         let b = crate::specialised::<B>(b);
         let mut factors = matrix.clone();
+        let mut inverse_pivots = vec![0.0; matrix.rows()];
         let area = b * b;
         // G = C_(k-1) L_(k-1)^-T, row-major.
         let mut g = [0.0; MAX_BLOCK * MAX_BLOCK];
@@ -217,9 +234,10 @@ impl BlockTridiagonal {
                         g[p * b + q] = sum;
                     }
                 }
+                let inverse = &inverse_pivots[(k - 1) * b..k * b];
                 for p in 0..b {
                     for q in 0..b {
-                        coupling[p * b + q] = g[p * b + q] / previous[q * b + q];
+                        coupling[p * b + q] = g[p * b + q] * inverse[q];
                     }
                 }
                 for p in 0..b {
@@ -239,7 +257,7 @@ impl BlockTridiagonal {
                         sum -= weighted[l] * block[c * b + l];
                     }
                     weighted[c] = sum;
-                    block[r * b + c] = sum / block[c * b + c];
+                    block[r * b + c] = sum * inverse_pivots[k * b + c];
                 }
                 let mut pivot = block[r * b + r];
                 for c in 0..r {
@@ -250,9 +268,10 @@ impl BlockTridiagonal {
                     return None;
                 }
                 block[r * b + r] = pivot;
+                inverse_pivots[k * b + r] = 1.0 / pivot;
             }
         }
-        Some(BlockLdl { factors })
+        Some(BlockLdl { factors, inverse_pivots })
     }
 }
 
@@ -262,15 +281,17 @@ impl BlockLdl {
     /// its condition number (1 without rows).
     pub fn equilibrated_pivot_ratio(&self, matrix: &BlockTridiagonal) -> f64 {
         let (mut small, mut large) = (f64::INFINITY, 0.0f64);
-        let mut any = false;
-        for (d, a) in self.factors.diagonal_entries().zip(matrix.diagonal_entries()) {
-            // Comparisons: the pivots and the diagonal are positive and finite.
-            let v = d / a;
-            small = if v < small { v } else { small };
-            large = if v > large { v } else { large };
-            any = true;
+        let b = matrix.size;
+        let area = (b * b).max(1);
+        for (factor, block) in self.factors.diagonal.chunks_exact(area).zip(matrix.diagonal.chunks_exact(area)) {
+            for p in 0..b {
+                // Comparisons: the pivots and the diagonal are positive and finite.
+                let v = factor[p * b + p] / block[p * b + p];
+                small = if v < small { v } else { small };
+                large = if v > large { v } else { large };
+            }
         }
-        if any {
+        if matrix.rows() > 0 {
             large / small
         } else {
             1.0
@@ -329,9 +350,9 @@ impl BlockLdl {
                     }
                 }
                 current[p] = sums;
-                let pivot = block[p * b + p];
+                let inverse = self.inverse_pivots[k * b + p];
                 for (out, z) in rhs[at(k * b + p)..][..C].iter_mut().zip(&sums) {
-                    *out = z / pivot;
+                    *out = z * inverse;
                 }
             }
             previous[..b].copy_from_slice(&current[..b]);

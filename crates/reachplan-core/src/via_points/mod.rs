@@ -103,17 +103,22 @@ fn via_positions(via: &[Values], dims: Option<usize>) -> Result<Vec<f64>> {
     let axes = dims.unwrap_or(1);
     let mut positions = Vec::with_capacity(via.len() * axes);
     for (k, values) in via.iter().enumerate() {
-        if values.values.is_empty() || (!values.broadcast && values.values.len() != axes) {
+        let numbers: &[f64] = &values.values;
+        if numbers.is_empty() || (!values.broadcast && numbers.len() != axes) {
             let requirement = match dims {
                 Some(d) => format!("a number or one value per axis of the movement ({d})"),
                 None => "a number (start and end are numbers: a 1-D movement)".to_string(),
             };
-            return Err(CoreError::invalid(&format!("via[{k}]"), requirement, format!("{} values", values.values.len())));
+            return Err(CoreError::invalid(&format!("via[{k}]"), requirement, format!("{} values", numbers.len())));
         }
-        if let Some(v) = values.values.iter().find(|v| !v.is_finite()) {
+        if let Some(v) = numbers.iter().find(|v| !v.is_finite()) {
             return Err(CoreError::invalid(&format!("via[{k}]"), "finite", crate::error::show(*v)));
         }
-        positions.extend((0..axes).map(|d| values.on_axis(d)));
+        if values.broadcast {
+            positions.extend(std::iter::repeat_n(numbers[0], axes));
+        } else {
+            positions.extend_from_slice(numbers);
+        }
     }
     Ok(positions)
 }
@@ -491,7 +496,7 @@ fn float_pieces<const N: usize>(n: usize, solution: &Solution, dims: usize, weig
     let n = crate::specialised::<N>(n);
     let width = 2 * n;
     let segments = solution.knots.len() - 1;
-    let mut pieces: Vec<(Vec<f64>, f64)> = (0..dims).map(|_| (Vec::with_capacity(segments * width), 0.0)).collect();
+    let mut pieces: Vec<(Vec<f64>, f64)> = (0..dims).map(|_| (vec![0.0; segments * width], 0.0)).collect();
     let offsets: Vec<f64> = (0..dims).map(|d| solution.data[d]).collect();
     for (j, k) in solution.knots.windows(2).enumerate() {
         let w = k[1] - k[0];
@@ -510,13 +515,12 @@ fn float_pieces<const N: usize>(n: usize, solution: &Solution, dims: usize, weig
             }
             start[0] -= offsets[d];
             end[0] -= offsets[d];
-            let mut b = [0.0; 2 * MAX_VIA_ORDER];
-            segment_coefficients(n, &start, &end, weights, &mut b);
+            let b = &mut coefficients[j * width..(j + 1) * width];
+            segment_coefficients(n, &start, &end, weights, b);
             // The segment's largest magnitude, then the running one (`f64::max` drops a NaN:
             // the profile's bounds catch it).
-            let segment_largest = b[..width].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let segment_largest = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             *largest = largest.max(segment_largest);
-            coefficients.extend_from_slice(&b[..width]);
         }
     }
     pieces

@@ -73,10 +73,13 @@ struct Row {
 #[inline(always)]
 fn fold_bound(bound: f64, piece_bound: f64, inverse_width: f64, nu: usize) -> f64 {
     let b = piece_bound * crate::numerics::powi(inverse_width, nu as i32);
-    if b.is_finite() {
-        bound.max(b)
-    } else {
+    // Comparisons (b >= 0: finite exactly when at most f64::MAX; NaN gives +inf too).
+    if !(b <= f64::MAX) {
         f64::INFINITY
+    } else if b > bound {
+        b
+    } else {
+        bound
     }
 }
 

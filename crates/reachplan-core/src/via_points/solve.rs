@@ -188,7 +188,7 @@ impl Problem {
         }
         let mut condition = 1.0;
         if rows > 0 {
-            if matrix.diagonal_entries().any(|v| !(v.is_finite() && v > 0.0)) || g.iter().any(|v| !v.is_finite()) {
+            if !matrix.diagonal_is_positive() || g.iter().any(|v| !v.is_finite()) {
                 return Err(ill_conditioned(f64::INFINITY));
             }
             // Equilibrated (Jacobi, `F A F` with `F = diag(a_jj^-1/2)`) before the pivoted LU,
