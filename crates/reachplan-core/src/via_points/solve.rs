@@ -323,21 +323,7 @@ impl Problem {
         let size = matrix.block_size();
         let stiffness = &self.segment.stiffness;
         let locals = 2 * n;
-        let w = knots[j + 1] - knots[j];
-        let multiplier = crate::numerics::powi(w, 1 - 2 * n as i32);
-        // Local a = (side, order i): the factor w^i on its data and w^i / c^i on its unknown
-        // (entry j n + a of the knot tables).
-        let mut factors = [0.0; 2 * MAX_VIA_ORDER];
-        let mut scaled = [0.0; 2 * MAX_VIA_ORDER];
-        let mut factor = 1.0;
-        for i in 0..n {
-            factors[i] = factor;
-            factors[n + i] = factor;
-            factor *= w;
-        }
-        for a in 0..locals {
-            scaled[a] = factors[a] * inverse_powers[j * n + a];
-        }
+        let (multiplier, factors, scaled) = segment_scales(n, j, knots, inverse_powers);
         let (first, second, coupling) = matrix.segment_blocks(j);
         let sides = [left, right];
         for (side_a, (free_a, _)) in sides.iter().enumerate() {
@@ -390,20 +376,7 @@ impl Problem {
         let size = matrix.block_size();
         let locals = 2 * n;
         let stiffness = &self.segment.stiffness[..locals * locals];
-        let w = knots[j + 1] - knots[j];
-        let multiplier = crate::numerics::powi(w, 1 - 2 * n as i32);
-        let mut factors = [0.0; 2 * MAX_VIA_ORDER];
-        let mut scaled = [0.0; 2 * MAX_VIA_ORDER];
-        let mut factor = 1.0;
-        for i in 0..n {
-            factors[i] = factor;
-            factors[n + i] = factor;
-            factor *= w;
-        }
-        let powers = &inverse_powers[j * n..(j + 2) * n];
-        for a in 0..locals {
-            scaled[a] = factors[a] * powers[a];
-        }
+        let (multiplier, _, scaled) = segment_scales(n, j, knots, inverse_powers);
         let (first, second, coupling) = matrix.segment_blocks(j);
         let free = n - 1;
         for side in 0..2 {
@@ -481,6 +454,28 @@ impl Problem {
             }
         }
     }
+}
+
+/// The scales of segment j (`n` a constant in each specialised copy): the multiplier
+/// `w^(1-2n)` of its effort, and for each local a = (side, order i) the factor `w^i` on its data
+/// and `w^i / c^i` on its unknown (entry `j n + a` of the knot tables `inverse_powers`).
+#[inline(always)]
+fn segment_scales(n: usize, j: usize, knots: &[f64], inverse_powers: &[f64]) -> (f64, [f64; 2 * MAX_VIA_ORDER], [f64; 2 * MAX_VIA_ORDER]) {
+    let w = knots[j + 1] - knots[j];
+    let multiplier = crate::numerics::powi(w, 1 - 2 * n as i32);
+    let mut factors = [0.0; 2 * MAX_VIA_ORDER];
+    let mut scaled = [0.0; 2 * MAX_VIA_ORDER];
+    let mut factor = 1.0;
+    for i in 0..n {
+        factors[i] = factor;
+        factors[n + i] = factor;
+        factor *= w;
+    }
+    let powers = &inverse_powers[j * n..(j + 2) * n];
+    for a in 0..2 * n {
+        scaled[a] = factors[a] * powers[a];
+    }
+    (multiplier, factors, scaled)
 }
 
 /// The orders 0, 1, 2, ...: an interior knot's free orders are `ORDERS[1..n]` (its rows 0 to
