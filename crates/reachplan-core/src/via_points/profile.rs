@@ -120,15 +120,16 @@ impl PiecewiseBernstein {
 
     /// The order n of a via-point profile (degree 2n - 1) and its effort
     /// `1/2 sum_k w_k^(1-2n) int_0^1 (P_k^(n))^2 du` in float64: the Gram sums of row n of the
-    /// derivative table (built on first use), as [`super::float_effort`] sums them.
+    /// derivative table (built on first use), as [`super::float_effort`] sums them (float64
+    /// profiles: orders up to [`super::FLOAT_TABLE_ORDER`]).
     pub(crate) fn effort(&self) -> (usize, f64) {
         let n = (self.degree + 1) / 2;
         let width = self.degree - n + 1;
-        let inverse_wide: Vec<f64> = bernstein::wide_binomials(width - 1).iter().take(2 * width - 1).map(|w| 1.0 / w).collect();
+        let inverse_wide = &super::FloatWeights::of_order(n).inverse_wide;
         let row = self.row(n);
         let mut effort = 0.0;
         for (piece, iw) in row.scaled.chunks_exact(width).zip(&self.knots.inverse_widths) {
-            effort += crate::numerics::powi(*iw, 2 * n as i32 - 1) * bernstein::gram_sum(piece, &inverse_wide);
+            effort += crate::numerics::powi(*iw, 2 * n as i32 - 1) * bernstein::gram_sum(piece, inverse_wide);
         }
         (n, 0.5 * effort / (2 * n - 1) as f64)
     }
