@@ -300,8 +300,17 @@ fn density(s: f64, a: f64, b: f64) -> f64 {
 /// Gauss-Legendre nodes on [0, 1] and their weights.
 const QUADRATURE_NODES: usize = 24;
 
-fn gauss_legendre() -> &'static (Vec<f64>, Vec<f64>) {
-    static RULE: OnceLock<(Vec<f64>, Vec<f64>)> = OnceLock::new();
+/// The Gauss-Legendre rule on [0, 1] after the substitution u = length w^4, per node w: the
+/// offset factor w^4, its logarithm 4 ln w (so ln u = ln length + 4 ln w costs one logarithm
+/// per sample, not per node) and the weight times the substitution's derivative, 4 w^3.
+struct SubstitutedRule {
+    offset: [f64; QUADRATURE_NODES],
+    log_offset: [f64; QUADRATURE_NODES],
+    weight: [f64; QUADRATURE_NODES],
+}
+
+fn substituted_rule() -> &'static SubstitutedRule {
+    static RULE: OnceLock<SubstitutedRule> = OnceLock::new();
     RULE.get_or_init(|| {
         // Golub-Welsch: the Jacobi matrix of the Legendre recurrence, off-diagonal
         // k / sqrt(4 k^2 - 1); nodes are its eigenvalues, weights 2 v_0^2 on [-1, 1].
@@ -315,9 +324,15 @@ fn gauss_legendre() -> &'static (Vec<f64>, Vec<f64>) {
             }
         });
         let eigen = SymmetricEigen::new(jacobi);
-        let nodes = eigen.eigenvalues.iter().map(|x| 0.5 * (x + 1.0)).collect();
-        let weights = (0..m).map(|i| eigen.eigenvectors[(0, i)].powi(2)).collect();
-        (nodes, weights)
+        let mut rule = SubstitutedRule { offset: [0.0; QUADRATURE_NODES], log_offset: [0.0; QUADRATURE_NODES], weight: [0.0; QUADRATURE_NODES] };
+        for i in 0..m {
+            let w = 0.5 * (eigen.eigenvalues[i] + 1.0);
+            let weight = eigen.eigenvectors[(0, i)].powi(2);
+            rule.offset[i] = w.powi(4);
+            rule.log_offset[i] = 4.0 * w.ln();
+            rule.weight[i] = 4.0 * w.powi(3) * weight;
+        }
+        rule
     })
 }
 
@@ -337,19 +352,19 @@ impl ShapeDerivatives {
     }
 
     fn at(&self, s: f64) -> (f64, f64) {
-        let (nodes, weights) = gauss_legendre();
+        let rule = substituted_rule();
         let (from_start, length) = if s <= 0.5 { (true, s) } else { (false, 1.0 - s) };
+        let log_length = length.ln();
         let (mut da, mut db) = (0.0, 0.0);
-        for (&w, &weight) in nodes.iter().zip(weights) {
-            let w3 = w * w * w;
-            let offset = length * w3 * w;
+        for ((&factor, &log_factor), &weight) in rule.offset.iter().zip(&rule.log_offset).zip(&rule.weight) {
+            let offset = length * factor;
             let (ln_u, ln_r) = if from_start {
-                (offset.ln(), (-offset).ln_1p())
+                (log_length + log_factor, (-offset).ln_1p())
             } else {
-                ((-offset).ln_1p(), offset.ln())
+                ((-offset).ln_1p(), log_length + log_factor)
             };
             let f = ((self.a - 1.0) * ln_u + (self.b - 1.0) * ln_r - self.log_beta).exp();
-            let jacobian = 4.0 * length * w3 * weight * f;
+            let jacobian = length * weight * f;
             da += jacobian * (ln_u - self.psi_a);
             db += jacobian * (ln_r - self.psi_b);
         }
