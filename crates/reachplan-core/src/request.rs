@@ -518,7 +518,7 @@ pub(crate) fn end_data(request: &EffortRequest, n: usize, dims: usize) -> Result
                 }
                 Entry::Natural => {
                     conditions.push(Condition::Natural);
-                    values.push(vec![0.0; dims]);
+                    values.push(smallvec::smallvec![0.0; dims]);
                 }
                 Entry::Weighted { target, weight } => {
                     target.check("", "target").map_err(rename(".target"))?;

@@ -207,7 +207,7 @@ pub(super) fn batch_plan_data(input: &BatchInput, n: usize, k: usize) -> Result<
                 return Err(CoreError::invalid(&side.entry_name(i), "finite", v));
             }
             conditions.push(c);
-            values.push(vec![v]);
+            values.push(smallvec::smallvec![v]);
         }
         ends.push(EndData { conditions: EndConditions { conditions, matrix: None }, values, matrix_targets: vec![] });
     }

@@ -267,8 +267,8 @@ impl Solver {
 pub(crate) struct EndData {
     pub conditions: EndConditions,
     /// `values[i][d]`: the value (fixed) or target (weighted) of order i on axis d; ignored
-    /// for natural entries.
-    pub values: Vec<Vec<f64>>,
+    /// for natural entries (inline up to three axes).
+    pub values: Vec<smallvec::SmallVec<[f64; 3]>>,
     /// Targets of the matrix weight, `matrix_targets[r][d]` for its r-th order.
     pub matrix_targets: Vec<Vec<f64>>,
 }
@@ -554,7 +554,7 @@ pub(crate) fn plan_scalar(order: usize, start_time: f64, duration: f64, kinds: &
                 .collect(),
             matrix: None,
         },
-        values: (0..n).map(|i| vec![if kinds[e * n + i] == Kind::Natural { 0.0 } else { values[e * n + i] }]).collect(),
+        values: (0..n).map(|i| smallvec::smallvec![if kinds[e * n + i] == Kind::Natural { 0.0 } else { values[e * n + i] }]).collect(),
         matrix_targets: vec![],
     };
     plan(n, start_time, duration, &end_data(0), &end_data(1))

@@ -5,7 +5,7 @@ use super::*;
 fn end(conditions: Vec<Condition>, values: Vec<f64>) -> EndData {
     EndData {
         conditions: EndConditions { conditions, matrix: None },
-        values: values.into_iter().map(|v| vec![v]).collect(),
+        values: values.into_iter().map(|v| smallvec::smallvec![v]).collect(),
         matrix_targets: vec![],
     }
 }
