@@ -47,8 +47,8 @@ fn largest_magnitude(row: impl Iterator<Item = f64>) -> f64 {
     // is not finite gives +inf whatever the others are).
     let (mut largest, mut finite) = (0.0f64, true);
     for v in row {
-        finite &= v.is_finite();
         let magnitude = v.abs();
+        finite &= magnitude <= f64::MAX;
         largest = if magnitude > largest { magnitude } else { largest };
     }
     if finite {

@@ -76,6 +76,14 @@ pub fn binomial_dd(n: usize, k: usize) -> TwoFloat {
     }
 }
 
+/// Whether `x` is finite, by one comparison of its magnitude (NaN compares false): the
+/// standard `is_finite` compiles to an integer classification of the bits here, several times
+/// the instructions, which counts in the loops that check every value they produce.
+#[inline(always)]
+pub fn finite(x: f64) -> bool {
+    x.abs() <= f64::MAX
+}
+
 /// `x.powi(i)` with the same bits, without the call to the runtime's power routine for the
 /// exponents 0 to 3 (its repeated squaring gives 1, x, x x and x (x x) there).
 #[inline(always)]

@@ -111,7 +111,7 @@ fn via_positions(via: &[Values], dims: Option<usize>) -> Result<Vec<f64>> {
             };
             return Err(CoreError::invalid(&format!("via[{k}]"), requirement, format!("{} values", numbers.len())));
         }
-        if let Some(v) = numbers.iter().find(|v| !v.is_finite()) {
+        if let Some(v) = numbers.iter().find(|v| !crate::numerics::finite(**v)) {
             return Err(CoreError::invalid(&format!("via[{k}]"), "finite", crate::error::show(*v)));
         }
         if values.broadcast {
@@ -132,7 +132,7 @@ fn normalized_times(times: &[f64], count: usize, start_time: f64, duration: f64,
     let mut normalized = Vec::with_capacity(count);
     for (k, t) in times.iter().enumerate() {
         let name = || format!("via_times[{k}]");
-        if !t.is_finite() {
+        if !crate::numerics::finite(*t) {
             require_finite(&name(), *t)?;
         }
         if !(*t > start_time && *t < end_time) {
