@@ -16,6 +16,14 @@
 //! elimination of the band LDL^T in the same order of unknowns. A factorisation costs about
 //! `2 K B^3` multiply-adds for K blocks, a solve `4 K B^2` per right-hand side.
 //!
+//! Block k is eliminated as soon as its own blocks (diagonal block k and the block (k, k - 1))
+//! are complete: [`BlockLdl::in_place`] factors a matrix in its own storage block by block
+//! ([`BlockLdl::eliminate_block`]), and the forward substitution of a right-hand side runs
+//! block by block too ([`BlockLdl::forward_block`]), so that a caller that assembles the
+//! matrix block row by block row can eliminate each block row while the next is assembled.
+//! [`BlockTridiagonal::factor`] and [`BlockLdl::solve_columns`] are the same steps over all the
+//! blocks.
+//!
 //! The routines are written once, for any block size, and inlined into one copy per block size
 //! up to 8 and per group of 1 to 3 right-hand sides (the loops over a block have a constant
 //! length and the sums stay in registers).
@@ -36,21 +44,30 @@ pub struct BlockTridiagonal {
     lower: Vec<f64>,
 }
 
-/// The factors of a [`BlockTridiagonal`] matrix: `A = L D L^T` (module documentation).
+/// The factors of a [`BlockTridiagonal`] matrix: `A = L D L^T` (module documentation), or
+/// the factors of its first blocks while it is factored block by block.
 #[derive(Clone, Debug)]
 pub struct BlockLdl {
+    /// The factors of the blocks before `eliminated`, the matrix's blocks from there on.
     factors: BlockTridiagonal,
     /// `1 / d_j`, row by row (the factorisation and the solves multiply by them).
     inverse_pivots: Vec<f64>,
+    /// The number of blocks eliminated.
+    eliminated: usize,
+    /// The smallest and the largest `d_j / a_jj` of the eliminated blocks.
+    ratios: (f64, f64),
 }
 
 /// Right-hand sides are processed in groups of at most this many columns (their sums held in
 /// registers; each column's arithmetic does not depend on the others).
-const GROUP: usize = 3;
+pub const GROUP: usize = 3;
 
-/// The groups `(offset, length)` of `columns` right-hand sides.
-fn column_groups(columns: usize) -> impl Iterator<Item = (usize, usize)> {
-    (0..columns).step_by(GROUP).map(move |offset| (offset, GROUP.min(columns - offset)))
+/// The length of the group of right-hand sides that starts at column `offset` of `columns`
+/// (at most [`GROUP`]; a caller that handles the columns group by group has one copy of its
+/// code per length).
+#[inline(always)]
+pub fn column_group(offset: usize, columns: usize) -> usize {
+    GROUP.min(columns - offset)
 }
 
 impl BlockTridiagonal {
@@ -102,15 +119,15 @@ impl BlockTridiagonal {
         self.diagonal.chunks_exact((b * b).max(1)).flat_map(move |block| (0..b).map(move |p| block[p * b + p]))
     }
 
-    /// Whether every diagonal entry is positive and finite.
-    pub fn diagonal_is_positive(&self) -> bool {
+    /// Whether every diagonal entry of diagonal block k is positive and finite.
+    #[inline(always)]
+    pub fn diagonal_is_positive(&self, k: usize) -> bool {
         let b = self.size;
+        let block = &self.diagonal[k * b * b..][..b * b];
         let mut positive = true;
-        for block in self.diagonal.chunks_exact((b * b).max(1)) {
-            for p in 0..b {
-                let v = block[p * b + p];
-                positive &= v > 0.0 && v <= f64::MAX;
-            }
+        for p in 0..b {
+            let v = block[p * b + p];
+            positive &= v > 0.0 && v <= f64::MAX;
         }
         positive
     }
@@ -207,92 +224,126 @@ impl BlockTridiagonal {
     /// The factorisation `A = L D L^T`, or None when a pivot of D is not positive and finite
     /// (A is not positive definite to working precision, or overflowed).
     pub fn factor(&self) -> Option<BlockLdl> {
-        specialise!(self.size, BlockTridiagonal::factor_for, (self))
-    }
-
-    fn factor_for<const B: usize>(b: usize, matrix: &BlockTridiagonal) -> Option<BlockLdl> {
-        let b = crate::specialised::<B>(b);
-        let mut factors = matrix.clone();
-        let mut inverse_pivots = vec![0.0; matrix.rows()];
-        let area = b * b;
-        // G = C_(k-1) L_(k-1)^-T, row-major.
-        let mut g = [0.0; MAX_BLOCK * MAX_BLOCK];
-        // The products L[r][c] D[c] of the current row of a diagonal block.
-        let mut weighted = [0.0; MAX_BLOCK];
-        for k in 0..factors.blocks {
-            let (done, rest) = factors.diagonal.split_at_mut(k * area);
-            let block = &mut rest[..area];
-            if k > 0 {
-                let previous = &done[(k - 1) * area..];
-                let coupling = &mut factors.lower[(k - 1) * area..][..area];
-                for p in 0..b {
-                    for q in 0..b {
-                        let mut sum = coupling[p * b + q];
-                        for l in 0..q {
-                            sum -= g[p * b + l] * previous[q * b + l];
-                        }
-                        g[p * b + q] = sum;
-                    }
-                }
-                let inverse = &inverse_pivots[(k - 1) * b..k * b];
-                for p in 0..b {
-                    for q in 0..b {
-                        coupling[p * b + q] = g[p * b + q] * inverse[q];
-                    }
-                }
-                for p in 0..b {
-                    for q in 0..=p {
-                        let mut sum = block[p * b + q];
-                        for l in 0..b {
-                            sum -= g[p * b + l] * coupling[q * b + l];
-                        }
-                        block[p * b + q] = sum;
-                    }
-                }
-            }
-            for r in 0..b {
-                for c in 0..r {
-                    let mut sum = block[r * b + c];
-                    for l in 0..c {
-                        sum -= weighted[l] * block[c * b + l];
-                    }
-                    weighted[c] = sum;
-                    block[r * b + c] = sum * inverse_pivots[k * b + c];
-                }
-                let mut pivot = block[r * b + r];
-                for c in 0..r {
-                    pivot -= weighted[c] * block[r * b + c];
-                }
-                #[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN must fail too
-                if !(pivot > 0.0 && pivot.is_finite()) {
-                    return None;
-                }
-                block[r * b + r] = pivot;
-                inverse_pivots[k * b + r] = 1.0 / pivot;
-            }
-        }
-        Some(BlockLdl { factors, inverse_pivots })
+        let mut factors = BlockLdl::in_place(self.clone());
+        specialise!(self.size, BlockLdl::eliminate_all, (&mut factors)).then_some(factors)
     }
 }
 
 impl BlockLdl {
-    /// `max d_j / min d_j` over the pivots of the equilibrated matrix `F A F` (`F =
-    /// diag(a_jj^-1/2)`, `A` the factored `matrix`), `d_j / a_jj`: a cheap lower estimate of
-    /// its condition number (1 without rows).
-    pub fn equilibrated_pivot_ratio(&self, matrix: &BlockTridiagonal) -> f64 {
-        let (mut small, mut large) = (f64::INFINITY, 0.0f64);
-        let b = matrix.size;
-        let area = (b * b).max(1);
-        for (factor, block) in self.factors.diagonal.chunks_exact(area).zip(matrix.diagonal.chunks_exact(area)) {
+    /// The factorisation of `matrix` in its own storage, none of its blocks eliminated yet: its
+    /// blocks may still be assembled ([`BlockLdl::blocks_mut`]) until they are eliminated, in
+    /// order, by [`BlockLdl::eliminate_block`].
+    pub fn in_place(matrix: BlockTridiagonal) -> BlockLdl {
+        let rows = matrix.rows();
+        BlockLdl { factors: matrix, inverse_pivots: vec![0.0; rows], eliminated: 0, ratios: (f64::INFINITY, 0.0) }
+    }
+
+    /// The storage: the factors of the eliminated blocks, the matrix's blocks after them (the
+    /// only ones to change).
+    #[inline(always)]
+    pub fn blocks_mut(&mut self) -> &mut BlockTridiagonal {
+        &mut self.factors
+    }
+
+    /// Every block of a matrix factored in place (`B` the block size, 0: any `b`; see
+    /// `specialise!`); false when a pivot is not positive and finite.
+    fn eliminate_all<const B: usize>(b: usize, factors: &mut BlockLdl) -> bool {
+        let b = crate::specialised::<B>(b);
+        (0..factors.factors.blocks).all(|k| factors.eliminate_block(b, k))
+    }
+
+    /// Eliminate block k, the next one (`b` the block size, a constant where the caller's is):
+    /// its diagonal block and the block (k, k - 1) must be complete, those after it need not
+    /// be. `G = C_(k-1) L_(k-1)^-T`, `P_k = G D_(k-1)^-1`, `L_k D_k L_k^T = A_k - G P_k^T`.
+    /// False when an entry of the diagonal of A_k or a pivot is not positive and finite (the
+    /// factors are then unusable).
+    #[inline(always)]
+    pub fn eliminate_block(&mut self, b: usize, k: usize) -> bool {
+        debug_assert!(k == self.eliminated && b == self.factors.size);
+        let area = b * b;
+        let (done, rest) = self.factors.diagonal.split_at_mut(k * area);
+        let block = &mut rest[..area];
+        // The diagonal of A_k, for the pivot ratio; comparisons (NaN fails too).
+        let mut diagonal = [0.0; MAX_BLOCK];
+        let mut positive = true;
+        for p in 0..b {
+            let v = block[p * b + p];
+            positive &= v > 0.0 && v <= f64::MAX;
+            diagonal[p] = v;
+        }
+        if !positive {
+            return false;
+        }
+        if k > 0 {
+            // G = C_(k-1) L_(k-1)^-T, row-major.
+            let mut g = [0.0; MAX_BLOCK * MAX_BLOCK];
+            let previous = &done[(k - 1) * area..];
+            let coupling = &mut self.factors.lower[(k - 1) * area..][..area];
             for p in 0..b {
-                // Comparisons: the pivots and the diagonal are positive and finite.
-                let v = factor[p * b + p] / block[p * b + p];
-                small = if v < small { v } else { small };
-                large = if v > large { v } else { large };
+                for q in 0..b {
+                    let mut sum = coupling[p * b + q];
+                    for l in 0..q {
+                        sum -= g[p * b + l] * previous[q * b + l];
+                    }
+                    g[p * b + q] = sum;
+                }
+            }
+            let inverse = &self.inverse_pivots[(k - 1) * b..k * b];
+            for p in 0..b {
+                for q in 0..b {
+                    coupling[p * b + q] = g[p * b + q] * inverse[q];
+                }
+            }
+            for p in 0..b {
+                for q in 0..=p {
+                    let mut sum = block[p * b + q];
+                    for l in 0..b {
+                        sum -= g[p * b + l] * coupling[q * b + l];
+                    }
+                    block[p * b + q] = sum;
+                }
             }
         }
-        if matrix.rows() > 0 {
-            large / small
+        // The products L[r][c] D[c] of the current row.
+        let mut weighted = [0.0; MAX_BLOCK];
+        let inverse_pivots = &mut self.inverse_pivots[k * b..(k + 1) * b];
+        let (mut small, mut large) = self.ratios;
+        for r in 0..b {
+            for c in 0..r {
+                let mut sum = block[r * b + c];
+                for l in 0..c {
+                    sum -= weighted[l] * block[c * b + l];
+                }
+                weighted[c] = sum;
+                block[r * b + c] = sum * inverse_pivots[c];
+            }
+            let mut pivot = block[r * b + r];
+            for c in 0..r {
+                pivot -= weighted[c] * block[r * b + c];
+            }
+            // Comparisons (NaN must fail too).
+            #[allow(clippy::neg_cmp_op_on_partial_ord)]
+            if !(pivot > 0.0 && pivot <= f64::MAX) {
+                return false;
+            }
+            block[r * b + r] = pivot;
+            inverse_pivots[r] = 1.0 / pivot;
+            // Comparisons: the pivot and the diagonal are positive and finite.
+            let v = pivot / diagonal[r];
+            small = if v < small { v } else { small };
+            large = if v > large { v } else { large };
+        }
+        self.ratios = (small, large);
+        self.eliminated = k + 1;
+        true
+    }
+
+    /// `max d_j / min d_j` over the pivots of the equilibrated matrix `F A F` (`F =
+    /// diag(a_jj^-1/2)`, `A` the matrix factored), `d_j / a_jj`: a cheap lower estimate of its
+    /// condition number (1 without rows).
+    pub fn equilibrated_pivot_ratio(&self) -> f64 {
+        if self.factors.rows() > 0 {
+            self.ratios.1 / self.ratios.0
         } else {
             1.0
         }
@@ -307,62 +358,104 @@ impl BlockLdl {
 
     fn solve_for<const B: usize>(b: usize, factors: &BlockLdl, rhs: &mut [f64], columns: usize) {
         let b = crate::specialised::<B>(b);
-        for (offset, group) in column_groups(columns) {
+        for k in 0..factors.factors.blocks {
+            factors.forward_block(b, k, rhs, columns);
+        }
+        factors.backward(b, rhs, columns);
+    }
+
+    /// The forward substitution of block k of `columns` right-hand sides (row-major `(rows,
+    /// columns)`; `b` the block size, a constant where the caller's is), once the blocks before
+    /// it are done and block k is eliminated: its rows become `z_k = L_k^-1 (rhs_k - P_k
+    /// z_(k-1))`. ([`BlockLdl::backward`] scales them by `D_k^-1` when it reads them.)
+    #[inline(always)]
+    pub fn forward_block(&self, b: usize, k: usize, rhs: &mut [f64], columns: usize) {
+        let mut offset = 0;
+        while offset < columns {
+            let group = column_group(offset, columns);
             match group {
-                1 => factors.solve_group::<1>(rhs, b, columns, offset),
-                2 => factors.solve_group::<2>(rhs, b, columns, offset),
-                _ => factors.solve_group::<3>(rhs, b, columns, offset),
+                1 => self.forward_group::<1>(b, k, rhs, columns, offset),
+                2 => self.forward_group::<2>(b, k, rhs, columns, offset),
+                _ => self.forward_group::<3>(b, k, rhs, columns, offset),
             }
+            offset += group;
         }
     }
 
-    /// The columns `offset..offset + C` (C at most [`GROUP`]) of [`BlockLdl::solve_columns`]
+    /// The columns `offset..offset + C` (C at most [`GROUP`]) of [`BlockLdl::forward_block`]
     /// (each row's sums held in registers, stored once).
     #[inline(always)]
-    fn solve_group<const C: usize>(&self, rhs: &mut [f64], b: usize, stride: usize, offset: usize) {
+    pub fn forward_group<const C: usize>(&self, b: usize, k: usize, rhs: &mut [f64], stride: usize, offset: usize) {
         let a = &self.factors;
         let area = b * b;
         let at = |row: usize| row * stride + offset;
-        // L z = rhs, block by block: z_k = L_k^-1 (rhs_k - P_k z_(k-1)), kept for the next
-        // block; y_k = D_k^-1 z_k stored.
-        // The values of block k, and those of the block before (copied at the end of each block:
-        // b rows of C values, held in registers when b and C are constants).
+        // The values of block k before it (the rows of block k - 1, done) and of block k.
         let mut previous = [[0.0; C]; MAX_BLOCK];
+        if k > 0 {
+            for (q, values) in previous[..b].iter_mut().enumerate() {
+                values.copy_from_slice(&rhs[at((k - 1) * b + q)..][..C]);
+            }
+        }
         let mut current = [[0.0; C]; MAX_BLOCK];
-        for k in 0..a.blocks {
-            let block = &a.diagonal[k * area..][..area];
-            for p in 0..b {
-                let mut sums = [0.0; C];
-                sums.copy_from_slice(&rhs[at(k * b + p)..][..C]);
-                if k > 0 {
-                    let coupling = &a.lower[(k - 1) * area..][..area];
-                    for q in 0..b {
-                        let l = coupling[p * b + q];
-                        for d in 0..C {
-                            sums[d] -= l * previous[q][d];
-                        }
-                    }
-                }
-                for q in 0..p {
-                    let l = block[p * b + q];
+        let block = &a.diagonal[k * area..][..area];
+        for p in 0..b {
+            let mut sums = [0.0; C];
+            sums.copy_from_slice(&rhs[at(k * b + p)..][..C]);
+            if k > 0 {
+                let coupling = &a.lower[(k - 1) * area..][..area];
+                for q in 0..b {
+                    let l = coupling[p * b + q];
                     for d in 0..C {
-                        sums[d] -= l * current[q][d];
+                        sums[d] -= l * previous[q][d];
                     }
-                }
-                current[p] = sums;
-                let inverse = self.inverse_pivots[k * b + p];
-                for (out, z) in rhs[at(k * b + p)..][..C].iter_mut().zip(&sums) {
-                    *out = z * inverse;
                 }
             }
-            previous[..b].copy_from_slice(&current[..b]);
+            for q in 0..p {
+                let l = block[p * b + q];
+                for d in 0..C {
+                    sums[d] -= l * current[q][d];
+                }
+            }
+            current[p] = sums;
+            rhs[at(k * b + p)..][..C].copy_from_slice(&sums);
         }
-        // L^T x = y, from the last row up: x_k = L_k^-T (y_k - P_(k+1)^T x_(k+1)).
+    }
+
+    /// The backward substitution of `columns` right-hand sides after the forward substitution
+    /// of every block (`b` the block size, a constant where the caller's is): `y = D^-1 z`,
+    /// then `L^T x = y` from the last row up, `x_k = L_k^-T (y_k - P_(k+1)^T x_(k+1))`.
+    #[inline(always)]
+    pub fn backward(&self, b: usize, rhs: &mut [f64], columns: usize) {
+        let mut offset = 0;
+        while offset < columns {
+            let group = column_group(offset, columns);
+            match group {
+                1 => self.backward_group::<1>(b, rhs, columns, offset),
+                2 => self.backward_group::<2>(b, rhs, columns, offset),
+                _ => self.backward_group::<3>(b, rhs, columns, offset),
+            }
+            offset += group;
+        }
+    }
+
+    /// The columns `offset..offset + C` (C at most [`GROUP`]) of [`BlockLdl::backward`].
+    #[inline(always)]
+    fn backward_group<const C: usize>(&self, b: usize, rhs: &mut [f64], stride: usize, offset: usize) {
+        let a = &self.factors;
+        let area = b * b;
+        let at = |row: usize| row * stride + offset;
+        // The values of block k + 1 (copied at the end of each block: b rows of C values, held
+        // in registers when b and C are constants) and of block k.
+        let mut previous = [[0.0; C]; MAX_BLOCK];
+        let mut current = [[0.0; C]; MAX_BLOCK];
         for k in (0..a.blocks).rev() {
             let block = &a.diagonal[k * area..][..area];
             for p in (0..b).rev() {
+                let inverse = self.inverse_pivots[k * b + p];
                 let mut sums = [0.0; C];
-                sums.copy_from_slice(&rhs[at(k * b + p)..][..C]);
+                for (sum, z) in sums.iter_mut().zip(&rhs[at(k * b + p)..][..C]) {
+                    *sum = z * inverse;
+                }
                 if k + 1 < a.blocks {
                     let coupling = &a.lower[k * area..][..area];
                     for q in 0..b {
@@ -512,14 +605,14 @@ mod tests {
         // [[4, 2], [2, 9]] equilibrated is [[1, 1/3], [1/3, 1]]: pivots 1 and 8/9.
         let mut matrix = BlockTridiagonal::zeros(1, 2);
         matrix.diagonal_block(0).copy_from_slice(&[4.0, 0.0, 2.0, 9.0]);
-        let ratio = matrix.factor().expect("positive definite").equilibrated_pivot_ratio(&matrix);
+        let ratio = matrix.factor().expect("positive definite").equilibrated_pivot_ratio();
         assert!((ratio - 9.0 / 8.0).abs() < 1e-15, "{ratio}");
         // A diagonal matrix equilibrates to the identity.
         let mut diagonal = BlockTridiagonal::zeros(1, 3);
         diagonal.diagonal_block(0).copy_from_slice(&[4.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.5]);
-        assert_eq!(diagonal.factor().expect("positive definite").equilibrated_pivot_ratio(&diagonal), 1.0);
+        assert_eq!(diagonal.factor().expect("positive definite").equilibrated_pivot_ratio(), 1.0);
         for empty in [BlockTridiagonal::zeros(0, 3), BlockTridiagonal::zeros(4, 0)] {
-            assert_eq!(empty.factor().expect("empty").equilibrated_pivot_ratio(&empty), 1.0);
+            assert_eq!(empty.factor().expect("empty").equilibrated_pivot_ratio(), 1.0);
         }
     }
 }

@@ -272,7 +272,7 @@ pub fn plan_via_points(request: &ViaRequest) -> Result<ViaPlan> {
             knots.push(0.0);
             knots.extend(interior);
             knots.push(1.0);
-            problem.solve(&knots)?
+            problem.solve(knots)?
         }
         None => {
             let initial = chord_widths(&problem);

@@ -62,7 +62,7 @@ impl Criterion<'_> {
         // A trial point that float64 cannot resolve or solve is worse than any other: the
         // line search steps back from it.
         let solution = match knots.windows(2).all(|w| w[1] > w[0]) {
-            true => self.problem.solve(&knots).ok(),
+            true => self.problem.solve(knots).ok(),
             false => None,
         };
         let Some(solution) = solution else { return Ok((f64::MAX, vec![0.0; theta.len()])) };
@@ -115,7 +115,7 @@ pub(crate) fn optimise(problem: &Problem, initial: &[f64]) -> Result<Solution> {
     let last = initial[initial.len() - 1].max(2.0 * FLOOR).ln();
     let theta0: Vec<f64> = initial[..initial.len() - 1].iter().map(|w| w.max(2.0 * FLOOR).ln() - last).collect();
     let (_, knots, _) = knots_of(&theta0);
-    let start = problem.solve(&knots)?;
+    let start = problem.solve(knots)?;
     let weights = super::FloatWeights::of_order(problem.order.min(super::FLOAT_TABLE_ORDER));
     let (cost0, _) = start.cost_and_gradient(problem, weights);
     if problem.via.is_empty() || cost0 == 0.0 {
@@ -148,5 +148,5 @@ pub(crate) fn optimise(problem: &Problem, initial: &[f64]) -> Result<Solution> {
         .map_err(|e| failed(e.to_string()))?;
     let best = result.state().get_best_param().cloned().ok_or_else(|| failed("no iterate".into()))?;
     let (_, knots, _) = knots_of(&best);
-    problem.solve(&knots)
+    problem.solve(knots)
 }

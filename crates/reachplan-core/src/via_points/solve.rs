@@ -14,7 +14,7 @@
 use super::hermite::Segment;
 use crate::error::{CoreError, Result};
 use crate::numerics::banded::BandLu;
-use crate::numerics::block_tridiagonal::{BlockLdl, BlockTridiagonal};
+use crate::numerics::block_tridiagonal::{column_group, BlockLdl, BlockTridiagonal};
 use super::MAX_VIA_ORDER;
 use std::sync::Arc;
 
@@ -93,12 +93,12 @@ impl Problem {
     /// normal equations are assembled segment by segment into one symmetric block-tridiagonal
     /// matrix (one block per knot), equilibrated, factored once and solved for every axis at
     /// once, with one step of iterative refinement above [`REFINEMENT_ABOVE`].
-    pub(crate) fn solve(&self, knots: &[f64]) -> Result<Solution> {
+    pub(crate) fn solve(&self, knots: Vec<f64>) -> Result<Solution> {
         specialise!(self.order, Problem::solve_for, (self, knots))
     }
 
     /// [`Problem::solve_with`] for the order N (0: any order `n`), see `specialise!`.
-    fn solve_for<const N: usize>(n: usize, problem: &Problem, knots: &[f64]) -> Result<Solution> {
+    fn solve_for<const N: usize>(n: usize, problem: &Problem, knots: Vec<f64>) -> Result<Solution> {
         problem.solve_with(crate::specialised::<N>(n), knots)
     }
 
@@ -129,29 +129,77 @@ impl Problem {
     }
 
     /// [`Problem::solve`] for the order `n` (a constant in each specialised copy).
+    ///
+    /// Up to [`SYMMETRIC_FACTOR_ORDER`], with blocks of n - 1 or n unknowns (every plan with
+    /// a via point), the system is eliminated knot by knot as it is assembled
+    /// ([`Problem::eliminate_by_knot`]); otherwise it is assembled whole and factored
+    /// ([`Problem::solve_assembled`]). Both assemble it by [`Problem::assemble_knot`] and
+    /// factor it by the same arithmetic.
     #[inline(always)]
-    fn solve_with(&self, n: usize, knots: &[f64]) -> Result<Solution> {
+    fn solve_with(&self, n: usize, knots: Vec<f64>) -> Result<Solution> {
+        let (data, condition) = self.knot_data(n, &knots)?;
+        Ok(Solution { knots, data, condition })
+    }
+
+    /// The derivatives at every knot (`Solution::data`) and the pivot ratio
+    /// ([`Problem::solve_with`]).
+    #[inline(always)]
+    fn knot_data(&self, n: usize, knots: &[f64]) -> Result<(Vec<f64>, f64)> {
         let dims = self.dims;
         let count = knots.len();
+        let layout = self.layout(n, count);
+        let size = layout.size;
+        let mut data = self.known_data(n, knots);
+        let mut condition = 1.0;
+        let rows = count * size;
+        if rows > 0 {
+            // The right-hand sides (row-major (rows, dims): every axis at once), then the solution.
+            let mut x = vec![0.0; rows * dims];
+            // (The block size a constant in each copy of the knot-by-knot elimination.)
+            condition = if n <= SYMMETRIC_FACTOR_ORDER && size == n - 1 {
+                self.eliminate_by_knot(n, n - 1, knots, &layout, &data, &mut x)?
+            } else if n <= SYMMETRIC_FACTOR_ORDER && size == n {
+                self.eliminate_by_knot(n, n, knots, &layout, &data, &mut x)?
+            } else {
+                self.solve_assembled(n, knots, &layout, &data, &mut x)?
+            };
+            // The derivatives X^(i) = c_k^-i (c_k^i X^(i)) of the unknowns, axis by axis.
+            for (k, (solved, values)) in x.chunks_exact(size * dims).zip(data.chunks_exact_mut(n * dims)).enumerate() {
+                let slots = &layout.slots[knot_kind(k, count)];
+                let mut inverse_powers = [0.0; MAX_VIA_ORDER];
+                knot_inverse_powers(n, knots, k, &mut inverse_powers);
+                for d in 0..dims {
+                    for i in 0..n {
+                        if slots[i] != FIXED {
+                            values[i * dims + d] = solved[slots[i] * dims + d] * inverse_powers[i];
+                        }
+                    }
+                }
+            }
+        }
+        if !data.iter().fold(true, |all, v| all & crate::numerics::finite(*v)) {
+            return Err(ill_conditioned(f64::INFINITY));
+        }
+        Ok((data, condition))
+    }
+
+    /// The unknowns' rows ([`Layout`]): one block per knot, all of the largest size (the
+    /// others padded with the identity).
+    fn layout(&self, n: usize, count: usize) -> Layout {
         let (slots, patterns) = self.slots(n);
         let free = patterns.map(|p| p.free_count);
-        let kind = |k: usize| if k == 0 { 0 } else if k + 1 == count { 2 } else { 1 };
-        // One block per knot, all of the largest size (the others padded with the identity).
         let size = if count > 2 { free[0].max(free[1]).max(free[2]) } else { free[0].max(free[2]) };
-        let rows = count * size;
-        // The known values (an end's value or a via position) and the powers c_k^-i of the knot
-        // scales c_k (the shorter adjacent width).
+        Layout { slots, patterns, size }
+    }
+
+    /// The data of every knot (`Solution::data`'s layout) with the known values written (an
+    /// end's fixed entries, a via position) and zeros for the unknowns.
+    fn known_data(&self, n: usize, knots: &[f64]) -> Vec<f64> {
+        let dims = self.dims;
+        let count = knots.len();
         let mut data = vec![0.0; count * n * dims];
-        let mut inverse_powers = vec![0.0; count * n];
-        for k in 0..count {
-            let left = if k > 0 { knots[k] - knots[k - 1] } else { f64::INFINITY };
-            let right = if k + 1 < count { knots[k + 1] - knots[k] } else { f64::INFINITY };
-            let inverse_scale = 1.0 / left.min(right);
-            for (i, power) in inverse_powers[k * n..(k + 1) * n].iter_mut().enumerate() {
-                *power = crate::numerics::powi(inverse_scale, i as i32);
-            }
-            let known = &mut data[k * n * dims..(k + 1) * n * dims];
-            match kind(k) {
+        for (k, known) in data.chunks_exact_mut(n * dims).enumerate() {
+            match knot_kind(k, count) {
                 1 => known[..dims].copy_from_slice(&self.via[(k - 1) * dims..k * dims]),
                 e => {
                     for (i, entry) in self.ends[e / 2].entries.iter().enumerate() {
@@ -162,168 +210,257 @@ impl Problem {
                 }
             }
         }
-        let mut matrix = BlockTridiagonal::zeros(count, size);
-        let mut g = vec![0.0; rows * dims];
-        self.add_segments(n, knots, &patterns, &inverse_powers, &data, &mut matrix, &mut g);
-        for (e, end) in self.ends.iter().enumerate() {
-            let knot = if e == 0 { 0 } else { count - 1 };
-            let end_slots = &slots[2 * e];
+        data
+    }
+
+    /// The system solved while it is assembled (orders up to [`SYMMETRIC_FACTOR_ORDER`];
+    /// `size`, the block size, a constant in each copy): knot by knot, its block row is
+    /// assembled ([`Problem::assemble_knot`]), checked, eliminated and its right-hand sides
+    /// `x` forward-substituted, while the next block row is still open. Then the pivot ratio,
+    /// the back substitution into `x` and, above [`REFINEMENT_ABOVE`], one step of iterative
+    /// refinement (with the system assembled again, whole, for its residual). The arithmetic
+    /// is that of [`Problem::solve_assembled`]'s `L D L^T`, in another order of the blocks.
+    /// Returns the pivot ratio.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn eliminate_by_knot(&self, n: usize, size: usize, knots: &[f64], layout: &Layout, data: &[f64], x: &mut [f64]) -> Result<f64> {
+        let count = knots.len();
+        let dims = self.dims;
+        let mut factors = BlockLdl::in_place(BlockTridiagonal::zeros(count, size));
+        // The powers of knots k and k + 1 (swapped from knot to knot).
+        let mut storage = [[0.0; MAX_VIA_ORDER]; 2];
+        let (first, second) = storage.split_at_mut(1);
+        let (mut current, mut next) = (&mut first[0], &mut second[0]);
+        knot_inverse_powers(n, knots, 0, current);
+        for k in 0..count {
+            if k + 1 < count {
+                knot_inverse_powers(n, knots, k + 1, next);
+            }
+            let positions = self.assemble_knot(n, size, k, knots, layout, [current, next], data, factors.blocks_mut(), x);
+            // (The elimination checks the diagonal of the block.)
+            if !factors.eliminate_block(size, k) {
+                return Err(ill_conditioned(f64::INFINITY));
+            }
+            // The right-hand sides by groups of columns (the loops over them of constant length).
+            let mut finite = true;
+            let mut offset = 0;
+            while offset < dims {
+                let group = column_group(offset, dims);
+                finite &= match group {
+                    1 => self.finish_rows::<1>(n, size, k, positions.as_ref(), data, &factors, x, offset),
+                    2 => self.finish_rows::<2>(n, size, k, positions.as_ref(), data, &factors, x, offset),
+                    _ => self.finish_rows::<3>(n, size, k, positions.as_ref(), data, &factors, x, offset),
+                };
+                offset += group;
+            }
+            if !finite {
+                return Err(ill_conditioned(f64::INFINITY));
+            }
+            std::mem::swap(&mut current, &mut next);
+        }
+        let condition = factors.equilibrated_pivot_ratio();
+        if !(condition <= CONDITION_LIMIT) {
+            return Err(ill_conditioned(condition));
+        }
+        factors.backward(size, x, dims);
+        if condition > REFINEMENT_ABOVE {
+            let mut rhs = vec![0.0; x.len()];
+            let matrix = self.assemble(n, knots, layout, data, &mut rhs);
+            refine(&matrix, &rhs, x, dims, |residual| factors.solve_columns(residual, dims));
+        }
+        Ok(condition)
+    }
+
+    /// The columns `offset..offset + C` of the rows of knot k once its block is eliminated
+    /// (`positions`: the weights of the known positions of segment k when it lies between two
+    /// interior knots, which [`Problem::assemble_knot`] left to add): those positions added
+    /// ([`add_positions`]), the rows of knot k checked and forward-substituted. Whether they
+    /// were finite.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn finish_rows<const C: usize>(
+        &self,
+        n: usize,
+        size: usize,
+        k: usize,
+        positions: Option<&PositionWeights>,
+        data: &[f64],
+        factors: &BlockLdl,
+        x: &mut [f64],
+        offset: usize,
+    ) -> bool {
+        let dims = self.dims;
+        if let Some(weights) = positions {
+            add_positions::<C>(n, size, dims, k, weights, data, x, offset);
+        }
+        let mut finite = true;
+        for p in 0..size {
+            for v in &x[(k * size + p) * dims + offset..][..C] {
+                finite &= crate::numerics::finite(*v);
+            }
+        }
+        factors.forward_group::<C>(size, k, x, dims, offset);
+        finite
+    }
+
+    /// The system assembled whole ([`Problem::assemble`]) and then solved: equilibrated
+    /// (Jacobi, `F A F` with `F = diag(a_jj^-1/2)`) before the pivoted LU above
+    /// [`SYMMETRIC_FACTOR_ORDER`], whose pivot choices depend on the row scales; factored as
+    /// `L D L^T` up to it, which needs no scaling: its factors of `F A F` are `F L F^-1` and
+    /// `F^2 D`, and its rounding errors are bounded independently of the diagonal scaling (van
+    /// der Sluis); the pivot ratio of the equilibrated matrix is that of `d_j / a_jj`. One step
+    /// of iterative refinement above [`REFINEMENT_ABOVE`]. `x` holds the right-hand sides'
+    /// storage (zeros) and receives the solution. Returns the pivot ratio. (One copy for every
+    /// order: it solves the systems of the orders above [`SYMMETRIC_FACTOR_ORDER`] and a few
+    /// others.)
+    #[inline(never)]
+    fn solve_assembled(&self, n: usize, knots: &[f64], layout: &Layout, data: &[f64], x: &mut [f64]) -> Result<f64> {
+        let count = knots.len();
+        let dims = self.dims;
+        let mut matrix = self.assemble(n, knots, layout, data, x);
+        if !(0..count).all(|k| matrix.diagonal_is_positive(k) && rows_are_finite(layout.size, k, x, dims)) {
+            return Err(ill_conditioned(f64::INFINITY));
+        }
+        let equilibrate: Vec<f64> = if n > SYMMETRIC_FACTOR_ORDER {
+            let factors: Vec<f64> = matrix.diagonal_entries().map(|v| 1.0 / v.sqrt()).collect();
+            matrix.scale(&factors);
+            factors
+        } else {
+            Vec::new()
+        };
+        let factors = Factors::of(&matrix, n).ok_or_else(|| ill_conditioned(f64::INFINITY))?;
+        let condition = factors.pivot_ratio();
+        if !(condition <= CONDITION_LIMIT) {
+            return Err(ill_conditioned(condition));
+        }
+        // Every axis at once: column d of the row-major (rows, dims) right-hand side.
+        for (r, e) in equilibrate.iter().enumerate() {
+            for v in &mut x[r * dims..(r + 1) * dims] {
+                *v *= e;
+            }
+        }
+        let refine_step = condition > REFINEMENT_ABOVE;
+        let rhs = if refine_step { x.to_vec() } else { Vec::new() };
+        factors.solve_columns(x, dims);
+        if refine_step {
+            refine(&matrix, &rhs, x, dims, |residual| factors.solve_columns(residual, dims));
+        }
+        for (r, e) in equilibrate.iter().enumerate() {
+            for v in &mut x[r * dims..(r + 1) * dims] {
+                *v *= e;
+            }
+        }
+        Ok(condition)
+    }
+
+    /// The whole system: the matrix, returned, and the right-hand sides added to `g` (zeros),
+    /// block row by block row ([`Problem::assemble_knot`]). (One copy for every order.)
+    #[inline(never)]
+    fn assemble(&self, n: usize, knots: &[f64], layout: &Layout, data: &[f64], g: &mut [f64]) -> BlockTridiagonal {
+        let count = knots.len();
+        let mut matrix = BlockTridiagonal::zeros(count, layout.size);
+        let mut storage = [[0.0; MAX_VIA_ORDER]; 2];
+        let (first, second) = storage.split_at_mut(1);
+        let (mut current, mut next) = (&mut first[0], &mut second[0]);
+        knot_inverse_powers(n, knots, 0, current);
+        for k in 0..count {
+            if k + 1 < count {
+                knot_inverse_powers(n, knots, k + 1, next);
+            }
+            if let Some(weights) = self.assemble_knot(n, layout.size, k, knots, layout, [current, next], data, &mut matrix, g) {
+                add_positions_of_every_axis(n, layout.size, self.dims, k, &weights, data, g);
+            }
+            std::mem::swap(&mut current, &mut next);
+        }
+        matrix
+    }
+
+    /// Complete the block row of knot k of the normal equations: add the effort of segment k
+    /// (knots k and k + 1; the segment before it was added with knot k - 1) and the penalties
+    /// of knot k (an end), then set the padding rows of its block to the identity. The
+    /// diagonal block of knot k and the block (k, k - 1) are then complete, and so are the rows
+    /// of knot k in `g` but for the known positions of a segment between two interior knots:
+    /// their weights are returned, for the caller to add ([`add_positions`]). Segment k's
+    /// terms of knot k + 1 are in place. The free pairs go into the lower half of `matrix`, the
+    /// known data into `g`; `powers` are the powers `c^-i` of knots k and k + 1
+    /// ([`knot_inverse_powers`]). `n` is the order and `size` the block size (constants in each
+    /// specialised copy, see `specialise!`). Segments between two interior knots take
+    /// [`Problem::add_interior_blocks`], the same arithmetic as [`Problem::add_segment`] with
+    /// their pattern of free and known orders written out.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn assemble_knot(
+        &self,
+        n: usize,
+        size: usize,
+        k: usize,
+        knots: &[f64],
+        layout: &Layout,
+        powers: [&[f64; MAX_VIA_ORDER]; 2],
+        data: &[f64],
+        matrix: &mut BlockTridiagonal,
+        g: &mut [f64],
+    ) -> Option<PositionWeights> {
+        let count = knots.len();
+        let interior: Side = (&ORDERS[1..n], &ORDERS[..1]);
+        debug_assert!(count <= 2 || layout.patterns[1].side() == interior);
+        let side = |k: usize| match knot_kind(k, count) {
+            1 => interior,
+            kind => layout.patterns[kind].side(),
+        };
+        let mut positions = None;
+        if k > 0 && k + 2 < count {
+            // (At order 1 an interior segment has no free entry: nothing to add.)
+            if n > 1 {
+                positions = Some(self.add_interior_blocks(n, size, k, knots, powers, matrix));
+            }
+        } else if k + 1 < count {
+            self.add_segment(n, size, k, knots, side(k), side(k + 1), powers, data, matrix, g);
+        }
+        let kind = knot_kind(k, count);
+        if kind != 1 {
+            let end = &self.ends[kind / 2];
+            let end_slots = &layout.slots[kind];
             for (i, entry) in end.entries.iter().enumerate() {
                 if let EndEntry::Weighted { weight, targets } = entry {
                     let target = |_: usize, d: usize| targets[d];
-                    self.add_penalty(knot, &[i], &[*weight], &target, end_slots, &inverse_powers[knot * n..(knot + 1) * n], &data, &mut matrix, &mut g);
+                    self.add_penalty(k, &[i], &[*weight], &target, end_slots, &powers[0][..n], data, matrix, g);
                 }
             }
             if let Some(m) = &end.matrix {
                 let target = |r: usize, d: usize| m.targets[r][d];
-                self.add_penalty(knot, &m.orders, &m.weight, &target, end_slots, &inverse_powers[knot * n..(knot + 1) * n], &data, &mut matrix, &mut g);
+                self.add_penalty(k, &m.orders, &m.weight, &target, end_slots, &powers[0][..n], data, matrix, g);
             }
         }
         // The padding rows: the identity.
-        for k in 0..count {
-            let block = matrix.diagonal_block(k);
-            for p in free[kind(k)]..size {
-                block[p * size + p] = 1.0;
-            }
+        let block = matrix.diagonal_block(k);
+        for p in layout.patterns[kind].free_count..size {
+            block[p * size + p] = 1.0;
         }
-        let mut condition = 1.0;
-        if rows > 0 {
-            if !matrix.diagonal_is_positive() || g.iter().any(|v| !v.is_finite()) {
-                return Err(ill_conditioned(f64::INFINITY));
-            }
-            // Equilibrated (Jacobi, `F A F` with `F = diag(a_jj^-1/2)`) before the pivoted LU,
-            // whose pivot choices depend on the row scales. L D L^T needs no scaling: its
-            // factors of `F A F` are `F L F^-1` and `F^2 D`, and its rounding errors are bounded
-            // independently of the diagonal scaling (van der Sluis); the pivot ratio of the
-            // equilibrated matrix is that of `d_j / a_jj`.
-            let equilibrate: Vec<f64> = if n > SYMMETRIC_FACTOR_ORDER {
-                let factors: Vec<f64> = matrix.diagonal_entries().map(|v| 1.0 / v.sqrt()).collect();
-                matrix.scale(&factors);
-                factors
-            } else {
-                Vec::new()
-            };
-            let factors = Factors::of(&matrix, n).ok_or_else(|| ill_conditioned(f64::INFINITY))?;
-            condition = factors.pivot_ratio(&matrix);
-            if !(condition <= CONDITION_LIMIT) {
-                return Err(ill_conditioned(condition));
-            }
-            // Every axis at once: column d of the row-major (rows, dims) right-hand side.
-            let mut x = g;
-            for (r, e) in equilibrate.iter().enumerate() {
-                for v in &mut x[r * dims..(r + 1) * dims] {
-                    *v *= e;
-                }
-            }
-            let refine = condition > REFINEMENT_ABOVE;
-            let rhs = if refine { x.clone() } else { Vec::new() };
-            factors.solve_columns(&mut x, dims);
-            if refine {
-                // One step of iterative refinement.
-                let mut residual = matrix.multiply_columns(&x, dims);
-                for (res, b) in residual.iter_mut().zip(&rhs) {
-                    *res = b - *res;
-                }
-                factors.solve_columns(&mut residual, dims);
-                for (v, correction) in x.iter_mut().zip(&residual) {
-                    *v += correction;
-                }
-            }
-            for (r, e) in equilibrate.iter().enumerate() {
-                for v in &mut x[r * dims..(r + 1) * dims] {
-                    *v *= e;
-                }
-            }
-            for k in 0..count {
-                for (i, slot) in slots[kind(k)].iter().enumerate().take(n) {
-                    if *slot != FIXED {
-                        let r = k * size + slot;
-                        for d in 0..dims {
-                            data[(k * n + i) * dims + d] = x[r * dims + d] * inverse_powers[k * n + i];
-                        }
-                    }
-                }
-            }
-        }
-        if data.iter().any(|v| !v.is_finite()) {
-            return Err(ill_conditioned(f64::INFINITY));
-        }
-        Ok(Solution { knots: knots.to_vec(), data, condition })
+        positions
     }
 
-    /// Add every segment's effort `1/2 w^(1-2n) y^T K y` to the normal equations: the free
-    /// pairs into the lower half of `matrix`, the known data into `g`. `n` is the order (a
-    /// constant in each specialised copy, see `specialise!`). The segments between two
-    /// interior knots take [`Problem::add_interior_segment`], the same arithmetic with their
-    /// pattern of free and known orders written out.
-    #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
-    fn add_segments(
-        &self,
-        n: usize,
-        knots: &[f64],
-        patterns: &[Pattern; 3],
-        inverse_powers: &[f64],
-        data: &[f64],
-        matrix: &mut BlockTridiagonal,
-        g: &mut [f64],
-    ) {
-        let count = knots.len();
-        let segments = count - 1;
-        let interior: Side = (&ORDERS[1..n], &ORDERS[..1]);
-        debug_assert!(count <= 2 || patterns[1].side() == interior);
-        let side = |k: usize| if k == 0 { patterns[0].side() } else if k + 1 == count { patterns[2].side() } else { interior };
-        self.add_segment(n, 0, knots, side(0), side(1), inverse_powers, data, matrix, g);
-        // (At order 1 an interior segment has no free entry: nothing to add.)
-        if segments > 2 && n > 1 {
-            // The interior segments' known data (the two positions) enter g axis by axis,
-            // through the products `e_a m_ab` of each free row a with each position b.
-            let per_segment = 4 * (n - 1);
-            let mut weights = vec![0.0; (segments - 2) * per_segment];
-            for (j, segment_weights) in (1..segments - 1).zip(weights.chunks_exact_mut(per_segment)) {
-                self.add_interior_segment(n, j, knots, inverse_powers, matrix, segment_weights);
-            }
-            let (dims, size) = (self.dims, matrix.block_size());
-            for d in 0..dims {
-                for (j, segment_weights) in (1..segments - 1).zip(weights.chunks_exact(per_segment)) {
-                    let positions = [data[j * n * dims + d], data[(j + 1) * n * dims + d]];
-                    for (side, side_weights) in segment_weights.chunks_exact(2 * (n - 1)).enumerate() {
-                        for (pa, pair) in side_weights.chunks_exact(2).enumerate() {
-                            let gd = &mut g[((j + side) * size + pa) * dims + d];
-                            *gd += pair[0] * (0.0 - positions[0]);
-                            *gd += pair[1] * (0.0 - positions[1]);
-                        }
-                    }
-                }
-            }
-        }
-        if segments > 1 {
-            let j = segments - 1;
-            self.add_segment(n, j, knots, side(j), side(j + 1), inverse_powers, data, matrix, g);
-        }
-    }
-
-    /// Add the effort of segment j (knots j and j + 1, whose free and known orders are `left`
-    /// and `right`).
+    /// Add the effort `1/2 w^(1-2n) y^T K y` of segment j (knots j and j + 1, whose free and
+    /// known orders are `left` and `right`; `powers` those of its knots).
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn add_segment(
         &self,
         n: usize,
+        size: usize,
         j: usize,
         knots: &[f64],
         left: Side,
         right: Side,
-        inverse_powers: &[f64],
+        powers: [&[f64; MAX_VIA_ORDER]; 2],
         data: &[f64],
         matrix: &mut BlockTridiagonal,
         g: &mut [f64],
     ) {
         let dims = self.dims;
-        let size = matrix.block_size();
         let stiffness = &self.segment.stiffness;
         let locals = 2 * n;
-        let (multiplier, factors, scaled) = segment_scales(n, j, knots, inverse_powers);
+        let (multiplier, factors, scaled) = segment_scales(n, j, knots, powers);
         let (first, second, coupling) = matrix.segment_blocks(j);
         let sides = [left, right];
         for (side_a, (free_a, _)) in sides.iter().enumerate() {
@@ -356,29 +493,29 @@ impl Problem {
         }
     }
 
-    /// [`Problem::add_segment`] for a segment between two interior knots (free orders 1..n-1,
-    /// known position at each end), the same operations with the loops over the orders of
-    /// constant length (`n` a constant in each specialised copy): the blocks into `matrix`,
-    /// and for each free row (left side, then right) the products `e_a m_ab` with the two
-    /// positions into `weights`, which [`Problem::add_segments`] applies to g axis by axis
-    /// (the same terms in the same order).
+    /// The blocks of [`Problem::add_segment`] for a segment between two interior knots (free
+    /// orders 1..n-1, known position at each end), the same operations with the loops over the
+    /// orders of constant length (`n` a constant in each specialised copy), into `matrix`; and
+    /// for each free row a (left side, then right) the products `e_a m_ab` with the two known
+    /// positions b, returned: [`add_positions`] adds their terms to the right-hand sides (the
+    /// same terms in the same order as `add_segment`).
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
-    fn add_interior_segment(
+    fn add_interior_blocks(
         &self,
         n: usize,
+        size: usize,
         j: usize,
         knots: &[f64],
-        inverse_powers: &[f64],
+        powers: [&[f64; MAX_VIA_ORDER]; 2],
         matrix: &mut BlockTridiagonal,
-        weights: &mut [f64],
-    ) {
-        let size = matrix.block_size();
+    ) -> PositionWeights {
         let locals = 2 * n;
         let stiffness = &self.segment.stiffness[..locals * locals];
-        let (multiplier, _, scaled) = segment_scales(n, j, knots, inverse_powers);
+        let (multiplier, _, scaled) = segment_scales(n, j, knots, powers);
         let (first, second, coupling) = matrix.segment_blocks(j);
         let free = n - 1;
+        let mut weights = [[0.0; 2]; 2 * MAX_VIA_ORDER];
         for side in 0..2 {
             let block = if side == 0 { &mut *first } else { &mut *second };
             for pa in 0..free {
@@ -396,16 +533,15 @@ impl Problem {
                     }
                 }
                 // The positions' factors w^0 are 1: `e_a m_ab (0 - 1 x_b)` is `e_a m_ab (0 - x_b)`.
-                let pair = &mut weights[(side * free + pa) * 2..][..2];
-                pair[0] = ea * (multiplier * stiffness_row[0]);
-                pair[1] = ea * (multiplier * stiffness_row[n]);
+                weights[side * free + pa] = [ea * (multiplier * stiffness_row[0]), ea * (multiplier * stiffness_row[n])];
             }
         }
+        weights
     }
 
     /// Add the boundary penalty `1/2 (v - t)^T M (v - t)` of the variables `v_r =
-    /// X^(orders[r])` of one end knot (M row-major, targets `target(row, axis)`) to the normal
-    /// equations.
+    /// X^(orders[r])` of one end knot (M row-major, targets `target(row, axis)`;
+    /// `inverse_powers` the knot's powers `c^-i`) to the normal equations.
     #[allow(clippy::too_many_arguments)]
     fn add_penalty(
         &self,
@@ -456,11 +592,107 @@ impl Problem {
     }
 }
 
+/// Where the unknowns of a problem sit (orders up to n): for each kind of knot
+/// ([`knot_kind`]) the row of each order in the knot's block (`slots[kind][i]`, FIXED for a
+/// known entry) and its free and known orders, and the size of every block.
+struct Layout {
+    slots: [[usize; MAX_VIA_ORDER]; 3],
+    patterns: [Pattern; 3],
+    size: usize,
+}
+
+/// The kind of knot k of `count`: 0 the left end, 1 an interior knot (a via point), 2 the
+/// right end.
+#[inline(always)]
+fn knot_kind(k: usize, count: usize) -> usize {
+    if k == 0 {
+        0
+    } else if k + 1 == count {
+        2
+    } else {
+        1
+    }
+}
+
+/// The powers `c_k^-i`, i < n, of the scale `c_k` of knot k (the shorter of its adjacent
+/// widths, module documentation) into `powers`.
+#[inline(always)]
+fn knot_inverse_powers(n: usize, knots: &[f64], k: usize, powers: &mut [f64; MAX_VIA_ORDER]) {
+    let left = if k > 0 { knots[k] - knots[k - 1] } else { f64::INFINITY };
+    let right = if k + 1 < knots.len() { knots[k + 1] - knots[k] } else { f64::INFINITY };
+    let inverse_scale = 1.0 / left.min(right);
+    for (i, power) in powers.iter_mut().enumerate().take(n) {
+        *power = crate::numerics::powi(inverse_scale, i as i32);
+    }
+}
+
+/// The known positions of a segment j between two interior knots as they enter the
+/// right-hand sides ([`Problem::add_interior_blocks`]): for its free row a (left side, then
+/// right; `a = side (n - 1) + order - 1`) the products `e_a m_ab` with its positions b (left,
+/// right).
+type PositionWeights = [[f64; 2]; 2 * MAX_VIA_ORDER];
+
+/// Add the terms `e_a m_ab (0 - x_b)` of the known positions of segment j (its `weights`,
+/// [`PositionWeights`]) to the columns `offset..offset + C` of the rows of knots j and j + 1 in
+/// `g` (row-major, `dims` columns; blocks of `size` rows; `n` the order).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn add_positions<const C: usize>(n: usize, size: usize, dims: usize, j: usize, weights: &PositionWeights, data: &[f64], g: &mut [f64], offset: usize) {
+    let free = n - 1;
+    let mut left = [0.0; C];
+    let mut right = [0.0; C];
+    left.copy_from_slice(&data[j * n * dims + offset..][..C]);
+    right.copy_from_slice(&data[(j + 1) * n * dims + offset..][..C]);
+    for side in 0..2 {
+        for pa in 0..free {
+            let pair = weights[side * free + pa];
+            let row = &mut g[((j + side) * size + pa) * dims + offset..][..C];
+            for d in 0..C {
+                row[d] += pair[0] * (0.0 - left[d]);
+                row[d] += pair[1] * (0.0 - right[d]);
+            }
+        }
+    }
+}
+
+/// [`add_positions`] for every column.
+fn add_positions_of_every_axis(n: usize, size: usize, dims: usize, j: usize, weights: &PositionWeights, data: &[f64], g: &mut [f64]) {
+    let mut offset = 0;
+    while offset < dims {
+        let group = column_group(offset, dims);
+        match group {
+            1 => add_positions::<1>(n, size, dims, j, weights, data, g, offset),
+            2 => add_positions::<2>(n, size, dims, j, weights, data, g, offset),
+            _ => add_positions::<3>(n, size, dims, j, weights, data, g, offset),
+        }
+        offset += group;
+    }
+}
+
+/// Whether the right-hand sides of the rows of knot k in `g` (row-major, `dims` columns;
+/// blocks of `size` rows) are finite.
+fn rows_are_finite(size: usize, k: usize, g: &[f64], dims: usize) -> bool {
+    g[k * size * dims..][..size * dims].iter().fold(true, |all, v| all & crate::numerics::finite(*v))
+}
+
+/// One step of iterative refinement of `x`, a solution of `matrix x = rhs` (`dims` columns),
+/// with the solve of the factored matrix.
+fn refine(matrix: &BlockTridiagonal, rhs: &[f64], x: &mut [f64], dims: usize, solve: impl Fn(&mut [f64])) {
+    let mut residual = matrix.multiply_columns(x, dims);
+    for (res, b) in residual.iter_mut().zip(rhs) {
+        *res = b - *res;
+    }
+    solve(&mut residual);
+    for (v, correction) in x.iter_mut().zip(&residual) {
+        *v += correction;
+    }
+}
+
 /// The scales of segment j (`n` a constant in each specialised copy): the multiplier
 /// `w^(1-2n)` of its effort, and for each local a = (side, order i) the factor `w^i` on its data
-/// and `w^i / c^i` on its unknown (entry `j n + a` of the knot tables `inverse_powers`).
+/// and `w^i / c^i` on its unknown (`powers[side][i]`, the powers `c^-i` of its two knots).
 #[inline(always)]
-fn segment_scales(n: usize, j: usize, knots: &[f64], inverse_powers: &[f64]) -> (f64, [f64; 2 * MAX_VIA_ORDER], [f64; 2 * MAX_VIA_ORDER]) {
+fn segment_scales(n: usize, j: usize, knots: &[f64], powers: [&[f64; MAX_VIA_ORDER]; 2]) -> (f64, [f64; 2 * MAX_VIA_ORDER], [f64; 2 * MAX_VIA_ORDER]) {
     let w = knots[j + 1] - knots[j];
     let multiplier = crate::numerics::powi(w, 1 - 2 * n as i32);
     let mut factors = [0.0; 2 * MAX_VIA_ORDER];
@@ -471,9 +703,9 @@ fn segment_scales(n: usize, j: usize, knots: &[f64], inverse_powers: &[f64]) -> 
         factors[n + i] = factor;
         factor *= w;
     }
-    let powers = &inverse_powers[j * n..(j + 2) * n];
-    for a in 0..2 * n {
-        scaled[a] = factors[a] * powers[a];
+    for i in 0..n {
+        scaled[i] = factors[i] * powers[0][i];
+        scaled[n + i] = factors[n + i] * powers[1][i];
     }
     (multiplier, factors, scaled)
 }
@@ -625,11 +857,11 @@ impl Factors {
         }
     }
 
-    /// The pivot ratio of the equilibrated matrix (`matrix`, the one factored: unscaled for
-    /// L D L^T, equilibrated for the LU).
-    fn pivot_ratio(&self, matrix: &BlockTridiagonal) -> f64 {
+    /// The pivot ratio of the equilibrated matrix (of the unscaled matrix's L D L^T, or of the
+    /// equilibrated matrix's LU).
+    fn pivot_ratio(&self) -> f64 {
         match self {
-            Factors::Symmetric(f) => f.equilibrated_pivot_ratio(matrix),
+            Factors::Symmetric(f) => f.equilibrated_pivot_ratio(),
             Factors::Pivoted(f) => f.pivot_ratio(),
         }
     }
@@ -657,7 +889,7 @@ mod tests {
     use crate::numerics::test_sequence;
 
     /// The interior segments' written-out assembly gives the bits of the general one: the
-    /// same blocks, and the same right-hand side once its weights are applied.
+    /// same blocks and the same right-hand side.
     #[test]
     fn interior_segments_assemble_the_bits_of_the_general_segment() {
         let mut random = test_sequence(5);
@@ -674,31 +906,84 @@ mod tests {
             let knots = [0.0, 0.21, 0.43, 0.6, 1.0];
             let count = knots.len();
             let data: Vec<f64> = (0..count * n * dims).map(|_| random()).collect();
-            let inverse_powers: Vec<f64> = (0..count * n).map(|_| 1.0 + random()).collect();
             let interior: Side = (&ORDERS[1..n], &ORDERS[..1]);
             for j in 1..count - 2 {
+                let mut powers = [[0.0; MAX_VIA_ORDER]; 2];
+                for power in powers.iter_mut().flat_map(|p| p[..n].iter_mut()) {
+                    *power = 1.0 + random();
+                }
                 let mut general = BlockTridiagonal::zeros(count, n - 1);
                 let mut general_g = vec![0.0; count * (n - 1) * dims];
-                problem.add_segment(n, j, &knots, interior, interior, &inverse_powers, &data, &mut general, &mut general_g);
+                problem.add_segment(n, n - 1, j, &knots, interior, interior, [&powers[0], &powers[1]], &data, &mut general, &mut general_g);
                 let mut written = BlockTridiagonal::zeros(count, n - 1);
-                let mut weights = vec![0.0; 4 * (n - 1)];
-                problem.add_interior_segment(n, j, &knots, &inverse_powers, &mut written, &mut weights);
                 let mut written_g = vec![0.0; count * (n - 1) * dims];
-                for d in 0..dims {
-                    let positions = [data[j * n * dims + d], data[(j + 1) * n * dims + d]];
-                    for (side, side_weights) in weights.chunks_exact(2 * (n - 1)).enumerate() {
-                        for (pa, pair) in side_weights.chunks_exact(2).enumerate() {
-                            let gd = &mut written_g[((j + side) * (n - 1) + pa) * dims + d];
-                            *gd += pair[0] * (0.0 - positions[0]);
-                            *gd += pair[1] * (0.0 - positions[1]);
-                        }
-                    }
-                }
+                let weights = problem.add_interior_blocks(n, n - 1, j, &knots, [&powers[0], &powers[1]], &mut written);
+                add_positions_of_every_axis(n, n - 1, dims, j, &weights, &data, &mut written_g);
                 let x: Vec<f64> = (0..count * (n - 1)).map(|_| random()).collect();
                 let (a, b) = (general.multiply_columns(&x, 1), written.multiply_columns(&x, 1));
                 assert!(a.iter().zip(&b).all(|(u, v)| u.to_bits() == v.to_bits()), "n={n} j={j}: blocks differ");
                 assert!(general_g.iter().zip(&written_g).all(|(u, v)| u.to_bits() == v.to_bits()), "n={n} j={j}: right-hand sides differ");
             }
         }
+    }
+
+    /// The knot-by-knot elimination gives the bits of the system assembled whole and then
+    /// factored (the solution and the pivot ratio), with and without the refinement step,
+    /// for fixed, natural and weighted ends and one to three axes.
+    #[test]
+    fn knot_by_knot_elimination_gives_the_bits_of_the_assembled_solve() {
+        let mut random = test_sequence(11);
+        let mut refined = 0;
+        for n in 1..=SYMMETRIC_FACTOR_ORDER {
+            for (case, dims) in [(0, 1), (1, 2), (2, 3), (3, 1), (4, 3)] {
+                let entry = |i: usize, random: &mut dyn FnMut() -> f64| -> EndEntry {
+                    let values = Numbers::from_iter((0..dims).map(|_| random()));
+                    match (case + i) % 3 {
+                        _ if i == 0 || case == 0 => EndEntry::Fixed(values),
+                        0 => EndEntry::Natural,
+                        1 => EndEntry::Weighted { weight: 0.5 + random(), targets: values },
+                        _ => EndEntry::Fixed(values),
+                    }
+                };
+                let ends = [0, 1].map(|_| End { entries: (0..n).map(|i| entry(i, &mut random)).collect(), matrix: None });
+                let via_count = 3 + case * 4;
+                let problem = Problem {
+                    order: n,
+                    dims,
+                    ends,
+                    via: (0..via_count * dims).map(|_| random()).collect(),
+                    segment: super::super::hermite::Segment::of_order(n),
+                };
+                // Even widths, then widths that differ by up to 1e3 (larger pivot ratios).
+                for spread in [0.0, 3.0] {
+                    let widths: Vec<f64> = (0..=via_count).map(|_| 10f64.powf(spread * random())).collect();
+                    let total: f64 = widths.iter().sum();
+                    let mut knots = vec![0.0];
+                    for w in &widths[..via_count] {
+                        knots.push(knots[knots.len() - 1] + w / total);
+                    }
+                    knots.push(1.0);
+                    let layout = problem.layout(n, knots.len());
+                    let size = layout.size;
+                    if size == 0 {
+                        continue;
+                    }
+                    let data = problem.known_data(n, &knots);
+                    let rows = knots.len() * size * dims;
+                    let (mut fused, mut whole) = (vec![0.0; rows], vec![0.0; rows]);
+                    let a = problem.eliminate_by_knot(n, size, &knots, &layout, &data, &mut fused);
+                    let b = problem.solve_assembled(n, &knots, &layout, &data, &mut whole);
+                    match (a, b) {
+                        (Ok(a), Ok(b)) => {
+                            assert_eq!(a.to_bits(), b.to_bits(), "n={n} case={case}: pivot ratios differ");
+                            refined += usize::from(a > REFINEMENT_ABOVE);
+                            assert!(fused.iter().zip(&whole).all(|(u, v)| u.to_bits() == v.to_bits()), "n={n} case={case}: solutions differ");
+                        }
+                        (a, b) => assert_eq!(a.is_ok(), b.is_ok(), "n={n} case={case}"),
+                    }
+                }
+            }
+        }
+        assert!(refined > 0, "no case took the refinement step");
     }
 }

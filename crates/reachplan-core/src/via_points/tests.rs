@@ -106,14 +106,14 @@ fn passage_time_gradient_is_the_derivative_of_the_criterion() {
             segment: hermite::Segment::of_order(n),
         };
         let knots = [0.0, 0.2, 0.45, 0.7, 1.0];
-        let (_, gradient) = problem.solve(&knots).unwrap().cost_and_gradient(&problem, &super::FloatWeights::new(problem.order.min(8)));
+        let (_, gradient) = problem.solve(knots.to_vec()).unwrap().cost_and_gradient(&problem, &super::FloatWeights::new(problem.order.min(8)));
         for k in 1..4 {
             // Five-point centred difference (error O(h^4)).
             let h = 1e-4;
             let cost = |delta: f64| {
                 let mut moved = knots;
                 moved[k] += delta;
-                problem.solve(&moved).unwrap().cost_and_gradient(&problem, &super::FloatWeights::new(problem.order.min(8))).0
+                problem.solve(moved.to_vec()).unwrap().cost_and_gradient(&problem, &super::FloatWeights::new(problem.order.min(8))).0
             };
             let numeric = (-cost(2.0 * h) + 8.0 * cost(h) - 8.0 * cost(-h) + cost(-2.0 * h)) / (12.0 * h);
             assert!((numeric - gradient[k - 1]).abs() <= 1e-6 * numeric.abs().max(1.0), "n={n} k={k}: {numeric} vs {}", gradient[k - 1]);
