@@ -123,13 +123,15 @@ fn via_positions(via: &[Values], dims: Option<usize>) -> Result<Vec<f64>> {
     Ok(positions)
 }
 
-/// The normalised passage times of given absolute times, checked.
-fn normalized_times(times: &[f64], count: usize, start_time: f64, duration: f64, end_time: f64) -> Result<Vec<f64>> {
+/// The normalised knots of given absolute passage times, checked: 0, the normalised passage
+/// times, 1.
+fn normalized_knots(times: &[f64], count: usize, start_time: f64, duration: f64, end_time: f64) -> Result<Vec<f64>> {
     if times.len() != count {
         return Err(CoreError::invalid("via_times", format!("one time per via point ({count})"), format!("{} times", times.len())));
     }
     let mut previous = start_time;
-    let mut normalized = Vec::with_capacity(count);
+    let mut normalized = Vec::with_capacity(count + 2);
+    normalized.push(0.0);
     for (k, t) in times.iter().enumerate() {
         let name = || format!("via_times[{k}]");
         if !crate::numerics::finite(*t) {
@@ -142,13 +144,14 @@ fn normalized_times(times: &[f64], count: usize, start_time: f64, duration: f64,
             return Err(CoreError::invalid(&name(), format!("after via_times[{}] = {previous:?} (strictly increasing)", k - 1), crate::error::show(*t)));
         }
         let s = (t - start_time) / duration;
-        let last = normalized.last().copied().unwrap_or(0.0);
+        let last = normalized[normalized.len() - 1];
         if !(s > last && s < 1.0) {
             return Err(CoreError::ill_conditioned(&name(), "resolvable from the neighbouring passage times in float64", crate::error::show(*t)));
         }
         normalized.push(s);
         previous = *t;
     }
+    normalized.push(1.0);
     Ok(normalized)
 }
 
@@ -187,6 +190,16 @@ fn normalized_ends(ends: &[EndData], n: usize, duration: f64) -> [End; 2] {
         End { entries, matrix }
     };
     [convert(&ends[0]), convert(&ends[1])]
+}
+
+/// Check that the optimum through the `interior` passage times is unique
+/// ([`boundary::check_unique_through`]). With n or more distinct passage times it always is
+/// (no nonzero polynomial of degree < n has n roots): the ends' structure is not built then.
+fn check_unique(problem: &Problem, interior: &[f64]) -> Result<()> {
+    if interior.len() >= problem.order {
+        return Ok(());
+    }
+    boundary::check_unique_through(problem.order, &structure(&problem.ends[0]), &structure(&problem.ends[1]), interior)
 }
 
 /// The structure of one end for the uniqueness test (normalised weights).
@@ -254,7 +267,7 @@ pub fn plan_via_points(request: &ViaRequest) -> Result<ViaPlan> {
     let dims = axes.unwrap_or(1);
     let positions = via_positions(via, axes)?;
     let given = match &request.via_times {
-        Some(times) => Some(normalized_times(times, via.len(), effort.start_time, effort.duration, end_time)?),
+        Some(times) => Some(normalized_knots(times, via.len(), effort.start_time, effort.duration, end_time)?),
         None => None,
     };
     let (ends, weights) = request::end_data(effort, n, dims)?;
@@ -265,13 +278,9 @@ pub fn plan_via_points(request: &ViaRequest) -> Result<ViaPlan> {
         via: positions,
         segment: hermite::Segment::of_order(n),
     };
-    let solution = match &given {
-        Some(interior) => {
-            boundary::check_unique_through(n, &structure(&problem.ends[0]), &structure(&problem.ends[1]), interior)?;
-            let mut knots = Vec::with_capacity(interior.len() + 2);
-            knots.push(0.0);
-            knots.extend(interior);
-            knots.push(1.0);
+    let solution = match given {
+        Some(knots) => {
+            check_unique(&problem, &knots[1..knots.len() - 1])?;
             problem.solve(knots)?
         }
         None => {
@@ -283,7 +292,7 @@ pub fn plan_via_points(request: &ViaRequest) -> Result<ViaPlan> {
                 interior.push(sum);
             }
             // Uniqueness does not depend on where the distinct passage times are.
-            boundary::check_unique_through(n, &structure(&problem.ends[0]), &structure(&problem.ends[1]), &interior)?;
+            check_unique(&problem, &interior)?;
             passage_times::optimise(&problem, &initial)?
         }
     };
@@ -496,31 +505,31 @@ fn float_pieces<const N: usize>(n: usize, solution: &Solution, dims: usize, weig
     let n = crate::specialised::<N>(n);
     let width = 2 * n;
     let segments = solution.knots.len() - 1;
+    let data = &solution.data;
     let mut pieces: Vec<(Vec<f64>, f64)> = (0..dims).map(|_| (vec![0.0; segments * width], 0.0)).collect();
-    let offsets: Vec<f64> = (0..dims).map(|d| solution.data[d]).collect();
     for (j, k) in solution.knots.windows(2).enumerate() {
         let w = k[1] - k[0];
         let mut powers = [0.0; MAX_VIA_ORDER];
         for (i, power) in powers.iter_mut().enumerate().take(n) {
             *power = crate::numerics::powi(w, i as i32);
         }
-        let (start_data, end_data) = (&solution.data[j * n * dims..][..n * dims], &solution.data[(j + 1) * n * dims..][..n * dims]);
+        let (start_data, end_data) = (&data[j * n * dims..][..n * dims], &data[(j + 1) * n * dims..][..n * dims]);
         for (d, (coefficients, largest)) in pieces.iter_mut().enumerate() {
-            // The scaled Hermite data w^i X^(i) at both ends, relative to the offset.
+            // The scaled Hermite data w^i X^(i) at both ends, relative to the offset x_d(0).
             let mut start = [0.0; MAX_VIA_ORDER];
             let mut end = [0.0; MAX_VIA_ORDER];
             for i in 0..n {
                 start[i] = powers[i] * start_data[i * dims + d];
                 end[i] = powers[i] * end_data[i * dims + d];
             }
-            start[0] -= offsets[d];
-            end[0] -= offsets[d];
+            start[0] -= data[d];
+            end[0] -= data[d];
             let b = &mut coefficients[j * width..(j + 1) * width];
             segment_coefficients(n, &start, &end, weights, b);
-            // The segment's largest magnitude, then the running one (`f64::max` drops a NaN:
-            // the profile's bounds catch it).
-            let segment_largest = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            *largest = largest.max(segment_largest);
+            // The segment's largest magnitude, then the running one, by comparisons (which
+            // drop a NaN, as `f64::max` does: the profile's bounds catch it).
+            let segment_largest = b.iter().fold(0.0f64, |m, v| if v.abs() > m { v.abs() } else { m });
+            *largest = if segment_largest > *largest { segment_largest } else { *largest };
         }
     }
     pieces
