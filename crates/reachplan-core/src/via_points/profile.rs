@@ -97,25 +97,41 @@ impl PiecewiseBernstein {
         profile
     }
 
-    /// Multiply the coefficients by `inverse` and return the bounds of rows 0 and 1, piece by
-    /// piece in one pass, by the operations of [`PiecewiseBernstein::build_rows`] (the same
-    /// bits): positions and velocities are checked when the trajectory is built, their tables
-    /// are needed only when it is evaluated. Order N (0: any order `n`), see `specialise!`.
+    /// Multiply the coefficients by `inverse` and return the bounds of rows 0 and 1 in the
+    /// same pass, the values of [`PiecewiseBernstein::build_rows`] (the same bits): positions
+    /// and velocities are checked when the trajectory is built, their tables are needed only
+    /// when it is evaluated. Order N (0: any order `n`), see `specialise!`.
+    ///
+    /// The bounds are gathered position by position across the pieces (the largest `|b_j|`,
+    /// and `|b'_j| / w_k` for the velocities, over k for each j), then over the positions: the
+    /// largest of the products is the product of the largest magnitude (rounding is monotone),
+    /// a maximum does not depend on its order, and a value that is not finite makes the bound
+    /// +inf either way, as [`fold_bound`] does; the pieces do not wait for one another.
     fn normalise_for<const N: usize>(n: usize, profile: &mut PiecewiseBernstein, inverse: f64) -> [f64; 2] {
         let degree = 2 * crate::specialised::<N>(n) - 1;
-        let mut bounds = [0.0; 2];
+        // Per position: the largest magnitude of the positions' row, of the velocities' row
+        // times the inverse width, and whether they are finite (comparisons; NaN is not).
+        let mut largest = [[0.0f64; 2 * super::MAX_VIA_ORDER]; 2];
+        let mut finite = [true; 2];
         let mut current = [0.0; 2 * super::MAX_VIA_ORDER];
         for (c, iw) in profile.coefficients.chunks_exact_mut(degree + 1).zip(&profile.knots.inverse_widths) {
             let current = &mut current[..=degree];
-            for (v, normalised) in c.iter_mut().zip(current.iter_mut()) {
+            for (j, (v, normalised)) in c.iter_mut().zip(current.iter_mut()).enumerate() {
                 *v *= inverse;
                 *normalised = *v;
+                let magnitude = v.abs();
+                finite[0] &= magnitude <= f64::MAX;
+                largest[0][j] = if magnitude > largest[0][j] { magnitude } else { largest[0][j] };
             }
-            bounds[0] = fold_bound(bounds[0], bernstein::row_bound(current), *iw, 0);
             bernstein::difference_step(current);
-            bounds[1] = fold_bound(bounds[1], bernstein::row_bound(&current[..degree]), *iw, 1);
+            for (j, v) in current[..degree].iter().enumerate() {
+                let steepness = v.abs() * iw;
+                finite[1] &= steepness <= f64::MAX;
+                largest[1][j] = if steepness > largest[1][j] { steepness } else { largest[1][j] };
+            }
         }
-        bounds
+        let bound = |row: &[f64], finite: bool| if finite { row.iter().fold(0.0f64, |m, v| if *v > m { *v } else { m }) } else { f64::INFINITY };
+        [bound(&largest[0][..=degree], finite[0]), bound(&largest[1][..degree], finite[1])]
     }
 
     /// The order n of a via-point profile (degree 2n - 1) and its effort
