@@ -84,6 +84,19 @@ pub fn finite(x: f64) -> bool {
     x.abs() <= f64::MAX
 }
 
+/// `to.copy_from_slice(from)` (slices of the same length) without a call to `memcpy` for one
+/// to three values, the axes of most movements: the call costs more than such a copy, and one
+/// is made per point or knot.
+#[inline(always)]
+pub fn copy_short(to: &mut [f64], from: &[f64]) {
+    match (to, from) {
+        ([a], [x]) => *a = *x,
+        ([a, b], [x, y]) => (*a, *b) = (*x, *y),
+        ([a, b, c], [x, y, z]) => (*a, *b, *c) = (*x, *y, *z),
+        (to, from) => to.copy_from_slice(from),
+    }
+}
+
 /// `x.powi(i)` with the same bits, without the call to the runtime's power routine for the
 /// exponents 0 to 3 (its repeated squaring gives 1, x, x x and x (x x) there).
 #[inline(always)]

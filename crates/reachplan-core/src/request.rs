@@ -33,7 +33,14 @@ impl Values {
 
     /// One number per axis.
     pub fn vector(values: &[f64]) -> Values {
-        Values { values: SmallVec::from_slice(values), broadcast: false }
+        // Up to three numbers without a call to `memcpy` (it costs more than the copy).
+        let values = match *values {
+            [x] => SmallVec::from_buf_and_len([x, 0.0, 0.0], 1),
+            [x, y] => SmallVec::from_buf_and_len([x, y, 0.0], 2),
+            [x, y, z] => SmallVec::from_buf([x, y, z]),
+            _ => SmallVec::from_slice(values),
+        };
+        Values { values, broadcast: false }
     }
 
     /// The value on axis `d` (the single value when broadcast).

@@ -101,7 +101,7 @@ fn via_positions(via: &[Values], dims: Option<usize>) -> Result<Vec<f64>> {
         return Err(CoreError::new(ErrorKind::TooLarge, "via", format!("at most {MAX_VIA_POINTS} positions"), format!("{} positions", via.len())));
     }
     let axes = dims.unwrap_or(1);
-    let mut positions = Vec::with_capacity(via.len() * axes);
+    let mut positions = vec![0.0; via.len() * axes];
     for (k, values) in via.iter().enumerate() {
         let numbers: &[f64] = &values.values;
         if numbers.is_empty() || (!values.broadcast && numbers.len() != axes) {
@@ -114,10 +114,11 @@ fn via_positions(via: &[Values], dims: Option<usize>) -> Result<Vec<f64>> {
         if let Some(v) = numbers.iter().find(|v| !crate::numerics::finite(**v)) {
             return Err(CoreError::invalid(&format!("via[{k}]"), "finite", crate::error::show(*v)));
         }
+        let row = &mut positions[k * axes..(k + 1) * axes];
         if values.broadcast {
-            positions.extend(std::iter::repeat_n(numbers[0], axes));
+            row.fill(numbers[0]);
         } else {
-            positions.extend_from_slice(numbers);
+            crate::numerics::copy_short(row, numbers);
         }
     }
     Ok(positions)

@@ -200,11 +200,11 @@ impl Problem {
         let mut data = vec![0.0; count * n * dims];
         for (k, known) in data.chunks_exact_mut(n * dims).enumerate() {
             match knot_kind(k, count) {
-                1 => known[..dims].copy_from_slice(&self.via[(k - 1) * dims..k * dims]),
+                1 => crate::numerics::copy_short(&mut known[..dims], &self.via[(k - 1) * dims..k * dims]),
                 e => {
                     for (i, entry) in self.ends[e / 2].entries.iter().enumerate() {
                         if let EndEntry::Fixed(values) = entry {
-                            known[i * dims..(i + 1) * dims].copy_from_slice(values);
+                            crate::numerics::copy_short(&mut known[i * dims..(i + 1) * dims], values);
                         }
                     }
                 }
