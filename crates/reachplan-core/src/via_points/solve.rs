@@ -102,13 +102,19 @@ impl Problem {
         problem.solve_with(crate::specialised::<N>(n), knots)
     }
 
-    /// The slots of the unknowns of each kind of knot (the left end, an interior knot, the
-    /// right end): `slots[kind][i]`, the row of order i in the knot's block (FIXED for a known
-    /// entry), and the orders of each kind that are free and known ([`Pattern`]).
-    fn slots(&self, n: usize) -> ([[usize; MAX_VIA_ORDER]; 3], [Pattern; 3]) {
-        let mut slots = [[FIXED; MAX_VIA_ORDER]; 3];
-        let mut patterns = [Pattern { free: [0; MAX_VIA_ORDER], free_count: 0, known: [0; MAX_VIA_ORDER], known_count: 0 }; 3];
-        for (kind, (row, pattern)) in slots.iter_mut().zip(&mut patterns).enumerate() {
+    /// The unknowns' rows of a problem of `count` knots ([`Layout`]): the slots of the
+    /// unknowns of each kind of knot (the left end, an interior knot, the right end),
+    /// `slots[kind][i]`, the row of order i in the knot's block (FIXED for a known entry), the
+    /// orders of each kind that are free and known ([`Pattern`]), and one block size for every
+    /// knot, the largest (the others padded with the identity). (Built in place: it is a
+    /// kilobyte.)
+    fn layout(&self, n: usize, count: usize) -> Layout {
+        let mut layout = Layout {
+            slots: [[FIXED; MAX_VIA_ORDER]; 3],
+            patterns: [Pattern { free: [0; MAX_VIA_ORDER], free_count: 0, known: [0; MAX_VIA_ORDER], known_count: 0 }; 3],
+            size: 0,
+        };
+        for (kind, (row, pattern)) in layout.slots.iter_mut().zip(&mut layout.patterns).enumerate() {
             for (i, slot) in row.iter_mut().enumerate().take(n) {
                 let is_free = match kind {
                     0 => !matches!(self.ends[0].entries[i], EndEntry::Fixed(_)),
@@ -125,7 +131,9 @@ impl Problem {
                 }
             }
         }
-        (slots, patterns)
+        let free = layout.patterns.map(|p| p.free_count);
+        layout.size = if count > 2 { free[0].max(free[1]).max(free[2]) } else { free[0].max(free[2]) };
+        layout
     }
 
     /// [`Problem::solve`] for the order `n` (a constant in each specialised copy).
@@ -181,15 +189,6 @@ impl Problem {
             return Err(ill_conditioned(f64::INFINITY));
         }
         Ok((data, condition))
-    }
-
-    /// The unknowns' rows ([`Layout`]): one block per knot, all of the largest size (the
-    /// others padded with the identity).
-    fn layout(&self, n: usize, count: usize) -> Layout {
-        let (slots, patterns) = self.slots(n);
-        let free = patterns.map(|p| p.free_count);
-        let size = if count > 2 { free[0].max(free[1]).max(free[2]) } else { free[0].max(free[2]) };
-        Layout { slots, patterns, size }
     }
 
     /// The data of every knot (`Solution::data`'s layout) with the known values written (an
@@ -620,7 +619,8 @@ fn knot_kind(k: usize, count: usize) -> usize {
 fn knot_inverse_powers(n: usize, knots: &[f64], k: usize, powers: &mut [f64; MAX_VIA_ORDER]) {
     let left = if k > 0 { knots[k] - knots[k - 1] } else { f64::INFINITY };
     let right = if k + 1 < knots.len() { knots[k + 1] - knots[k] } else { f64::INFINITY };
-    let inverse_scale = 1.0 / left.min(right);
+    // (A comparison: the widths are positive.)
+    let inverse_scale = 1.0 / if left < right { left } else { right };
     for (i, power) in powers.iter_mut().enumerate().take(n) {
         *power = crate::numerics::powi(inverse_scale, i as i32);
     }
