@@ -164,9 +164,19 @@ impl Trajectory {
         axes: Vec<Axis>,
         cost: impl Into<Cost>,
     ) -> Result<Self> {
-        Trajectory::from_parts(start_time, duration,
-                               profiles.into_iter().map(ProfileRef::Shared).collect(),
-                               Axes::from_vec(axes), cost.into())
+        Trajectory::from_iters(start_time, duration, profiles, axes, cost)
+    }
+
+    /// [`Trajectory::new`] from any sequences of profiles and axes (collected straight into
+    /// the trajectory's inline storage, without vectors first).
+    pub(crate) fn from_iters(
+        start_time: f64,
+        duration: f64,
+        profiles: impl IntoIterator<Item = Arc<dyn NormalizedProfile>>,
+        axes: impl IntoIterator<Item = Axis>,
+        cost: impl Into<Cost>,
+    ) -> Result<Self> {
+        Trajectory::from_parts(start_time, duration, profiles.into_iter().map(ProfileRef::Shared).collect(), axes.into_iter().collect(), cost.into())
     }
 
     #[inline(always)]

@@ -336,19 +336,20 @@ fn trajectory_of(problem: &Problem, solution: &Solution, start_time: f64, durati
     let segments = solution.knots.len() - 1;
     let degree = 2 * n - 1;
     let knots = Arc::new(profile::Knots::new(&solution.knots));
-    let mut profiles: Vec<Arc<dyn NormalizedProfile>> = Vec::with_capacity(dims);
-    let mut axes = Vec::with_capacity(dims);
     let penalty = solve::penalties(problem, solution);
     if n <= FLOAT_TABLE_ORDER {
         let weights = FloatWeights::of_order(n);
         let pieces = specialise!(n, float_pieces, (solution, dims, weights));
-        for (d, (coefficients, scale)) in pieces.into_iter().enumerate() {
-            axes.push(Axis { profile: d, offset: solution.value(n, dims, 0, 0, d), scale });
-            profiles.push(Arc::new(profile::PiecewiseBernstein::from_float(knots.clone(), degree, coefficients, scale)));
-        }
+        let axes: smallvec::SmallVec<[Axis; 3]> =
+            pieces.iter().enumerate().map(|(d, (_, scale))| Axis { profile: d, offset: solution.value(n, dims, 0, 0, d), scale: *scale }).collect();
+        let profiles = pieces.into_iter().map(|(coefficients, scale)| {
+            Arc::new(profile::PiecewiseBernstein::from_float(knots.clone(), degree, coefficients, scale)) as Arc<dyn NormalizedProfile>
+        });
         let cost = Cost::Deferred { compute: deferred_cost, parameter: penalty.to_bits() };
-        return Trajectory::new(start_time, duration, profiles, axes, cost);
+        return Trajectory::from_iters(start_time, duration, profiles, axes, cost);
     }
+    let mut profiles: Vec<Arc<dyn NormalizedProfile>> = Vec::with_capacity(dims);
+    let mut axes = Vec::with_capacity(dims);
     let width = degree + 1;
     let mut effort = 0.0;
     for d in 0..dims {
@@ -498,16 +499,20 @@ fn float_effort_with<const N: usize>(n: usize, solution: &Solution, dims: usize,
     0.5 * effort / (2 * n - 1) as f64
 }
 
+/// The coefficients and the scale of each axis' pieces ([`float_pieces`]; inline up to three
+/// axes).
+type Pieces = smallvec::SmallVec<[(Vec<f64>, f64); 3]>;
+
 /// The float64 pieces of every axis (orders up to [`FLOAT_TABLE_ORDER`]; `n` a constant in
 /// each specialised copy, see `specialise!`), in one pass over the segments: per axis d the
 /// Bernstein coefficients of every piece of `x_d - x_d(0)` (piece after piece, 2n each) and
 /// S_d, their largest magnitude (the profile divides them by it).
-fn float_pieces<const N: usize>(n: usize, solution: &Solution, dims: usize, weights: &FloatWeights) -> Vec<(Vec<f64>, f64)> {
+fn float_pieces<const N: usize>(n: usize, solution: &Solution, dims: usize, weights: &FloatWeights) -> Pieces {
     let n = crate::specialised::<N>(n);
     let width = 2 * n;
     let segments = solution.knots.len() - 1;
     let data = &solution.data;
-    let mut pieces: Vec<(Vec<f64>, f64)> = (0..dims).map(|_| (vec![0.0; segments * width], 0.0)).collect();
+    let mut pieces: Pieces = (0..dims).map(|_| (vec![0.0; segments * width], 0.0)).collect();
     for (j, k) in solution.knots.windows(2).enumerate() {
         let w = k[1] - k[0];
         let mut powers = [0.0; MAX_VIA_ORDER];
