@@ -27,12 +27,21 @@ fn items<'py>(name: &str, value: &Bound<'py, PyAny>) -> PyResult<Vec<Bound<'py, 
 
 /// The numbers of a list or tuple whose items are all floats (or float subclasses, such as
 /// NumPy's float64 scalars), read item by item in place; `None` for any other value, which
-/// takes the general conversion with its errors.
+/// takes the general conversion with its errors. The type of an item is checked once for a
+/// run of items of that type (a subclass is found by a search of its bases, which reading the
+/// value repeats).
 fn float_items(value: &Bound<'_, PyAny>) -> Option<Vec<f64>> {
     fn read<'py>(items: impl ExactSizeIterator<Item = Bound<'py, PyAny>>) -> Option<Vec<f64>> {
         let mut numbers = Vec::with_capacity(items.len());
+        // The type of the items read so far, a float type.
+        let mut float_type = std::ptr::null_mut();
         for item in items {
-            numbers.push(item.downcast::<PyFloat>().ok()?.value());
+            if item.get_type_ptr() != float_type {
+                item.downcast::<PyFloat>().ok()?;
+                float_type = item.get_type_ptr();
+            }
+            // SAFETY: the item's type is a float type (checked above, for this type).
+            numbers.push(unsafe { item.downcast_unchecked::<PyFloat>() }.value());
         }
         Some(numbers)
     }
