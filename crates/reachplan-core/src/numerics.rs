@@ -76,6 +76,27 @@ pub fn binomial_dd(n: usize, k: usize) -> TwoFloat {
     }
 }
 
+/// Whether `x` is finite, by one comparison of its magnitude (NaN compares false): the
+/// standard `is_finite` compiles to an integer classification of the bits here, several times
+/// the instructions, which counts in the loops that check every value they produce.
+#[inline(always)]
+pub fn finite(x: f64) -> bool {
+    x.abs() <= f64::MAX
+}
+
+/// `to.copy_from_slice(from)` (slices of the same length) without a call to `memcpy` for one
+/// to three values, the axes of most movements: the call costs more than such a copy, and one
+/// is made per point or knot.
+#[inline(always)]
+pub fn copy_short(to: &mut [f64], from: &[f64]) {
+    match (to, from) {
+        ([a], [x]) => *a = *x,
+        ([a, b], [x, y]) => (*a, *b) = (*x, *y),
+        ([a, b, c], [x, y, z]) => (*a, *b, *c) = (*x, *y, *z),
+        (to, from) => to.copy_from_slice(from),
+    }
+}
+
 /// `x.powi(i)` with the same bits, without the call to the runtime's power routine for the
 /// exponents 0 to 3 (its repeated squaring gives 1, x, x x and x (x x) there).
 #[inline(always)]

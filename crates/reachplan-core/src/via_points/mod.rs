@@ -101,7 +101,7 @@ fn via_positions(via: &[Values], dims: Option<usize>) -> Result<Vec<f64>> {
         return Err(CoreError::new(ErrorKind::TooLarge, "via", format!("at most {MAX_VIA_POINTS} positions"), format!("{} positions", via.len())));
     }
     let axes = dims.unwrap_or(1);
-    let mut positions = Vec::with_capacity(via.len() * axes);
+    let mut positions = vec![0.0; via.len() * axes];
     for (k, values) in via.iter().enumerate() {
         let numbers: &[f64] = &values.values;
         if numbers.is_empty() || (!values.broadcast && numbers.len() != axes) {
@@ -111,28 +111,31 @@ fn via_positions(via: &[Values], dims: Option<usize>) -> Result<Vec<f64>> {
             };
             return Err(CoreError::invalid(&format!("via[{k}]"), requirement, format!("{} values", numbers.len())));
         }
-        if let Some(v) = numbers.iter().find(|v| !v.is_finite()) {
+        if let Some(v) = numbers.iter().find(|v| !crate::numerics::finite(**v)) {
             return Err(CoreError::invalid(&format!("via[{k}]"), "finite", crate::error::show(*v)));
         }
+        let row = &mut positions[k * axes..(k + 1) * axes];
         if values.broadcast {
-            positions.extend(std::iter::repeat_n(numbers[0], axes));
+            row.fill(numbers[0]);
         } else {
-            positions.extend_from_slice(numbers);
+            crate::numerics::copy_short(row, numbers);
         }
     }
     Ok(positions)
 }
 
-/// The normalised passage times of given absolute times, checked.
-fn normalized_times(times: &[f64], count: usize, start_time: f64, duration: f64, end_time: f64) -> Result<Vec<f64>> {
+/// The normalised knots of given absolute passage times, checked: 0, the normalised passage
+/// times, 1.
+fn normalized_knots(times: &[f64], count: usize, start_time: f64, duration: f64, end_time: f64) -> Result<Vec<f64>> {
     if times.len() != count {
         return Err(CoreError::invalid("via_times", format!("one time per via point ({count})"), format!("{} times", times.len())));
     }
     let mut previous = start_time;
-    let mut normalized = Vec::with_capacity(count);
+    let mut normalized = Vec::with_capacity(count + 2);
+    normalized.push(0.0);
     for (k, t) in times.iter().enumerate() {
         let name = || format!("via_times[{k}]");
-        if !t.is_finite() {
+        if !crate::numerics::finite(*t) {
             require_finite(&name(), *t)?;
         }
         if !(*t > start_time && *t < end_time) {
@@ -142,13 +145,14 @@ fn normalized_times(times: &[f64], count: usize, start_time: f64, duration: f64,
             return Err(CoreError::invalid(&name(), format!("after via_times[{}] = {previous:?} (strictly increasing)", k - 1), crate::error::show(*t)));
         }
         let s = (t - start_time) / duration;
-        let last = normalized.last().copied().unwrap_or(0.0);
+        let last = normalized[normalized.len() - 1];
         if !(s > last && s < 1.0) {
             return Err(CoreError::ill_conditioned(&name(), "resolvable from the neighbouring passage times in float64", crate::error::show(*t)));
         }
         normalized.push(s);
         previous = *t;
     }
+    normalized.push(1.0);
     Ok(normalized)
 }
 
@@ -187,6 +191,16 @@ fn normalized_ends(ends: &[EndData], n: usize, duration: f64) -> [End; 2] {
         End { entries, matrix }
     };
     [convert(&ends[0]), convert(&ends[1])]
+}
+
+/// Check that the optimum through the `interior` passage times is unique
+/// ([`boundary::check_unique_through`]). With n or more distinct passage times it always is
+/// (no nonzero polynomial of degree < n has n roots): the ends' structure is not built then.
+fn check_unique(problem: &Problem, interior: &[f64]) -> Result<()> {
+    if interior.len() >= problem.order {
+        return Ok(());
+    }
+    boundary::check_unique_through(problem.order, &structure(&problem.ends[0]), &structure(&problem.ends[1]), interior)
 }
 
 /// The structure of one end for the uniqueness test (normalised weights).
@@ -254,7 +268,7 @@ pub fn plan_via_points(request: &ViaRequest) -> Result<ViaPlan> {
     let dims = axes.unwrap_or(1);
     let positions = via_positions(via, axes)?;
     let given = match &request.via_times {
-        Some(times) => Some(normalized_times(times, via.len(), effort.start_time, effort.duration, end_time)?),
+        Some(times) => Some(normalized_knots(times, via.len(), effort.start_time, effort.duration, end_time)?),
         None => None,
     };
     let (ends, weights) = request::end_data(effort, n, dims)?;
@@ -265,14 +279,10 @@ pub fn plan_via_points(request: &ViaRequest) -> Result<ViaPlan> {
         via: positions,
         segment: hermite::Segment::of_order(n),
     };
-    let solution = match &given {
-        Some(interior) => {
-            boundary::check_unique_through(n, &structure(&problem.ends[0]), &structure(&problem.ends[1]), interior)?;
-            let mut knots = Vec::with_capacity(interior.len() + 2);
-            knots.push(0.0);
-            knots.extend(interior);
-            knots.push(1.0);
-            problem.solve(&knots)?
+    let solution = match given {
+        Some(knots) => {
+            check_unique(&problem, &knots[1..knots.len() - 1])?;
+            problem.solve(knots)?
         }
         None => {
             let initial = chord_widths(&problem);
@@ -283,7 +293,7 @@ pub fn plan_via_points(request: &ViaRequest) -> Result<ViaPlan> {
                 interior.push(sum);
             }
             // Uniqueness does not depend on where the distinct passage times are.
-            boundary::check_unique_through(n, &structure(&problem.ends[0]), &structure(&problem.ends[1]), &interior)?;
+            check_unique(&problem, &interior)?;
             passage_times::optimise(&problem, &initial)?
         }
     };
@@ -326,19 +336,20 @@ fn trajectory_of(problem: &Problem, solution: &Solution, start_time: f64, durati
     let segments = solution.knots.len() - 1;
     let degree = 2 * n - 1;
     let knots = Arc::new(profile::Knots::new(&solution.knots));
-    let mut profiles: Vec<Arc<dyn NormalizedProfile>> = Vec::with_capacity(dims);
-    let mut axes = Vec::with_capacity(dims);
     let penalty = solve::penalties(problem, solution);
     if n <= FLOAT_TABLE_ORDER {
         let weights = FloatWeights::of_order(n);
         let pieces = specialise!(n, float_pieces, (solution, dims, weights));
-        for (d, (coefficients, scale)) in pieces.into_iter().enumerate() {
-            axes.push(Axis { profile: d, offset: solution.value(n, dims, 0, 0, d), scale });
-            profiles.push(Arc::new(profile::PiecewiseBernstein::from_float(knots.clone(), degree, coefficients, scale)));
-        }
+        let axes: smallvec::SmallVec<[Axis; 3]> =
+            pieces.iter().enumerate().map(|(d, (_, scale))| Axis { profile: d, offset: solution.value(n, dims, 0, 0, d), scale: *scale }).collect();
+        let profiles = pieces.into_iter().map(|(coefficients, scale)| {
+            Arc::new(profile::PiecewiseBernstein::from_float(knots.clone(), degree, coefficients, scale)) as Arc<dyn NormalizedProfile>
+        });
         let cost = Cost::Deferred { compute: deferred_cost, parameter: penalty.to_bits() };
-        return Trajectory::new(start_time, duration, profiles, axes, cost);
+        return Trajectory::from_iters(start_time, duration, profiles, axes, cost);
     }
+    let mut profiles: Vec<Arc<dyn NormalizedProfile>> = Vec::with_capacity(dims);
+    let mut axes = Vec::with_capacity(dims);
     let width = degree + 1;
     let mut effort = 0.0;
     for d in 0..dims {
@@ -488,39 +499,43 @@ fn float_effort_with<const N: usize>(n: usize, solution: &Solution, dims: usize,
     0.5 * effort / (2 * n - 1) as f64
 }
 
+/// The coefficients and the scale of each axis' pieces ([`float_pieces`]; inline up to three
+/// axes).
+type Pieces = smallvec::SmallVec<[(Vec<f64>, f64); 3]>;
+
 /// The float64 pieces of every axis (orders up to [`FLOAT_TABLE_ORDER`]; `n` a constant in
 /// each specialised copy, see `specialise!`), in one pass over the segments: per axis d the
 /// Bernstein coefficients of every piece of `x_d - x_d(0)` (piece after piece, 2n each) and
 /// S_d, their largest magnitude (the profile divides them by it).
-fn float_pieces<const N: usize>(n: usize, solution: &Solution, dims: usize, weights: &FloatWeights) -> Vec<(Vec<f64>, f64)> {
+fn float_pieces<const N: usize>(n: usize, solution: &Solution, dims: usize, weights: &FloatWeights) -> Pieces {
     let n = crate::specialised::<N>(n);
     let width = 2 * n;
     let segments = solution.knots.len() - 1;
-    let mut pieces: Vec<(Vec<f64>, f64)> = (0..dims).map(|_| (vec![0.0; segments * width], 0.0)).collect();
-    let offsets: Vec<f64> = (0..dims).map(|d| solution.data[d]).collect();
+    let data = &solution.data;
+    let mut pieces: Pieces = (0..dims).map(|_| (vec![0.0; segments * width], 0.0)).collect();
     for (j, k) in solution.knots.windows(2).enumerate() {
         let w = k[1] - k[0];
         let mut powers = [0.0; MAX_VIA_ORDER];
         for (i, power) in powers.iter_mut().enumerate().take(n) {
             *power = crate::numerics::powi(w, i as i32);
         }
-        let (start_data, end_data) = (&solution.data[j * n * dims..][..n * dims], &solution.data[(j + 1) * n * dims..][..n * dims]);
+        let (start_data, end_data) = (&data[j * n * dims..][..n * dims], &data[(j + 1) * n * dims..][..n * dims]);
         for (d, (coefficients, largest)) in pieces.iter_mut().enumerate() {
-            // The scaled Hermite data w^i X^(i) at both ends, relative to the offset.
+            // The scaled Hermite data w^i X^(i) at both ends, relative to the offset x_d(0).
             let mut start = [0.0; MAX_VIA_ORDER];
             let mut end = [0.0; MAX_VIA_ORDER];
             for i in 0..n {
                 start[i] = powers[i] * start_data[i * dims + d];
                 end[i] = powers[i] * end_data[i * dims + d];
             }
-            start[0] -= offsets[d];
-            end[0] -= offsets[d];
+            start[0] -= data[d];
+            end[0] -= data[d];
             let b = &mut coefficients[j * width..(j + 1) * width];
             segment_coefficients(n, &start, &end, weights, b);
-            // The segment's largest magnitude, then the running one (`f64::max` drops a NaN:
-            // the profile's bounds catch it).
-            let segment_largest = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            *largest = largest.max(segment_largest);
+            // The segment's largest magnitude, then the running one, by comparisons (which
+            // drop a NaN, as `f64::max` does: the profile's bounds catch it).
+            let segment_largest = b.iter().fold(0.0f64, |m, v| if v.abs() > m { v.abs() } else { m });
+            *largest = if segment_largest > *largest { segment_largest } else { *largest };
         }
     }
     pieces
