@@ -508,7 +508,20 @@ type Pieces = smallvec::SmallVec<[(Vec<f64>, f64); 3]>;
 /// Bernstein coefficients of every piece of `x_d - x_d(0)` (piece after piece, 2n each) and
 /// S_d, their largest magnitude (the profile divides them by it).
 fn float_pieces<const N: usize>(n: usize, solution: &Solution, dims: usize, weights: &FloatWeights) -> Pieces {
+    // (The number of axes a constant for one to three.)
+    match dims {
+        1 => float_pieces_of::<N, 1>(n, solution, 1, weights),
+        2 => float_pieces_of::<N, 2>(n, solution, 2, weights),
+        3 => float_pieces_of::<N, 3>(n, solution, 3, weights),
+        _ => float_pieces_of::<N, 0>(n, solution, dims, weights),
+    }
+}
+
+/// [`float_pieces`] for `D` axes (0: any `dims`).
+#[inline(always)]
+fn float_pieces_of<const N: usize, const D: usize>(n: usize, solution: &Solution, dims: usize, weights: &FloatWeights) -> Pieces {
     let n = crate::specialised::<N>(n);
+    let dims = crate::specialised::<D>(dims);
     let width = 2 * n;
     let segments = solution.knots.len() - 1;
     let data = &solution.data;

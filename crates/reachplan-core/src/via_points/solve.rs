@@ -171,18 +171,12 @@ impl Problem {
             } else {
                 self.solve_assembled(n, knots, &layout, &data, &mut x)?
             };
-            // The derivatives X^(i) = c_k^-i (c_k^i X^(i)) of the unknowns, axis by axis.
-            for (k, (solved, values)) in x.chunks_exact(size * dims).zip(data.chunks_exact_mut(n * dims)).enumerate() {
-                let slots = &layout.slots[knot_kind(k, count)];
-                let mut inverse_powers = [0.0; MAX_VIA_ORDER];
-                knot_inverse_powers(n, knots, k, &mut inverse_powers);
-                for d in 0..dims {
-                    for i in 0..n {
-                        if slots[i] != FIXED {
-                            values[i * dims + d] = solved[slots[i] * dims + d] * inverse_powers[i];
-                        }
-                    }
-                }
+            // (The number of axes a constant for one to three.)
+            match dims {
+                1 => store_solution::<1>(n, size, 1, knots, &layout, &x, &mut data),
+                2 => store_solution::<2>(n, size, 2, knots, &layout, &x, &mut data),
+                3 => store_solution::<3>(n, size, 3, knots, &layout, &x, &mut data),
+                _ => store_solution::<0>(n, size, dims, knots, &layout, &x, &mut data),
             }
         }
         if !data.iter().fold(true, |all, v| all & crate::numerics::finite(*v)) {
@@ -240,18 +234,28 @@ impl Problem {
             if !factors.eliminate_block(size, k) {
                 return Err(ill_conditioned(f64::INFINITY));
             }
-            // The right-hand sides by groups of columns (the loops over them of constant length).
-            let mut finite = true;
-            let mut offset = 0;
-            while offset < dims {
-                let group = column_group(offset, dims);
-                finite &= match group {
-                    1 => self.finish_rows::<1>(n, size, k, positions.as_ref(), data, &factors, x, offset),
-                    2 => self.finish_rows::<2>(n, size, k, positions.as_ref(), data, &factors, x, offset),
-                    _ => self.finish_rows::<3>(n, size, k, positions.as_ref(), data, &factors, x, offset),
-                };
-                offset += group;
-            }
+            // The right-hand sides by groups of columns (the loops over them of constant length;
+            // one group for up to three axes).
+            let positions = positions.as_ref();
+            let finite = match dims {
+                1 => self.finish_rows::<1>(n, size, k, positions, data, &factors, x, 0),
+                2 => self.finish_rows::<2>(n, size, k, positions, data, &factors, x, 0),
+                3 => self.finish_rows::<3>(n, size, k, positions, data, &factors, x, 0),
+                _ => {
+                    let mut finite = true;
+                    let mut offset = 0;
+                    while offset < dims {
+                        let group = column_group(offset, dims);
+                        finite &= match group {
+                            1 => self.finish_rows::<1>(n, size, k, positions, data, &factors, x, offset),
+                            2 => self.finish_rows::<2>(n, size, k, positions, data, &factors, x, offset),
+                            _ => self.finish_rows::<3>(n, size, k, positions, data, &factors, x, offset),
+                        };
+                        offset += group;
+                    }
+                    finite
+                }
+            };
             if !finite {
                 return Err(ill_conditioned(f64::INFINITY));
             }
@@ -585,6 +589,28 @@ impl Problem {
                         let known = data[(knot * n + order_b) * dims + d];
                         g[row * dims + d] += ea * m * (target(b, d) - known);
                     }
+                }
+            }
+        }
+    }
+}
+
+/// The derivatives X^(i) = c_k^-i (c_k^i X^(i)) of the unknowns of the solution `x`
+/// (row-major, `dims` columns, blocks of `size` rows) into `data` (`Solution::data`'s layout),
+/// axis by axis (`D` the number of axes, 0: any `dims`).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn store_solution<const D: usize>(n: usize, size: usize, dims: usize, knots: &[f64], layout: &Layout, x: &[f64], data: &mut [f64]) {
+    let dims = crate::specialised::<D>(dims);
+    let count = knots.len();
+    for (k, (solved, values)) in x.chunks_exact(size * dims).zip(data.chunks_exact_mut(n * dims)).enumerate() {
+        let slots = &layout.slots[knot_kind(k, count)];
+        let mut inverse_powers = [0.0; MAX_VIA_ORDER];
+        knot_inverse_powers(n, knots, k, &mut inverse_powers);
+        for d in 0..dims {
+            for i in 0..n {
+                if slots[i] != FIXED {
+                    values[i * dims + d] = solved[slots[i] * dims + d] * inverse_powers[i];
                 }
             }
         }
