@@ -13,8 +13,7 @@
 use num_bigint::BigInt;
 use num_rational::BigRational;
 use num_traits::{One, ToPrimitive, Zero};
-use std::collections::HashMap;
-use std::sync::{Arc, Mutex, OnceLock};
+use std::sync::{Arc, OnceLock};
 
 /// The exact segment matrices of one order, rounded to float64.
 #[derive(Debug)]
@@ -113,16 +112,10 @@ impl Segment {
         Segment { stiffness, top }
     }
 
-    /// The cached matrices of order n.
+    /// The cached matrices of order n (1 to [`super::MAX_VIA_ORDER`]), computed once per order.
     pub(crate) fn of_order(n: usize) -> Arc<Segment> {
-        static CACHE: OnceLock<Mutex<HashMap<usize, Arc<Segment>>>> = OnceLock::new();
-        let cache = CACHE.get_or_init(|| Mutex::new(HashMap::new()));
-        if let Some(segment) = cache.lock().expect("the cache lock").get(&n) {
-            return segment.clone();
-        }
-        let segment = Arc::new(Segment::new(n));
-        cache.lock().expect("the cache lock").insert(n, segment.clone());
-        segment
+        static CACHE: [OnceLock<Arc<Segment>>; super::MAX_VIA_ORDER + 1] = [const { OnceLock::new() }; super::MAX_VIA_ORDER + 1];
+        CACHE[n].get_or_init(|| Arc::new(Segment::new(n))).clone()
     }
 }
 
