@@ -192,12 +192,14 @@ pub fn values(name: &str, value: &Bound<'_, PyAny>) -> PyResult<Values> {
         }
         // float64 is read in place (any strides); other real dtypes are converted by NumPy first.
         if let Ok(array) = value.downcast::<numpy::PyArray1<f64>>() {
-            // A contiguous array is read whole (no borrow bookkeeping); any other strides
-            // through a borrow. (One dimension: C and Fortran order are the same.)
-            let numbers: smallvec::SmallVec<[f64; 3]> = match array.to_vec() {
-                Ok(values) => smallvec::SmallVec::from_vec(values),
-                Err(_) => array.readonly().as_array().iter().copied().collect(),
-            };
+            // A contiguous array is read whole in place (no borrow bookkeeping, no copy
+            // first); any other strides through a borrow. (One dimension: C and Fortran order
+            // are the same.)
+            // SAFETY: the GIL is held and nothing runs while the values are copied out.
+            if let Ok(numbers) = unsafe { array.as_slice() } {
+                return Ok(Values::vector(numbers));
+            }
+            let numbers: smallvec::SmallVec<[f64; 3]> = array.readonly().as_array().iter().copied().collect();
             return Ok(Values::vector(&numbers));
         }
         let converted = value.call_method1("astype", ("float64",))?;

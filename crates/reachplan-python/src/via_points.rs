@@ -54,26 +54,35 @@ fn float_items(value: &Bound<'_, PyAny>) -> Option<Vec<f64>> {
     }
 }
 
-/// A real array (integer or floating dtype, not masked) of `ndim` dimensions as float64 with
-/// its shape; `None` for anything else (converted item by item, with its errors).
-fn real_array(value: &Bound<'_, PyAny>, ndim: usize) -> PyResult<Option<(Vec<f64>, Vec<usize>)>> {
+/// `read(values, shape)` of a real array (integer or floating dtype, not masked) of `ndim`
+/// dimensions, its values as float64 in row-major order; `None` for anything else (converted
+/// item by item, with its errors).
+fn real_array<T>(value: &Bound<'_, PyAny>, ndim: usize, read: impl FnOnce(&[f64], &[usize]) -> T) -> PyResult<Option<T>> {
     let Ok(array) = value.downcast::<PyUntypedArray>() else { return Ok(None) };
     if array.ndim() != ndim || !matches!(array.dtype().kind(), b'i' | b'u' | b'f') || crate::convert::may_be_masked(value) {
         return Ok(None);
     }
-    let shape = array.shape().to_vec();
+    let shape = array.shape();
     // float64 is read in place; other real dtypes are converted by NumPy first.
-    // A C-contiguous array is copied whole (no borrow bookkeeping; its memory order is the
-    // row-major order read here); any other layout (Fortran order, strides) through a borrow.
-    let read = |array: &Bound<'_, numpy::PyArrayDyn<f64>>| match array.is_c_contiguous() {
-        true => array.to_vec().unwrap_or_else(|_| array.readonly().as_array().iter().copied().collect()),
-        false => array.readonly().as_array().iter().copied().collect(),
-    };
     if let Ok(array) = value.downcast::<numpy::PyArrayDyn<f64>>() {
-        return Ok(Some((read(array), shape)));
+        return Ok(Some(read_float64(array, shape, read)));
     }
     let converted = value.call_method1("astype", ("float64",))?;
-    Ok(Some((read(converted.downcast::<numpy::PyArrayDyn<f64>>()?), shape)))
+    Ok(Some(read_float64(converted.downcast::<numpy::PyArrayDyn<f64>>()?, shape, read)))
+}
+
+/// `read(values, shape)` of a float64 array: a C-contiguous one whole in place (no borrow
+/// bookkeeping, no copy first; its memory order is the row-major order read), any other
+/// layout (Fortran order, strides) through a borrow.
+fn read_float64<T>(array: &Bound<'_, numpy::PyArrayDyn<f64>>, shape: &[usize], read: impl FnOnce(&[f64], &[usize]) -> T) -> T {
+    if array.is_c_contiguous() {
+        // SAFETY: the GIL is held and nothing runs while the values are read.
+        if let Ok(values) = unsafe { array.as_slice() } {
+            return read(values, shape);
+        }
+    }
+    let values: Vec<f64> = array.readonly().as_array().iter().copied().collect();
+    read(&values, shape)
 }
 
 /// The via positions: a sequence of positions (numbers, or vectors of the movement's axes).
@@ -82,13 +91,12 @@ fn via(value: &Bound<'_, PyAny>) -> PyResult<Option<Vec<Values>>> {
         return Ok(None);
     }
     // A whole array at once (rows of positions, or numbers).
-    if let Some((flat, shape)) = real_array(value, 2)? {
-        if shape[1] > 0 {
-            return Ok(Some(flat.chunks(shape[1]).map(Values::vector).collect()));
-        }
+    let rows = |flat: &[f64], shape: &[usize]| (shape[1] > 0).then(|| flat.chunks(shape[1]).map(Values::vector).collect());
+    if let Some(Some(positions)) = real_array(value, 2, rows)? {
+        return Ok(Some(positions));
     }
-    if let Some((flat, _)) = real_array(value, 1)? {
-        return Ok(Some(flat.into_iter().map(Values::scalar).collect()));
+    if let Some(positions) = real_array(value, 1, |flat, _| flat.iter().copied().map(Values::scalar).collect())? {
+        return Ok(Some(positions));
     }
     if let Some(numbers) = float_items(value) {
         return Ok(Some(numbers.into_iter().map(Values::scalar).collect()));
@@ -111,8 +119,8 @@ fn via_times(value: &Bound<'_, PyAny>) -> PyResult<Option<Vec<f64>>> {
     if value.is_none() {
         return Ok(None);
     }
-    if let Some((flat, _)) = real_array(value, 1)? {
-        return Ok(Some(flat));
+    if let Some(times) = real_array(value, 1, |flat, _| flat.to_vec())? {
+        return Ok(Some(times));
     }
     if let Some(numbers) = float_items(value) {
         return Ok(Some(numbers));
