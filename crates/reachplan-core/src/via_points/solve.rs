@@ -3,8 +3,11 @@
 //! entries at the two ends), the criterion is a sum of per-segment quadratic forms (the
 //! exact stiffness of `super::hermite`) plus the boundary penalties, and its normal
 //! equations are block tridiagonal by knot: one symmetric positive definite system, assembled
-//! block by block in its lower half, equilibrated (Jacobi) and solved by the block LDL^T of
-//! `crate::numerics::block_tridiagonal`, with one step of iterative refinement when its pivot
+//! block row by block row (knot by knot) in its lower half. Up to
+//! [`SYMMETRIC_FACTOR_ORDER`] each block row is eliminated as soon as it is assembled, by the
+//! block LDL^T of `crate::numerics::block_tridiagonal` (no storage of the whole matrix before
+//! the factorisation); above it the system is assembled whole, equilibrated (Jacobi) and
+//! factored by the pivoted band LU. One step of iterative refinement follows when the pivot
 //! ratio exceeds [`REFINEMENT_ABOVE`].
 //!
 //! Scaling: the unknown of order i at knot k is `c_k^i X^(i)(s_k)` with `c_k` the shorter of
@@ -90,9 +93,10 @@ impl Problem {
     /// included, strictly increasing: checked by the caller).
     ///
     /// The unknown of order i at knot k is `c_k^i X^(i)(s_k)` (module documentation); the
-    /// normal equations are assembled segment by segment into one symmetric block-tridiagonal
-    /// matrix (one block per knot), equilibrated, factored once and solved for every axis at
-    /// once, with one step of iterative refinement above [`REFINEMENT_ABOVE`].
+    /// normal equations are assembled knot by knot into one symmetric block-tridiagonal matrix
+    /// (one block per knot), factored once (as it is assembled up to
+    /// [`SYMMETRIC_FACTOR_ORDER`]) and solved for every axis at once, with one step of
+    /// iterative refinement above [`REFINEMENT_ABOVE`].
     pub(crate) fn solve(&self, knots: Vec<f64>) -> Result<Solution> {
         specialise!(self.order, Problem::solve_for, (self, knots))
     }
