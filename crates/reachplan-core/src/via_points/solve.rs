@@ -3,8 +3,11 @@
 //! entries at the two ends), the criterion is a sum of per-segment quadratic forms (the
 //! exact stiffness of `super::hermite`) plus the boundary penalties, and its normal
 //! equations are block tridiagonal by knot: one symmetric positive definite system, assembled
-//! block by block in its lower half, equilibrated (Jacobi) and solved by the block LDL^T of
-//! `crate::numerics::block_tridiagonal`, with one step of iterative refinement when its pivot
+//! block row by block row (knot by knot) in its lower half. Up to
+//! [`SYMMETRIC_FACTOR_ORDER`] each block row is eliminated as soon as it is assembled, by the
+//! block LDL^T of `crate::numerics::block_tridiagonal` (no storage of the whole matrix before
+//! the factorisation); above it the system is assembled whole, equilibrated (Jacobi) and
+//! factored by the pivoted band LU. One step of iterative refinement follows when the pivot
 //! ratio exceeds [`REFINEMENT_ABOVE`].
 //!
 //! Scaling: the unknown of order i at knot k is `c_k^i X^(i)(s_k)` with `c_k` the shorter of
@@ -90,9 +93,10 @@ impl Problem {
     /// included, strictly increasing: checked by the caller).
     ///
     /// The unknown of order i at knot k is `c_k^i X^(i)(s_k)` (module documentation); the
-    /// normal equations are assembled segment by segment into one symmetric block-tridiagonal
-    /// matrix (one block per knot), equilibrated, factored once and solved for every axis at
-    /// once, with one step of iterative refinement above [`REFINEMENT_ABOVE`].
+    /// normal equations are assembled knot by knot into one symmetric block-tridiagonal matrix
+    /// (one block per knot), factored once (as it is assembled up to
+    /// [`SYMMETRIC_FACTOR_ORDER`]) and solved for every axis at once, with one step of
+    /// iterative refinement above [`REFINEMENT_ABOVE`].
     pub(crate) fn solve(&self, knots: Vec<f64>) -> Result<Solution> {
         specialise!(self.order, Problem::solve_for, (self, knots))
     }
@@ -171,18 +175,12 @@ impl Problem {
             } else {
                 self.solve_assembled(n, knots, &layout, &data, &mut x)?
             };
-            // The derivatives X^(i) = c_k^-i (c_k^i X^(i)) of the unknowns, axis by axis.
-            for (k, (solved, values)) in x.chunks_exact(size * dims).zip(data.chunks_exact_mut(n * dims)).enumerate() {
-                let slots = &layout.slots[knot_kind(k, count)];
-                let mut inverse_powers = [0.0; MAX_VIA_ORDER];
-                knot_inverse_powers(n, knots, k, &mut inverse_powers);
-                for d in 0..dims {
-                    for i in 0..n {
-                        if slots[i] != FIXED {
-                            values[i * dims + d] = solved[slots[i] * dims + d] * inverse_powers[i];
-                        }
-                    }
-                }
+            // (The number of axes a constant for one to three.)
+            match dims {
+                1 => store_solution::<1>(n, size, 1, knots, &layout, &x, &mut data),
+                2 => store_solution::<2>(n, size, 2, knots, &layout, &x, &mut data),
+                3 => store_solution::<3>(n, size, 3, knots, &layout, &x, &mut data),
+                _ => store_solution::<0>(n, size, dims, knots, &layout, &x, &mut data),
             }
         }
         if !data.iter().fold(true, |all, v| all & crate::numerics::finite(*v)) {
@@ -240,18 +238,28 @@ impl Problem {
             if !factors.eliminate_block(size, k) {
                 return Err(ill_conditioned(f64::INFINITY));
             }
-            // The right-hand sides by groups of columns (the loops over them of constant length).
-            let mut finite = true;
-            let mut offset = 0;
-            while offset < dims {
-                let group = column_group(offset, dims);
-                finite &= match group {
-                    1 => self.finish_rows::<1>(n, size, k, positions.as_ref(), data, &factors, x, offset),
-                    2 => self.finish_rows::<2>(n, size, k, positions.as_ref(), data, &factors, x, offset),
-                    _ => self.finish_rows::<3>(n, size, k, positions.as_ref(), data, &factors, x, offset),
-                };
-                offset += group;
-            }
+            // The right-hand sides by groups of columns (the loops over them of constant length;
+            // one group for up to three axes).
+            let positions = positions.as_ref();
+            let finite = match dims {
+                1 => self.finish_rows::<1>(n, size, k, positions, data, &factors, x, 0),
+                2 => self.finish_rows::<2>(n, size, k, positions, data, &factors, x, 0),
+                3 => self.finish_rows::<3>(n, size, k, positions, data, &factors, x, 0),
+                _ => {
+                    let mut finite = true;
+                    let mut offset = 0;
+                    while offset < dims {
+                        let group = column_group(offset, dims);
+                        finite &= match group {
+                            1 => self.finish_rows::<1>(n, size, k, positions, data, &factors, x, offset),
+                            2 => self.finish_rows::<2>(n, size, k, positions, data, &factors, x, offset),
+                            _ => self.finish_rows::<3>(n, size, k, positions, data, &factors, x, offset),
+                        };
+                        offset += group;
+                    }
+                    finite
+                }
+            };
             if !finite {
                 return Err(ill_conditioned(f64::INFINITY));
             }
@@ -585,6 +593,28 @@ impl Problem {
                         let known = data[(knot * n + order_b) * dims + d];
                         g[row * dims + d] += ea * m * (target(b, d) - known);
                     }
+                }
+            }
+        }
+    }
+}
+
+/// The derivatives X^(i) = c_k^-i (c_k^i X^(i)) of the unknowns of the solution `x`
+/// (row-major, `dims` columns, blocks of `size` rows) into `data` (`Solution::data`'s layout),
+/// axis by axis (`D` the number of axes, 0: any `dims`).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn store_solution<const D: usize>(n: usize, size: usize, dims: usize, knots: &[f64], layout: &Layout, x: &[f64], data: &mut [f64]) {
+    let dims = crate::specialised::<D>(dims);
+    let count = knots.len();
+    for (k, (solved, values)) in x.chunks_exact(size * dims).zip(data.chunks_exact_mut(n * dims)).enumerate() {
+        let slots = &layout.slots[knot_kind(k, count)];
+        let mut inverse_powers = [0.0; MAX_VIA_ORDER];
+        knot_inverse_powers(n, knots, k, &mut inverse_powers);
+        for d in 0..dims {
+            for i in 0..n {
+                if slots[i] != FIXED {
+                    values[i * dims + d] = solved[slots[i] * dims + d] * inverse_powers[i];
                 }
             }
         }
