@@ -224,16 +224,9 @@ impl Problem {
         let count = knots.len();
         let dims = self.dims;
         let mut factors = BlockLdl::in_place(BlockTridiagonal::zeros(count, size));
-        // The powers of knots k and k + 1 (swapped from knot to knot).
-        let mut storage = [[0.0; MAX_VIA_ORDER]; 2];
-        let (first, second) = storage.split_at_mut(1);
-        let (mut current, mut next) = (&mut first[0], &mut second[0]);
-        knot_inverse_powers(n, knots, 0, current);
+        let mut powers = KnotPowers::new(n, knots);
         for k in 0..count {
-            if k + 1 < count {
-                knot_inverse_powers(n, knots, k + 1, next);
-            }
-            let positions = self.assemble_knot(n, size, k, knots, layout, [current, next], data, factors.blocks_mut(), x);
+            let positions = self.assemble_knot(n, size, k, knots, layout, powers.of_knot(n, knots, k), data, factors.blocks_mut(), x);
             // (The elimination checks the diagonal of the block.)
             if !factors.eliminate_block(size, k) {
                 return Err(ill_conditioned(f64::INFINITY));
@@ -263,7 +256,6 @@ impl Problem {
             if !finite {
                 return Err(ill_conditioned(f64::INFINITY));
             }
-            std::mem::swap(&mut current, &mut next);
         }
         let condition = factors.equilibrated_pivot_ratio();
         if !(condition <= CONDITION_LIMIT) {
@@ -366,18 +358,11 @@ impl Problem {
     fn assemble(&self, n: usize, knots: &[f64], layout: &Layout, data: &[f64], g: &mut [f64]) -> BlockTridiagonal {
         let count = knots.len();
         let mut matrix = BlockTridiagonal::zeros(count, layout.size);
-        let mut storage = [[0.0; MAX_VIA_ORDER]; 2];
-        let (first, second) = storage.split_at_mut(1);
-        let (mut current, mut next) = (&mut first[0], &mut second[0]);
-        knot_inverse_powers(n, knots, 0, current);
+        let mut powers = KnotPowers::new(n, knots);
         for k in 0..count {
-            if k + 1 < count {
-                knot_inverse_powers(n, knots, k + 1, next);
-            }
-            if let Some(weights) = self.assemble_knot(n, layout.size, k, knots, layout, [current, next], data, &mut matrix, g) {
+            if let Some(weights) = self.assemble_knot(n, layout.size, k, knots, layout, powers.of_knot(n, knots, k), data, &mut matrix, g) {
                 add_positions_of_every_axis(n, layout.size, self.dims, k, &weights, data, g);
             }
-            std::mem::swap(&mut current, &mut next);
         }
         matrix
     }
@@ -653,6 +638,34 @@ fn knot_inverse_powers(n: usize, knots: &[f64], k: usize, powers: &mut [f64; MAX
     let inverse_scale = 1.0 / if left < right { left } else { right };
     for (i, power) in powers.iter_mut().enumerate().take(n) {
         *power = crate::numerics::powi(inverse_scale, i as i32);
+    }
+}
+
+/// The powers `c^-i` of knots k and k + 1 ([`knot_inverse_powers`]) for a loop over the
+/// knots in order: each knot's are computed once, in the step of the knot before it, into
+/// the entry of its parity.
+struct KnotPowers {
+    storage: [[f64; MAX_VIA_ORDER]; 2],
+}
+
+impl KnotPowers {
+    /// Ready for the step of knot 0 (`n` the order).
+    #[inline(always)]
+    fn new(n: usize, knots: &[f64]) -> Self {
+        let mut powers = KnotPowers { storage: [[0.0; MAX_VIA_ORDER]; 2] };
+        knot_inverse_powers(n, knots, 0, &mut powers.storage[0]);
+        powers
+    }
+
+    /// The step of knot k (called for k = 0, 1, ... in turn): the powers of knots k and k + 1,
+    /// those of k + 1 computed now (after the last knot, the second entry is not used).
+    #[inline(always)]
+    fn of_knot(&mut self, n: usize, knots: &[f64], k: usize) -> [&[f64; MAX_VIA_ORDER]; 2] {
+        let (this, following) = (k % 2, (k + 1) % 2);
+        if k + 1 < knots.len() {
+            knot_inverse_powers(n, knots, k + 1, &mut self.storage[following]);
+        }
+        [&self.storage[this], &self.storage[following]]
     }
 }
 
